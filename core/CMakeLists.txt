@@ -1,0 +1,17 @@
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h @ONLY)
+
+add_library(demcal_core
+  bodies.cpp
+  contact_law.cpp
+  friction_rule.cpp
+  material.cpp
+  neighbor_list.cpp
+  restitution.cpp
+  simulation.cpp
+  text_input.cpp
+  timestep.cpp
+  verification.cpp
+  wall.cpp
+)
+target_include_directories(demcal_core PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(demcal_core PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)

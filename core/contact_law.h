@@ -1,0 +1,206 @@
+// The contact law, composed of sub-models chosen by keyword (LAMMPS GRANULAR style):
+//
+//   normal      linear  : F_n = k_n d                          (Cundall-Strack)
+//               hertz   : F_n = 4/3 E* sqrt(R*) d^(3/2)
+//   damping     none | restitution : a normal dashpot set from the pair's restitution e
+//               (see restitution.h for the formulas; linear: c = 2 zeta sqrt(m* k_n),
+//               hertz: Tsuji form alpha(e) sqrt(m* k_h) d^(1/4))
+//   tangential  none | history : incremental spring k_t = ratio k_n, capped at mu F_n
+//               mindlin        : incremental spring k_t = 8 G* sqrt(R* d), capped at mu F_n
+//   rolling     none | epsd    : elastic-plastic spring-type resistance (Iwashita & Oda; Ai et
+//               al. 2011 type C without its viscous term), k_r = 2.25 k_n mu_r^2 R*^2 with k_n
+//               the normal tangent stiffness, limited at mu_r R* F_n
+//
+// The law is a small value type: parameters (PairParameters, fixed per material pair;
+// ContactConstants, fixed for one contact's life), per-contact history (ContactHistory) and a
+// pure force function. Nothing in it reads globals or does I/O.
+//
+// Sign conventions: n is the unit normal pointing from body j to body i, overlap d > 0 in
+// contact, relative_velocity is v_i - v_j at the contact point, the returned force acts on i.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/space.h"
+
+namespace demcal {
+
+enum class NormalModel { linear, hertz };
+enum class DampingModel { none, restitution };
+enum class TangentialModel { none, history, mindlin };
+enum class RollingModel { none, epsd };
+
+struct ContactModelChoice {
+  NormalModel normal = NormalModel::linear;
+  DampingModel damping = DampingModel::restitution;
+  TangentialModel tangential = TangentialModel::history;
+  RollingModel rolling = RollingModel::none;
+};
+
+// One row of the sub-model registry: every keyword a scene file may use.
+struct SubModelEntry {
+  const char* slot;      // "normal", "damping", "tangential", "rolling"
+  const char* keyword;   // e.g. "hertz"
+  const char* summary;
+};
+const std::vector<SubModelEntry>& contact_submodel_registry();
+
+// Sets the sub-model of `slot` from `keyword`; returns an empty string on success, otherwise the
+// error naming the allowed keywords.
+std::string set_submodel(ContactModelChoice& choice, const std::string& slot, const std::string& keyword);
+std::string describe(const ContactModelChoice& choice);
+
+// Per material pair, derived once when a scene is built.
+struct PairParameters {
+  double normal_stiffness = 0;        // N/m (linear law)
+  double tangential_stiffness = 0;    // N/m (history law)
+  double effective_youngs = 0;        // Pa (Hertz)
+  double effective_shear = 0;         // Pa (Mindlin)
+  double damping_ratio = 0;           // linear: zeta; hertz: Tsuji alpha; 0 without damping
+  double tangential_damping_fraction = 0;
+  double rolling_friction = 0;        // mu_r
+};
+
+// Fixed for the life of one contact; computed when it forms, so the force loop does not look
+// up sizes, masses or the friction rule again.
+struct ContactConstants {
+  double friction = 0;            // mu of this contact (from the friction rule)
+  double effective_radius = 0;    // R* = r_i r_j / (r_i + r_j), m (r_i against a wall)
+  double normal_damping = 0;      // linear: N s/m; hertz: N s/m^(5/4) (multiplies d^(1/4))
+  double hertz_stiffness = 0;     // 4/3 E* sqrt(R*), N/m^(3/2)
+};
+
+template <int D>
+struct ContactHistory {
+  Vec<D> tangential_spring = Vec<D>::Zero();  // accumulated tangential displacement, m
+  Spin<D> rolling_moment = Space<D>::zero_spin();  // elastic-plastic rolling moment, N m
+};
+
+template <int D>
+struct ContactInput {
+  double overlap;
+  Vec<D> normal;
+  Vec<D> relative_velocity;  // at the contact point
+  Spin<D> relative_spin;     // w_i - w_j
+  double dt;
+};
+
+template <int D>
+struct ContactOutput {
+  Vec<D> force;                 // on i, N
+  Spin<D> rolling_torque;       // on i (and minus this on j), N m
+  double normal_force;          // signed magnitude along n (can be < 0 at the dashpot's end)
+  bool sliding;
+};
+
+class ContactLaw {
+ public:
+  ContactLaw() = default;
+  explicit ContactLaw(ContactModelChoice choice) : choice_(choice) {}
+  const ContactModelChoice& choice() const { return choice_; }
+
+  // Constants of a new contact between two bodies of effective radius R* and mass m*.
+  ContactConstants constants(const PairParameters& p, double friction, double effective_radius,
+                             double effective_mass) const;
+
+  template <int D>
+  ContactOutput<D> force(const PairParameters& p, const ContactConstants& c,
+                         const ContactInput<D>& in, ContactHistory<D>& h) const;
+
+  // Normal force and tangent stiffness dF/dd of the elastic part at overlap d.
+  double elastic_normal_force(const PairParameters& p, const ContactConstants& c, double d) const;
+  double normal_tangent_stiffness(const PairParameters& p, const ContactConstants& c, double d) const;
+
+ private:
+  ContactModelChoice choice_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Inline force: the hot path of the engine.
+
+inline double ContactLaw::elastic_normal_force(const PairParameters& p, const ContactConstants& c,
+                                               double d) const {
+  return choice_.normal == NormalModel::linear ? p.normal_stiffness * d : c.hertz_stiffness * d * std::sqrt(d);
+}
+
+inline double ContactLaw::normal_tangent_stiffness(const PairParameters& p, const ContactConstants& c,
+                                                   double d) const {
+  return choice_.normal == NormalModel::linear ? p.normal_stiffness : 1.5 * c.hertz_stiffness * std::sqrt(d);
+}
+
+template <int D>
+inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const ContactConstants& c,
+                                          const ContactInput<D>& in, ContactHistory<D>& h) const {
+  using S = Space<D>;
+  const Vec<D>& n = in.normal;
+  const double d = in.overlap;
+  const double vn = in.relative_velocity.dot(n);
+
+  double fn_elastic, dashpot;  // dashpot: the normal damping coefficient at this overlap, N s/m
+  if (choice_.normal == NormalModel::linear) {
+    fn_elastic = p.normal_stiffness * d;
+    dashpot = c.normal_damping;
+  } else {
+    const double sd = std::sqrt(d);
+    fn_elastic = c.hertz_stiffness * d * sd;
+    dashpot = c.normal_damping * std::sqrt(sd);
+  }
+  const double fn = fn_elastic - dashpot * vn;
+
+  ContactOutput<D> out;
+  out.normal_force = fn;
+  out.sliding = false;
+  out.rolling_torque = S::zero_spin();
+  Vec<D> force = fn * n;
+
+  if (choice_.tangential != TangentialModel::none) {
+    const Vec<D> vt = in.relative_velocity - vn * n;
+    // Keep the spring in the current tangent plane (the contact frame turns with the bodies):
+    // drop its normal component and restore its length.
+    Vec<D>& xi = h.tangential_spring;
+    const double xi_n = xi.dot(n);
+    if (xi_n != 0.0) {
+      const double len2 = xi.squaredNorm();
+      xi -= xi_n * n;
+      const double new2 = xi.squaredNorm();
+      if (new2 > 0) xi *= std::sqrt(len2 / new2);
+    }
+    xi += vt * in.dt;
+    const double kt = choice_.tangential == TangentialModel::history
+                          ? p.tangential_stiffness
+                          : 8.0 * p.effective_shear * std::sqrt(c.effective_radius * d);
+    const double ct = p.tangential_damping_fraction * dashpot;
+    Vec<D> ft = -kt * xi - ct * vt;
+    const double cap = c.friction * (fn > 0 ? fn : 0.0);
+    const double ft2 = ft.squaredNorm();
+    if (ft2 > cap * cap) {
+      // Gross sliding: the force sits on the Coulomb cone and the spring holds only what the
+      // cone allows (LAMMPS convention: the dashpot part is taken out of the stored spring).
+      out.sliding = true;
+      if (ft2 > 0) {
+        ft *= cap / std::sqrt(ft2);
+        xi = kt > 0 ? Vec<D>(-(ft + ct * vt) / kt) : Vec<D>::Zero();
+      }
+    }
+    force += ft;
+  }
+
+  if (choice_.rolling == RollingModel::epsd && p.rolling_friction > 0) {
+    const double rr = c.effective_radius;
+    const double kr = 2.25 * normal_tangent_stiffness(p, c, d) * p.rolling_friction * p.rolling_friction * rr * rr;
+    Spin<D> m = S::tangential_spin(h.rolling_moment, n);  // keep it a rolling (not twisting) moment
+    const Spin<D> w_roll = S::tangential_spin(in.relative_spin, n);
+    m = m - kr * in.dt * w_roll;
+    const double limit = p.rolling_friction * rr * (fn > 0 ? fn : 0.0);
+    const double mnorm = S::spin_norm(m);
+    if (mnorm > limit) m = m * (mnorm > 0 ? limit / mnorm : 0.0);
+    h.rolling_moment = m;
+    out.rolling_torque = m;
+  }
+  out.force = force;
+  return out;
+}
+
+}  // namespace demcal

@@ -1,0 +1,637 @@
+#include "core/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "core/restitution.h"
+
+namespace demcal {
+
+Integrator parse_integrator(const std::string& name) {
+  if (name == "velocity_verlet" || name == "verlet") return Integrator::velocity_verlet;
+  if (name == "symplectic_euler") return Integrator::symplectic_euler;
+  if (name == "explicit_euler" || name == "euler") return Integrator::explicit_euler;
+  throw std::invalid_argument(fmt::format(
+      "unknown integrator '{}' (expected velocity_verlet, symplectic_euler or explicit_euler)", name));
+}
+
+const char* to_string(Integrator i) {
+  switch (i) {
+    case Integrator::velocity_verlet: return "velocity_verlet";
+    case Integrator::symplectic_euler: return "symplectic_euler";
+    case Integrator::explicit_euler: return "explicit_euler";
+  }
+  return "?";
+}
+
+std::string SimulationOptions::validate() const {
+  if (!(dt > 0) || !std::isfinite(dt)) return fmt::format("dt must be > 0 s, got {}", dt);
+  if (threads < 1) return fmt::format("threads must be >= 1, got {}", threads);
+  if (!(local_damping >= 0 && local_damping < 1)) return fmt::format("local_damping must lie in [0, 1), got {}", local_damping);
+  if (!(overlap_limit > 0)) return "overlap_limit must be > 0";
+  if (!(energy_growth_limit > 1)) return "energy_growth_limit must be > 1";
+  if (!(dt_warn_fraction > 0)) return "dt_warn_fraction must be > 0";
+  return {};
+}
+
+template <int D>
+double Gravity<D>::angle(double t) const {
+  if (rate == 0 || t <= rotate_from) return 0.0;
+  const double a = rate * (t - rotate_from);
+  return std::copysign(std::min(std::abs(a), max_angle), a);
+}
+
+template <int D>
+Vec<D> Gravity<D>::at(double t) const {
+  const double a = angle(t);
+  if (a == 0) return g0;
+  if constexpr (D == 2) {
+    return Space<2>::rotate(axis.z() >= 0 ? a : -a, g0);
+  } else {
+    return Eigen::AngleAxisd(a, axis.normalized()) * g0;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Set-up
+
+template <int D>
+void Simulation<D>::initialize() {
+  if (const auto err = options.validate(); !err.empty()) throw std::runtime_error("options: " + err);
+  if (particles.size() == 0) throw std::runtime_error("the scene has no particles");
+  if (materials.size() == 0) throw std::runtime_error("the scene has no materials");
+  for (int m = 0; m < materials.size(); ++m)
+    if (const auto err = materials[m].validate(); !err.empty())
+      throw std::runtime_error(fmt::format("material '{}': {}", materials[m].name, err));
+  for (int i = 0; i < particles.size(); ++i) {
+    if (!(particles.radius[i] > 0)) throw std::runtime_error(fmt::format("particle {}: radius must be > 0", particles.id[i]));
+    if (particles.material[i] < 0 || particles.material[i] >= materials.size())
+      throw std::runtime_error(fmt::format("particle {}: unknown material id {}", particles.id[i], particles.material[i]));
+  }
+  for (const auto& w : walls)
+    if (w.material() < 0 || w.material() >= materials.size())
+      throw std::runtime_error(fmt::format("wall '{}': unknown material id {}", w.name, w.material()));
+  omp_set_dynamic(0);
+  materials.finalize();
+
+  const int nm = materials.size();
+  pair_params_.assign(static_cast<size_t>(nm) * nm, PairParameters{});
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b) {
+      const MaterialPair& mp = materials.pair(a, b);
+      PairParameters& pp = pair_params_[a * nm + b];
+      pp.normal_stiffness = mp.normal_stiffness;
+      pp.tangential_stiffness = mp.tangential_stiffness;
+      pp.effective_youngs = mp.effective_youngs;
+      pp.effective_shear = mp.effective_shear;
+      pp.tangential_damping_fraction = mp.tangential_damping_fraction;
+      pp.rolling_friction = mp.rolling_friction;
+      if (law.choice().damping == DampingModel::restitution)
+        pp.damping_ratio = law.choice().normal == NormalModel::linear ? linear_damping_ratio_from_restitution(mp.restitution)
+                                                                       : hertz_damping_from_restitution(mp.restitution);
+    }
+
+  if (options.sort_spatially && clumps.empty()) {
+    // Clump members keep their insertion order so a clump's members stay contiguous.
+    double rmax = *std::max_element(particles.radius.begin(), particles.radius.end());
+    particles.permute(spatial_order(particles, 2 * rmax));
+  }
+  index_of_id_.clear();
+  for (int i = 0; i < particles.size(); ++i) index_of_id_[particles.id[i]] = i;
+  for (auto& c : clumps) place_members(c, particles);
+
+  // Energy scale of the scene for the runaway guard: initial kinetic energy, the work gravity
+  // can do across the scene's extent, and what moving walls can give.
+  Vec<D> lo = particles.x[0], hi = particles.x[0];
+  double total_mass = 0, vmax = 0;
+  for (int i = 0; i < particles.size(); ++i) {
+    lo = lo.cwiseMin(particles.x[i]);
+    hi = hi.cwiseMax(particles.x[i]);
+    vmax = std::max(vmax, particles.v[i].norm());
+    if (particles.body[i] < 0) total_mass += particles.mass[i];
+  }
+  for (const auto& c : clumps) total_mass += c.mass;
+  const double extent = (hi - lo).norm() + 2 * *std::max_element(particles.radius.begin(), particles.radius.end());
+  double wall_speed = 0;
+  for (const auto& w : walls)
+    wall_speed = std::max(wall_speed, w.motion().velocity.norm() + std::abs(w.motion().angular_rate) * extent);
+  kinetic_ = kinetic_energy();
+  energy_scale_ = std::max({kinetic_, total_mass * gravity.g0.norm() * extent,
+                            0.5 * total_mass * wall_speed * wall_speed, 1e-300});
+
+  const double speed = options.characteristic_speed > 0
+                           ? options.characteristic_speed
+                           : std::max(vmax, std::sqrt(2 * gravity.g0.norm() * extent));
+  std::vector<int> wall_materials;
+  for (const auto& w : walls) wall_materials.push_back(w.material());
+  estimate_ = estimate_time_step(particles, clumps, materials, law, speed, wall_materials);
+  if (options.dt_check != TimeStepCheck::off) {
+    if (options.dt > estimate_.stability_limit) {
+      const auto msg = fmt::format(
+          "time step {:.4g} s exceeds the stability limit {:.4g} s (critical estimate {:.4g} s, {}); use dt <= {:.3g} s",
+          options.dt, estimate_.stability_limit, estimate_.critical, estimate_.basis, options.dt_warn_fraction * estimate_.critical);
+      if (options.dt_check == TimeStepCheck::refuse) throw std::runtime_error(msg);
+      warnings_.push_back(msg);
+    } else if (options.dt > options.dt_warn_fraction * estimate_.critical) {
+      warnings_.push_back(fmt::format("time step {:.4g} s is {:.2f} of the critical estimate {:.4g} s ({}); above {} accuracy suffers",
+                                      options.dt, options.dt / estimate_.critical, estimate_.critical, estimate_.basis,
+                                      options.dt_warn_fraction));
+    }
+  }
+
+  const double rmax = *std::max_element(particles.radius.begin(), particles.radius.end());
+  skin_ = options.skin >= 0 ? options.skin : 0.2 * rmax;
+  thread_force_.assign(options.threads, {});
+  thread_torque_.assign(options.threads, {});
+  wall_contacts_.assign(walls.size(), {});
+  for (auto& w : walls) w.update(time_);
+  build_neighbors();
+  compute_forces();
+  initialized_ = true;
+}
+
+template <int D>
+ContactConstants Simulation<D>::new_contact(int i, int j, long& clamped) const {
+  const Particles<D>& p = particles;
+  const int a = p.material[i], b = p.material[j];
+  const FrictionLookup mu = friction.particle_pair(materials.pair(a, b).friction, 2 * p.radius[i], 2 * p.radius[j]);
+  clamped += mu.clamped;
+  const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+  const double m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+  return law.constants(pair_params_[a * materials.size() + b], mu.mu, r_eff, m_eff);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Neighbours
+
+template <int D>
+void Simulation<D>::build_neighbors() {
+  NeighborRows fresh;
+  builder_.build(particles, skin_, options.threads, fresh);
+  // Carry contact history over: both old and new rows are sorted by partner.
+  std::vector<PairState> state(fresh.pairs());
+  const int n = particles.size();
+  if (!rows_.start.empty()) {
+#pragma omp parallel for schedule(static) num_threads(options.threads)
+    for (int i = 0; i < n; ++i) {
+      int o = rows_.start[i];
+      const int o_end = rows_.start[i + 1];
+      for (int k = fresh.start[i]; k < fresh.start[i + 1]; ++k) {
+        const int j = fresh.partner[k];
+        while (o < o_end && rows_.partner[o] < j) ++o;
+        if (o < o_end && rows_.partner[o] == j) state[k] = pair_state_[o];
+      }
+    }
+  }
+  rows_ = std::move(fresh);
+  pair_state_ = std::move(state);
+
+  for (size_t w = 0; w < walls.size(); ++w) {
+    WallContacts fresh_w;
+    const Wall<D>& wall = walls[w];
+    for (int i = 0; i < n; ++i) {
+      if (particles.inv_mass[i] == 0) continue;
+      const double d = wall.distance(particles.x[i]);
+      if (d < particles.radius[i] + skin_ && d > -particles.radius[i] - skin_) {
+        fresh_w.particle.push_back(i);
+        fresh_w.reach = std::max(fresh_w.reach, (particles.x[i] - wall.pivot()).norm());
+      }
+    }
+    // Particles far from the pivot may enter later; the rebuild test uses the farthest of all.
+    for (int i = 0; i < n; ++i) fresh_w.reach = std::max(fresh_w.reach, (particles.x[i] - wall.pivot()).norm() + skin_);
+    fresh_w.state.resize(fresh_w.particle.size());
+    const WallContacts& old = wall_contacts_[w];
+    size_t o = 0;
+    for (size_t k = 0; k < fresh_w.particle.size(); ++k) {
+      while (o < old.particle.size() && old.particle[o] < fresh_w.particle[k]) ++o;
+      if (o < old.particle.size() && old.particle[o] == fresh_w.particle[k]) fresh_w.state[k] = old.state[o];
+    }
+    wall_contacts_[w] = std::move(fresh_w);
+  }
+  x_at_build_ = particles.x;
+  t_at_build_ = time_;
+  max_drift2_ = 0;
+  ++counters_.neighbor_builds;
+}
+
+template <int D>
+bool Simulation<D>::needs_rebuild() const {
+  double wall_travel = 0;
+  for (size_t w = 0; w < walls.size(); ++w)
+    wall_travel = std::max(wall_travel, walls[w].travel_since(t_at_build_, time_, wall_contacts_[w].reach));
+  const double half = 0.5 * skin_;
+  const double budget = half - wall_travel;
+  return budget <= 0 || max_drift2_ > budget * budget;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Forces
+
+template <int D>
+void Simulation<D>::pair_forces() {
+  using S = Space<D>;
+  Particles<D>& p = particles;
+  const int n = p.size();
+  const int nm = materials.size();
+  const double dt = options.dt;
+  const int threads = options.threads;
+  double max_ratio = counters_.max_overlap_ratio;
+  long clamped = 0, formed = 0;
+
+#pragma omp parallel num_threads(threads) reduction(max : max_ratio) reduction(+ : clamped, formed)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    Vec<D>* f = p.f.data();
+    Spin<D>* tq = p.torque.data();
+    if (t > 0) {
+      thread_force_[t].assign(n, Vec<D>::Zero());
+      thread_torque_[t].assign(n, S::zero_spin());
+      f = thread_force_[t].data();
+      tq = thread_torque_[t].data();
+    }
+#pragma omp barrier
+    const int begin = static_cast<int>(long(n) * t / nt), end = static_cast<int>(long(n) * (t + 1) / nt);
+    for (int i = begin; i < end; ++i) {
+      const Vec<D> xi = p.x[i];
+      const double ri = p.radius[i];
+      Vec<D> fi = Vec<D>::Zero();
+      Spin<D> ti = S::zero_spin();
+      for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
+        const int j = rows_.partner[k];
+        const Vec<D> dx = xi - p.x[j];
+        const double rs = ri + p.radius[j];
+        const double d2 = dx.squaredNorm();
+        PairState& s = pair_state_[k];
+        if (d2 >= rs * rs) {
+          if (s.touching) s = PairState{};
+          continue;
+        }
+        if (!s.touching) {
+          s.touching = true;
+          s.history = ContactHistory<D>{};
+          s.constants = new_contact(i, j, clamped);
+          ++formed;
+        }
+        const double d = std::sqrt(d2);
+        const Vec<D> nrm = dx / d;
+        const double overlap = rs - d;
+        const double ai = ri - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
+        const Vec<D> vrel = p.v[i] - p.v[j] - S::cross(Spin<D>(ai * p.w[i] + aj * p.w[j]), nrm);
+        const ContactInput<D> in{overlap, nrm, vrel, p.w[i] - p.w[j], dt};
+        const ContactOutput<D> out =
+            law.force(pair_params_[p.material[i] * nm + p.material[j]], s.constants, in, s.history);
+        const Spin<D> arm = S::cross(nrm, out.force);
+        fi += out.force;
+        f[j] -= out.force;
+        ti += -ai * arm + out.rolling_torque;
+        tq[j] += -aj * arm - out.rolling_torque;
+        max_ratio = std::max(max_ratio, overlap / std::min(ri, p.radius[j]));
+      }
+      f[i] += fi;
+      tq[i] += ti;
+    }
+#pragma omp barrier
+    if (nt > 1) {
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i)
+        for (int u = 1; u < nt; ++u) {
+          p.f[i] += thread_force_[u][i];
+          p.torque[i] += thread_torque_[u][i];
+        }
+    }
+  }
+  counters_.max_overlap_ratio = max_ratio;
+  counters_.clamped_size_lookups += clamped;
+  counters_.contacts_formed += formed;
+}
+
+template <int D>
+void Simulation<D>::wall_forces() {
+  using S = Space<D>;
+  Particles<D>& p = particles;
+  const int nm = materials.size();
+  for (size_t w = 0; w < walls.size(); ++w) {
+    Wall<D>& wall = walls[w];
+    wall.force.setZero();
+    wall.torque = S::zero_spin();
+    WallContacts& list = wall_contacts_[w];
+    const Vec<D> pivot = wall.pivot();
+    for (size_t k = 0; k < list.particle.size(); ++k) {
+      const int i = list.particle[k];
+      PairState& s = list.state[k];
+      double overlap;
+      Vec<D> nrm;
+      if (!wall.contact(p.x[i], p.radius[i], overlap, nrm)) {
+        if (s.touching) s = PairState{};
+        continue;
+      }
+      const int a = p.material[i], b = wall.material();
+      if (!s.touching) {
+        s.touching = true;
+        s.history = ContactHistory<D>{};
+        const double mu = friction.wall(materials.pair(a, b).friction);
+        s.constants = law.constants(pair_params_[a * nm + b], mu, p.radius[i], 1.0 / p.inv_mass[i]);
+        ++counters_.contacts_formed;
+      }
+      const double arm_len = p.radius[i] - overlap;  // centre to the wall surface
+      const Vec<D> cp = p.x[i] - arm_len * nrm;
+      const Vec<D> vrel = p.v[i] - arm_len * S::cross(p.w[i], nrm) - wall.surface_velocity(cp);
+      const ContactInput<D> in{overlap, nrm, vrel, p.w[i], options.dt};
+      const ContactOutput<D> out = law.force(pair_params_[a * nm + b], s.constants, in, s.history);
+      p.f[i] += out.force;
+      p.torque[i] += -arm_len * S::cross(nrm, out.force) + out.rolling_torque;
+      wall.force -= out.force;
+      wall.torque += S::cross(Vec<D>(cp - pivot), Vec<D>(-out.force)) - out.rolling_torque;
+      counters_.max_overlap_ratio = std::max(counters_.max_overlap_ratio, overlap / p.radius[i]);
+    }
+  }
+}
+
+template <int D>
+void Simulation<D>::reduce_clumps() {
+  using S = Space<D>;
+  const Vec<D> g = gravity.at(time_);
+  for (auto& c : clumps) {
+    c.force = c.mass * g;
+    c.torque = S::zero_spin();
+    for (int m : c.members) {
+      c.force += particles.f[m];
+      c.torque += S::cross(Vec<D>(particles.x[m] - c.x), particles.f[m]) + particles.torque[m];
+    }
+  }
+}
+
+template <int D>
+void Simulation<D>::apply_local_damping() {
+  const double a = options.local_damping;
+  if (a <= 0) return;
+  // Cundall's local damping: each force component is reduced by a |F| against the velocity,
+  // which removes a fixed fraction of the work per cycle without a viscous time scale.
+  auto damp_vec = [a](Vec<D>& f, const Vec<D>& v) {
+    for (int k = 0; k < D; ++k) f[k] -= a * std::abs(f[k]) * (v[k] > 0 ? 1.0 : (v[k] < 0 ? -1.0 : 0.0));
+  };
+  auto damp_spin = [a](Spin<D>& t, const Spin<D>& w) {
+    if constexpr (D == 2) {
+      t -= a * std::abs(t) * (w > 0 ? 1.0 : (w < 0 ? -1.0 : 0.0));
+    } else {
+      for (int k = 0; k < 3; ++k) t[k] -= a * std::abs(t[k]) * (w[k] > 0 ? 1.0 : (w[k] < 0 ? -1.0 : 0.0));
+    }
+  };
+  Particles<D>& p = particles;
+  const int n = p.size();
+#pragma omp parallel for schedule(static) num_threads(options.threads)
+  for (int i = 0; i < n; ++i) {
+    if (p.body[i] >= 0 || p.motion[i] != Motion::free) continue;
+    damp_vec(p.f[i], p.v[i]);
+    damp_spin(p.torque[i], p.w[i]);
+  }
+  for (auto& c : clumps) {
+    if (c.motion != Motion::free) continue;
+    damp_vec(c.force, c.v);
+    damp_spin(c.torque, c.w);
+  }
+}
+
+template <int D>
+void Simulation<D>::compute_forces() {
+  using S = Space<D>;
+  Particles<D>& p = particles;
+  const int n = p.size();
+  const Vec<D> g = gravity.at(time_);
+#pragma omp parallel for schedule(static) num_threads(options.threads)
+  for (int i = 0; i < n; ++i) {
+    p.f[i] = p.body[i] < 0 ? Vec<D>(p.mass[i] * g) : Vec<D>::Zero();
+    p.torque[i] = S::zero_spin();
+  }
+  pair_forces();
+  wall_forces();
+  reduce_clumps();
+  apply_local_damping();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Integration
+
+template <int D>
+void Simulation<D>::kick(double h, bool last) {
+  Particles<D>& p = particles;
+  const int n = p.size();
+  double ke = 0;
+#pragma omp parallel for schedule(static) num_threads(options.threads) reduction(+ : ke)
+  for (int i = 0; i < n; ++i) {
+    if (p.body[i] >= 0) continue;
+    if (p.motion[i] == Motion::free) {
+      p.v[i] += (h * p.inv_mass[i]) * p.f[i];
+      p.w[i] += (h * p.inv_inertia[i]) * p.torque[i];
+      if (last)
+        ke += 0.5 * (p.mass[i] * p.v[i].squaredNorm() + Space<D>::dot_spin(p.w[i], p.w[i]) / p.inv_inertia[i]);
+    } else if (last) {
+      ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+    }
+  }
+  for (auto& c : clumps) {
+    if (c.motion == Motion::free) {
+      c.v += h * c.inv_mass * c.force;
+      c.angular_momentum += h * c.torque;
+      c.w = clump_angular_velocity(c);
+    }
+    if (last) ke += 0.5 * (c.mass * c.v.squaredNorm() + Space<D>::dot_spin(c.w, c.angular_momentum));
+    place_members(c, p);
+  }
+  if (last) kinetic_ = ke;
+}
+
+template <int D>
+void Simulation<D>::drift(double h) {
+  Particles<D>& p = particles;
+  const int n = p.size();
+  double drift2 = max_drift2_;
+#pragma omp parallel for schedule(static) num_threads(options.threads) reduction(max : drift2)
+  for (int i = 0; i < n; ++i) {
+    if (p.body[i] >= 0 || p.motion[i] == Motion::fixed) continue;
+    p.x[i] += h * p.v[i];
+    drift2 = std::max(drift2, (p.x[i] - x_at_build_[i]).squaredNorm());
+  }
+  for (auto& c : clumps) {
+    if (c.motion == Motion::fixed) continue;
+    c.x += h * c.v;
+    c.q = Space<D>::advance(c.q, c.w, h);
+    if (c.motion == Motion::free) c.w = clump_angular_velocity(c);
+    place_members(c, p);
+    for (int m : c.members) drift2 = std::max(drift2, (p.x[m] - x_at_build_[m]).squaredNorm());
+  }
+  max_drift2_ = drift2;
+  time_ += h;
+  for (auto& w : walls) w.update(time_);
+}
+
+template <int D>
+void Simulation<D>::step() {
+  if (!initialized_) throw std::logic_error("Simulation::initialize() must be called before step()");
+  const double dt = options.dt;
+  switch (options.integrator) {
+    case Integrator::velocity_verlet:
+      // Forces at x_n are current: kick half, drift, forces at x_{n+1}, kick half.
+      kick(0.5 * dt, false);
+      drift(dt);
+      if (needs_rebuild()) build_neighbors();
+      compute_forces();
+      kick(0.5 * dt, true);
+      break;
+    case Integrator::symplectic_euler:
+      kick(dt, true);
+      drift(dt);
+      if (needs_rebuild()) build_neighbors();
+      compute_forces();
+      break;
+    case Integrator::explicit_euler:
+      // x_{n+1} = x_n + dt v_n, then v_{n+1} = v_n + dt a_n: the forces of the old positions
+      // (computed at the end of the previous step) are still in place, drift does not touch them.
+      drift(dt);
+      kick(dt, true);
+      if (needs_rebuild()) build_neighbors();
+      compute_forces();
+      break;
+  }
+  ++counters_.steps;
+  check_stability();
+}
+
+template <int D>
+void Simulation<D>::advance_steps(long n) {
+  for (long k = 0; k < n; ++k) step();
+}
+
+template <int D>
+void Simulation<D>::advance(double duration) {
+  advance_steps(std::lround(duration / options.dt));
+}
+
+template <int D>
+double Simulation<D>::suggested_dt() const {
+  return std::min(0.5 * options.dt, options.dt_warn_fraction * estimate_.critical);
+}
+
+template <int D>
+void Simulation<D>::check_stability() {
+  const long step = counters_.steps;
+  if (!std::isfinite(kinetic_)) {
+    std::int64_t bad = -1;
+    for (int i = 0; i < particles.size() && bad < 0; ++i)
+      if (!particles.x[i].allFinite() || !particles.v[i].allFinite()) bad = particles.id[i];
+    throw SimulationUnstable(
+        fmt::format("unstable at step {} (t = {:.6g} s): non-finite position or velocity of particle {}; "
+                    "reduce the time step to dt <= {:.3g} s",
+                    step, time_, bad, suggested_dt()),
+        step, suggested_dt());
+  }
+  if (counters_.max_overlap_ratio > options.overlap_limit) {
+    // Name the worst pair.
+    double worst = 0;
+    std::int64_t a = -1, b = -1;
+    for (int i = 0; i < particles.size(); ++i)
+      for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
+        const int j = rows_.partner[k];
+        const double ov = particles.radius[i] + particles.radius[j] - (particles.x[i] - particles.x[j]).norm();
+        const double r = ov / std::min(particles.radius[i], particles.radius[j]);
+        if (r > worst) { worst = r; a = particles.id[i]; b = particles.id[j]; }
+      }
+    const std::string who = a >= 0 ? fmt::format("between particles {} and {}", a, b) : "against a wall";
+    throw SimulationUnstable(
+        fmt::format("unstable at step {} (t = {:.6g} s): overlap {:.3g} of the smaller radius {} exceeds the limit {}; "
+                    "the contacts are too soft or the time step too large; try dt <= {:.3g} s",
+                    step, time_, counters_.max_overlap_ratio, who, options.overlap_limit, suggested_dt()),
+        step, suggested_dt());
+  }
+  if (kinetic_ > options.energy_growth_limit * energy_scale_) {
+    int worst = 0;
+    for (int i = 1; i < particles.size(); ++i)
+      if (particles.v[i].squaredNorm() > particles.v[worst].squaredNorm()) worst = i;
+    throw SimulationUnstable(
+        fmt::format("unstable at step {} (t = {:.6g} s): kinetic energy {:.4g} J ran away (scene energy scale {:.4g} J), "
+                    "fastest particle {}; try dt <= {:.3g} s",
+                    step, time_, kinetic_, energy_scale_, particles.id[worst], suggested_dt()),
+        step, suggested_dt());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Diagnostics
+
+template <int D>
+double Simulation<D>::kinetic_energy() const {
+  double ke = 0;
+  const Particles<D>& p = particles;
+  for (int i = 0; i < p.size(); ++i) {
+    if (p.body[i] >= 0) continue;
+    ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+    if (p.inv_inertia[i] > 0) ke += 0.5 * Space<D>::dot_spin(p.w[i], p.w[i]) / p.inv_inertia[i];
+  }
+  for (const auto& c : clumps) ke += 0.5 * (c.mass * c.v.squaredNorm() + Space<D>::dot_spin(c.w, c.angular_momentum));
+  return ke;
+}
+
+template <int D>
+double Simulation<D>::elastic_energy() const {
+  const Particles<D>& p = particles;
+  const int nm = materials.size();
+  auto spring = [&](const PairParameters& pp, const PairState& s, double overlap) {
+    double e = law.choice().normal == NormalModel::linear ? 0.5 * pp.normal_stiffness * overlap * overlap
+                                                          : 0.4 * s.constants.hertz_stiffness * std::pow(overlap, 2.5);
+    if (law.choice().tangential == TangentialModel::history)
+      e += 0.5 * pp.tangential_stiffness * s.history.tangential_spring.squaredNorm();
+    return e;
+  };
+  double e = 0;
+  for (int i = 0; i < p.size(); ++i)
+    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
+      const int j = rows_.partner[k];
+      const double ov = p.radius[i] + p.radius[j] - (p.x[i] - p.x[j]).norm();
+      if (ov > 0 && pair_state_[k].touching) e += spring(pair_params_[p.material[i] * nm + p.material[j]], pair_state_[k], ov);
+    }
+  for (size_t w = 0; w < walls.size(); ++w)
+    for (size_t k = 0; k < wall_contacts_[w].particle.size(); ++k) {
+      const int i = wall_contacts_[w].particle[k];
+      double ov;
+      Vec<D> nrm;
+      if (walls[w].contact(p.x[i], p.radius[i], ov, nrm) && wall_contacts_[w].state[k].touching)
+        e += spring(pair_params_[p.material[i] * nm + walls[w].material()], wall_contacts_[w].state[k], ov);
+    }
+  return e;
+}
+
+template <int D>
+double Simulation<D>::gravitational_energy() const {
+  const Vec<D> g = gravity.at(time_);
+  double e = 0;
+  for (int i = 0; i < particles.size(); ++i)
+    if (particles.body[i] < 0 && particles.motion[i] == Motion::free) e -= particles.mass[i] * g.dot(particles.x[i]);
+  for (const auto& c : clumps)
+    if (c.motion == Motion::free) e -= c.mass * g.dot(c.x);
+  return e;
+}
+
+template <int D>
+long Simulation<D>::contact_count() const {
+  long n = 0;
+  for (const auto& s : pair_state_) n += s.touching;
+  for (const auto& w : wall_contacts_)
+    for (const auto& s : w.state) n += s.touching;
+  return n;
+}
+
+template <int D>
+int Simulation<D>::index_of(std::int64_t id) const {
+  auto it = index_of_id_.find(id);
+  return it == index_of_id_.end() ? -1 : it->second;
+}
+
+template struct Gravity<2>;
+template struct Gravity<3>;
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace demcal

@@ -1,0 +1,169 @@
+// The soft-sphere DEM engine: bodies, walls, a contact law and a friction rule advanced in time.
+//
+// Example (2D, a disc dropped on a floor):
+//   Simulation<2> sim;
+//   int rock = sim.materials.add(Material{});
+//   sim.particles.add({0, 0.2}, 0.1, particle_mass<2>(0.1, 2650, 1.0), ..., rock);
+//   sim.walls.push_back(Wall<2>::plane({0, 0}, {0, 1}, rock));
+//   sim.gravity.g0 = {0, -9.81};
+//   sim.options.dt = 1e-5;
+//   sim.initialize();          // validates, checks dt, builds the neighbour list
+//   sim.advance(0.5);          // seconds
+//
+// Warning: initialize() may reorder particles in space (options.sort_spatially) for speed; look
+// particles up by their id (index_of) rather than by their insertion index.
+// Steps that go unstable (NaN, overlap beyond options.overlap_limit of the smaller radius,
+// runaway kinetic energy) throw SimulationUnstable naming the step, the body and a time step.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "core/bodies.h"
+#include "core/contact_law.h"
+#include "core/friction_rule.h"
+#include "core/material.h"
+#include "core/neighbor_list.h"
+#include "core/timestep.h"
+#include "core/wall.h"
+
+namespace demcal {
+
+enum class Integrator { velocity_verlet, symplectic_euler, explicit_euler };
+Integrator parse_integrator(const std::string& name);  // throws std::invalid_argument
+const char* to_string(Integrator i);
+
+enum class TimeStepCheck { refuse, warn, off };
+
+// Gravity, optionally rotating at a constant rate about an axis (the tilt test's alternative to
+// rotating the platform), from `rotate_from` until the rotation reaches `max_angle`.
+template <int D>
+struct Gravity {
+  Vec<D> g0 = Vec<D>::Zero();                       // m/s^2 at t = 0
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // 2D: rotation about +-z
+  double rate = 0;                                  // rad/s
+  double rotate_from = 0;                           // s
+  double max_angle = std::numeric_limits<double>::infinity();  // rad
+  double angle(double t) const;
+  Vec<D> at(double t) const;
+};
+
+struct SimulationOptions {
+  double dt = 1e-4;                       // s
+  Integrator integrator = Integrator::velocity_verlet;
+  double skin = -1;                       // m; < 0: 0.2 x the largest radius
+  int threads = 1;
+  double local_damping = 0;               // Cundall's non-viscous damping alpha in [0, 1)
+  double overlap_limit = 0.3;             // stop when an overlap exceeds this fraction of the smaller radius
+  double energy_growth_limit = 1e3;       // stop when KE exceeds this many times the energy scale
+  double dt_warn_fraction = 0.2;          // warn above this fraction of the critical time step
+  TimeStepCheck dt_check = TimeStepCheck::refuse;
+  double characteristic_speed = -1;       // m/s for the Hertz estimate; < 0: from the scene
+  bool sort_spatially = true;
+  // Returns an empty string when valid, otherwise what is wrong.
+  std::string validate() const;
+};
+
+class SimulationUnstable : public std::runtime_error {
+ public:
+  SimulationUnstable(const std::string& what, long step, double suggested_dt)
+      : std::runtime_error(what), step(step), suggested_dt(suggested_dt) {}
+  long step;
+  double suggested_dt;
+};
+
+struct RunCounters {
+  long steps = 0;
+  long neighbor_builds = 0;
+  long clamped_size_lookups = 0;   // size-pair lookups outside the table's range
+  long contacts_formed = 0;
+  double max_overlap_ratio = 0;    // largest overlap / smaller radius seen so far
+};
+
+template <int D>
+class Simulation {
+ public:
+  Particles<D> particles;
+  std::vector<Clump<D>> clumps;
+  std::vector<Wall<D>> walls;
+  MaterialTable materials;
+  ContactLaw law;
+  FrictionRule friction = FrictionRule::material_pair();
+  Gravity<D> gravity;
+  SimulationOptions options;
+
+  // Validates the scene, derives pair parameters, checks the time step (throws
+  // std::runtime_error when refused) and computes the first forces.
+  void initialize();
+  void step();
+  // Advances by `duration` seconds (rounded to whole steps).
+  void advance(double duration);
+  void advance_steps(long n);
+
+  double time() const { return time_; }
+  const RunCounters& counters() const { return counters_; }
+  const TimeStepEstimate& time_step_estimate() const { return estimate_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  double skin() const { return skin_; }
+
+  // Energies, J.
+  double kinetic_energy() const;
+  double elastic_energy() const;  // normal and tangential springs of the current contacts
+  double gravitational_energy() const;  // -sum m g . x (g at the current time)
+  long contact_count() const;
+  // Index of the particle with user id `id`, -1 if none.
+  int index_of(std::int64_t id) const;
+  const PairParameters& pair_parameters(int a, int b) const { return pair_params_[a * materials.size() + b]; }
+
+ private:
+  struct PairState {
+    ContactHistory<D> history;
+    ContactConstants constants;
+    bool touching = false;
+  };
+  struct WallContacts {
+    std::vector<int> particle;
+    std::vector<PairState> state;
+    double reach = 0;  // distance from the wall pivot to the farthest listed particle, m
+  };
+
+  void build_neighbors();
+  void compute_forces();
+  void pair_forces();
+  void wall_forces();
+  void reduce_clumps();
+  void apply_local_damping();
+  void kick(double h, bool last);
+  void drift(double h);
+  bool needs_rebuild() const;
+  void check_stability();
+  double suggested_dt() const;
+  ContactConstants new_contact(int i, int j, long& clamped) const;
+
+  double time_ = 0;
+  double skin_ = 0;
+  bool initialized_ = false;
+  RunCounters counters_;
+  TimeStepEstimate estimate_;
+  std::vector<std::string> warnings_;
+  std::vector<PairParameters> pair_params_;
+  double energy_scale_ = 0;
+  double kinetic_ = 0;
+
+  CellListBuilder<D> builder_;
+  NeighborRows rows_;
+  std::vector<PairState> pair_state_;
+  std::vector<WallContacts> wall_contacts_;
+  std::vector<Vec<D>> x_at_build_;
+  double t_at_build_ = 0;
+  double max_drift2_ = 0;  // largest squared displacement since the build
+  std::vector<std::vector<Vec<D>>> thread_force_;
+  std::vector<std::vector<Spin<D>>> thread_torque_;
+  std::unordered_map<std::int64_t, int> index_of_id_;
+};
+
+}  // namespace demcal

@@ -1,0 +1,495 @@
+#include "core/verification.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+#include <random>
+
+#include "core/restitution.h"
+#include "core/simulation.h"
+
+namespace demcal {
+
+VerificationRow make_row(const std::string& case_name, const std::string& quantity, const std::string& unit,
+                         double computed, double expected, double tolerance, bool absolute) {
+  VerificationRow r;
+  r.case_name = case_name;
+  r.quantity = quantity;
+  r.unit = unit;
+  r.computed = computed;
+  r.expected = expected;
+  r.absolute = absolute;
+  r.error = absolute ? std::abs(computed - expected) : std::abs(computed - expected) / std::abs(expected);
+  r.tolerance = tolerance;
+  r.pass = std::isfinite(computed) && r.error <= tolerance;
+  return r;
+}
+
+namespace {
+
+constexpr double kRigidModulus = 1e30;  // a wall material this stiff is rigid to double precision
+
+Material elastic_material(const std::string& name, double e_mod, double nu, double rho) {
+  Material m;
+  m.name = name;
+  m.youngs_modulus = e_mod;
+  m.poisson_ratio = nu;
+  m.density = rho;
+  m.restitution = 1.0;
+  m.friction = 0.0;
+  return m;
+}
+
+struct ImpactRecord {
+  double max_force = 0, max_overlap = 0, duration = 0;
+  double normal_speed_after = 0, tangential_speed_after = 0, spin_after = 0;
+};
+
+// Measures one impact: a sphere (index 0) moving toward a wall at the origin or toward a second
+// sphere (index 1). Contact start and end are placed by linear interpolation of the overlap.
+ImpactRecord run_impact(Simulation<3>& sim, bool against_wall, double expected_duration) {
+  ImpactRecord rec;
+  auto overlap_now = [&]() {
+    const auto& p = sim.particles;
+    if (against_wall) return p.radius[0] - p.x[0].z();
+    return p.radius[0] + p.radius[1] - (p.x[0] - p.x[1]).norm();
+  };
+  double prev = overlap_now(), t_start = -1, t_end = -1;
+  const long max_steps = std::lround(20 * expected_duration / sim.options.dt) + 1000000;
+  for (long s = 0; s < max_steps; ++s) {
+    const double t0 = sim.time();
+    sim.step();
+    const double ov = overlap_now();
+    if (prev <= 0 && ov > 0) t_start = t0 + sim.options.dt * (-prev) / (ov - prev);
+    if (ov > 0) {
+      rec.max_overlap = std::max(rec.max_overlap, ov);
+      rec.max_force = std::max(rec.max_force, sim.particles.f[0].norm());
+    }
+    if (prev > 0 && ov <= 0 && t_start >= 0) {
+      t_end = t0 + sim.options.dt * prev / (prev - ov);
+      break;
+    }
+    prev = ov;
+  }
+  rec.duration = t_end - t_start;
+  // Let it fly clear of the contact, then read the rebound.
+  sim.advance_steps(5);
+  const auto& p = sim.particles;
+  rec.normal_speed_after = against_wall ? p.v[0].z() : (p.v[0] - p.v[1]).dot((p.x[0] - p.x[1]).normalized());
+  rec.tangential_speed_after = p.v[0].x();
+  rec.spin_after = p.w[0].y();
+  return rec;
+}
+
+Simulation<3> impact_scene(const Material& sphere, const Material& target, double radius, bool against_wall,
+                           ContactModelChoice law, double speed, double angle_rad = 0) {
+  Simulation<3> sim;
+  const int ms = sim.materials.add(sphere);
+  const int mt = sim.materials.add(target);
+  sim.law = ContactLaw(law);
+  sim.options.sort_spatially = false;
+  const double m = particle_mass<3>(radius, sphere.density, 1.0);
+  const Vec<3> v(speed * std::sin(angle_rad), 0, -speed * std::cos(angle_rad));
+  if (against_wall) {
+    sim.particles.add({0, 0, radius * 1.0001}, radius, m, particle_inertia<3>(radius, m), ms, Motion::free, v);
+    sim.walls.push_back(Wall<3>::plane({0, 0, 0}, {0, 0, 1}, mt));
+  } else {
+    const double mt_mass = particle_mass<3>(radius, target.density, 1.0);
+    sim.particles.add({0, 0, radius * 1.0001}, radius, m, particle_inertia<3>(radius, m), ms, Motion::free, v);
+    sim.particles.add({0, 0, -radius * 1.0001}, radius, mt_mass, particle_inertia<3>(radius, mt_mass), mt, Motion::free, -v);
+  }
+  return sim;
+}
+
+// --- Hertz normal impact (Chung & Ooi tests 1 and 2) ----------------------------------------
+
+std::vector<VerificationRow> hertz_impacts() {
+  std::vector<VerificationRow> rows;
+  ContactModelChoice law;
+  law.normal = NormalModel::hertz;
+  law.damping = DampingModel::none;
+  law.tangential = TangentialModel::none;
+  struct Case {
+    const char* label;
+    Material mat;
+    double radius, speed;
+    bool wall;
+  };
+  const std::vector<Case> cases = {
+      {"sphere-sphere glass (test 1)", elastic_material("glass", 4.8e10, 0.20, 2800), 0.010, 10.0, false},
+      {"sphere-sphere limestone (test 1)", elastic_material("limestone", 2.0e10, 0.25, 2500), 0.010, 10.0, false},
+      {"sphere-wall Al alloy (test 2)", elastic_material("al_alloy", 7.0e10, 0.33, 2699), 0.10, 0.2, true},
+      {"sphere-wall Mg alloy (test 2)", elastic_material("mg_alloy", 4.5e10, 0.35, 1800), 0.10, 0.2, true},
+  };
+  for (const auto& c : cases) {
+    const Material target = c.wall ? elastic_material("rigid", kRigidModulus, 0.3, c.mat.density) : c.mat;
+    Simulation<3> sim = impact_scene(c.mat, target, c.radius, c.wall, law, c.speed);
+    const double m = particle_mass<3>(c.radius, c.mat.density, 1.0);
+    const double m_eff = c.wall ? m : 0.5 * m;
+    const double r_eff = c.wall ? c.radius : 0.5 * c.radius;
+    const double v_rel = c.wall ? c.speed : 2 * c.speed;
+    const double e_eff = 1.0 / ((1 - c.mat.poisson_ratio * c.mat.poisson_ratio) / c.mat.youngs_modulus +
+                                (1 - target.poisson_ratio * target.poisson_ratio) / target.youngs_modulus);
+    const double tc = hertz_contact_duration(m_eff, r_eff, e_eff, v_rel);
+    const double dmax = hertz_max_overlap(m_eff, r_eff, e_eff, v_rel);
+    const double fmax = 4.0 / 3.0 * e_eff * std::sqrt(r_eff) * std::pow(dmax, 1.5);
+    sim.options.dt = tc / 2000;
+    sim.initialize();
+    const ImpactRecord rec = run_impact(sim, c.wall, tc);
+    const std::string name = c.wall ? "hertz_sphere_wall" : "hertz_sphere_sphere";
+    rows.push_back(make_row(name, fmt::format("max force, {}", c.label), "N", rec.max_force, fmax, 0.01));
+    rows.push_back(make_row(name, fmt::format("max overlap, {}", c.label), "m", rec.max_overlap, dmax, 0.01));
+    rows.push_back(make_row(name, fmt::format("contact duration, {}", c.label), "s", rec.duration, tc, 0.01));
+  }
+  return rows;
+}
+
+// --- Restitution (Chung & Ooi test 3) ---------------------------------------------------------
+
+std::vector<VerificationRow> restitution_cases() {
+  std::vector<VerificationRow> rows;
+  for (NormalModel normal : {NormalModel::linear, NormalModel::hertz}) {
+    for (double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
+      ContactModelChoice law;
+      law.normal = normal;
+      law.damping = DampingModel::restitution;
+      law.tangential = TangentialModel::none;
+      Material glass = elastic_material("glass", 4.8e10, 0.20, 2500);
+      glass.restitution = e;
+      glass.normal_stiffness = 1.0e6;
+      Material wall = elastic_material("rigid", kRigidModulus, 0.3, 2500);
+      wall.normal_stiffness = 1.0e6;
+      const double radius = 0.0025, speed = 3.9;
+      Simulation<3> sim = impact_scene(glass, wall, radius, true, law, speed);
+      const double m = particle_mass<3>(radius, glass.density, 1.0);
+      const double tc = normal == NormalModel::linear
+                            ? std::numbers::pi * std::sqrt(m / glass.normal_stiffness)
+                            : hertz_contact_duration(m, radius, glass.youngs_modulus / (1 - 0.04), speed);
+      sim.options.dt = tc / 2000;
+      sim.initialize();
+      const ImpactRecord rec = run_impact(sim, true, tc);
+      rows.push_back(make_row("restitution", fmt::format("{} e = {:.1f}", normal == NormalModel::linear ? "linear" : "hertz", e),
+                              "-", rec.normal_speed_after / speed, e, 0.01));
+    }
+  }
+  return rows;
+}
+
+// --- Oblique impact, gross sliding (Chung & Ooi test 4) --------------------------------------
+
+std::vector<VerificationRow> oblique_impacts() {
+  std::vector<VerificationRow> rows;
+  ContactModelChoice law;
+  law.normal = NormalModel::hertz;
+  law.damping = DampingModel::restitution;
+  law.tangential = TangentialModel::mindlin;
+  const double mu = 0.092, e = 0.98, radius = 0.0025, speed = 3.9;
+  Material alumina = elastic_material("alumina", 3.8e11, 0.23, 4000);
+  alumina.friction = mu;
+  alumina.restitution = e;
+  alumina.tangential_damping_fraction = 0.0;
+  Material wall = elastic_material("rigid", kRigidModulus, 0.23, 4000);
+  wall.friction = mu;
+  wall.restitution = e;
+  wall.tangential_damping_fraction = 0.0;
+  // Sliding throughout the contact needs tan(angle) >= 7/2 mu (1 + e): about 32.5 degrees here.
+  for (double deg : {40.0, 50.0, 60.0, 70.0, 80.0}) {
+    const double a = deg * std::numbers::pi / 180;
+    Simulation<3> sim = impact_scene(alumina, wall, radius, true, law, speed, a);
+    const double m = particle_mass<3>(radius, alumina.density, 1.0);
+    const double e_eff = 1.0 / ((1 - 0.23 * 0.23) / alumina.youngs_modulus);
+    const double tc = hertz_contact_duration(m, radius, e_eff, speed * std::cos(a));
+    sim.options.dt = tc / 4000;
+    sim.initialize();
+    const ImpactRecord rec = run_impact(sim, true, tc);
+    const double vn = speed * std::cos(a), vt = speed * std::sin(a);
+    const double vt_after = vt - mu * (1 + e) * vn;
+    const double spin_after = 5.0 * mu * (1 + e) * vn / (2.0 * radius);
+    rows.push_back(make_row("oblique_impact", fmt::format("tangential restitution at {:.0f} deg", deg), "-",
+                            rec.tangential_speed_after / vt, vt_after / vt, 0.01));
+    rows.push_back(make_row("oblique_impact", fmt::format("rebound spin at {:.0f} deg", deg), "rad/s",
+                            rec.spin_after, spin_after, 0.01));
+  }
+  return rows;
+}
+
+// --- Static overlap -----------------------------------------------------------------------------
+
+template <int D>
+double settled_overlap(NormalModel normal, const Material& mat, double radius, double g) {
+  Simulation<D> sim;
+  const int m_id = sim.materials.add(mat);
+  ContactModelChoice law;
+  law.normal = normal;
+  law.tangential = TangentialModel::none;
+  sim.law = ContactLaw(law);
+  const double m = particle_mass<D>(radius, mat.density, 1.0);
+  Vec<D> pos = Vec<D>::Zero();
+  pos[D - 1] = radius;
+  Vec<D> up = Vec<D>::Zero();
+  up[D - 1] = 1;
+  sim.particles.add(pos, radius, m, particle_inertia<D>(radius, m), m_id);
+  sim.walls.push_back(Wall<D>::plane(Vec<D>::Zero(), up, m_id));
+  sim.gravity.g0 = -g * up;
+  sim.options.local_damping = 0.3;
+  sim.initialize();
+  const double dt_crit = sim.time_step_estimate().critical;
+  sim.options.dt = 0.05 * dt_crit;
+  sim.advance_steps(40000);
+  return radius - sim.particles.x[0][D - 1];
+}
+
+std::vector<VerificationRow> static_overlaps() {
+  std::vector<VerificationRow> rows;
+  Material mat = elastic_material("rock", 1.0e8, 0.3, 2650);
+  mat.restitution = 0.3;
+  mat.normal_stiffness = 1.0e6;
+  const double r = 0.05, g = 9.81;
+  {
+    const double m = particle_mass<3>(r, mat.density, 1.0);
+    rows.push_back(make_row("static_overlap", "linear 3D: m g / k_n", "m", settled_overlap<3>(NormalModel::linear, mat, r, g),
+                            m * g / mat.normal_stiffness, 1e-4));
+    const double e_eff = 1.0 / ((1 - 0.09) / mat.youngs_modulus * 2);
+    rows.push_back(make_row("static_overlap", "Hertz 3D: (3 m g / (4 E* sqrt R))^(2/3)", "m",
+                            settled_overlap<3>(NormalModel::hertz, mat, r, g),
+                            std::pow(3 * m * g / (4 * e_eff * std::sqrt(r)), 2.0 / 3.0), 1e-4));
+  }
+  {
+    const double m = particle_mass<2>(r, mat.density, 1.0);
+    rows.push_back(make_row("static_overlap", "linear 2D (per metre): m g / k_n", "m",
+                            settled_overlap<2>(NormalModel::linear, mat, r, g), m * g / mat.normal_stiffness, 1e-4));
+  }
+  return rows;
+}
+
+// --- Clump sliding on a plane under slowly rotating gravity ------------------------------------
+
+template <int D>
+double clump_slip_angle_deg(double mu) {
+  Simulation<D> sim;
+  Material mat;
+  mat.name = "block";
+  mat.normal_stiffness = D == 2 ? 1.0e6 : 1.0e4;
+  mat.tangential_stiffness_ratio = 1.0;
+  mat.restitution = 0.3;
+  mat.friction = mu;
+  const int m_id = sim.materials.add(mat);
+  sim.law = ContactLaw(ContactModelChoice{});  // linear, restitution, history
+  const double r = 0.01;
+  std::vector<Vec<D>> centres;
+  if constexpr (D == 2) {
+    for (int k = 0; k < 3; ++k) centres.push_back(Vec<2>((2 * k - 2) * r, r));
+  } else {
+    // A flat 2 x 3 raft: it tips only beyond tan(theta) = 1, above every mu tested.
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 3; ++b) centres.push_back(Vec<3>((2 * a - 1) * r, (2 * b - 2) * r, r));
+  }
+  Clump<D> clump;
+  for (const auto& c : centres) {
+    const double m = particle_mass<D>(r, mat.density, 1.0);
+    clump.members.push_back(sim.particles.add(c, r, m, particle_inertia<D>(r, m), m_id));
+    sim.particles.body.back() = 0;
+  }
+  const std::vector<double> radii(centres.size(), r);
+  const auto props = member_mass_properties<D>(centres, radii, mat.density, 1.0, ClumpMassMethod::sum_of_members);
+  assemble_clump(clump, props, sim.particles);
+  sim.clumps.push_back(clump);
+  Vec<D> up = Vec<D>::Zero();
+  up[D - 1] = 1;
+  sim.walls.push_back(Wall<D>::plane(Vec<D>::Zero(), up, m_id));
+  // Gravity rotates about the axis normal to the sliding direction (x) and to `up`.
+  const double phi = std::atan(mu);
+  const double start = phi - 1.5 * std::numbers::pi / 180, rate = 1e-3;  // rad, rad/s
+  if constexpr (D == 2) {
+    sim.gravity.g0 = Space<2>::rotate(start, Vec<2>(0, -9.81));
+    sim.gravity.axis = Eigen::Vector3d::UnitZ();
+  } else {
+    sim.gravity.axis = -Eigen::Vector3d::UnitY();  // rotates -z toward +x
+    sim.gravity.g0 = Eigen::AngleAxisd(start, sim.gravity.axis) * Vec<3>(0, 0, -9.81);
+  }
+  sim.gravity.rate = rate;
+  sim.gravity.rotate_from = 1.0;  // settle first
+  sim.options.local_damping = 0.5;
+  sim.options.dt = 2e-4;
+  sim.initialize();
+  sim.advance(1.0);
+  sim.options.local_damping = 0.0;
+  const double x0 = sim.clumps[0].x.x();
+  const double threshold = 1e-4;  // m along the plane, about 10 x the elastic pre-slip
+  const long max_steps = std::lround(3.0 * std::numbers::pi / 180 / rate / sim.options.dt);
+  for (long s = 0; s < max_steps; ++s) {
+    sim.step();
+    if (sim.clumps[0].x.x() - x0 > threshold) return (start + sim.gravity.angle(sim.time())) * 180 / std::numbers::pi;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<VerificationRow> clump_sliding() {
+  std::vector<VerificationRow> rows;
+  for (double mu : {0.2, 0.5, 0.8}) {
+    const double expected = std::atan(mu) * 180 / std::numbers::pi;
+    rows.push_back(make_row("clump_sliding", fmt::format("2D clump slip angle, mu = {}", mu), "deg",
+                            clump_slip_angle_deg<2>(mu), expected, 0.1, true));
+    rows.push_back(make_row("clump_sliding", fmt::format("3D clump slip angle, mu = {}", mu), "deg",
+                            clump_slip_angle_deg<3>(mu), expected, 0.1, true));
+  }
+  return rows;
+}
+
+// --- Energy behaviour of the integrators --------------------------------------------------------
+
+// Largest relative total-energy error over an elastic, frictionless run of discs in a box; the
+// final relative drift is returned in `final_drift`.
+double energy_error(Integrator integ, double dt, double duration, double& final_drift) {
+  Simulation<2> sim;
+  Material mat;
+  mat.normal_stiffness = 1.0e7;
+  mat.restitution = 1.0;
+  const int m_id = sim.materials.add(mat);
+  ContactModelChoice law;
+  law.damping = DampingModel::none;
+  law.tangential = TangentialModel::none;
+  sim.law = ContactLaw(law);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double box = 1.0;
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b) {
+      const double r = 0.04 + 0.02 * (u(rng) + 1) / 2;
+      const double m = particle_mass<2>(r, mat.density, 1.0);
+      sim.particles.add(Vec<2>(0.1 + 0.16 * a, 0.1 + 0.16 * b), r, m, particle_inertia<2>(r, m), m_id, Motion::free,
+                        Vec<2>(u(rng), u(rng)));
+    }
+  sim.walls.push_back(Wall<2>::plane({0, 0}, {0, 1}, m_id));
+  sim.walls.push_back(Wall<2>::plane({0, box}, {0, -1}, m_id));
+  sim.walls.push_back(Wall<2>::plane({0, 0}, {1, 0}, m_id));
+  sim.walls.push_back(Wall<2>::plane({box, 0}, {-1, 0}, m_id));
+  sim.options.dt = dt;
+  sim.options.integrator = integ;
+  sim.options.dt_check = TimeStepCheck::off;
+  sim.options.energy_growth_limit = 1e12;
+  sim.initialize();
+  const double e0 = sim.kinetic_energy() + sim.elastic_energy();
+  double worst = 0;
+  const long steps = std::lround(duration / dt);
+  for (long s = 0; s < steps; ++s) {
+    sim.step();
+    if (s % 10 == 0) worst = std::max(worst, std::abs(sim.kinetic_energy() + sim.elastic_energy() - e0) / e0);
+  }
+  final_drift = (sim.kinetic_energy() + sim.elastic_energy() - e0) / e0;
+  return worst;
+}
+
+std::vector<VerificationRow> integrator_energy() {
+  std::vector<VerificationRow> rows;
+  // t_crit = sqrt(m_min / k) is about 1.1e-3 s here; the runs use 2% down to 0.5% of it.
+  const double dt0 = 2e-5, duration = 1.0;
+  double drift;
+  const double e1 = energy_error(Integrator::velocity_verlet, dt0, duration, drift);
+  const double e2 = energy_error(Integrator::velocity_verlet, dt0 / 2, duration, drift);
+  const double e4 = energy_error(Integrator::velocity_verlet, dt0 / 4, duration, drift);
+  rows.push_back(make_row("energy", "velocity Verlet: order of the max energy error (dt -> dt/2)", "-", std::log2(e1 / e2), 2.0, 0.3, true));
+  rows.push_back(make_row("energy", "velocity Verlet: order of the max energy error (dt/2 -> dt/4)", "-", std::log2(e2 / e4), 2.0, 0.3, true));
+  rows.push_back(make_row("energy", "velocity Verlet: max |dE|/E0 at dt = 2e-5 s (bounded below)", "-", e1, 0.0, 1e-3, true));
+  double d_se1, d_se2;
+  const double s1 = energy_error(Integrator::symplectic_euler, dt0, duration, d_se1);
+  const double s2 = energy_error(Integrator::symplectic_euler, dt0 / 2, duration, d_se2);
+  rows.push_back(make_row("energy", "symplectic Euler: order of the max energy error", "-", std::log2(s1 / s2), 1.0, 0.3, true));
+  double d_ee1, d_ee2;
+  energy_error(Integrator::explicit_euler, dt0, duration, d_ee1);
+  energy_error(Integrator::explicit_euler, dt0 / 2, duration, d_ee2);
+  // Explicit Euler multiplies the energy by (1 + (w dt)^2) each contact step: the logarithmic
+  // gain over a fixed time is proportional to dt, so it halves with dt.
+  rows.push_back(make_row("energy", "explicit Euler: energy gain dE/E0 at dt = 2e-5 s over 1 s (> 0, measured)", "-", d_ee1, d_ee1, 0.0, true));
+  rows.push_back(make_row("energy", "explicit Euler: ln(1 + gain) ratio dt -> dt/2 (first order: 2)", "-",
+                          std::log1p(d_ee1) / std::log1p(d_ee2), 2.0, 0.3, true));
+  rows.back().pass = rows.back().pass && d_ee1 > 0 && d_ee2 > 0;
+  return rows;
+}
+
+// --- Neighbour search ---------------------------------------------------------------------------
+
+template <int D>
+long neighbor_mismatches(int n, unsigned seed) {
+  Particles<D> p;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double side = std::pow(double(n), 1.0 / D) * 0.25;
+  for (int i = 0; i < n; ++i) {
+    Vec<D> x;
+    for (int a = 0; a < D; ++a) x[a] = side * u(rng);
+    const double r = 0.05 + 0.15 * u(rng);
+    p.add(x, r, 1.0, 1.0, 0, i % 17 == 0 ? Motion::fixed : Motion::free);
+  }
+  CellListBuilder<D> builder;
+  NeighborRows cells;
+  builder.build(p, 0.02, 2, cells);
+  const NeighborRows brute = brute_force_rows(p, 0.02);
+  long bad = std::abs(cells.pairs() - brute.pairs());
+  if (bad == 0)
+    for (int i = 0; i < n; ++i)
+      for (int k = brute.start[i]; k < brute.start[i + 1]; ++k)
+        bad += cells.start[i] != brute.start[i] || cells.partner[k] != brute.partner[k];
+  return bad;
+}
+
+std::vector<VerificationRow> neighbor_search() {
+  std::vector<VerificationRow> rows;
+  rows.push_back(make_row("neighbors", "2D cell list vs brute force: differing pairs (3000 discs)", "pairs",
+                          double(neighbor_mismatches<2>(3000, 1)), 0.0, 0.0, true));
+  rows.push_back(make_row("neighbors", "3D cell list vs brute force: differing pairs (3000 spheres)", "pairs",
+                          double(neighbor_mismatches<3>(3000, 2)), 0.0, 0.0, true));
+  return rows;
+}
+
+// --- Size-pair rule ----------------------------------------------------------------------------
+
+std::vector<VerificationRow> size_pair_rule() {
+  std::vector<VerificationRow> rows;
+  // Table 2 of Liu, Rui & Wang (2024), classes 30-60 mm.
+  const std::vector<std::string> labels = {"S3", "S3.5", "S4", "S4.5", "S5", "S5.5", "S6"};
+  const std::vector<double> d = {0.030, 0.035, 0.040, 0.045, 0.050, 0.055, 0.060};
+  const std::vector<double> mu = {0.46, 0.47, 0.48, 0.49, 0.49, 0.50, 0.51, 0.47, 0.48, 0.48, 0.49, 0.50, 0.50, 0.52,
+                                  0.48, 0.48, 0.50, 0.50, 0.51, 0.52, 0.53, 0.49, 0.49, 0.50, 0.50, 0.52, 0.52, 0.53,
+                                  0.49, 0.50, 0.51, 0.52, 0.53, 0.54, 0.56, 0.50, 0.50, 0.52, 0.52, 0.54, 0.57, 0.58,
+                                  0.51, 0.52, 0.53, 0.53, 0.56, 0.58, 0.58};
+  const auto table = SizePairTable::from_values(labels, d, mu);
+  const auto nearest = FrictionRule::size_pair(table, SizeLookup::nearest, 0.1, 0.3);
+  const auto bilinear = FrictionRule::size_pair(table, SizeLookup::bilinear, 0.1, 0.3);
+  // Model 0.1 m -> 30 mm (S3), 0.3 m -> 60 mm (S6), 0.2 m -> 45 mm (S4.5).
+  rows.push_back(make_row("size_pair", "nearest (0.10 m, 0.30 m) -> S3/S6", "-", nearest.particle_pair(0, 0.10, 0.30).mu, 0.51, 1e-12, true));
+  rows.push_back(make_row("size_pair", "nearest (0.20 m, 0.20 m) -> S4.5/S4.5", "-", nearest.particle_pair(0, 0.20, 0.20).mu, 0.50, 1e-12, true));
+  rows.push_back(make_row("size_pair", "nearest (0.27 m, 0.24 m) -> S5.5/S5", "-", nearest.particle_pair(0, 0.27, 0.24).mu, 0.54, 1e-12, true));
+  // 0.1333 m -> 35 mm, 0.2333 m -> 50 mm: a class point, bilinear equals the table.
+  rows.push_back(make_row("size_pair", "bilinear on class points (35 mm, 50 mm)", "-",
+                          bilinear.particle_pair(0, 0.1 + 0.2 / 6, 0.1 + 0.2 * 4 / 6).mu, 0.50, 1e-12, true));
+  // Midway in both: (32.5 mm, 42.5 mm) = mean of S3/S4, S3.5/S4, S3/S4.5, S3.5/S4.5.
+  rows.push_back(make_row("size_pair", "bilinear midway (32.5 mm, 42.5 mm) = (0.48+0.48+0.49+0.49)/4", "-",
+                          bilinear.particle_pair(0, 0.1 + 0.2 / 12, 0.1 + 0.2 * 5 / 12).mu, 0.485, 1e-12, true));
+  // Quarter way (31.25 mm, 30 mm): 0.75*0.46 + 0.25*0.47.
+  rows.push_back(make_row("size_pair", "bilinear (31.25 mm, 30 mm) = 0.75*0.46 + 0.25*0.47", "-",
+                          bilinear.particle_pair(0, 0.1 + 0.2 / 24, 0.1).mu, 0.4625, 1e-12, true));
+  const auto outside = nearest.particle_pair(0, 0.35, 0.05);
+  rows.push_back(make_row("size_pair", "outside the range clamps to S6/S3 and is flagged", "-",
+                          outside.clamped ? outside.mu : -1.0, 0.51, 1e-12, true));
+  return rows;
+}
+
+}  // namespace
+
+const std::vector<VerificationCase>& verification_cases() {
+  static const std::vector<VerificationCase> cases = {
+      {"hertz_impact", "Hertz normal impact, sphere-sphere and sphere-wall (Chung & Ooi tests 1, 2)", false, hertz_impacts},
+      {"restitution", "rebound / impact speed = e, linear and Hertz (Chung & Ooi test 3)", false, restitution_cases},
+      {"oblique_impact", "oblique impact in gross sliding: tangential restitution and spin (test 4)", false, oblique_impacts},
+      {"static_overlap", "sphere resting on a plane: m g / k and the Hertz overlap", false, static_overlaps},
+      {"clump_sliding", "rigid clump on a plane under rotating gravity slides at tan(theta) = mu", true, clump_sliding},
+      {"energy", "elastic collisions: energy error of the integrators against dt", true, integrator_energy},
+      {"neighbors", "cell-list neighbours equal brute force (2D, 3D)", false, neighbor_search},
+      {"size_pair", "size-pair friction lookups against hand-computed Table 2 values", false, size_pair_rule},
+  };
+  return cases;
+}
+
+}  // namespace demcal

@@ -1,0 +1,38 @@
+// Closed-form verification cases for the engine. Each case builds its scene in code, runs it and
+// compares what it measured with the analytical value; the test suite asserts on the same rows
+// and `demcal verify` prints them. References: Hertz theory (Johnson, Contact Mechanics, 1985),
+// the DEM benchmark set of Chung & Ooi (2011, Granular Matter 13:643) tests 1-4, Coulomb sliding
+// on an incline, and the order of accuracy of the integrators.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace demcal {
+
+struct VerificationRow {
+  std::string case_name;   // e.g. "hertz_sphere_wall"
+  std::string quantity;    // e.g. "max force (Al alloy)"
+  std::string unit;
+  double computed = 0;
+  double expected = 0;
+  double error = 0;        // relative, or absolute where `absolute` is set
+  double tolerance = 0;
+  bool absolute = false;
+  bool pass = false;
+};
+
+struct VerificationCase {
+  std::string name;
+  std::string summary;
+  bool slow;  // takes more than a few seconds
+  std::function<std::vector<VerificationRow>()> run;
+};
+
+const std::vector<VerificationCase>& verification_cases();
+// Builds a row; `absolute` compares |computed - expected| with the tolerance.
+VerificationRow make_row(const std::string& case_name, const std::string& quantity, const std::string& unit,
+                         double computed, double expected, double tolerance, bool absolute = false);
+
+}  // namespace demcal
