@@ -28,6 +28,7 @@ void Particles<D>::permute(const std::vector<int>& order) {
   apply_order(radius, order);
   apply_order(mass, order);
   apply_order(inv_mass, order);
+  apply_order(inertia, order);
   apply_order(inv_inertia, order);
   apply_order(material, order);
   apply_order(body, order);

@@ -22,6 +22,7 @@ struct Particles {
   std::vector<double> radius;
   std::vector<double> mass;         // own mass, kg (per unit thickness times thickness in 2D)
   std::vector<double> inv_mass;     // of the body it moves with: 0 when fixed/prescribed, 1/M_clump for members
+  std::vector<double> inertia;      // own moment of inertia, kg m^2
   std::vector<double> inv_inertia;  // own, 1/(kg m^2); 0 when not free
   std::vector<int> material;
   std::vector<int> body;            // -1: a free-standing particle; >= 0: index of its clump
@@ -41,6 +42,7 @@ struct Particles {
     mass.push_back(m);
     const bool moving = mo == Motion::free;
     inv_mass.push_back(moving ? 1.0 / m : 0.0);
+    this->inertia.push_back(inertia);
     inv_inertia.push_back(moving ? 1.0 / inertia : 0.0);
     material.push_back(mat);
     body.push_back(-1);

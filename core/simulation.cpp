@@ -171,7 +171,8 @@ void Simulation<D>::build_neighbors() {
   NeighborRows fresh;
   builder_.build(particles, skin_, options.threads, fresh);
   // Carry contact history over: both old and new rows are sorted by partner.
-  std::vector<PairState> state(fresh.pairs());
+  std::vector<ContactState> state(fresh.pairs());
+  std::vector<std::uint8_t> touching(fresh.pairs(), 0);
   const int n = particles.size();
   if (!rows_.start.empty()) {
 #pragma omp parallel for schedule(static) num_threads(options.threads)
@@ -181,12 +182,16 @@ void Simulation<D>::build_neighbors() {
       for (int k = fresh.start[i]; k < fresh.start[i + 1]; ++k) {
         const int j = fresh.partner[k];
         while (o < o_end && rows_.partner[o] < j) ++o;
-        if (o < o_end && rows_.partner[o] == j) state[k] = pair_state_[o];
+        if (o < o_end && rows_.partner[o] == j && pair_touching_[o]) {
+          state[k] = pair_state_[o];
+          touching[k] = 1;
+        }
       }
     }
   }
   rows_ = std::move(fresh);
   pair_state_ = std::move(state);
+  pair_touching_ = std::move(touching);
 
   for (size_t w = 0; w < walls.size(); ++w) {
     WallContacts fresh_w;
@@ -202,11 +207,15 @@ void Simulation<D>::build_neighbors() {
     // Particles far from the pivot may enter later; the rebuild test uses the farthest of all.
     for (int i = 0; i < n; ++i) fresh_w.reach = std::max(fresh_w.reach, (particles.x[i] - wall.pivot()).norm() + skin_);
     fresh_w.state.resize(fresh_w.particle.size());
+    fresh_w.touching.assign(fresh_w.particle.size(), 0);
     const WallContacts& old = wall_contacts_[w];
     size_t o = 0;
     for (size_t k = 0; k < fresh_w.particle.size(); ++k) {
       while (o < old.particle.size() && old.particle[o] < fresh_w.particle[k]) ++o;
-      if (o < old.particle.size() && old.particle[o] == fresh_w.particle[k]) fresh_w.state[k] = old.state[o];
+      if (o < old.particle.size() && old.particle[o] == fresh_w.particle[k] && old.touching[o]) {
+        fresh_w.state[k] = old.state[o];
+        fresh_w.touching[k] = 1;
+      }
     }
     wall_contacts_[w] = std::move(fresh_w);
   }
@@ -264,13 +273,13 @@ void Simulation<D>::pair_forces() {
         const Vec<D> dx = xi - p.x[j];
         const double rs = ri + p.radius[j];
         const double d2 = dx.squaredNorm();
-        PairState& s = pair_state_[k];
         if (d2 >= rs * rs) {
-          if (s.touching) s = PairState{};
+          pair_touching_[k] = 0;
           continue;
         }
-        if (!s.touching) {
-          s.touching = true;
+        ContactState& s = pair_state_[k];
+        if (!pair_touching_[k]) {
+          pair_touching_[k] = 1;
           s.history = ContactHistory<D>{};
           s.constants = new_contact(i, j, clamped);
           ++formed;
@@ -288,7 +297,9 @@ void Simulation<D>::pair_forces() {
         f[j] -= out.force;
         ti += -ai * arm + out.rolling_torque;
         tq[j] += -aj * arm - out.rolling_torque;
-        max_ratio = std::max(max_ratio, overlap / std::min(ri, p.radius[j]));
+        // Divide only when this overlap may set a new maximum.
+        const double r_small = std::min(ri, p.radius[j]);
+        if (overlap > max_ratio * r_small) max_ratio = overlap / r_small;
       }
       f[i] += fi;
       tq[i] += ti;
@@ -321,16 +332,16 @@ void Simulation<D>::wall_forces() {
     const Vec<D> pivot = wall.pivot();
     for (size_t k = 0; k < list.particle.size(); ++k) {
       const int i = list.particle[k];
-      PairState& s = list.state[k];
+      ContactState& s = list.state[k];
       double overlap;
       Vec<D> nrm;
       if (!wall.contact(p.x[i], p.radius[i], overlap, nrm)) {
-        if (s.touching) s = PairState{};
+        list.touching[k] = 0;
         continue;
       }
       const int a = p.material[i], b = wall.material();
-      if (!s.touching) {
-        s.touching = true;
+      if (!list.touching[k]) {
+        list.touching[k] = 1;
         s.history = ContactHistory<D>{};
         const double mu = friction.wall(materials.pair(a, b).friction);
         s.constants = law.constants(pair_params_[a * nm + b], mu, p.radius[i], 1.0 / p.inv_mass[i]);
@@ -427,7 +438,7 @@ void Simulation<D>::kick(double h, bool last) {
       p.v[i] += (h * p.inv_mass[i]) * p.f[i];
       p.w[i] += (h * p.inv_inertia[i]) * p.torque[i];
       if (last)
-        ke += 0.5 * (p.mass[i] * p.v[i].squaredNorm() + Space<D>::dot_spin(p.w[i], p.w[i]) / p.inv_inertia[i]);
+        ke += 0.5 * (p.mass[i] * p.v[i].squaredNorm() + p.inertia[i] * Space<D>::dot_spin(p.w[i], p.w[i]));
     } else if (last) {
       ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
     }
@@ -568,7 +579,7 @@ double Simulation<D>::kinetic_energy() const {
   for (int i = 0; i < p.size(); ++i) {
     if (p.body[i] >= 0) continue;
     ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
-    if (p.inv_inertia[i] > 0) ke += 0.5 * Space<D>::dot_spin(p.w[i], p.w[i]) / p.inv_inertia[i];
+    if (p.motion[i] == Motion::free) ke += 0.5 * p.inertia[i] * Space<D>::dot_spin(p.w[i], p.w[i]);
   }
   for (const auto& c : clumps) ke += 0.5 * (c.mass * c.v.squaredNorm() + Space<D>::dot_spin(c.w, c.angular_momentum));
   return ke;
@@ -578,7 +589,7 @@ template <int D>
 double Simulation<D>::elastic_energy() const {
   const Particles<D>& p = particles;
   const int nm = materials.size();
-  auto spring = [&](const PairParameters& pp, const PairState& s, double overlap) {
+  auto spring = [&](const PairParameters& pp, const ContactState& s, double overlap) {
     double e = law.choice().normal == NormalModel::linear ? 0.5 * pp.normal_stiffness * overlap * overlap
                                                           : 0.4 * s.constants.hertz_stiffness * std::pow(overlap, 2.5);
     if (law.choice().tangential == TangentialModel::history)
@@ -590,14 +601,14 @@ double Simulation<D>::elastic_energy() const {
     for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
       const int j = rows_.partner[k];
       const double ov = p.radius[i] + p.radius[j] - (p.x[i] - p.x[j]).norm();
-      if (ov > 0 && pair_state_[k].touching) e += spring(pair_params_[p.material[i] * nm + p.material[j]], pair_state_[k], ov);
+      if (ov > 0 && pair_touching_[k]) e += spring(pair_params_[p.material[i] * nm + p.material[j]], pair_state_[k], ov);
     }
   for (size_t w = 0; w < walls.size(); ++w)
     for (size_t k = 0; k < wall_contacts_[w].particle.size(); ++k) {
       const int i = wall_contacts_[w].particle[k];
       double ov;
       Vec<D> nrm;
-      if (walls[w].contact(p.x[i], p.radius[i], ov, nrm) && wall_contacts_[w].state[k].touching)
+      if (walls[w].contact(p.x[i], p.radius[i], ov, nrm) && wall_contacts_[w].touching[k])
         e += spring(pair_params_[p.material[i] * nm + walls[w].material()], wall_contacts_[w].state[k], ov);
     }
   return e;
@@ -617,9 +628,9 @@ double Simulation<D>::gravitational_energy() const {
 template <int D>
 long Simulation<D>::contact_count() const {
   long n = 0;
-  for (const auto& s : pair_state_) n += s.touching;
+  for (auto t : pair_touching_) n += t;
   for (const auto& w : wall_contacts_)
-    for (const auto& s : w.state) n += s.touching;
+    for (auto t : w.touching) n += t;
   return n;
 }
 

@@ -120,14 +120,16 @@ class Simulation {
   const PairParameters& pair_parameters(int a, int b) const { return pair_params_[a * materials.size() + b]; }
 
  private:
-  struct PairState {
+  // The touching flags live apart from the state so the force loop reads one byte, not a
+  // cache line, for each listed pair that is not in contact.
+  struct ContactState {
     ContactHistory<D> history;
     ContactConstants constants;
-    bool touching = false;
   };
   struct WallContacts {
     std::vector<int> particle;
-    std::vector<PairState> state;
+    std::vector<ContactState> state;
+    std::vector<std::uint8_t> touching;
     double reach = 0;  // distance from the wall pivot to the farthest listed particle, m
   };
 
@@ -156,7 +158,8 @@ class Simulation {
 
   CellListBuilder<D> builder_;
   NeighborRows rows_;
-  std::vector<PairState> pair_state_;
+  std::vector<ContactState> pair_state_;
+  std::vector<std::uint8_t> pair_touching_;
   std::vector<WallContacts> wall_contacts_;
   std::vector<Vec<D>> x_at_build_;
   double t_at_build_ = 0;
