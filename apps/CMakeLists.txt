@@ -1,6 +1,5 @@
 add_library(demcal_bench_scenes ${PROJECT_SOURCE_DIR}/bench/scenes.cpp)
 target_link_libraries(demcal_bench_scenes PUBLIC demcal_core)
-add_executable(vt_tmp /tmp/vt/main.cpp)
-target_link_libraries(vt_tmp demcal_core)
-add_executable(speed_tmp /tmp/vt/speed.cpp)
-target_link_libraries(speed_tmp demcal_bench_scenes)
+
+add_executable(demcal main.cpp run_command.cpp verify_command.cpp bench_command.cpp)
+target_link_libraries(demcal PRIVATE demcal_core demcal_bench_scenes)

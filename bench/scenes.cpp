@@ -1,6 +1,9 @@
 #include "bench/scenes.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
 #include <random>
 
 namespace demcal::bench {
@@ -121,5 +124,77 @@ double settle(Simulation<D>& sim, double max_time, double speed) {
 
 template double settle<2>(Simulation<2>&, double, double);
 template double settle<3>(Simulation<3>&, double, double);
+
+}  // namespace demcal::bench
+
+namespace demcal::bench {
+
+Simulation<2> tile_2d(const Simulation<2>& settled, int copies) {
+  Simulation<2> out;
+  out.materials = settled.materials;
+  out.law = settled.law;
+  out.friction = settled.friction;
+  out.gravity = settled.gravity;
+  out.options = settled.options;
+  double xmin = HUGE_VAL, xmax = -HUGE_VAL;
+  for (const auto& w : settled.walls)
+    if (std::abs(w.normal().x()) > 0.5) {
+      xmin = std::min(xmin, w.origin().x());
+      xmax = std::max(xmax, w.origin().x());
+    }
+  const double width = xmax - xmin;
+  const auto& p = settled.particles;
+  for (int c = 0; c < copies; ++c)
+    for (int i = 0; i < p.size(); ++i)
+      out.particles.add(p.x[i] + Vec<2>(c * width, 0), p.radius[i], p.mass[i], p.inertia[i], p.material[i], p.motion[i],
+                        p.v[i], p.w[i]);
+  const int m = settled.walls.front().material();
+  out.walls.push_back(Wall<2>::plane({0, 0}, {0, 1}, m));
+  out.walls.push_back(Wall<2>::plane({xmin, 0}, {1, 0}, m));
+  out.walls.push_back(Wall<2>::plane({xmin + copies * width, 0}, {-1, 0}, m));
+  return out;
+}
+
+std::string export_lammps_scene_a(const Simulation<2>& sim, const std::string& dir, long steps) {
+  const auto& p = sim.particles;
+  double xmax = 0, ymax = 0;
+  for (int i = 0; i < p.size(); ++i) {
+    xmax = std::max(xmax, p.x[i].x() + p.radius[i]);
+    ymax = std::max(ymax, p.x[i].y() + p.radius[i]);
+  }
+  double right = xmax;
+  for (const auto& w : sim.walls)
+    if (w.normal().x() < -0.5) right = w.origin().x();
+  std::string data = fmt::format("demcal scene A, settled\n\n{} atoms\n1 atom types\n\n{} {} xlo xhi\n{} {} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n",
+                                 p.size(), -0.5, right + 0.5, -0.5, ymax + 5.0);
+  const double density = sim.materials[0].density;
+  for (int i = 0; i < p.size(); ++i)
+    data += fmt::format("{} 1 {:.12g} {:.12g} {:.12g} {:.12g} 0\n", i + 1, 2 * p.radius[i], density, p.x[i].x(), p.x[i].y());
+  const auto& mat = sim.materials[0];
+  // LAMMPS' hooke dashpot is per unit effective mass: gamma_n = 2 zeta sqrt(k / m*) taken at the
+  // mean disc mass, so both codes damp similar contacts alike (the cost does not depend on it).
+  double mean_mass = 0;
+  for (int i = 0; i < p.size(); ++i) mean_mass += p.mass[i] / p.size();
+  const double l = std::log(mat.restitution);
+  const double zeta = -l / std::sqrt(M_PI * M_PI + l * l);
+  const double gamma_n = 2 * zeta * std::sqrt(mat.normal_stiffness / (0.5 * mean_mass));
+  const std::string deck = fmt::format(
+      "# Scene A (docs/benchmarks.md) for LAMMPS, written by demcal bench\n"
+      "units si\ndimension 2\natom_style sphere\nboundary f f p\ncomm_modify vel yes\n"
+      "read_data {dir}/sceneA.data\nset group all density/disc {rho}\n"
+      "pair_style gran/hooke/history {kn} NULL {gn} NULL {mu} 1\npair_coeff * *\n"
+      "neighbor {skin} bin\nneigh_modify delay 0 every 1 check yes\n"
+      "fix 1 all nve/sphere disc\nfix 2 all gravity 9.81 vector 0 -1 0\nfix 3 all enforce2d\n"
+      "fix wb all wall/gran hooke/history {kn} NULL {gn} NULL {mu} 1 yplane 0 NULL\n"
+      "fix wx all wall/gran hooke/history {kn} NULL {gn} NULL {mu} 1 xplane 0 {right}\n"
+      "timestep {dt}\nthermo {steps}\nrun 200\nrun {steps}\n",
+      fmt::arg("dir", dir), fmt::arg("rho", density), fmt::arg("kn", mat.normal_stiffness), fmt::arg("gn", gamma_n),
+      fmt::arg("mu", mat.friction), fmt::arg("skin", sim.skin()), fmt::arg("right", right), fmt::arg("dt", sim.options.dt),
+      fmt::arg("steps", steps));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/sceneA.data") << data;
+  std::ofstream(dir + "/in.sceneA") << deck;
+  return dir + "/in.sceneA";
+}
 
 }  // namespace demcal::bench

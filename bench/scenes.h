@@ -33,3 +33,13 @@ template <int D>
 double settle(Simulation<D>& sim, double max_time, double speed = 0.01);
 
 }  // namespace demcal::bench
+
+namespace demcal::bench {
+// A wider 2D packing made of `copies` side-by-side copies of a settled one (its side walls
+// moved out), re-initialised; used to reach 32k and 128k discs without settling each.
+Simulation<2> tile_2d(const Simulation<2>& settled, int copies);
+// Writes the particles of a 2D scene as a LAMMPS data file (atom_style sphere) and an input
+// deck that runs scene A's physics (gran/hooke/history, same k_n, mu, dt, skin, walls) for
+// `steps` steps; returns the deck's path.
+std::string export_lammps_scene_a(const Simulation<2>& sim, const std::string& dir, long steps);
+}  // namespace demcal::bench

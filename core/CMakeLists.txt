@@ -4,9 +4,13 @@ add_library(demcal_core
   bodies.cpp
   contact_law.cpp
   friction_rule.cpp
+  hdf5_file.cpp
   material.cpp
   neighbor_list.cpp
+  provenance.cpp
   restitution.cpp
+  run_recorder.cpp
+  scene_file.cpp
   simulation.cpp
   text_input.cpp
   timestep.cpp
@@ -14,4 +18,7 @@ add_library(demcal_core
   wall.cpp
 )
 target_include_directories(demcal_core PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(demcal_core PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(demcal_core PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+  tomlplusplus::tomlplusplus CLI11::CLI11)
+target_include_directories(demcal_core PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(demcal_core PRIVATE ${HDF5_C_LIBRARIES})

@@ -248,6 +248,10 @@ void Simulation<D>::pair_forces() {
   const int threads = options.threads;
   double max_ratio = counters_.max_overlap_ratio;
   long clamped = 0, formed = 0;
+  if (static_cast<int>(thread_force_.size()) < threads) {  // the thread count may change between steps
+    thread_force_.resize(threads);
+    thread_torque_.resize(threads);
+  }
 
 #pragma omp parallel num_threads(threads) reduction(max : max_ratio) reduction(+ : clamped, formed)
   {

@@ -266,7 +266,7 @@ std::vector<VerificationRow> static_overlaps() {
 // --- Clump sliding on a plane under slowly rotating gravity ------------------------------------
 
 template <int D>
-double clump_slip_angle_deg(double mu) {
+double clump_slip_angle_deg(double mu, double rate, double threshold) {
   Simulation<D> sim;
   Material mat;
   mat.name = "block";
@@ -300,7 +300,7 @@ double clump_slip_angle_deg(double mu) {
   sim.walls.push_back(Wall<D>::plane(Vec<D>::Zero(), up, m_id));
   // Gravity rotates about the axis normal to the sliding direction (x) and to `up`.
   const double phi = std::atan(mu);
-  const double start = phi - 1.5 * std::numbers::pi / 180, rate = 1e-3;  // rad, rad/s
+  const double start = phi - 1.5 * std::numbers::pi / 180;  // rad
   if constexpr (D == 2) {
     sim.gravity.g0 = Space<2>::rotate(start, Vec<2>(0, -9.81));
     sim.gravity.axis = Eigen::Vector3d::UnitZ();
@@ -316,7 +316,6 @@ double clump_slip_angle_deg(double mu) {
   sim.advance(1.0);
   sim.options.local_damping = 0.0;
   const double x0 = sim.clumps[0].x.x();
-  const double threshold = 1e-4;  // m along the plane, about 10 x the elastic pre-slip
   const long max_steps = std::lround(3.0 * std::numbers::pi / 180 / rate / sim.options.dt);
   for (long s = 0; s < max_steps; ++s) {
     sim.step();
@@ -330,9 +329,9 @@ std::vector<VerificationRow> clump_sliding() {
   for (double mu : {0.2, 0.5, 0.8}) {
     const double expected = std::atan(mu) * 180 / std::numbers::pi;
     rows.push_back(make_row("clump_sliding", fmt::format("2D clump slip angle, mu = {}", mu), "deg",
-                            clump_slip_angle_deg<2>(mu), expected, 0.1, true));
+                            clump_slip_angle_deg<2>(mu, 1e-3, 1e-4), expected, 0.1, true));
     rows.push_back(make_row("clump_sliding", fmt::format("3D clump slip angle, mu = {}", mu), "deg",
-                            clump_slip_angle_deg<3>(mu), expected, 0.1, true));
+                            clump_slip_angle_deg<3>(mu, 1e-3, 1e-4), expected, 0.1, true));
   }
   return rows;
 }
@@ -477,6 +476,15 @@ std::vector<VerificationRow> size_pair_rule() {
 }
 
 }  // namespace
+
+double clump_slip_angle(int dimension, double mu, double rate_rad_per_s, double threshold_m) {
+  return dimension == 2 ? clump_slip_angle_deg<2>(mu, rate_rad_per_s, threshold_m)
+                        : clump_slip_angle_deg<3>(mu, rate_rad_per_s, threshold_m);
+}
+
+double integrator_energy_error(Integrator integrator, double dt, double duration, double& final_drift) {
+  return energy_error(integrator, dt, duration, final_drift);
+}
 
 const std::vector<VerificationCase>& verification_cases() {
   static const std::vector<VerificationCase> cases = {

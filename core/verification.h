@@ -11,6 +11,8 @@
 
 namespace demcal {
 
+enum class Integrator;
+
 struct VerificationRow {
   std::string case_name;   // e.g. "hertz_sphere_wall"
   std::string quantity;    // e.g. "max force (Al alloy)"
@@ -31,6 +33,13 @@ struct VerificationCase {
 };
 
 const std::vector<VerificationCase>& verification_cases();
+
+// Building blocks of the cases, for the long test tier and studies:
+// slip angle (deg) of a rigid clump (2D: three discs in a row; 3D: a 2 x 3 raft of spheres) on a
+// plane under gravity rotating at `rate_rad_per_s`, detected when it has moved `threshold_m`.
+double clump_slip_angle(int dimension, double mu, double rate_rad_per_s, double threshold_m);
+// Largest relative energy error of an elastic, frictionless 2D box of 36 discs.
+double integrator_energy_error(Integrator integrator, double dt, double duration, double& final_drift);
 // Builds a row; `absolute` compares |computed - expected| with the tolerance.
 VerificationRow make_row(const std::string& case_name, const std::string& quantity, const std::string& unit,
                          double computed, double expected, double tolerance, bool absolute = false);

@@ -1,1 +1,23 @@
+# Unit tests live beside their units (core/foo_test.cpp); this folder holds the closed-form
+# verification suite and the command-line tests. Labels: "fast" runs in CI (make test),
+# "long" is the slower, tighter tier (make test-long).
+function(demcal_test name labels)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE demcal_core GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE DEMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             DEMCAL_BINARY="$<TARGET_FILE:demcal>")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
 
+demcal_test(core_unit_tests fast
+  ${PROJECT_SOURCE_DIR}/core/bodies_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/contact_law_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/friction_rule_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/restitution_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/scene_file_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/simulation_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/wall_test.cpp)
+demcal_test(verification_tests fast verification_test.cpp)
+demcal_test(verification_long_tests long verification_long_test.cpp)
+demcal_test(cli_tests fast cli_test.cpp)
+add_dependencies(cli_tests demcal)

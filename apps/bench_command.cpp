@@ -1,0 +1,174 @@
+// demcal bench: particle-steps per second on the benchmark scenes of docs/benchmarks.md, the
+// cost per particle-step against the particle count, and LAMMPS on scene A side by side.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <regex>
+
+#include "apps/commands.h"
+#include "apps/progress.h"
+#include "bench/scenes.h"
+#include "core/provenance.h"
+
+namespace demcal::cli {
+
+namespace {
+
+struct BenchOptions {
+  std::vector<std::string> scenes = {"A", "B", "C"};
+  std::vector<int> threads = {1, 2};
+  std::vector<int> sizes = {2000, 8000, 32000, 128000};
+  long steps = 2000;
+  int repeats = 5;
+  bool lammps = false;
+  bool scaling = true;
+  std::string out = "out/bench";
+  bool quiet = false;
+};
+
+struct Timing {
+  double median, best;  // particle-steps per second
+};
+
+template <int D>
+Timing time_steps(Simulation<D>& sim, long steps, int repeats) {
+  sim.advance_steps(std::max(1L, steps / 10));  // warm caches and the neighbour list
+  std::vector<double> rates;
+  const long block = std::max(1L, steps / repeats);
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.advance_steps(block);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rates.push_back(sim.particles.size() * double(block) / s);
+  }
+  std::sort(rates.begin(), rates.end());
+  return {rates[rates.size() / 2], rates.back()};
+}
+
+// Runs LAMMPS on an exported deck and returns particle-steps per second of its timed run
+// (the second `run`), or a negative value when LAMMPS is missing or failed.
+double run_lammps(const std::string& deck, int particles, long steps, std::string& log) {
+  FILE* pipe = popen(fmt::format("command -v lmp >/dev/null 2>&1 && OMP_NUM_THREADS=1 lmp -in {} -log none 2>&1", deck).c_str(), "r");
+  if (!pipe) return -1;
+  std::array<char, 512> buf;
+  while (fgets(buf.data(), buf.size(), pipe)) log += buf.data();
+  pclose(pipe);
+  std::smatch m;
+  std::string::const_iterator from = log.cbegin();
+  double last = -1;
+  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps)");
+  while (std::regex_search(from, log.cend(), m, loop)) {
+    if (std::stol(m[2]) == steps) last = particles * double(steps) / std::stod(m[1]);
+    from = m.suffix().first;
+  }
+  return last;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, int& exit_code, const std::string& command_line) {
+  auto opt = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand("bench", "Measure particle-steps per second on the benchmark scenes");
+  cmd->add_option("--scene", opt->scenes, "Scenes to time: A (2D linear), B (A + size-pair table), C (3D Hertz-Mindlin)")
+      ->check(CLI::IsMember({"A", "B", "C"}))
+      ->capture_default_str();
+  cmd->add_option("--threads", opt->threads, "Thread counts")->capture_default_str();
+  cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread)")->capture_default_str();
+  cmd->add_flag("!--no-scaling", opt->scaling, "Skip the particle-count scan");
+  cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
+  cmd->add_option("--repeats", opt->repeats, "Timed blocks per measurement (the median is reported)")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_flag("--lammps", opt->lammps, "Also run LAMMPS (Debian package lammps) on the same settled scene A, alternately");
+  cmd->add_option("--out", opt->out, "Output folder for bench.csv and summary.json")->capture_default_str();
+  cmd->add_flag("--quiet", opt->quiet, "No progress line");
+  cmd->footer("Scenes are settled first (not timed). Figures depend on the machine: docs/benchmarks.md states ours.");
+  cmd->callback([opt, &exit_code, command_line]() {
+    nlohmann::json results = nlohmann::json::array();
+    std::string csv = "scene,particles,threads,median_particle_steps_per_s,best_particle_steps_per_s,contacts,ns_per_particle_step\n";
+    auto record = [&](const std::string& scene, int n, int threads, const Timing& t, long contacts) {
+      const double ns = 1e9 / t.median;
+      fmt::print("{:8} {:>7} particles {:>2} thread(s): {:10.3g} particle-steps/s (best {:.3g}), {:.1f} ns per particle-step, {} contacts\n",
+                 scene, n, threads, t.median, t.best, ns, contacts);
+      csv += fmt::format("{},{},{},{:.6g},{:.6g},{},{:.4g}\n", scene, n, threads, t.median, t.best, contacts, ns);
+      results.push_back({{"scene", scene}, {"particles", n}, {"threads", threads}, {"median_particle_steps_per_s", t.median},
+                         {"best_particle_steps_per_s", t.best}, {"ns_per_particle_step", ns}, {"contacts", contacts}});
+    };
+    Progress progress("bench", opt->quiet);
+    nlohmann::json lammps_json;
+    for (const auto& scene : opt->scenes) {
+      bench::SceneOptions so;
+      so.size_pair = scene == "B";
+      if (scene == "C") {
+        auto sim = bench::make_scene_3d(so);
+        sim.initialize();
+        bench::settle(sim, 4.0);
+        for (int t : opt->threads) {
+          sim.options.threads = t;
+          record("C", sim.particles.size(), t, time_steps(sim, opt->steps, opt->repeats), sim.contact_count());
+        }
+        continue;
+      }
+      auto sim = bench::make_scene_2d(so);
+      sim.initialize();
+      bench::settle(sim, 4.0);
+      for (int t : opt->threads) {
+        sim.options.threads = t;
+        record(scene, sim.particles.size(), t, time_steps(sim, opt->steps, opt->repeats), sim.contact_count());
+      }
+      if (scene == "A" && opt->lammps) {
+        sim.options.threads = 1;
+        const std::string deck = bench::export_lammps_scene_a(sim, std::filesystem::absolute(opt->out + "/lammps").string(), opt->steps);
+        std::vector<double> ours, theirs;
+        for (int r = 0; r < 3; ++r) {  // alternate, so both see the same machine load
+          std::string log;
+          const double l = run_lammps(deck, sim.particles.size(), opt->steps, log);
+          if (l < 0) {
+            fmt::print(stderr, "demcal bench: LAMMPS did not run (is the Debian package lammps installed?)\n{}\n", log);
+            break;
+          }
+          theirs.push_back(l);
+          ours.push_back(time_steps(sim, opt->steps, opt->repeats).median);
+        }
+        if (!theirs.empty()) {
+          std::sort(ours.begin(), ours.end());
+          std::sort(theirs.begin(), theirs.end());
+          const double o = ours[ours.size() / 2], l = theirs[theirs.size() / 2];
+          fmt::print("scene A, 1 core: demcal {:.3g}, LAMMPS {:.3g} particle-steps/s (medians of {} alternating runs): ratio {:.2f}\n",
+                     o, l, theirs.size(), o / l);
+          lammps_json = {{"demcal_particle_steps_per_s", o}, {"lammps_particle_steps_per_s", l}, {"ratio", o / l},
+                         {"runs", theirs.size()}, {"deck", deck}};
+        }
+      }
+      if (scene == "A" && opt->scaling) {
+        for (int n : opt->sizes) {
+          progress.update(0.5);
+          Simulation<2> big;
+          if (n % sim.particles.size() == 0) {
+            big = bench::tile_2d(sim, n / sim.particles.size());
+            big.initialize();
+            bench::settle(big, 0.2);
+          } else {
+            bench::SceneOptions sn;
+            sn.particles = n;
+            big = bench::make_scene_2d(sn);
+            big.initialize();
+            bench::settle(big, 4.0);
+          }
+          big.options.threads = 1;
+          record("A-scan", big.particles.size(), 1, time_steps(big, std::max(200L, opt->steps * 8000 / n), opt->repeats),
+                 big.contact_count());
+        }
+      }
+    }
+    progress.done();
+    nlohmann::json summary = {{"command", "bench"}, {"results", results}, {"provenance", provenance(command_line)}};
+    if (!lammps_json.is_null()) summary["lammps_scene_a"] = lammps_json;
+    write_file_atomically(opt->out + "/bench.csv", csv);
+    write_file_atomically(opt->out + "/summary.json", summary.dump(2) + "\n");
+    exit_code = kOk;
+  });
+}
+
+}  // namespace demcal::cli

@@ -1,0 +1,20 @@
+// The demcal subcommands; each registers itself on the CLI11 app and returns its exit code
+// through the callback it installs.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace demcal::cli {
+
+// Exit codes shared by every subcommand.
+constexpr int kOk = 0;
+constexpr int kCheckFailed = 1;   // a verification or benchmark goal failed
+constexpr int kBadInput = 2;      // a scene file, option or input file was refused
+constexpr int kUnstable = 3;      // the simulation went unstable and was stopped
+
+void add_run_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_verify_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_bench_command(CLI::App& app, int& exit_code, const std::string& command_line);
+
+}  // namespace demcal::cli

@@ -1,0 +1,26 @@
+// demcal: the DEM friction-calibration workbench's command line.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "core/version.h"
+
+int main(int argc, char** argv) {
+  std::string command_line;
+  for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
+  CLI::App app{fmt::format("demcal {} ({}): soft-sphere DEM for calibrating size-dependent contact friction",
+                           DEMCAL_VERSION, DEMCAL_GIT_REVISION)};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(DEMCAL_VERSION) + " " + DEMCAL_GIT_REVISION);
+  int exit_code = demcal::cli::kOk;
+  demcal::cli::add_run_command(app, exit_code, command_line);
+  demcal::cli::add_verify_command(app, exit_code, command_line);
+  demcal::cli::add_bench_command(app, exit_code, command_line);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : demcal::cli::kBadInput;
+  }
+  return exit_code;
+}

@@ -1,0 +1,111 @@
+#include "core/contact_law.h"
+
+#include <gtest/gtest.h>
+
+#include "core/restitution.h"
+
+namespace demcal {
+namespace {
+
+PairParameters linear_pair() {
+  PairParameters p;
+  p.normal_stiffness = 1e6;
+  p.tangential_stiffness = 2e5;
+  p.effective_youngs = 1e8;
+  p.effective_shear = 4e7;
+  p.tangential_damping_fraction = 0;
+  return p;
+}
+
+TEST(ContactLaw, LinearElasticNormalForceIsKTimesOverlap) {
+  ContactModelChoice choice;
+  choice.damping = DampingModel::none;
+  ContactLaw law(choice);
+  const auto p = linear_pair();
+  const auto c = law.constants(p, 0.5, 0.05, 1.0);
+  ContactHistory<3> h;
+  const auto out = law.force<3>(p, c, {1e-4, Vec<3>::UnitZ(), Vec<3>::Zero(), Vec<3>::Zero(), 1e-5}, h);
+  EXPECT_DOUBLE_EQ(out.force.z(), 1e6 * 1e-4);
+  EXPECT_DOUBLE_EQ(out.normal_force, 100.0);
+}
+
+TEST(ContactLaw, HertzForceFollowsThreeHalvesPower) {
+  ContactModelChoice choice;
+  choice.normal = NormalModel::hertz;
+  choice.damping = DampingModel::none;
+  choice.tangential = TangentialModel::none;
+  ContactLaw law(choice);
+  const auto p = linear_pair();
+  const auto c = law.constants(p, 0.5, 0.01, 1.0);
+  ContactHistory<3> h;
+  const double d = 2e-5;
+  const auto out = law.force<3>(p, c, {d, Vec<3>::UnitZ(), Vec<3>::Zero(), Vec<3>::Zero(), 1e-6}, h);
+  EXPECT_NEAR(out.force.z(), 4.0 / 3.0 * 1e8 * std::sqrt(0.01) * std::pow(d, 1.5), 1e-9);
+}
+
+TEST(ContactLaw, DashpotMatchesTheRestitutionConversion) {
+  ContactLaw law(ContactModelChoice{});
+  auto p = linear_pair();
+  p.damping_ratio = linear_damping_ratio_from_restitution(0.5);
+  const auto c = law.constants(p, 0.5, 0.05, 2.0);
+  EXPECT_NEAR(c.normal_damping, linear_damping_coefficient(0.5, 2.0, 1e6), 1e-9);
+}
+
+TEST(ContactLaw, TangentialForceIsCappedAtMuTimesNormalForce) {
+  ContactModelChoice choice;
+  choice.damping = DampingModel::none;
+  ContactLaw law(choice);
+  const auto p = linear_pair();
+  const auto c = law.constants(p, 0.3, 0.05, 1.0);
+  ContactHistory<2> h;
+  // Slide far along +x: the spring would give 2e5 * 1e-2 = 2000 N, the cone allows 0.3 * 100 N.
+  ContactOutput<2> out{};
+  for (int k = 0; k < 100; ++k)
+    out = law.force<2>(p, c, {1e-4, Vec<2>(0, 1), Vec<2>(1.0, 0), 0.0, 1e-4}, h);
+  EXPECT_TRUE(out.sliding);
+  EXPECT_NEAR(out.force.x(), -0.3 * 100.0, 1e-9);
+  // The stored spring holds exactly what the cone allows.
+  EXPECT_NEAR(-p.tangential_stiffness * h.tangential_spring.x(), -30.0, 1e-9);
+}
+
+TEST(ContactLaw, SpringIsTurnedIntoTheNewTangentPlaneKeepingItsLength) {
+  ContactModelChoice choice;
+  choice.damping = DampingModel::none;
+  ContactLaw law(choice);
+  const auto p = linear_pair();
+  const auto c = law.constants(p, 10.0, 0.05, 1.0);
+  ContactHistory<3> h;
+  h.tangential_spring = Vec<3>(1e-5, 0, 0);
+  const Vec<3> n = Vec<3>(0.1, 0, 1).normalized();  // the frame has turned
+  law.force<3>(p, c, {1e-4, n, Vec<3>::Zero(), Vec<3>::Zero(), 1e-5}, h);
+  EXPECT_NEAR(h.tangential_spring.dot(n), 0.0, 1e-18);
+  EXPECT_NEAR(h.tangential_spring.norm(), 1e-5, 1e-18);
+}
+
+TEST(ContactLaw, RollingMomentIsLimitedAtMuRTimesRadiusTimesNormalForce) {
+  ContactModelChoice choice;
+  choice.damping = DampingModel::none;
+  choice.rolling = RollingModel::epsd;
+  ContactLaw law(choice);
+  auto p = linear_pair();
+  p.rolling_friction = 0.1;
+  const auto c = law.constants(p, 0.5, 0.05, 1.0);
+  ContactHistory<2> h;
+  ContactOutput<2> out{};
+  for (int k = 0; k < 1000; ++k) out = law.force<2>(p, c, {1e-4, Vec<2>(0, 1), Vec<2>::Zero(), 5.0, 1e-4}, h);
+  EXPECT_NEAR(std::abs(out.rolling_torque), 0.1 * 0.05 * 100.0, 1e-9);
+  EXPECT_LT(out.rolling_torque, 0.0);  // opposes the relative spin
+}
+
+TEST(ContactModelRegistry, EveryKeywordIsAcceptedAndUnknownOnesNamed) {
+  for (const auto& e : contact_submodel_registry()) {
+    ContactModelChoice c;
+    EXPECT_EQ(set_submodel(c, e.slot, e.keyword), "") << e.slot << " " << e.keyword;
+  }
+  ContactModelChoice c;
+  const auto err = set_submodel(c, "normal", "jkr");
+  EXPECT_NE(err.find("linear, hertz"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace demcal

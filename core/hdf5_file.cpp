@@ -1,0 +1,97 @@
+#include "core/hdf5_file.h"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace demcal {
+
+namespace {
+void check(long long status, const std::string& what) {
+  if (status < 0) throw std::runtime_error("HDF5: " + what);
+}
+}  // namespace
+
+Hdf5File::Hdf5File(const std::string& path) : path_(path), tmp_(fmt::format("{}.tmp-{}", path, getpid())) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions instead
+  file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  check(file_, fmt::format("cannot create {}", tmp_));
+}
+
+Hdf5File::~Hdf5File() {
+  if (file_ >= 0) {
+    H5Fclose(file_);
+    std::filesystem::remove(tmp_);  // not closed properly: leave nothing half-written
+  }
+}
+
+void Hdf5File::group(const std::string& name) {
+  const hid_t g = H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  check(g, "cannot create group " + name);
+  H5Gclose(g);
+}
+
+template <class T>
+static void write_any(hid_t file, const std::string& name, const std::vector<T>& data,
+                      const std::vector<unsigned long long>& dims, hid_t type) {
+  std::vector<hsize_t> d(dims.begin(), dims.end());
+  unsigned long long total = 1;
+  for (auto x : dims) total *= x;
+  if (total != data.size()) throw std::runtime_error(fmt::format("HDF5: {}: {} values for shape of {}", name, data.size(), total));
+  const hid_t space = H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr);
+  check(space, "dataspace " + name);
+  const hid_t set = H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (set < 0) {
+    H5Sclose(space);
+    check(set, "cannot create dataset " + name);
+  }
+  const herr_t st = total ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) : 0;
+  H5Dclose(set);
+  H5Sclose(space);
+  check(st, "cannot write " + name);
+}
+
+void Hdf5File::write(const std::string& name, const std::vector<double>& data, const std::vector<unsigned long long>& dims) {
+  write_any(file_, name, data, dims, H5T_NATIVE_DOUBLE);
+}
+void Hdf5File::write(const std::string& name, const std::vector<std::int64_t>& data, const std::vector<unsigned long long>& dims) {
+  write_any(file_, name, data, dims, H5T_NATIVE_INT64);
+}
+
+void Hdf5File::attribute(const std::string& object, const std::string& key, const std::string& value) {
+  const hid_t obj = H5Oopen(file_, object.c_str(), H5P_DEFAULT);
+  check(obj, "cannot open " + object);
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.empty() ? 1 : value.size());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = H5Acreate2(obj, key.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t st = attr >= 0 ? H5Awrite(attr, type, value.empty() ? "" : value.c_str()) : -1;
+  if (attr >= 0) H5Aclose(attr);
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Oclose(obj);
+  check(st, "cannot write attribute " + key);
+}
+
+void Hdf5File::attribute(const std::string& object, const std::string& key, double value) {
+  const hid_t obj = H5Oopen(file_, object.c_str(), H5P_DEFAULT);
+  check(obj, "cannot open " + object);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = H5Acreate2(obj, key.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t st = attr >= 0 ? H5Awrite(attr, H5T_NATIVE_DOUBLE, &value) : -1;
+  if (attr >= 0) H5Aclose(attr);
+  H5Sclose(space);
+  H5Oclose(obj);
+  check(st, "cannot write attribute " + key);
+}
+
+void Hdf5File::close() {
+  if (file_ < 0) return;
+  check(H5Fclose(file_), "cannot close " + tmp_);
+  file_ = -1;
+  std::filesystem::rename(tmp_, path_);
+}
+
+}  // namespace demcal

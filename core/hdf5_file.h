@@ -1,0 +1,32 @@
+// A small RAII layer over the HDF5 C API: create a file, write double/int64 datasets of any
+// rank, groups and string attributes. Written to `path.tmp-PID` and renamed on close().
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace demcal {
+
+class Hdf5File {
+ public:
+  explicit Hdf5File(const std::string& path);
+  ~Hdf5File();
+  Hdf5File(const Hdf5File&) = delete;
+  Hdf5File& operator=(const Hdf5File&) = delete;
+
+  void group(const std::string& name);  // creates /a/b (parents must exist)
+  void write(const std::string& name, const std::vector<double>& data, const std::vector<unsigned long long>& dims);
+  void write(const std::string& name, const std::vector<std::int64_t>& data, const std::vector<unsigned long long>& dims);
+  // String attribute on an object ("/" for the file).
+  void attribute(const std::string& object, const std::string& key, const std::string& value);
+  void attribute(const std::string& object, const std::string& key, double value);
+  // Flushes, closes and renames into place.
+  void close();
+
+ private:
+  std::string path_, tmp_;
+  long long file_ = -1;
+};
+
+}  // namespace demcal

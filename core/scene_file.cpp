@@ -1,0 +1,558 @@
+#include "core/scene_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace demcal {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A TOML table being read: it remembers which keys were used, so that whatever is left over
+// can be refused as unknown, and it names the file and line in every error.
+class Section {
+ public:
+  Section(const toml::table& t, std::string name, const std::string& origin)
+      : t_(t), name_(std::move(name)), origin_(origin) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    const toml::node* n = t_.get(key);
+    const auto& src = n ? n->source() : t_.source();
+    throw SceneError(fmt::format("{}:{}: [{}] {}: {}", origin_, src.begin.line, name_, key, what));
+  }
+  [[noreturn]] void fail_here(const std::string& what) const {
+    throw SceneError(fmt::format("{}:{}: [{}] {}", origin_, t_.source().begin.line, name_, what));
+  }
+  bool has(const std::string& key) {
+    used_.insert(key);
+    return t_.contains(key);
+  }
+  double number(const std::string& key, double fallback, double lo = -HUGE_VAL, double hi = HUGE_VAL) {
+    if (!has(key)) return fallback;
+    return number_required(key, lo, hi);
+  }
+  double number_required(const std::string& key, double lo = -HUGE_VAL, double hi = HUGE_VAL) {
+    used_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) fail_here(fmt::format("missing key '{}' (a number)", key));
+    double v;
+    if (auto d = n->value<double>()) v = *d;
+    else fail(key, "expected a number");
+    if (!std::isfinite(v) || v < lo || v > hi) fail(key, fmt::format("{} is outside [{}, {}]", v, lo, hi));
+    return v;
+  }
+  long integer(const std::string& key, long fallback, long lo, long hi) {
+    if (!has(key)) return fallback;
+    const toml::node* n = t_.get(key);
+    auto v = n->value<int64_t>();
+    if (!v || !n->is_integer()) fail(key, "expected an integer");
+    if (*v < lo || *v > hi) fail(key, fmt::format("{} is outside [{}, {}]", *v, lo, hi));
+    return static_cast<long>(*v);
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    auto v = t_.get(key)->value<bool>();
+    if (!v || !t_.get(key)->is_boolean()) fail(key, "expected true or false");
+    return *v;
+  }
+  std::string text(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed = {}) {
+    if (!has(key)) return fallback;
+    auto v = t_.get(key)->value<std::string>();
+    if (!v || !t_.get(key)->is_string()) fail(key, "expected a string");
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), *v) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(key, fmt::format("'{}' is not one of: {}", *v, list));
+    }
+    return *v;
+  }
+  std::string text_required(const std::string& key) {
+    if (!t_.contains(key)) fail_here(fmt::format("missing key '{}' (a string)", key));
+    return text(key, "");
+  }
+  std::vector<double> numbers(const std::string& key, size_t count) {
+    used_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) fail_here(fmt::format("missing key '{}' (an array of {} numbers)", key, count));
+    const toml::array* a = n->as_array();
+    if (!a || (count && a->size() != count)) fail(key, fmt::format("expected an array of {} numbers", count ? count : 1));
+    std::vector<double> out;
+    for (const auto& e : *a) {
+      auto d = e.value<double>();
+      if (!d || !std::isfinite(*d)) fail(key, "expected numbers in the array");
+      out.push_back(*d);
+    }
+    return out;
+  }
+  template <int D>
+  Vec<D> vec(const std::string& key) {
+    const auto v = numbers(key, D);
+    Vec<D> out;
+    for (int k = 0; k < D; ++k) out[k] = v[k];
+    return out;
+  }
+  template <int D>
+  Vec<D> vec(const std::string& key, const Vec<D>& fallback) {
+    return has(key) ? vec<D>(key) : fallback;
+  }
+  const toml::array* array(const std::string& key) {
+    used_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) return nullptr;
+    if (!n->is_array()) fail(key, "expected an array");
+    return n->as_array();
+  }
+  const toml::table* table(const std::string& key) {
+    used_.insert(key);
+    const toml::node* n = t_.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(key, "expected a table");
+    return n->as_table();
+  }
+  // Refuses keys that were never asked for.
+  void finish() const {
+    for (const auto& [k, v] : t_) {
+      const std::string key(k.str());
+      if (!used_.count(key)) {
+        std::string known;
+        for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
+        throw SceneError(fmt::format("{}:{}: [{}] unknown key '{}' (known here: {})", origin_, v.source().begin.line,
+                                     name_, key, known));
+      }
+    }
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  const toml::table& t_;
+  std::string name_;
+  const std::string& origin_;
+  std::set<std::string> used_;
+};
+
+// Tables of an array-of-tables key ([[material]] etc.).
+std::vector<const toml::table*> tables_of(Section& parent, const std::string& key) {
+  std::vector<const toml::table*> out;
+  const toml::array* a = parent.array(key);
+  if (!a) return out;
+  for (const auto& e : *a) {
+    if (!e.is_table()) parent.fail(key, "expected [[" + key + "]] tables");
+    out.push_back(e.as_table());
+  }
+  return out;
+}
+
+Motion parse_motion(Section& s) {
+  const std::string m = s.text("motion", "free", {"free", "fixed", "prescribed"});
+  return m == "free" ? Motion::free : m == "fixed" ? Motion::fixed : Motion::prescribed;
+}
+
+template <int D>
+Spin<D> parse_spin(Section& s) {
+  if constexpr (D == 2) {
+    return s.number("spin", 0.0);
+  } else {
+    return s.has("spin") ? Vec<3>(s.vec<3>("spin")) : Vec<3>::Zero();
+  }
+}
+
+struct Common {
+  std::string origin, base_dir;
+  double thickness = 1.0;
+  std::mt19937_64 rng;
+};
+
+int material_id(Section& s, const MaterialTable& mats, const std::string& key = "material") {
+  const std::string name = s.text(key, mats.size() == 1 ? mats[0].name : "");
+  if (name.empty()) s.fail_here(fmt::format("missing key '{}' (a material name; there are several)", key));
+  const int id = mats.find(name);
+  if (id < 0) s.fail(key, fmt::format("unknown material '{}'", name));
+  return id;
+}
+
+Material parse_material(Section& s) {
+  Material m;
+  m.name = s.text_required("name");
+  m.density = s.number("density", m.density, 1e-12);
+  m.youngs_modulus = s.number("youngs_modulus", m.youngs_modulus, 1e-12);
+  m.poisson_ratio = s.number("poisson_ratio", m.poisson_ratio, -0.999, 0.4999);
+  m.normal_stiffness = s.number("normal_stiffness", m.normal_stiffness, 1e-12);
+  m.tangential_stiffness_ratio = s.number("tangential_stiffness_ratio", m.tangential_stiffness_ratio, 0);
+  m.restitution = s.number("restitution", m.restitution, 1e-9, 1.0);
+  m.tangential_damping_fraction = s.number("tangential_damping_fraction", m.tangential_damping_fraction, 0);
+  m.friction = s.number("friction", m.friction, 0);
+  m.rolling_friction = s.number("rolling_friction", m.rolling_friction, 0);
+  s.finish();
+  return m;
+}
+
+template <int D>
+void parse_particles(Section& root, Simulation<D>& sim, Common& c) {
+  for (const toml::table* t : tables_of(root, "particle")) {
+    Section s(*t, "particle", c.origin);
+    const Vec<D> x = s.vec<D>("position");
+    const double r = s.number_required("radius", 1e-12);
+    const int mat = material_id(s, sim.materials);
+    const Vec<D> v = s.vec<D>("velocity", Vec<D>::Zero());
+    const Spin<D> w = parse_spin<D>(s);
+    const Motion motion = parse_motion(s);
+    const long id = s.integer("id", -1, 0, std::numeric_limits<long>::max());
+    s.finish();
+    const double m = particle_mass<D>(r, sim.materials[mat].density, c.thickness);
+    sim.particles.add(x, r, m, particle_inertia<D>(r, m), mat, motion, v, w, id);
+  }
+}
+
+template <int D>
+void parse_generators(Section& root, Simulation<D>& sim, Common& c) {
+  for (const toml::table* t : tables_of(root, "generator")) {
+    Section s(*t, "generator", c.origin);
+    const Vec<D> lo = s.vec<D>("region_min"), hi = s.vec<D>("region_max");
+    for (int a = 0; a < D; ++a)
+      if (!(hi[a] > lo[a])) s.fail("region_max", "must exceed region_min in every component");
+    const double dmin = s.number_required("diameter_min", 1e-12);
+    const double dmax = s.number("diameter_max", dmin, dmin);
+    const std::string dist = s.text("distribution", "uniform_diameter", {"uniform_diameter", "uniform_radius"});
+    const long count = s.integer("count", -1, 1, 100000000);
+    const double gap = s.number("gap", 0.02 * dmax, 0);
+    const int mat = material_id(s, sim.materials);
+    const long seed = s.integer("seed", -1, 0, std::numeric_limits<long>::max());
+    s.finish();
+    std::mt19937_64 local(seed >= 0 ? static_cast<unsigned long>(seed) : c.rng());
+    std::uniform_real_distribution<double> u(0, 1);
+    // Rows (2D) or layers of rows (3D) of particles side by side along x with `gap` between them,
+    // rows one largest diameter plus gap apart: a loose, non-overlapping start for settling.
+    const double pitch = dmax + gap;
+    Vec<D> cursor = lo + Vec<D>::Constant(0.5 * pitch);
+    cursor[0] = lo[0] + gap;
+    long made = 0;
+    while (count < 0 || made < count) {
+      double d = dist == "uniform_diameter" ? dmin + (dmax - dmin) * u(local) : 2 * (0.5 * dmin + 0.5 * (dmax - dmin) * u(local));
+      const double r = 0.5 * d;
+      if (cursor[0] + d + gap > hi[0]) {
+        cursor[0] = lo[0] + gap;
+        int a = 1;
+        for (; a < D; ++a) {
+          cursor[a] += pitch;
+          if (cursor[a] + 0.5 * pitch <= hi[a] + 1e-12) break;
+          cursor[a] = lo[a] + 0.5 * pitch;
+        }
+        if (a == D) {
+          if (count < 0) break;
+          s.fail_here(fmt::format("the region holds only {} particles of this size range; {} were asked for", made, count));
+        }
+      }
+      Vec<D> x = cursor;
+      x[0] += r;
+      cursor[0] += d + gap;
+      const double m = particle_mass<D>(r, sim.materials[mat].density, c.thickness);
+      sim.particles.add(x, r, m, particle_inertia<D>(r, m), mat);
+      ++made;
+    }
+  }
+}
+
+template <int D>
+void parse_clumps(Section& root, Simulation<D>& sim, Common& c) {
+  for (const toml::table* t : tables_of(root, "clump")) {
+    Section s(*t, "clump", c.origin);
+    Clump<D> clump;
+    clump.name = s.text("name", fmt::format("clump{}", sim.clumps.size()));
+    const int mat = material_id(s, sim.materials);
+    clump.motion = parse_motion(s);
+    clump.v = s.vec<D>("velocity", Vec<D>::Zero());
+    clump.w = parse_spin<D>(s);
+    clump.id = static_cast<std::int64_t>(sim.clumps.size());
+    std::vector<Vec<D>> centres;
+    std::vector<double> radii;
+    const toml::array* members = s.array("members");
+    if (!members || members->empty()) s.fail_here("missing key 'members' (an array of {position, radius} tables)");
+    for (const auto& e : *members) {
+      if (!e.is_table()) s.fail("members", "expected { position = [...], radius = ... } tables");
+      Section ms(*e.as_table(), "clump.members", c.origin);
+      centres.push_back(ms.vec<D>("position"));
+      radii.push_back(ms.number_required("radius", 1e-12));
+      ms.finish();
+    }
+    const std::string method = s.text("mass_method", "auto", {"auto", "sum", "union_grid", "given"});
+    const long resolution = s.integer("grid_resolution", 24, 4, 400);
+    MassProperties<D> props;
+    if (method == "given") {
+      props.mass = s.number_required("mass", 1e-300);
+      props.centre = s.vec<D>("centre");
+      if constexpr (D == 2) {
+        props.inertia = s.number_required("inertia", 1e-300);
+      } else {
+        const auto v = s.numbers("inertia", 0);
+        if (v.size() == 3) props.inertia = Eigen::Vector3d(v[0], v[1], v[2]).asDiagonal();
+        else if (v.size() == 9) props.inertia = Eigen::Map<const Eigen::Matrix3d>(v.data()).transpose();
+        else s.fail("inertia", "expected 3 principal moments or 9 tensor components (kg m^2)");
+      }
+    } else {
+      ClumpMassMethod m = method == "sum" ? ClumpMassMethod::sum_of_members
+                          : method == "union_grid" ? ClumpMassMethod::union_grid
+                          : (members_overlap<D>(centres, radii) ? ClumpMassMethod::union_grid : ClumpMassMethod::sum_of_members);
+      props = member_mass_properties<D>(centres, radii, sim.materials[mat].density, c.thickness, m, static_cast<int>(resolution));
+    }
+    s.finish();
+    const int index = static_cast<int>(sim.clumps.size());
+    for (size_t k = 0; k < centres.size(); ++k) {
+      const double m = particle_mass<D>(radii[k], sim.materials[mat].density, c.thickness);
+      const int i = sim.particles.add(centres[k], radii[k], m, particle_inertia<D>(radii[k], m), mat);
+      sim.particles.body[i] = index;
+      sim.particles.motion[i] = clump.motion;
+      clump.members.push_back(i);
+    }
+    assemble_clump(clump, props, sim.particles);
+    sim.clumps.push_back(std::move(clump));
+  }
+}
+
+template <int D>
+void parse_walls(Section& root, Simulation<D>& sim, Common& c) {
+  for (const toml::table* t : tables_of(root, "wall")) {
+    Section s(*t, "wall", c.origin);
+    const std::string type = s.text("type", "plane", {"plane", "segment", "rectangle"});
+    const int mat = material_id(s, sim.materials);
+    const std::string name = s.text("name", fmt::format("wall{}", sim.walls.size()));
+    Wall<D> w;
+    try {
+      if (type == "plane") {
+        w = Wall<D>::plane(s.vec<D>("point"), s.vec<D>("normal"), mat);
+      } else if (type == "segment") {
+        if (D != 2) s.fail("type", "segment walls are 2D; use a rectangle in 3D");
+        w = Wall<D>::segment(s.vec<D>("a"), s.vec<D>("b"), mat);
+      } else {
+        if (D != 3) s.fail("type", "rectangle walls are 3D; use a segment in 2D");
+        w = Wall<D>::rectangle(s.vec<D>("centre"), s.vec<D>("u"), s.vec<D>("v"), s.number_required("half_u", 1e-12),
+                               s.number_required("half_v", 1e-12), mat);
+      }
+    } catch (const std::invalid_argument& e) {
+      s.fail_here(e.what());
+    }
+    WallMotion<D> motion = w.motion();
+    motion.velocity = s.vec<D>("velocity", Vec<D>::Zero());
+    motion.translate_from = s.number("translate_from_s", 0.0, 0);
+    motion.translate_until = s.number("translate_until_s", HUGE_VAL, motion.translate_from);
+    if (const toml::table* rot = s.table("rotation")) {
+      Section rs(*rot, "wall.rotation", c.origin);
+      motion.pivot = rs.vec<D>("pivot");
+      if constexpr (D == 3) {
+        const Vec<3> axis = rs.vec<3>("axis");
+        if (!(axis.norm() > 0)) rs.fail("axis", "must be non-zero");
+        motion.axis = axis.normalized();
+      }
+      motion.angular_rate = rs.number_required("rate_deg_per_s") * kDeg;
+      motion.rotate_from = rs.number("from_s", 0.0, 0);
+      motion.rotate_until = rs.number("until_s", HUGE_VAL, motion.rotate_from);
+      rs.finish();
+    }
+    s.finish();
+    w.set_motion(motion);
+    w.name = name;
+    sim.walls.push_back(std::move(w));
+  }
+}
+
+template <int D>
+void parse_friction(Section& root, Simulation<D>& sim, Common& c) {
+  const toml::table* t = root.table("friction");
+  if (!t) return;
+  Section s(*t, "friction", c.origin);
+  const std::string rule = s.text("rule", "material_pair", {"constant", "material_pair", "size_pair"});
+  if (rule == "constant") {
+    sim.friction = FrictionRule::constant(s.number_required("value", 0));
+  } else if (rule == "size_pair") {
+    std::string table = s.text_required("table");
+    std::filesystem::path p(table);
+    if (p.is_relative()) p = std::filesystem::path(c.base_dir) / p;
+    const std::string lookup = s.text("lookup", "nearest", {"nearest", "bilinear"});
+    std::vector<double> classes;
+    if (s.has("class_diameters_m")) classes = s.numbers("class_diameters_m", 0);
+    double lo = HUGE_VAL, hi = 0;
+    for (double r : sim.particles.radius) {
+      lo = std::min(lo, 2 * r);
+      hi = std::max(hi, 2 * r);
+    }
+    if (s.has("model_diameter_range_m")) {
+      const auto range = s.numbers("model_diameter_range_m", 2);
+      lo = range[0];
+      hi = range[1];
+      if (!(lo > 0 && hi >= lo)) s.fail("model_diameter_range_m", "expected [smallest, largest] with 0 < smallest <= largest (m)");
+    }
+    try {
+      sim.friction = FrictionRule::size_pair(SizePairTable::from_csv(p.string(), classes), lookup == "nearest" ? SizeLookup::nearest : SizeLookup::bilinear, lo, hi);
+    } catch (const std::runtime_error& e) {
+      s.fail("table", e.what());
+    }
+  }
+  s.finish();
+}
+
+template <int D>
+void parse_material_pairs(Section& root, Simulation<D>& sim, Common& c) {
+  for (const toml::table* t : tables_of(root, "material_pair")) {
+    Section s(*t, "material_pair", c.origin);
+    const toml::array* names = s.array("materials");
+    if (!names || names->size() != 2) s.fail_here("expected materials = [\"a\", \"b\"]");
+    int ids[2];
+    for (int k = 0; k < 2; ++k) {
+      auto n = (*names)[k].value<std::string>();
+      ids[k] = n ? sim.materials.find(*n) : -1;
+      if (ids[k] < 0) s.fail("materials", fmt::format("unknown material '{}'", n ? *n : "?"));
+    }
+    if (s.has("friction")) sim.materials.set_pair_friction(ids[0], ids[1], s.number_required("friction", 0));
+    if (s.has("rolling_friction")) sim.materials.set_pair_rolling_friction(ids[0], ids[1], s.number_required("rolling_friction", 0));
+    s.finish();
+  }
+}
+
+template <int D>
+std::unique_ptr<Simulation<D>> build(Section& root, Section& simsec, Common& c, Scene& scene) {
+  auto sim = std::make_unique<Simulation<D>>();
+  SimulationOptions& o = sim->options;
+  o.dt = simsec.number_required("dt", 1e-15, 10);
+  o.integrator = parse_integrator(simsec.text("integrator", "velocity_verlet", {"velocity_verlet", "symplectic_euler", "explicit_euler"}));
+  o.threads = static_cast<int>(simsec.integer("threads", 1, 1, 256));
+  o.skin = simsec.number("skin", -1, 0);
+  o.local_damping = simsec.number("local_damping", 0, 0, 0.99);
+  o.overlap_limit = simsec.number("overlap_limit", o.overlap_limit, 1e-6, 2);
+  o.dt_warn_fraction = simsec.number("dt_warn_fraction", o.dt_warn_fraction, 1e-6, 10);
+  o.characteristic_speed = simsec.number("characteristic_speed", -1, 0);
+  const std::string check = simsec.text("dt_check", "refuse", {"refuse", "warn", "off"});
+  o.dt_check = check == "refuse" ? TimeStepCheck::refuse : check == "warn" ? TimeStepCheck::warn : TimeStepCheck::off;
+  o.sort_spatially = simsec.boolean("sort_spatially", true);
+
+  auto mats = tables_of(root, "material");
+  if (mats.empty()) root.fail_here("at least one [[material]] is required");
+  for (const toml::table* t : mats) {
+    Section s(*t, "material", c.origin);
+    Material m = parse_material(s);
+    if (sim->materials.find(m.name) >= 0) s.fail("name", fmt::format("material '{}' is defined twice", m.name));
+    sim->materials.add(m);
+  }
+  parse_material_pairs(root, *sim, c);
+
+  if (const toml::table* t = root.table("contact")) {
+    Section s(*t, "contact", c.origin);
+    ContactModelChoice choice;
+    for (const char* slot : {"normal", "damping", "tangential", "rolling"}) {
+      if (!s.has(slot)) continue;
+      const std::string err = set_submodel(choice, slot, s.text(slot, ""));
+      if (!err.empty()) s.fail(slot, err);
+    }
+    s.finish();
+    sim->law = ContactLaw(choice);
+  }
+
+  if (const toml::table* t = root.table("gravity")) {
+    Section s(*t, "gravity", c.origin);
+    sim->gravity.g0 = s.vec<D>("acceleration");
+    if constexpr (D == 3) {
+      if (s.has("rotation_axis")) {
+        const Vec<3> a = s.vec<3>("rotation_axis");
+        if (!(a.norm() > 0)) s.fail("rotation_axis", "must be non-zero");
+        sim->gravity.axis = a.normalized();
+      }
+    }
+    sim->gravity.rate = s.number("rotation_rate_deg_per_s", 0) * kDeg;
+    sim->gravity.rotate_from = s.number("rotation_start_s", 0, 0);
+    sim->gravity.max_angle = s.number("rotation_max_deg", 360, 0) * kDeg;
+    s.finish();
+  }
+
+  parse_particles(root, *sim, c);
+  parse_generators(root, *sim, c);
+  parse_clumps(root, *sim, c);
+  parse_walls(root, *sim, c);
+  parse_friction(root, *sim, c);
+  if (sim->particles.size() == 0) root.fail_here("the scene has no particles: add [[particle]], [[generator]] or [[clump]]");
+
+  if (const toml::table* t = root.table("output")) {
+    Section s(*t, "output", c.origin);
+    scene.output.directory = s.text("directory", "");
+    scene.output.every = s.number("every_s", 0, 0);
+    scene.output.snapshot_every = s.number("snapshots_every_s", 0, 0);
+    scene.output.vtk = s.boolean("vtk", true);
+    scene.output.hdf5 = s.boolean("hdf5", true);
+    if (const toml::array* a = s.array("track_particles"))
+      for (const auto& e : *a) {
+        auto id = e.value<int64_t>();
+        if (!id || !e.is_integer()) s.fail("track_particles", "expected particle ids (integers)");
+        scene.output.track_particles.push_back(*id);
+      }
+    if (const toml::array* a = s.array("track_clumps"))
+      for (const auto& e : *a) {
+        auto n = e.value<std::string>();
+        if (!n) s.fail("track_clumps", "expected clump names (strings)");
+        if (std::none_of(sim->clumps.begin(), sim->clumps.end(), [&](const Clump<D>& cl) { return cl.name == *n; }))
+          s.fail("track_clumps", fmt::format("no clump named '{}'", *n));
+        scene.output.track_clumps.push_back(*n);
+      }
+    s.finish();
+  }
+  // Ids must be unique: they name particles in every output.
+  std::set<std::int64_t> ids;
+  for (auto id : sim->particles.id)
+    if (!ids.insert(id).second) throw SceneError(fmt::format("{}: particle id {} is used twice", c.origin, id));
+  for (auto id : scene.output.track_particles)
+    if (!ids.count(id)) throw SceneError(fmt::format("{}: [output] track_particles: no particle has id {}", c.origin, id));
+  return sim;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& origin, const std::string& base_dir) {
+  toml::table root_table;
+  try {
+    root_table = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(fmt::format("{}:{}:{}: TOML syntax: {}", origin, e.source().begin.line, e.source().begin.column,
+                                 e.description()));
+  }
+  Scene scene;
+  scene.path = origin;
+  scene.text = text;
+  Common c{origin, base_dir, 1.0, {}};
+  Section root(root_table, "top level", c.origin);
+  const toml::table* simt = root.table("simulation");
+  if (!simt) root.fail_here("missing [simulation] table (dimension, dt, duration)");
+  Section simsec(*simt, "simulation", c.origin);
+  scene.dimension = static_cast<int>(simsec.integer("dimension", 0, 2, 3));
+  if (scene.dimension == 0) simsec.fail_here("missing key 'dimension' (2 or 3)");
+  scene.duration = simsec.number_required("duration", 0);
+  scene.seed = static_cast<unsigned long>(simsec.integer("seed", 1, 0, std::numeric_limits<long>::max()));
+  c.thickness = simsec.number("thickness", 1.0, 1e-12);
+  if (scene.dimension == 3 && simsec.has("thickness") && c.thickness != 1.0)
+    simsec.fail("thickness", "applies to 2D scenes only");
+  c.rng.seed(scene.seed);
+  try {
+    if (scene.dimension == 2) scene.sim2 = build<2>(root, simsec, c, scene);
+    else scene.sim3 = build<3>(root, simsec, c, scene);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(fmt::format("{}: {}", origin, e.what()));
+  }
+  simsec.finish();
+  root.finish();
+  return scene;
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(fmt::format("{}: cannot open the scene file", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return parse_scene(ss.str(), path, dir.empty() ? "." : dir);
+}
+
+}  // namespace demcal

@@ -1,0 +1,47 @@
+// Scene files: a TOML description of everything a run needs (data/scenes/ has one example per
+// feature, docs/scene-files.md the full key reference). Every key is checked: an unknown key, a
+// value of the wrong type or out of range is refused with the file, the line, the key and what
+// was expected.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/simulation.h"
+
+namespace demcal {
+
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct OutputSettings {
+  std::string directory;              // empty: chosen by the caller
+  double every = 0;                   // s between time-series rows; 0: 100 rows over the run
+  double snapshot_every = 0;          // s between particle snapshots (VTK, HDF5); 0: first and last only
+  std::vector<std::int64_t> track_particles;  // particle ids written to the CSV time series
+  std::vector<std::string> track_clumps;      // clump names written to the CSV time series
+  bool vtk = true;
+  bool hdf5 = true;
+};
+
+struct Scene {
+  std::string path;         // the file it came from
+  std::string text;         // its full text, recorded in every output
+  int dimension = 2;
+  double duration = 0;      // s
+  unsigned long seed = 1;
+  OutputSettings output;
+  std::unique_ptr<Simulation<2>> sim2;
+  std::unique_ptr<Simulation<3>> sim3;
+};
+
+// Reads and checks a scene file; relative paths inside it are taken from the file's folder.
+Scene load_scene(const std::string& path);
+// The same from text; `origin` names it in errors, `base_dir` resolves relative paths.
+Scene parse_scene(const std::string& text, const std::string& origin, const std::string& base_dir);
+
+}  // namespace demcal

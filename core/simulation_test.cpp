@@ -1,0 +1,132 @@
+#include "core/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace demcal {
+namespace {
+
+Simulation<2> pile(int threads, unsigned seed) {
+  Simulation<2> sim;
+  Material m;
+  m.normal_stiffness = 1e6;
+  m.restitution = 0.4;
+  m.friction = 0.5;
+  const int id = sim.materials.add(m);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int k = 0; k < 200; ++k) {
+    const double r = 0.02 + 0.02 * u(rng);
+    const double mass = particle_mass<2>(r, m.density, 1.0);
+    sim.particles.add(Vec<2>(0.05 + 0.09 * (k % 20), 0.05 + 0.09 * (k / 20)), r, mass, particle_inertia<2>(r, mass), id);
+  }
+  sim.walls.push_back(Wall<2>::plane({0, 0}, {0, 1}, id));
+  sim.walls.push_back(Wall<2>::plane({0, 0}, {1, 0}, id));
+  sim.walls.push_back(Wall<2>::plane({1.85, 0}, {-1, 0}, id));
+  sim.gravity.g0 = Vec<2>(0, -9.81);
+  sim.options.dt = 5e-5;
+  sim.options.threads = threads;
+  return sim;
+}
+
+TEST(Simulation, SameSeedAndThreadsGiveIdenticalNumbers) {
+  for (int threads : {1, 2}) {
+    auto a = pile(threads, 3), b = pile(threads, 3);
+    a.initialize();
+    b.initialize();
+    a.advance_steps(3000);
+    b.advance_steps(3000);
+    for (int i = 0; i < a.particles.size(); ++i) {
+      ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << "threads " << threads << " particle " << i;
+      ASSERT_EQ(a.particles.w[i], b.particles.w[i]);
+    }
+  }
+}
+
+TEST(Simulation, OneAndTwoThreadsAgreeToRoundOff) {
+  auto a = pile(1, 4), b = pile(2, 4);
+  a.initialize();
+  b.initialize();
+  a.advance_steps(200);
+  b.advance_steps(200);
+  for (int i = 0; i < a.particles.size(); ++i) EXPECT_NEAR((a.particles.x[i] - b.particles.x[i]).norm(), 0.0, 1e-9);
+}
+
+TEST(Simulation, RefusesATimeStepAboveTheStabilityLimit) {
+  auto sim = pile(1, 1);
+  sim.options.dt = 1.0;
+  try {
+    sim.initialize();
+    FAIL() << "a 1 s step was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("stability limit"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Simulation, UnstableRunStopsNamingTheStepAndATimeStep) {
+  auto sim = pile(1, 2);
+  sim.options.dt_check = TimeStepCheck::off;
+  sim.options.dt = 0.2 * sim.options.dt * 200;  // far too large
+  sim.initialize();
+  try {
+    sim.advance_steps(100000);
+    FAIL() << "the run did not stop";
+  } catch (const SimulationUnstable& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("unstable at step"), std::string::npos) << what;
+    EXPECT_NE(what.find("try dt <="), std::string::npos) << what;
+    EXPECT_GT(e.step, 0);
+    EXPECT_LT(e.suggested_dt, sim.options.dt);
+  }
+}
+
+TEST(Simulation, LinearCriticalTimeStepIsRootOfLightestMassOverStiffness) {
+  auto sim = pile(1, 5);
+  sim.initialize();
+  double m_min = 1e300;
+  for (double m : sim.particles.mass) m_min = std::min(m_min, m);
+  EXPECT_NEAR(sim.time_step_estimate().critical, std::sqrt(m_min / 1e6), 1e-15);
+}
+
+TEST(Simulation, PileComesToRestAndWallsCarryItsWeight) {
+  auto sim = pile(2, 6);
+  sim.options.local_damping = 0.3;
+  sim.initialize();
+  sim.advance(3.0);
+  double weight = 0;
+  for (double m : sim.particles.mass) weight += m * 9.81;
+  EXPECT_NEAR(-sim.walls[0].force.y(), weight, 1e-3 * weight);  // the floor carries the pile
+  EXPECT_LT(sim.kinetic_energy(), 1e-6 * weight);
+}
+
+TEST(Simulation, CarriesContactHistoryAcrossNeighbourRebuilds) {
+  // A disc held on a slope below its friction angle must not creep when the list is rebuilt.
+  Simulation<2> sim;
+  Material m;
+  m.normal_stiffness = 1e6;
+  m.friction = 0.5;
+  m.restitution = 0.3;
+  const int id = sim.materials.add(m);
+  const double r = 0.05, mass = particle_mass<2>(r, m.density, 1.0);
+  sim.particles.add(Vec<2>(0, r), r, mass, particle_inertia<2>(r, mass), id);
+  sim.walls.push_back(Wall<2>::plane({0, 0}, {0, 1}, id));
+  const double angle = 0.3;  // tan 0.3 = 0.31 < 0.5
+  sim.gravity.g0 = Vec<2>(9.81 * std::sin(angle), -9.81 * std::cos(angle));
+  sim.options.dt = 1e-5;
+  sim.options.skin = 1e-6;  // tiny: forces frequent rebuilds
+  sim.law = ContactLaw(ContactModelChoice{.rolling = RollingModel::epsd});
+  sim.materials = MaterialTable();
+  m.rolling_friction = 0.5;  // hold it from rolling, so only sliding is tested
+  sim.materials.add(m);
+  sim.options.local_damping = 0.2;
+  sim.initialize();
+  sim.advance(0.5);
+  const double x = sim.particles.x[0].x();
+  sim.advance(0.5);
+  EXPECT_GT(sim.counters().neighbor_builds, 2);
+  EXPECT_NEAR(sim.particles.x[0].x(), x, 1e-7);
+}
+
+}  // namespace
+}  // namespace demcal
