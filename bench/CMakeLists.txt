@@ -1,1 +1,2 @@
-
+add_executable(demcal_benchmark demcal_benchmark.cpp)
+target_link_libraries(demcal_benchmark PRIVATE demcal_bench_scenes benchmark::benchmark)

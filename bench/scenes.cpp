@@ -191,7 +191,21 @@ std::string export_lammps_scene_a(const Simulation<2>& sim, const std::string& d
       fmt::arg("dir", dir), fmt::arg("rho", density), fmt::arg("kn", mat.normal_stiffness), fmt::arg("gn", gamma_n),
       fmt::arg("mu", mat.friction), fmt::arg("skin", sim.skin()), fmt::arg("right", right), fmt::arg("dt", sim.options.dt),
       fmt::arg("steps", steps));
+  // The same settled packing as a demcal scene, for instruction counts of the timed phase alone.
+  std::string scene = fmt::format(
+      "# Scene A after settling (written by demcal bench --lammps); runs {steps} steps.\n"
+      "[simulation]\ndimension = 2\ndt = {dt}\nduration = {dur}\nskin = {skin}\n"
+      "[gravity]\nacceleration = [0.0, -9.81]\n"
+      "[[material]]\nname = \"rock\"\ndensity = {rho}\nnormal_stiffness = {kn}\nrestitution = {e}\nfriction = {mu}\n"
+      "[[wall]]\npoint = [0.0, 0.0]\nnormal = [0.0, 1.0]\n[[wall]]\npoint = [0.0, 0.0]\nnormal = [1.0, 0.0]\n"
+      "[[wall]]\npoint = [{right}, 0.0]\nnormal = [-1.0, 0.0]\n[output]\nvtk = false\nhdf5 = false\n",
+      fmt::arg("steps", steps), fmt::arg("dt", sim.options.dt), fmt::arg("dur", steps * sim.options.dt),
+      fmt::arg("skin", sim.skin()), fmt::arg("rho", density), fmt::arg("kn", mat.normal_stiffness),
+      fmt::arg("e", mat.restitution), fmt::arg("mu", mat.friction), fmt::arg("right", right));
+  for (int i = 0; i < p.size(); ++i)
+    scene += fmt::format("[[particle]]\nposition = [{:.12g}, {:.12g}]\nradius = {:.12g}\n", p.x[i].x(), p.x[i].y(), p.radius[i]);
   std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/sceneA_settled.toml") << scene;
   std::ofstream(dir + "/sceneA.data") << data;
   std::ofstream(dir + "/in.sceneA") << deck;
   return dir + "/in.sceneA";
