@@ -110,8 +110,15 @@ RunRecorder<D>::RunRecorder(const Simulation<D>& sim, const OutputSettings& sett
       for (const char* q : {"qw", "qx", "qy", "qz"}) columns_.push_back(fmt::format("{}_{}", name, q));
     }
   }
-  for (const auto& w : sim.walls)
+  for (const auto& w : sim.walls) {
     for (int a = 0; a < D; ++a) columns_.push_back(fmt::format("wall_{}_f{}_N", w.name, axis_name(a)));
+    // Torque about the wall's current pivot.
+    if constexpr (D == 2) {
+      columns_.push_back(fmt::format("wall_{}_torque_N_m", w.name));
+    } else {
+      for (int a = 0; a < 3; ++a) columns_.push_back(fmt::format("wall_{}_t{}_N_m", w.name, axis_name(a)));
+    }
+  }
 }
 
 template <int D>
@@ -132,8 +139,14 @@ void RunRecorder<D>::sample(const Simulation<D>& sim) {
       for (double q : {cl.q.w(), cl.q.x(), cl.q.y(), cl.q.z()}) row.push_back(q);
     }
   }
-  for (const auto& w : sim.walls)
+  for (const auto& w : sim.walls) {
     for (int a = 0; a < D; ++a) row.push_back(w.force[a]);
+    if constexpr (D == 2) {
+      row.push_back(w.torque);
+    } else {
+      for (int a = 0; a < 3; ++a) row.push_back(w.torque[a]);
+    }
+  }
   rows_.push_back(std::move(row));
 }
 

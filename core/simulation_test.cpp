@@ -130,3 +130,33 @@ TEST(Simulation, CarriesContactHistoryAcrossNeighbourRebuilds) {
 
 }  // namespace
 }  // namespace demcal
+
+namespace demcal {
+namespace {
+
+TEST(Simulation, WallRecordsForceAndTorqueAboutItsPivot) {
+  Simulation<2> sim;
+  Material m;
+  m.normal_stiffness = 1e6;
+  m.restitution = 0.3;
+  const int id = sim.materials.add(m);
+  const double r = 0.05, mass = particle_mass<2>(r, m.density, 1.0);
+  sim.particles.add(Vec<2>(2.0, r), r, mass, particle_inertia<2>(r, mass), id);
+  auto floor = Wall<2>::segment({-3, 0}, {3, 0}, id);
+  WallMotion<2> motion = floor.motion();
+  motion.pivot = Vec<2>(0, 0);
+  floor.set_motion(motion);
+  sim.walls.push_back(floor);
+  sim.gravity.g0 = Vec<2>(0, -9.81);
+  sim.options.dt = 1e-5;
+  sim.options.local_damping = 0.3;
+  sim.initialize();
+  sim.advance(0.5);
+  const double weight = mass * 9.81;
+  EXPECT_NEAR(sim.walls[0].force.y(), -weight, 1e-6 * weight);
+  // The disc presses down at x = 2 m: torque about the origin is 2 m x (-W) = -2 W (about +z).
+  EXPECT_NEAR(sim.walls[0].torque, -2.0 * weight, 1e-5 * weight);
+}
+
+}  // namespace
+}  // namespace demcal

@@ -155,17 +155,18 @@ std::vector<VerificationRow> restitution_cases() {
       law.normal = normal;
       law.damping = DampingModel::restitution;
       law.tangential = TangentialModel::none;
-      Material glass = elastic_material("glass", 4.8e10, 0.20, 2500);
-      glass.restitution = e;
-      glass.normal_stiffness = 1.0e6;
-      Material wall = elastic_material("rigid", kRigidModulus, 0.3, 2500);
+      // Test 3's aluminium oxide sphere (R = 2.5 mm, 3.9 m/s); the linear law gets k_n = 1e6 N/m.
+      Material alumina = elastic_material("alumina", 3.8e11, 0.23, 4000);
+      alumina.restitution = e;
+      alumina.normal_stiffness = 1.0e6;
+      Material wall = elastic_material("rigid", kRigidModulus, 0.23, 4000);
       wall.normal_stiffness = 1.0e6;
       const double radius = 0.0025, speed = 3.9;
-      Simulation<3> sim = impact_scene(glass, wall, radius, true, law, speed);
-      const double m = particle_mass<3>(radius, glass.density, 1.0);
+      Simulation<3> sim = impact_scene(alumina, wall, radius, true, law, speed);
+      const double m = particle_mass<3>(radius, alumina.density, 1.0);
       const double tc = normal == NormalModel::linear
-                            ? std::numbers::pi * std::sqrt(m / glass.normal_stiffness)
-                            : hertz_contact_duration(m, radius, glass.youngs_modulus / (1 - 0.04), speed);
+                            ? std::numbers::pi * std::sqrt(m / alumina.normal_stiffness)
+                            : hertz_contact_duration(m, radius, alumina.youngs_modulus / (1 - 0.23 * 0.23), speed);
       sim.options.dt = tc / 2000;
       sim.initialize();
       const ImpactRecord rec = run_impact(sim, true, tc);
