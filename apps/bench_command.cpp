@@ -87,15 +87,20 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->callback([opt, &exit_code, command_line]() {
     nlohmann::json results = nlohmann::json::array();
     std::string csv = "scene,particles,threads,median_particle_steps_per_s,best_particle_steps_per_s,contacts,ns_per_particle_step\n";
+    Progress progress("bench", opt->quiet);
+    const double planned = double(opt->scenes.size() * opt->threads.size() +
+                                  (opt->scaling && std::count(opt->scenes.begin(), opt->scenes.end(), "A") ? opt->sizes.size() : 0));
+    double finished = 0;
     auto record = [&](const std::string& scene, int n, int threads, const Timing& t, long contacts) {
       const double ns = 1e9 / t.median;
+      progress.done();
       fmt::print("{:8} {:>7} particles {:>2} thread(s): {:10.3g} particle-steps/s (best {:.3g}), {:.1f} ns per particle-step, {} contacts\n",
                  scene, n, threads, t.median, t.best, ns, contacts);
       csv += fmt::format("{},{},{},{:.6g},{:.6g},{},{:.4g}\n", scene, n, threads, t.median, t.best, contacts, ns);
       results.push_back({{"scene", scene}, {"particles", n}, {"threads", threads}, {"median_particle_steps_per_s", t.median},
                          {"best_particle_steps_per_s", t.best}, {"ns_per_particle_step", ns}, {"contacts", contacts}});
+      progress.update(std::min(1.0, ++finished / planned));
     };
-    Progress progress("bench", opt->quiet);
     nlohmann::json lammps_json;
     for (const auto& scene : opt->scenes) {
       bench::SceneOptions so;
@@ -143,7 +148,6 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
       }
       if (scene == "A" && opt->scaling) {
         for (int n : opt->sizes) {
-          progress.update(0.5);
           Simulation<2> big;
           if (n % sim.particles.size() == 0) {
             big = bench::tile_2d(sim, n / sim.particles.size());

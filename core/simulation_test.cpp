@@ -160,3 +160,29 @@ TEST(Simulation, WallRecordsForceAndTorqueAboutItsPivot) {
 
 }  // namespace
 }  // namespace demcal
+
+namespace demcal {
+namespace {
+
+TEST(Simulation, PrescribedBodyKeepsItsVelocityAndPushesAFreeOne) {
+  Simulation<2> sim;
+  Material m;
+  m.normal_stiffness = 1e5;
+  m.restitution = 1.0;
+  m.friction = 0.0;
+  const int id = sim.materials.add(m);
+  const double r = 0.05, mass = particle_mass<2>(r, m.density, 1.0);
+  sim.particles.add(Vec<2>(0, 0), r, mass, particle_inertia<2>(r, mass), id, Motion::prescribed, Vec<2>(1.0, 0), 0.0, 10);
+  sim.particles.add(Vec<2>(0.2, 0), r, mass, particle_inertia<2>(r, mass), id, Motion::free, Vec<2>::Zero(), 0.0, 11);
+  sim.options.dt = 1e-5;
+  sim.initialize();
+  sim.advance(0.5);
+  const int pusher = sim.index_of(10), pushed = sim.index_of(11);
+  EXPECT_NEAR(sim.particles.x[pusher].x(), 0.5, 1e-9);   // moved at 1 m/s regardless of the contact
+  EXPECT_DOUBLE_EQ(sim.particles.v[pusher].x(), 1.0);
+  // An elastic hit by an infinitely heavy body at 1 m/s sends the free disc off at 2 m/s.
+  EXPECT_NEAR(sim.particles.v[pushed].x(), 2.0, 1e-3);
+}
+
+}  // namespace
+}  // namespace demcal

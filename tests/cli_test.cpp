@@ -1,5 +1,6 @@
 // The command line as a user meets it: exit codes, messages and the files a run leaves.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <array>
 #include <cstdio>
@@ -77,6 +78,54 @@ TEST(Cli, DropRunWritesOutputsAndBouncesToESquaredOfTheDropHeight) {
     prev_vy = v[ivy];
   }
   EXPECT_NEAR(apex, 0.25 * 0.4, 0.005);
+}
+
+// Reads a 1-D or 2-D double dataset; returns its values and fills dims.
+std::vector<double> read_h5(const fs::path& file, const std::string& name, std::vector<hsize_t>& dims) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(f, 0);
+  const hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  EXPECT_GE(d, 0) << name;
+  const hid_t s = H5Dget_space(d);
+  dims.assign(H5Sget_simple_extent_ndims(s), 0);
+  H5Sget_simple_extent_dims(s, dims.data(), nullptr);
+  hsize_t n = 1;
+  for (auto x : dims) n *= x;
+  std::vector<double> v(n);
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(s);
+  H5Dclose(d);
+  H5Fclose(f);
+  return v;
+}
+
+TEST(Cli, Hdf5HoldsTheSeriesSnapshotsAndTheSceneText) {
+  const fs::path out = fresh_dir("h5");
+  ASSERT_EQ(run("run " + scene("deposit_2d.toml") + " --quiet --duration 0.2 --out " + out.string()).code, 0);
+  std::vector<hsize_t> dims;
+  const auto t = read_h5(out / "run.h5", "/series/time_s", dims);
+  ASSERT_EQ(dims.size(), 1u);
+  EXPECT_NEAR(t.back(), 0.2, 1e-9);
+  EXPECT_EQ(t.front(), 0.0);
+  const auto x = read_h5(out / "run.h5", "/snapshots/000001/position_m", dims);
+  ASSERT_EQ(dims.size(), 2u);
+  EXPECT_EQ(dims[0], 800u);
+  EXPECT_EQ(dims[1], 2u);
+  // Every disc is still inside the box after 0.2 s.
+  for (size_t i = 0; i < 800; ++i) {
+    EXPECT_GT(x[2 * i], 0.0);
+    EXPECT_LT(x[2 * i], 10.0);
+  }
+  const hid_t f = H5Fopen((out / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t a = H5Aopen_by_name(f, "/metadata", "scene", H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(a, 0);
+  const hid_t type = H5Aget_type(a);
+  std::string text(H5Tget_size(type), '\0');
+  H5Aread(a, type, text.data());
+  H5Tclose(type);
+  H5Aclose(a);
+  H5Fclose(f);
+  EXPECT_NE(text.find("[[generator]]"), std::string::npos);
 }
 
 TEST(Cli, BadSceneIsRefusedWithFileLineAndKey) {
