@@ -70,9 +70,12 @@ void Simulation<D>::initialize() {
     if (particles.material[i] < 0 || particles.material[i] >= materials.size())
       throw std::runtime_error(fmt::format("particle {}: unknown material id {}", particles.id[i], particles.material[i]));
   }
-  for (const auto& w : walls)
+  for (const auto& w : walls) {
     if (w.material() < 0 || w.material() >= materials.size())
       throw std::runtime_error(fmt::format("wall '{}': unknown material id {}", w.name, w.material()));
+    if (w.attached_clump() >= static_cast<int>(clumps.size()))
+      throw std::runtime_error(fmt::format("wall '{}': attached to clump {} of {}", w.name, w.attached_clump(), clumps.size()));
+  }
   omp_set_dynamic(0);
   materials.finalize();
 
@@ -147,6 +150,7 @@ void Simulation<D>::initialize() {
   thread_torque_.assign(options.threads, {});
   wall_contacts_.assign(walls.size(), {});
   for (auto& w : walls) w.update(time_);
+  place_attached_walls();
   build_neighbors();
   compute_forces();
   initialized_ = true;
@@ -196,8 +200,15 @@ void Simulation<D>::build_neighbors() {
   for (size_t w = 0; w < walls.size(); ++w) {
     WallContacts fresh_w;
     const Wall<D>& wall = walls[w];
+    const int carrier = wall.attached_clump();
+    const double wall_inv_mass = carrier >= 0 ? clumps[carrier].inv_mass : 0.0;
+    if (carrier >= 0) {
+      fresh_w.carrier_x = clumps[carrier].x;
+      fresh_w.carrier_q = clumps[carrier].q;
+    }
     for (int i = 0; i < n; ++i) {
-      if (particles.inv_mass[i] == 0) continue;
+      if (particles.inv_mass[i] == 0 && wall_inv_mass == 0) continue;
+      if (carrier >= 0 && particles.body[i] == carrier) continue;  // a clump's own face
       const double d = wall.distance(particles.x[i]);
       if (d < particles.radius[i] + skin_ && d > -particles.radius[i] - skin_) {
         fresh_w.particle.push_back(i);
@@ -228,11 +239,34 @@ void Simulation<D>::build_neighbors() {
 template <int D>
 bool Simulation<D>::needs_rebuild() const {
   double wall_travel = 0;
-  for (size_t w = 0; w < walls.size(); ++w)
-    wall_travel = std::max(wall_travel, walls[w].travel_since(t_at_build_, time_, wall_contacts_[w].reach));
+  for (size_t w = 0; w < walls.size(); ++w) wall_travel = std::max(wall_travel, this->wall_travel(w));
   const double half = 0.5 * skin_;
   const double budget = half - wall_travel;
   return budget <= 0 || max_drift2_ > budget * budget;
+}
+
+template <int D>
+double Simulation<D>::wall_travel(size_t w) const {
+  const Wall<D>& wall = walls[w];
+  const WallContacts& list = wall_contacts_[w];
+  if (wall.attached_clump() < 0) return wall.travel_since(t_at_build_, time_, list.reach);
+  const Clump<D>& c = clumps[wall.attached_clump()];
+  double angle;
+  if constexpr (D == 2) {
+    angle = std::abs(c.q - list.carrier_q);
+  } else {
+    angle = 2 * std::acos(std::min(1.0, std::abs(c.q.dot(list.carrier_q))));
+  }
+  return (c.x - list.carrier_x).norm() + angle * list.reach;
+}
+
+template <int D>
+void Simulation<D>::place_attached_walls() {
+  for (auto& w : walls)
+    if (w.attached_clump() >= 0) {
+      const Clump<D>& c = clumps[w.attached_clump()];
+      w.follow(c.x, c.q, c.v, c.w);
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -348,7 +382,8 @@ void Simulation<D>::wall_forces() {
         list.touching[k] = 1;
         s.history = ContactHistory<D>{};
         const double mu = friction.wall(materials.pair(a, b).friction);
-        s.constants = law.constants(pair_params_[a * nm + b], mu, p.radius[i], 1.0 / p.inv_mass[i]);
+        const double carrier_inv_mass = wall.attached_clump() >= 0 ? clumps[wall.attached_clump()].inv_mass : 0.0;
+        s.constants = law.constants(pair_params_[a * nm + b], mu, p.radius[i], 1.0 / (p.inv_mass[i] + carrier_inv_mass));
         ++counters_.contacts_formed;
       }
       const double arm_len = p.radius[i] - overlap;  // centre to the wall surface
@@ -377,6 +412,13 @@ void Simulation<D>::reduce_clumps() {
       c.torque += S::cross(Vec<D>(particles.x[m] - c.x), particles.f[m]) + particles.torque[m];
     }
   }
+  // A face carried by a clump passes the force on it (and its torque about the clump's centre,
+  // which is the face's pivot) to the clump.
+  for (const auto& w : walls)
+    if (w.attached_clump() >= 0) {
+      clumps[w.attached_clump()].force += w.force;
+      clumps[w.attached_clump()].torque += w.torque;
+    }
 }
 
 template <int D>
@@ -456,6 +498,7 @@ void Simulation<D>::kick(double h, bool last) {
     if (last) ke += 0.5 * (c.mass * c.v.squaredNorm() + Space<D>::dot_spin(c.w, c.angular_momentum));
     place_members(c, p);
   }
+  place_attached_walls();
   if (last) kinetic_ = ke;
 }
 
@@ -481,6 +524,7 @@ void Simulation<D>::drift(double h) {
   max_drift2_ = drift2;
   time_ += h;
   for (auto& w : walls) w.update(time_);
+  place_attached_walls();
 }
 
 template <int D>

@@ -131,7 +131,12 @@ class Simulation {
     std::vector<ContactState> state;
     std::vector<std::uint8_t> touching;
     double reach = 0;  // distance from the wall pivot to the farthest listed particle, m
+    // Pose of the carrying clump at the build (attached faces).
+    Vec<D> carrier_x = Vec<D>::Zero();
+    typename Space<D>::Orientation carrier_q = Space<D>::identity();
   };
+  void place_attached_walls();
+  double wall_travel(size_t w) const;
 
   void build_neighbors();
   void compute_forces();

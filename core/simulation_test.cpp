@@ -186,3 +186,43 @@ TEST(Simulation, PrescribedBodyKeepsItsVelocityAndPushesAFreeOne) {
 
 }  // namespace
 }  // namespace demcal
+
+namespace demcal {
+namespace {
+
+// A slab-like clump (one member sphere high up, a face 0.1 m below its centre) resting with its
+// face on three fixed spheres: the face carries the clump's weight and passes it to the clump.
+TEST(Simulation, ClumpFaceRestsOnFixedSpheresAndCarriesTheWeight) {
+  Simulation<3> sim;
+  Material m;
+  m.normal_stiffness = 1e5;
+  m.restitution = 0.3;
+  m.friction = 0.5;
+  const int id = sim.materials.add(m);
+  const double r = 0.02;
+  for (double a : {0.0, 2.1, 4.2})
+    sim.particles.add(Vec<3>(0.1 * std::cos(a), 0.1 * std::sin(a), r), r, 1.0, 1.0, id, Motion::fixed);
+  Clump<3> clump;
+  const double mass = particle_mass<3>(0.05, m.density, 1.0);
+  clump.members.push_back(sim.particles.add(Vec<3>(0, 0, 2 * r + 0.1), 0.05, mass, 1.0, id));
+  sim.particles.body.back() = 0;
+  const auto props = member_mass_properties<3>({Vec<3>(0, 0, 2 * r + 0.1)}, {0.05}, m.density, 1.0, ClumpMassMethod::sum_of_members);
+  assemble_clump(clump, props, sim.particles);
+  sim.clumps.push_back(clump);
+  // Face 0.1 m below the centre, facing down (body frame = world frame for one sphere).
+  auto face = Wall<3>::rectangle(Vec<3>(0, 0, -0.1), Vec<3>(0, 1, 0), Vec<3>(1, 0, 0), 0.3, 0.3, id);
+  face.attach_to_clump(0);
+  sim.walls.push_back(face);
+  sim.gravity.g0 = Vec<3>(0, 0, -9.81);
+  sim.options.dt = 1e-4;
+  sim.options.local_damping = 0.4;
+  sim.initialize();
+  sim.advance(1.0);
+  const double weight = props.mass * 9.81;
+  EXPECT_NEAR(sim.walls[0].force.z(), weight, 1e-4 * weight);  // the spheres push the face up
+  EXPECT_NEAR(sim.clumps[0].x.z(), 2 * r + 0.1 - weight / 3 / 1e5, 1e-6);
+  EXPECT_LT(sim.kinetic_energy(), 1e-9);
+}
+
+}  // namespace
+}  // namespace demcal

@@ -75,6 +75,7 @@ Vec<D> Wall<D>::rotate(const Vec<D>& a, double angle) const {
 
 template <int D>
 void Wall<D>::update(double t) {
+  if (clump_ >= 0) return;  // placed by follow()
   const double tt = std::clamp(t, motion_.translate_from, motion_.translate_until) - motion_.translate_from;
   displacement_ = motion_.velocity * std::max(0.0, tt);
   velocity_now_ = (t >= motion_.translate_from && t < motion_.translate_until) ? motion_.velocity : Vec<D>::Zero();
@@ -121,7 +122,19 @@ bool Wall<D>::contact(const Vec<D>& p, double r, double& overlap, Vec<D>& n) con
 }
 
 template <int D>
+void Wall<D>::follow(const Vec<D>& x, const typename Space<D>::Orientation& q, const Vec<D>& v, const Spin<D>& w) {
+  origin_ = x + Space<D>::rotate(q, origin0_);
+  normal_ = Space<D>::rotate(q, normal0_);
+  u_ = Space<D>::rotate(q, u0_);
+  v_ = Space<D>::rotate(q, v0_);
+  carrier_x_ = x;
+  carrier_v_ = v;
+  carrier_w_ = w;
+}
+
+template <int D>
 Vec<D> Wall<D>::surface_velocity(const Vec<D>& at) const {
+  if (clump_ >= 0) return carrier_v_ + Space<D>::cross(carrier_w_, Vec<D>(at - carrier_x_));
   Vec<D> vel = velocity_now_;
   if (rate_now_ != 0.0) {
     const Vec<D> r = at - pivot();

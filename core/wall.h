@@ -36,6 +36,15 @@ class Wall {
                         int material);
 
   void set_motion(const WallMotion<D>& m) { motion_ = m; update(0.0); }
+
+  // A face carried by a rigid clump (a sample's mortar face): its current geometry is the
+  // reference geometry given at construction, taken as the clump's body frame, placed by the
+  // clump's pose; its surface moves with the clump, and the force on it goes to the clump.
+  // `origin_body` etc. are in the clump's principal frame relative to its centre of mass.
+  void attach_to_clump(int clump) { clump_ = clump; }
+  int attached_clump() const { return clump_; }
+  // Places an attached face at the clump's pose (centre x, orientation q, velocity v, spin w).
+  void follow(const Vec<D>& x, const typename Space<D>::Orientation& q, const Vec<D>& v, const Spin<D>& w);
   const WallMotion<D>& motion() const { return motion_; }
   // Places the wall at time t.
   void update(double t);
@@ -59,7 +68,7 @@ class Wall {
   double half_v() const { return half_v_; }
   // Rotation angle applied so far, rad.
   double angle() const { return angle_; }
-  Vec<D> pivot() const { return motion_.pivot + displacement_; }
+  Vec<D> pivot() const { return clump_ >= 0 ? carrier_x_ : Vec<D>(motion_.pivot + displacement_); }
 
   std::string name;
   // Accumulated each step: force and torque (about the current pivot) from the particles.
@@ -74,6 +83,9 @@ class Wall {
   Vec<D> origin_ = Vec<D>::Zero(), normal_ = Vec<D>::Zero(), u_ = Vec<D>::Zero(), v_ = Vec<D>::Zero();
   double half_u_ = 0, half_v_ = 0;
   WallMotion<D> motion_;
+  int clump_ = -1;
+  Vec<D> carrier_x_ = Vec<D>::Zero(), carrier_v_ = Vec<D>::Zero();
+  Spin<D> carrier_w_ = Space<D>::zero_spin();
   Vec<D> displacement_ = Vec<D>::Zero();
   Vec<D> velocity_now_ = Vec<D>::Zero();
   double rate_now_ = 0, angle_ = 0;
