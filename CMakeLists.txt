@@ -52,6 +52,7 @@ if(DEMCAL_BUILD_TESTS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(tiltbench)
 add_subdirectory(apps)
 if(DEMCAL_BUILD_TESTS)
   add_subdirectory(tests)

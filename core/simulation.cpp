@@ -683,6 +683,45 @@ long Simulation<D>::contact_count() const {
 }
 
 template <int D>
+std::vector<ContactRecord<D>> Simulation<D>::contacts() const {
+  std::vector<ContactRecord<D>> out;
+  const Particles<D>& p = particles;
+  const int nm = materials.size();
+  for (int i = 0; i < p.size(); ++i)
+    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
+      if (!pair_touching_[k]) continue;
+      const int j = rows_.partner[k];
+      const Vec<D> dx = p.x[i] - p.x[j];
+      const double d = dx.norm(), ov = p.radius[i] + p.radius[j] - d;
+      if (ov <= 0) continue;
+      ContactRecord<D> c;
+      c.i = i;
+      c.j = j;
+      c.normal = dx / d;
+      c.point = p.x[i] - (p.radius[i] - 0.5 * ov) * c.normal;
+      c.overlap = ov;
+      c.elastic_normal_force = law.elastic_normal_force(pair_params_[p.material[i] * nm + p.material[j]], pair_state_[k].constants, ov);
+      c.friction = pair_state_[k].constants.friction;
+      out.push_back(c);
+    }
+  for (size_t w = 0; w < walls.size(); ++w)
+    for (size_t k = 0; k < wall_contacts_[w].particle.size(); ++k) {
+      if (!wall_contacts_[w].touching[k]) continue;
+      const int i = wall_contacts_[w].particle[k];
+      ContactRecord<D> c;
+      if (!walls[w].contact(p.x[i], p.radius[i], c.overlap, c.normal)) continue;
+      c.i = i;
+      c.wall = static_cast<int>(w);
+      c.point = p.x[i] - (p.radius[i] - c.overlap) * c.normal;
+      const auto& st = wall_contacts_[w].state[k];
+      c.elastic_normal_force = law.elastic_normal_force(pair_params_[p.material[i] * nm + walls[w].material()], st.constants, c.overlap);
+      c.friction = st.constants.friction;
+      out.push_back(c);
+    }
+  return out;
+}
+
+template <int D>
 int Simulation<D>::index_of(std::int64_t id) const {
   auto it = index_of_id_.find(id);
   return it == index_of_id_.end() ? -1 : it->second;

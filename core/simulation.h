@@ -76,6 +76,19 @@ class SimulationUnstable : public std::runtime_error {
   double suggested_dt;
 };
 
+// One touching contact, for analyses of the contact network (e.g. limit equilibrium).
+template <int D>
+struct ContactRecord {
+  int i = -1;          // particle index
+  int j = -1;          // partner particle index, or -1 for a wall
+  int wall = -1;       // wall index when j == -1
+  Vec<D> point;        // contact point, m
+  Vec<D> normal;       // unit normal pointing from the partner (or wall) into particle i
+  double overlap = 0;  // m
+  double elastic_normal_force = 0;  // N (the dashpot is left out)
+  double friction = 0;              // mu of this contact
+};
+
 struct RunCounters {
   long steps = 0;
   long neighbor_builds = 0;
@@ -115,6 +128,7 @@ class Simulation {
   double elastic_energy() const;  // normal and tangential springs of the current contacts
   double gravitational_energy() const;  // -sum m g . x (g at the current time)
   long contact_count() const;
+  std::vector<ContactRecord<D>> contacts() const;
   // Index of the particle with user id `id`, -1 if none.
   int index_of(std::int64_t id) const;
   const PairParameters& pair_parameters(int a, int b) const { return pair_params_[a * materials.size() + b]; }

@@ -1,0 +1,82 @@
+#include "tiltbench/limit_equilibrium.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <fmt/format.h>
+#include <glpk.h>
+#include <numbers>
+
+namespace demcal::tilt {
+
+LimitEquilibrium limit_tilt(const std::vector<PointContact>& contacts, const Eigen::Vector3d& com, double lambda_max,
+                            int generators) {
+  LimitEquilibrium out;
+  if (contacts.empty()) {
+    out.message = "no contacts";
+    return out;
+  }
+  glp_prob* lp = glp_create_prob();
+  glp_set_obj_dir(lp, GLP_MAX);
+  glp_add_rows(lp, 6);
+  // Forces: sum f + (lambda, 0, -1) = 0  ->  rows x: sum f_x + lambda = 0, y: sum f_y = 0,
+  // z: sum f_z = 1. Moments about the centre of mass: sum r x f = 0.
+  const double rhs[6] = {0, 0, 1, 0, 0, 0};
+  for (int r = 0; r < 6; ++r) glp_set_row_bnds(lp, r + 1, GLP_FX, rhs[r], rhs[r]);
+  const int ncols = static_cast<int>(contacts.size()) * generators + 1;
+  glp_add_cols(lp, ncols);
+  std::vector<int> ia(1), ja(1);
+  std::vector<double> ar(1);
+  int col = 1;
+  for (const auto& c : contacts) {
+    const Eigen::Vector3d n = c.normal.normalized();
+    Eigen::Vector3d t1 = Eigen::Vector3d::UnitX() - n * n.x();
+    if (t1.norm() < 1e-9) t1 = n.unitOrthogonal();
+    t1.normalize();
+    const Eigen::Vector3d t2 = n.cross(t1);
+    const Eigen::Vector3d arm = c.point - com;
+    for (int k = 0; k < generators; ++k, ++col) {
+      const double a = 2 * std::numbers::pi * k / generators;
+      const Eigen::Vector3d g = n + c.friction * (std::cos(a) * t1 + std::sin(a) * t2);
+      const Eigen::Vector3d m = arm.cross(g);
+      glp_set_col_bnds(lp, col, GLP_LO, 0.0, 0.0);
+      for (int r = 0; r < 3; ++r) {
+        ia.push_back(r + 1);
+        ja.push_back(col);
+        ar.push_back(g[r]);
+        ia.push_back(r + 4);
+        ja.push_back(col);
+        ar.push_back(m[r]);
+      }
+    }
+  }
+  const int lambda_col = col;
+  glp_set_col_bnds(lp, lambda_col, GLP_DB, 0.0, lambda_max);
+  glp_set_obj_coef(lp, lambda_col, 1.0);
+  ia.push_back(1);
+  ja.push_back(lambda_col);
+  ar.push_back(1.0);
+  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.presolve = GLP_ON;
+  const int rc = glp_simplex(lp, &parm);
+  const int status = glp_get_status(lp);
+  if (rc == 0 && status == GLP_OPT) {
+    out.solved = true;
+    out.lambda = glp_get_obj_val(lp);
+    out.capped = out.lambda >= lambda_max * (1 - 1e-9);
+    for (size_t c = 0; c < contacts.size(); ++c) {
+      double sum = 0;
+      for (int k = 0; k < generators; ++k) sum += glp_get_col_prim(lp, static_cast<int>(c) * generators + k + 1);
+      out.active_contacts += sum > 1e-9;
+    }
+  } else {
+    out.message = status == GLP_NOFEAS ? "no equilibrium even at zero tilt (the contacts cannot hold the body)"
+                                       : fmt::format("GLPK simplex failed (code {}, status {})", rc, status);
+  }
+  glp_delete_prob(lp);
+  return out;
+}
+
+}  // namespace demcal::tilt

@@ -1,0 +1,59 @@
+// One tilt test, at either fidelity.
+//
+// dem: the scene settles (see settle() in tilt_run.cpp), then gravity turns at
+//   `fast_rate` while the state is kept at every degree; when the upper sample has moved
+//   `slip_distance` down the platform, the run goes back to the kept state `slow_margin` degrees
+//   earlier and turns on at `slow_rate`. Slip onset is the last moment before the slip was
+//   confirmed at which the upper sample's speed along the platform rose through `onset_speed`:
+//   the angle then is the slip angle, mu_app = tan(angle). A sample whose orientation turns by
+//   more than `topple_deg` toppled; one that has not slipped by `max_angle_deg` did not slip.
+// quasistatic: the same settled geometry taken as rigid; the largest tan(theta) at which
+//   contact forces inside the (linearised) Coulomb cones can hold the upper sample
+//   (limit_equilibrium.h).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tiltbench/tilt_scene.h"
+
+namespace demcal::tilt {
+
+enum class Fidelity { dem, quasistatic };
+Fidelity parse_fidelity(const std::string& name);
+const char* to_string(Fidelity f);
+
+enum class Outcome { slid, no_slip, toppled, failed };
+const char* to_string(Outcome o);
+
+struct TiltSchedule {
+  double settle_time = 1.0;        // s, the longest each settling stage may take
+  double dt_fraction = 0.15;       // time step / critical estimate
+  double fast_rate_deg = 20;       // deg/s
+  double slow_rate_deg = 2;        // deg/s
+  double slow_margin_deg = 4;      // deg before the fast-phase slip to resume from
+  double max_angle_deg = 60;
+  double slip_distance = 1e-3;     // m down the platform that confirms a slip
+  double onset_speed = 1e-4;       // m/s
+  double topple_deg = 5;
+  int series_every = 20;           // steps between recorded samples of the series
+  std::string validate() const;
+};
+
+struct TiltResult {
+  Outcome outcome = Outcome::failed;
+  double angle_deg = 0;            // slip (or topple) angle; the maximum for no_slip
+  double mu_app = 0;               // tan(angle) when slid
+  double wall_seconds = 0;
+  long steps = 0;
+  int contacts_at_rest = 0;        // contacts on the upper sample after settling
+  double dt = 0;
+  std::string message;             // why it failed, when it did
+  // Recorded during the measured (slow) phase: time s, tilt deg, displacement m.
+  std::vector<double> time, tilt_deg, displacement;
+};
+
+TiltResult run_tilt(TiltScene scene, Fidelity fidelity, const TiltSchedule& schedule);
+
+}  // namespace demcal::tilt
