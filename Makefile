@@ -18,11 +18,13 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The main job on its embedded default configuration. Until the tilt, calibration and slope
-# stages land it runs what exists: the engine's full verification, written to reports/.
+# The main job on its embedded default configuration. Until the calibration and slope stages
+# land it runs what exists: the engine's full verification and the simulated Table 2 (both
+# fidelities), written to reports/.
 replicate: build
 	@mkdir -p reports/verification
 	set -o pipefail; $(DEMCAL) verify --out reports/verification | tee reports/verification/verify.txt
+	$(DEMCAL) tilt --fidelity both --out reports/tilt
 
 # The CI tier: everything but the long tests.
 test: build

@@ -1,9 +1,5 @@
 add_library(demcal_bench_scenes ${PROJECT_SOURCE_DIR}/bench/scenes.cpp)
 target_link_libraries(demcal_bench_scenes PUBLIC demcal_core)
 
-add_executable(demcal main.cpp run_command.cpp verify_command.cpp bench_command.cpp)
-target_link_libraries(demcal PRIVATE demcal_core demcal_bench_scenes)
-add_executable(tilt_tmp /tmp/vt/tilt1.cpp)
-target_link_libraries(tilt_tmp demcal_tiltbench)
-add_executable(tilt_tmp2 /tmp/vt/tilt2.cpp)
-target_link_libraries(tilt_tmp2 demcal_tiltbench)
+add_executable(demcal main.cpp run_command.cpp verify_command.cpp bench_command.cpp tilt_command.cpp)
+target_link_libraries(demcal PRIVATE demcal_core demcal_bench_scenes demcal_tiltbench)

@@ -16,5 +16,6 @@ constexpr int kUnstable = 3;      // the simulation went unstable and was stoppe
 void add_run_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_verify_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_bench_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_line);
 
 }  // namespace demcal::cli

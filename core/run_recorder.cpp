@@ -12,31 +12,6 @@ namespace demcal {
 namespace {
 const char* axis_name(int a) { return a == 0 ? "x" : a == 1 ? "y" : "z"; }
 
-template <int D>
-std::string vtp_particles(const std::vector<double>& x, const std::vector<double>& v, const std::vector<double>& radius,
-                          const std::vector<std::int64_t>& id, const std::vector<std::int64_t>& material,
-                          const std::vector<std::int64_t>& body) {
-  const size_t n = radius.size();
-  std::ostringstream o;
-  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>\n";
-  o << fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n", n);
-  o << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (size_t i = 0; i < n; ++i) o << fmt::format("{} {} {}\n", x[D * i], x[D * i + 1], D == 3 ? x[D * i + D - 1] : 0.0);
-  o << "</DataArray></Points>\n<PointData Scalars=\"radius\">\n";
-  o << "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
-  for (double r : radius) o << fmt::format("{}\n", r);
-  o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (size_t i = 0; i < n; ++i) o << fmt::format("{} {} {}\n", v[D * i], v[D * i + 1], D == 3 ? v[D * i + D - 1] : 0.0);
-  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
-  for (auto k : id) o << k << "\n";
-  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"material\" format=\"ascii\">\n";
-  for (auto k : material) o << k << "\n";
-  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"clump\" format=\"ascii\">\n";
-  for (auto k : body) o << k << "\n";
-  o << "</DataArray>\n</PointData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-  return o.str();
-}
-
 // Walls as polygons: planes drawn as squares (3D) or segments (2D) of the given half size.
 template <int D>
 std::string vtp_walls(const std::vector<Wall<D>>& walls, double half) {
@@ -85,6 +60,36 @@ std::string vtp_walls(const std::vector<Wall<D>>& walls, double half) {
   return o.str();
 }
 }  // namespace
+
+template <int D>
+std::string particles_vtp(const std::vector<double>& x, const std::vector<double>& v, const std::vector<double>& radius,
+                          const std::vector<std::int64_t>& id, const std::vector<std::int64_t>& material,
+                          const std::vector<std::int64_t>& body) {
+  const size_t n = radius.size();
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>\n";
+  o << fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n", n);
+  o << "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (size_t i = 0; i < n; ++i) o << fmt::format("{} {} {}\n", x[D * i], x[D * i + 1], D == 3 ? x[D * i + D - 1] : 0.0);
+  o << "</DataArray></Points>\n<PointData Scalars=\"radius\">\n";
+  o << "<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
+  for (double r : radius) o << fmt::format("{}\n", r);
+  o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (size_t i = 0; i < n; ++i) o << fmt::format("{} {} {}\n", v[D * i], v[D * i + 1], D == 3 ? v[D * i + D - 1] : 0.0);
+  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
+  for (auto k : id) o << k << "\n";
+  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"material\" format=\"ascii\">\n";
+  for (auto k : material) o << k << "\n";
+  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"clump\" format=\"ascii\">\n";
+  for (auto k : body) o << k << "\n";
+  o << "</DataArray>\n</PointData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  return o.str();
+}
+
+template std::string particles_vtp<2>(const std::vector<double>&, const std::vector<double>&, const std::vector<double>&,
+                                        const std::vector<std::int64_t>&, const std::vector<std::int64_t>&, const std::vector<std::int64_t>&);
+template std::string particles_vtp<3>(const std::vector<double>&, const std::vector<double>&, const std::vector<double>&,
+                                        const std::vector<std::int64_t>&, const std::vector<std::int64_t>&, const std::vector<std::int64_t>&);
 
 template <int D>
 RunRecorder<D>::RunRecorder(const Simulation<D>& sim, const OutputSettings& settings) : settings_(settings) {
@@ -219,7 +224,7 @@ void RunRecorder<D>::write(const std::string& dir, const nlohmann::json& metadat
     for (size_t k = 0; k < snapshots_.size(); ++k) {
       const auto& s = snapshots_[k];
       const std::string name = fmt::format("particles_{:06d}.vtp", k);
-      write_file_atomically(dir + "/vtk/" + name, vtp_particles<D>(s.x, s.v, s.radius, s.id, s.material, s.body));
+      write_file_atomically(dir + "/vtk/" + name, particles_vtp<D>(s.x, s.v, s.radius, s.id, s.material, s.body));
       pvd << fmt::format("<DataSet timestep=\"{}\" file=\"{}\"/>\n", s.time, name);
     }
     pvd << "</Collection>\n</VTKFile>\n";

@@ -45,6 +45,12 @@ class RunRecorder {
 }  // namespace demcal
 
 namespace demcal {
+// VTK PolyData of particles: positions x and velocities v flattened (D per particle), with
+// arrays radius, velocity, id, material, clump.
+template <int D>
+std::string particles_vtp(const std::vector<double>& x, const std::vector<double>& v, const std::vector<double>& radius,
+                          const std::vector<std::int64_t>& id, const std::vector<std::int64_t>& material,
+                          const std::vector<std::int64_t>& body);
 // VTK PolyData of the walls (planes drawn as squares/segments of half size `half`, m).
 template <int D>
 std::string walls_vtp(const std::vector<Wall<D>>& walls, double half);

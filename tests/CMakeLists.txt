@@ -23,3 +23,8 @@ demcal_test(cli_tests fast cli_test.cpp)
 add_dependencies(cli_tests demcal)
 target_include_directories(cli_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(cli_tests PRIVATE ${HDF5_C_LIBRARIES})
+
+demcal_test(tiltbench_tests fast
+  ${PROJECT_SOURCE_DIR}/tiltbench/sample_test.cpp
+  ${PROJECT_SOURCE_DIR}/tiltbench/tilt_run_test.cpp)
+target_link_libraries(tiltbench_tests PRIVATE demcal_tiltbench)

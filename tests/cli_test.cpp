@@ -37,7 +37,7 @@ fs::path fresh_dir(const std::string& name) {
 std::string scene(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/scenes/" + name; }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "verify", "bench"}) {
+  for (const char* sub : {"run", "verify", "bench", "tilt"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << r.output;
@@ -153,6 +153,46 @@ TEST(Cli, UnstableRunStopsWithStepAndTimeStepAndWritesNoData) {
   const auto summary = nlohmann::json::parse(std::ifstream(dir / "out/summary.json"));
   EXPECT_EQ(summary["status"], "unstable");
   EXPECT_FALSE(fs::exists(dir / "out/series.csv"));
+}
+
+std::vector<std::string> lines_of(const fs::path& p) {
+  std::vector<std::string> out;
+  std::ifstream in(p);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(Cli, TiltOnePairWritesTheTablesAndDoesNotDependOnThreads) {
+  const fs::path a = fresh_dir("tilt1"), b = fresh_dir("tilt2");
+  const std::string common = "tilt --upper S4 --lower S4 S5 --repeats 2 --quiet --classes " + std::string(DEMCAL_SOURCE_DIR) +
+                             "/data/table1_samples.csv --micro-friction 0.45 --measured " + DEMCAL_SOURCE_DIR +
+                             "/data/table2_sliding_friction.csv";
+  ASSERT_EQ(run(common + " --threads 1 --out " + a.string()).code, 0);
+  ASSERT_EQ(run(common + " --threads 2 --out " + b.string()).code, 0);
+  const auto runs_a = lines_of(a / "tilt_runs.csv"), runs_b = lines_of(b / "tilt_runs.csv");
+  ASSERT_EQ(runs_a.size(), 5u);  // header + 2 pairs x 2 repeats
+  EXPECT_EQ(runs_a[0].substr(0, 40), "fidelity,upper,lower,repeat,seed,outcome");
+  for (size_t k = 1; k < runs_a.size(); ++k) {
+    // Everything but the wall time agrees.
+    EXPECT_EQ(runs_a[k].substr(0, runs_a[k].rfind(',', runs_a[k].rfind(',') - 1)),
+              runs_b[k].substr(0, runs_b[k].rfind(',', runs_b[k].rfind(',') - 1)));
+    EXPECT_NE(runs_a[k].find(",slid,"), std::string::npos) << runs_a[k];
+  }
+  const auto table = lines_of(a / "table2_simulated.csv");
+  ASSERT_EQ(table.size(), 8u);
+  EXPECT_EQ(table[0], "label,S3,S3.5,S4,S4.5,S5,S5.5,S6");
+  EXPECT_EQ(table[3].substr(0, 7), "S4,,,0.");  // only the S4 row's S4 and S5 cells are filled
+  for (const char* f : {"table2_simulated_std.csv", "tilt_series.h5", "report.md", "summary.json"}) EXPECT_TRUE(fs::exists(a / f)) << f;
+  const auto summary = nlohmann::json::parse(std::ifstream(a / "summary.json"));
+  EXPECT_EQ(summary["runs"], 4);
+  EXPECT_EQ(summary["compared_cells"], 2);
+}
+
+TEST(Cli, TiltRefusesAnUnknownClass) {
+  const auto r = run("tilt --upper S9 --lower S4 --quiet --classes " + std::string(DEMCAL_SOURCE_DIR) + "/data/table1_samples.csv --micro-friction 0.5 --out " +
+                     fresh_dir("tiltbad").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("unknown size class 'S9'"), std::string::npos) << r.output;
 }
 
 TEST(Cli, VerifyQuickPassesAndSpeaksJson) {

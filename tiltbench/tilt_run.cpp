@@ -52,8 +52,12 @@ void settle(TiltScene& scene, const TiltSchedule& sch) {
   sim.options.dt = 1e-9;  // replaced below, once the estimate exists
   sim.gravity.rate = 0;
   sim.initialize();
-  sim.options.dt = sch.dt_fraction * sim.time_step_estimate().critical;
   auto& c = sim.clumps[scene.upper_clump];
+  // The engine's estimate is for one contact; the upper sample can rest on all of its spheres
+  // (and the lower spheres on its face) at once, N springs in parallel, and each dashpot is set
+  // with the whole sample's mass, so the step is taken from sqrt(m / (N k)).
+  const double springs = std::max<double>(1, scene.upper.radii.size() + scene.lower.radii.size());
+  sim.options.dt = sch.dt_fraction * std::sqrt(c.mass / (springs * sim.materials[0].normal_stiffness));
   const double d = scene.upper.radii.empty() ? scene.upper.thickness : 2 * scene.upper.radii[0];
   const double quiet = 1e-9 * c.mass * 9.81 * d;
   const long chunk = std::max(1L, std::lround(0.01 / sim.options.dt));
@@ -118,6 +122,10 @@ TiltResult run_tilt(TiltScene scene, Fidelity fidelity, const TiltSchedule& sch)
   }
   Simulation<3>& sim0 = scene.sim;
   res.dt = sim0.options.dt;
+  auto centres = [](const Simulation<3>& sim) { return std::vector<Eigen::Vector3d>(sim.particles.x.begin(), sim.particles.x.end()); };
+  res.rest_centres = res.end_centres = centres(sim0);
+  res.radii = sim0.particles.radius;
+  for (int b : sim0.particles.body) res.upper_member.push_back(b == scene.upper_clump);
   const auto contacts = upper_contacts(scene);
   res.contacts_at_rest = static_cast<int>(contacts.size());
 
@@ -219,6 +227,7 @@ TiltResult run_tilt(TiltScene scene, Fidelity fidelity, const TiltSchedule& sch)
       }
     }
     res.steps = sim.counters().steps;
+    res.end_centres = centres(sim);
   } catch (const SimulationUnstable& e) {
     res.outcome = Outcome::failed;
     res.message = e.what();

@@ -29,7 +29,7 @@ const char* to_string(Outcome o);
 
 struct TiltSchedule {
   double settle_time = 1.0;        // s, the longest each settling stage may take
-  double dt_fraction = 0.15;       // time step / critical estimate
+  double dt_fraction = 0.3;        // time step / sqrt(m_upper / (N k)), N = all spheres of both samples
   double fast_rate_deg = 20;       // deg/s
   double slow_rate_deg = 2;        // deg/s
   double slow_margin_deg = 4;      // deg before the fast-phase slip to resume from
@@ -52,6 +52,11 @@ struct TiltResult {
   std::string message;             // why it failed, when it did
   // Recorded during the measured (slow) phase: time s, tilt deg, displacement m.
   std::vector<double> time, tilt_deg, displacement;
+  // Sphere centres at rest and when the run ended (slip, topple or the last angle), radii, and
+  // which belong to the upper sample: enough to draw the run.
+  std::vector<Eigen::Vector3d> rest_centres, end_centres;
+  std::vector<double> radii;
+  std::vector<int> upper_member;
 };
 
 TiltResult run_tilt(TiltScene scene, Fidelity fidelity, const TiltSchedule& schedule);

@@ -17,9 +17,9 @@
 namespace demcal::tilt {
 
 struct ContactSettings {
-  double normal_stiffness = 1e7;            // N/m, every contact (linear law)
+  double normal_stiffness = 1e6;            // N/m, every contact (linear law)
   double tangential_stiffness_ratio = 2.0 / 7.0;
-  double restitution = 0.3;
+  double restitution = 0.5;
   double mortar_friction = 0.5;             // mu_m: sphere against a mortar face
   double sphere_density = 2500;             // only for the members' own bookkeeping
 };

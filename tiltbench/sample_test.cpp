@@ -1,0 +1,71 @@
+#include "tiltbench/sample.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+namespace demcal::tilt {
+namespace {
+
+std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/" + name; }
+
+TEST(Sample, ReadsTable1) {
+  const auto classes = read_size_classes(data("table1_samples.csv"));
+  ASSERT_EQ(classes.size(), 7u);
+  EXPECT_EQ(classes[2].label, "S4");
+  EXPECT_NEAR(classes[2].mean_diameter, 0.04008, 1e-12);
+  EXPECT_NEAR(classes[2].std_diameter, 0.00045, 1e-12);
+  EXPECT_EQ(classes[2].count, 32);
+  EXPECT_THROW(find_class(classes, "S7"), std::runtime_error);
+}
+
+TEST(Sample, RefusesAMalformedClassTableWithLine) {
+  const auto path = std::filesystem::temp_directory_path() / "bad_table1.csv";
+  std::ofstream(path) << "label,nominal_diameter_mm,mean_diameter_mm,std_diameter_mm,particles_per_sample\nS3,30,abc,0.4,32\n";
+  try {
+    read_size_classes(path.string());
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(":2: mean_diameter_mm"), std::string::npos) << e.what();
+  }
+}
+
+class Layouts : public ::testing::TestWithParam<Layout> {};
+
+TEST_P(Layouts, ThirtyTwoSpheresWithoutOverlapInsideTheSlab) {
+  const auto cls = find_class(read_size_classes(data("table1_samples.csv")), "S5");
+  SampleGeometry g;
+  g.layout = GetParam();
+  std::mt19937_64 rng(3);
+  const Sample s = make_sample(cls, g, rng);
+  ASSERT_EQ(s.centres.size(), 32u);
+  for (size_t i = 0; i < s.centres.size(); ++i) {
+    EXPECT_NEAR(s.radii[i], 0.5 * cls.mean_diameter, 3 * 0.5 * cls.std_diameter + 1e-12);
+    EXPECT_NEAR(s.centres[i].z() - s.radii[i], -s.protrusion, 1e-12);  // every sphere stands out by p
+    EXPECT_LE(std::abs(s.centres[i].x()) + s.radii[i], s.half_x + 1e-12);
+    EXPECT_LE(std::abs(s.centres[i].y()) + s.radii[i], s.half_y + 1e-12);
+    for (size_t j = i + 1; j < s.centres.size(); ++j)
+      EXPECT_GE((s.centres[i] - s.centres[j]).norm(), s.radii[i] + s.radii[j]);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, Layouts, ::testing::Values(Layout::square, Layout::hexagonal, Layout::random));
+
+TEST(Sample, MassOfAPlainSlabAndOfHemispheres) {
+  const Sample flat = flat_sample(0.1, 0.2, 0.05, 2000);
+  EXPECT_NEAR(flat.mass, 2000 * 0.2 * 0.4 * 0.05, 1e-12);
+  EXPECT_NEAR(flat.centre_of_mass.z(), 0.025, 1e-15);
+  EXPECT_NEAR(flat.inertia(2, 2), flat.mass * (0.2 * 0.2 + 0.4 * 0.4) / 12, 1e-12);
+  // With p = r each sphere is half in the slab: it adds rho_s V - rho_m V / 2.
+  Sample s = flat_sample(0.1, 0.1, 0.05, 2000);
+  s.centres.push_back(Eigen::Vector3d::Zero());
+  s.radii.push_back(0.02);
+  compute_mass_properties(s, 2000, 2500);
+  const double v = 4.0 / 3.0 * std::numbers::pi * 8e-6;
+  EXPECT_NEAR(s.mass, 2000 * 0.2 * 0.2 * 0.05 + 2500 * v - 2000 * v / 2, 1e-12);
+}
+
+}  // namespace
+}  // namespace demcal::tilt
