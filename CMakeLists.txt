@@ -53,6 +53,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(tiltbench)
+add_subdirectory(calibration)
 add_subdirectory(apps)
 if(DEMCAL_BUILD_TESTS)
   add_subdirectory(tests)

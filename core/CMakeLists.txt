@@ -7,6 +7,7 @@ add_library(demcal_core
   hdf5_file.cpp
   material.cpp
   neighbor_list.cpp
+  plot.cpp
   provenance.cpp
   restitution.cpp
   run_recorder.cpp

@@ -28,3 +28,8 @@ demcal_test(tiltbench_tests fast
   ${PROJECT_SOURCE_DIR}/tiltbench/sample_test.cpp
   ${PROJECT_SOURCE_DIR}/tiltbench/tilt_run_test.cpp)
 target_link_libraries(tiltbench_tests PRIVATE demcal_tiltbench)
+
+demcal_test(calibration_tests fast
+  ${PROJECT_SOURCE_DIR}/calibration/target_data_test.cpp
+  ${PROJECT_SOURCE_DIR}/calibration/calibrate_test.cpp)
+target_link_libraries(calibration_tests PRIVATE demcal_calibration)

@@ -37,7 +37,7 @@ fs::path fresh_dir(const std::string& name) {
 std::string scene(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/scenes/" + name; }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "verify", "bench", "tilt"}) {
+  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << r.output;
@@ -193,6 +193,24 @@ TEST(Cli, TiltRefusesAnUnknownClass) {
                      fresh_dir("tiltbad").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("unknown size class 'S9'"), std::string::npos) << r.output;
+}
+
+TEST(Cli, CalibrateWritesItsTablesFromLongData) {
+  const fs::path dir = fresh_dir("calibrate");
+  fs::create_directories(dir);
+  std::ofstream(dir / "tests.csv") << "upper,lower,repeat,mu\nS4,S4,1,0.50\nS4,S4,2,0.52\nS4,S5,1,0.55\nS5,S4,1,0.53\n";
+  const auto r = run("calibrate --quiet --fidelity quasistatic --repeats 2 --bootstrap 10 --target " + (dir / "tests.csv").string() +
+                     " --classes " + DEMCAL_SOURCE_DIR + "/data/table1_samples.csv --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"micro_friction.csv", "residuals.csv", "history.csv", "report.md", "summary.json"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "out/summary.json"));
+  EXPECT_EQ(summary["methods"].size(), 2u);
+  EXPECT_GT(summary["simulator_runs"].get<long>(), 0);
+  const auto bad = run("calibrate --quiet --target " + (dir / "nope.csv").string() + " --classes " + DEMCAL_SOURCE_DIR +
+                       "/data/table1_samples.csv --out " + (dir / "out2").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("cannot open the target data"), std::string::npos) << bad.output;
 }
 
 TEST(Cli, VerifyQuickPassesAndSpeaksJson) {

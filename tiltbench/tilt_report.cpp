@@ -1,13 +1,13 @@
 #include "tiltbench/tilt_report.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <map>
 #include <sstream>
 
 #include "core/hdf5_file.h"
+#include "core/plot.h"
 #include "core/provenance.h"
 #include "core/run_recorder.h"
 
@@ -46,54 +46,6 @@ std::string table_md(const std::vector<std::string>& labels, const std::vector<d
     o << "\n";
   }
   return o.str();
-}
-
-// Renders the measured and simulated tables as heatmaps with gnuplot; false when gnuplot is
-// missing or failed (the report says so).
-bool heatmaps(const std::string& dir, const std::vector<std::string>& labels, const std::vector<double>& measured,
-              const std::vector<double>& simulated, const std::string& sim_title) {
-  const size_t n = labels.size();
-  auto matrix = [&](const std::vector<double>& v) {
-    std::ostringstream o;
-    for (size_t a = 0; a < n; ++a) {
-      for (size_t b = 0; b < n; ++b) o << (std::isfinite(v[a * n + b]) ? fmt::format("{:.5f}", v[a * n + b]) : "NaN") << " ";
-      o << "\n";
-    }
-    return o.str();
-  };
-  double lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (const auto* v : {&measured, &simulated})
-    for (double x : *v)
-      if (std::isfinite(x)) {
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
-      }
-  if (!(hi > lo)) hi = lo + 0.01;
-  const std::string data_m = dir + "/.heatmap_measured.dat", data_s = dir + "/.heatmap_simulated.dat";
-  write_file_atomically(data_m, matrix(measured));
-  write_file_atomically(data_s, matrix(simulated));
-  std::string tics;
-  for (size_t k = 0; k < n; ++k) tics += fmt::format("{}\"{}\" {}", k ? ", " : "", labels[k], k);
-  const std::string png = dir + "/heatmaps.png";
-  const std::string script = fmt::format(
-      "set terminal pngcairo size 1200,520 font 'sans,11' noenhanced\nset output '{png}.tmp'\nset multiplot layout 1,2\n"
-      "set xtics ({tics})\nset ytics ({tics})\nset xlabel 'lower sample (sphere class)'\nset ylabel 'upper sample (sphere class)'\n"
-      "set cbrange [{lo}:{hi}]\nset cblabel 'mu_app = tan(slip angle) (-)'\nset palette rgb 33,13,10\nset yrange [{n1}:-0.5]\n"
-      "set xrange [-0.5:{n1}]\nset size ratio -1\n"
-      "set title 'Table 2, measured'\nplot '{dm}' matrix with image notitle, '{dm}' matrix using 1:2:(sprintf('%.2f',$3)) with labels notitle\n"
-      "set title '{st}'\nplot '{ds}' matrix with image notitle, '{ds}' matrix using 1:2:(sprintf('%.2f',$3)) with labels notitle\n"
-      "unset multiplot\n",
-      fmt::arg("png", png), fmt::arg("tics", tics), fmt::arg("lo", lo), fmt::arg("hi", hi), fmt::arg("n1", n - 0.5),
-      fmt::arg("dm", data_m), fmt::arg("ds", data_s), fmt::arg("st", sim_title));
-  const std::string script_path = dir + "/.heatmaps.gp";
-  write_file_atomically(script_path, script);
-  const int rc = std::system(fmt::format("command -v gnuplot >/dev/null 2>&1 && gnuplot '{}' 2>/dev/null && mv '{}.tmp' '{}'",
-                                         script_path, png, png).c_str());
-  std::filesystem::remove(data_m);
-  std::filesystem::remove(data_s);
-  std::filesystem::remove(script_path);
-  std::filesystem::remove(png + ".tmp");
-  return rc == 0 && std::filesystem::exists(png);
 }
 
 std::vector<double> means(const std::vector<CellStats>& c) {
@@ -217,7 +169,10 @@ nlohmann::json write_tilt_outputs(const TiltReportInput& in) {
     summary["rmse_mu"] = cells ? std::sqrt(ss / cells) : 0.0;
     summary["max_abs_error_mu"] = worst;
   }
-  const bool png = in.measured && heatmaps(in.directory, labels, measured, mean, fmt::format("simulated ({})", to_string(primary)));
+  const bool png = in.measured && heatmap_figure(in.directory + "/heatmaps.png", labels,
+                                                 {{"Table 2, measured", measured}, {fmt::format("simulated ({})", to_string(primary)), mean}},
+                                                 "lower sample (sphere class)", "upper sample (sphere class)",
+                                                 "mu_app = tan(slip angle) (-)");
 
   // report.md
   std::ostringstream md;

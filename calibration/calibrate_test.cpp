@@ -1,0 +1,141 @@
+#include "calibration/calibrate.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "calibration/calibration_report.h"
+
+namespace demcal::cal {
+namespace {
+
+std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/" + name; }
+
+TEST(MonotoneSurface, PoolsViolatorsAndInterpolatesThroughTheNodes) {
+  const auto y = monotone_fit({0.1, 0.3, 0.2, 0.5});
+  ASSERT_EQ(y.size(), 4u);
+  EXPECT_DOUBLE_EQ(y[1], 0.25);
+  EXPECT_DOUBLE_EQ(y[2], 0.25);
+  const std::vector<double> x = {0, 1, 2, 3};
+  for (size_t k = 0; k < x.size(); ++k) EXPECT_NEAR(monotone_interpolate(x, y, x[k]), y[k], 1e-15);
+  double prev = -1;
+  for (double t = 0; t <= 3; t += 0.01) {
+    const double v = monotone_interpolate(x, y, t);
+    EXPECT_GE(v, prev - 1e-15);
+    prev = v;
+  }
+}
+
+// Synthetic targets from the forward model with a known law of mu_p; every method that calls
+// itself converged must give back the law's mu_p within 0.005. Quasi-static fidelity and three
+// classes keep it fast.
+class Recovery : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    classes = tilt::read_size_classes(data("table1_samples.csv"));
+    tilt::TiltTableOptions o;
+    o.fidelity = tilt::Fidelity::quasistatic;
+    o.repeats = 2;
+    o.threads = 1;
+    model = std::make_unique<TiltModel>(classes, o);
+    targets.source = "synthetic";
+    for (const char* u : {"S3", "S4.5", "S6"})
+      for (const char* l : {"S3", "S4.5", "S6"}) {
+        const double mu = true_mu(u, l);
+        targets.cells.push_back({u, l, model->cell(u, l, mu).mean, 0.0, 0});
+      }
+  }
+  double true_mu(const std::string& u, const std::string& l) const {
+    return law_mu({0.4, 0.15, 0.1}, model->nominal_diameter(u), model->nominal_diameter(l));
+  }
+  std::vector<tilt::SizeClass> classes;
+  std::unique_ptr<TiltModel> model;
+  TargetData targets;
+};
+
+TEST_F(Recovery, EveryConvergedMethodRecoversThePerPairFriction) {
+  CalibrationOptions o;
+  o.threads = 2;
+  o.bootstrap = 20;
+  const Surfaces s = sample_surfaces(*model, targets, o);
+  for (Method m : {Method::root, Method::nlopt_bobyqa, Method::nlopt_sbplx, Method::nlopt_cobyla, Method::ceres_surface,
+                   Method::ceres_direct}) {
+    const MethodResult r = calibrate(*model, targets, m, o, &s);
+    int converged = 0;
+    for (const auto& u : r.unknowns) {
+      if (u.status != "converged") continue;
+      ++converged;
+      EXPECT_NEAR(u.mu, true_mu(u.a, u.b), 0.005) << to_string(m) << " " << u.a << "/" << u.b << " " << u.detail;
+    }
+    std::printf("%s: %d of %zu pairs converged, %ld runs\n", to_string(m), converged, r.unknowns.size(), r.runs);
+    if (m == Method::root || m == Method::nlopt_bobyqa) EXPECT_GE(converged, 5) << to_string(m);
+  }
+}
+
+TEST_F(Recovery, LawFittedOnTheDiagonalAndFirstRowPredictsTheRest) {
+  CalibrationOptions o;
+  o.param = Parametrisation::law;
+  o.threads = 2;
+  for (const auto& t : targets.cells)
+    if (t.upper == t.lower || t.upper == "S3") o.fit_cells.emplace_back(t.upper, t.lower);
+  const Surfaces s = sample_surfaces(*model, targets, o);
+  const MethodResult r = calibrate(*model, targets, Method::ceres_surface, o, &s);
+  ASSERT_EQ(r.unknowns.size(), 3u);
+  std::printf("law: c = %.4f %.4f %.4f, fit RMSE %.4f, hold-out RMSE %.4f (max %.4f)\n", r.unknowns[0].mu, r.unknowns[1].mu,
+              r.unknowns[2].mu, r.rmse, r.holdout_rmse, r.holdout_max);
+  EXPECT_LT(r.holdout_rmse, 0.03);
+  EXPECT_GT(r.holdout_rmse, 0.0);  // it is a prediction, measured on cells the fit did not see
+}
+
+TEST(Calibration, UnreachableTargetsAreReportedWithTheInterval) {
+  auto classes = tilt::read_size_classes(data("table1_samples.csv"));
+  tilt::TiltTableOptions o;
+  o.fidelity = tilt::Fidelity::quasistatic;
+  o.repeats = 2;
+  TiltModel model(classes, o);
+  TargetData t;
+  t.cells.push_back({"S4", "S4", 1.9, 0, 0});  // far above anything mu_p <= 1.2 reaches
+  CalibrationOptions co;
+  co.bootstrap = 0;
+  const MethodResult r = calibrate(model, t, Method::root, co, nullptr);
+  ASSERT_EQ(r.unknowns.size(), 1u);
+  EXPECT_EQ(r.unknowns[0].status, "unreachable");
+  EXPECT_NE(r.unknowns[0].detail.find("above the reachable"), std::string::npos) << r.unknowns[0].detail;
+  EXPECT_LT(r.unknowns[0].reach_hi, 1.9);
+}
+
+TEST(Calibration, ReportNamesEveryCellItCannotMatch) {
+  auto classes = tilt::read_size_classes(data("table1_samples.csv"));
+  tilt::TiltTableOptions o;
+  o.fidelity = tilt::Fidelity::quasistatic;
+  o.repeats = 2;
+  TiltModel model(classes, o);
+  std::vector<std::string> labels;
+  for (const auto& c : classes) labels.push_back(c.label);
+  const TargetData t = read_targets(data("table2_sliding_friction.csv"), labels);
+  CalibrationOptions co;
+  co.bootstrap = 0;
+  for (auto& c : t.cells) (void)c;
+  TargetData sub;
+  sub.source = t.source;
+  for (const auto& c : t.cells)
+    if ((c.upper == "S3" || c.upper == "S4") && (c.lower == "S3" || c.lower == "S4")) sub.cells.push_back(c);
+  const MethodResult r = calibrate(model, sub, Method::root, co, nullptr);
+  CalibrationReportInput in;
+  in.directory = (std::filesystem::temp_directory_path() / "demcal_cal_report").string();
+  in.labels = labels;
+  in.targets = sub;
+  in.methods = {r};
+  write_calibration_outputs(in, model);
+  std::ifstream md(in.directory + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  for (const auto& c : r.residuals)
+    if (!(std::abs(c.simulated - c.measured) <= 0.01))
+      EXPECT_NE(text.find("- " + c.upper + "/" + c.lower + ": measured"), std::string::npos) << c.upper << "/" << c.lower;
+  EXPECT_TRUE(std::filesystem::exists(in.directory + "/micro_friction.csv"));
+}
+
+}  // namespace
+}  // namespace demcal::cal

@@ -1,0 +1,44 @@
+// The forward model a calibration inverts: the simulated mean mu_app of one (upper, lower)
+// cell of the tilt test as a function of the contact friction mu_p, with the geometry draws
+// frozen (common random numbers: run seeds depend on the pair and the repeat only, never on
+// mu_p), so it is a deterministic function. Results are cached; runs and seconds are counted.
+// Safe to call from several threads.
+#pragma once
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "tiltbench/tilt_table.h"
+
+namespace demcal::cal {
+
+struct CellEvaluation {
+  double mean = 0;                 // mu_app over the repeats
+  std::vector<double> repeats;     // per repeat: tan(slip angle); tan(max angle) if it did not slip
+  int not_slid = 0;                // repeats that toppled, did not slip or failed
+};
+
+class TiltModel {
+ public:
+  TiltModel(std::vector<tilt::SizeClass> classes, tilt::TiltTableOptions options);
+  CellEvaluation cell(const std::string& upper, const std::string& lower, double mu_p);
+  long runs() const { return runs_.load(); }
+  double seconds() const;
+  const std::vector<tilt::SizeClass>& classes() const { return classes_; }
+  const tilt::TiltTableOptions& options() const { return options_; }
+  double nominal_diameter(const std::string& label) const;
+
+ private:
+  std::vector<tilt::SizeClass> classes_;
+  tilt::TiltTableOptions options_;
+  std::mutex mutex_;
+  std::map<std::tuple<std::string, std::string, long long>, CellEvaluation> cache_;
+  std::atomic<long> runs_{0};
+  std::atomic<long long> micros_{0};
+};
+
+}  // namespace demcal::cal

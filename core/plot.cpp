@@ -1,0 +1,108 @@
+#include "core/plot.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <sstream>
+
+#include "core/provenance.h"
+
+namespace demcal {
+
+namespace {
+bool run_gnuplot(const std::string& script_path, const std::string& png) {
+  const int rc = std::system(fmt::format("command -v gnuplot >/dev/null 2>&1 && gnuplot '{}' 2>/dev/null && mv '{}.tmp' '{}'",
+                                         script_path, png, png).c_str());
+  std::filesystem::remove(png + ".tmp");
+  return rc == 0 && std::filesystem::exists(png);
+}
+std::string quote(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (c == '\'') ? std::string("''") : std::string(1, c);
+  return out;
+}
+}  // namespace
+
+bool heatmap_figure(const std::string& png, const std::vector<std::string>& labels, const std::vector<HeatmapPanel>& panels,
+                    const std::string& xl, const std::string& yl, const std::string& cl, bool symmetric) {
+  const size_t n = labels.size();
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const auto& p : panels)
+    for (double x : p.values)
+      if (std::isfinite(x)) {
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+  if (!std::isfinite(lo)) return false;
+  if (symmetric) {
+    hi = std::max(std::abs(lo), std::abs(hi));
+    lo = -hi;
+  }
+  if (!(hi > lo)) hi = lo + 0.01;
+  std::string tics;
+  for (size_t k = 0; k < n; ++k) tics += fmt::format("{}\"{}\" {}", k ? ", " : "", labels[k], k);
+  std::ostringstream script;
+  script << fmt::format("set terminal pngcairo size {},520 font 'sans,11' noenhanced\nset output '{}.tmp'\nset multiplot layout 1,{}\n",
+                        600 * panels.size(), quote(png), panels.size());
+  script << fmt::format("set xtics ({})\nset ytics ({})\nset xlabel '{}'\nset ylabel '{}'\nset cbrange [{}:{}]\nset cblabel '{}'\n",
+                        tics, tics, quote(xl), quote(yl), lo, hi, quote(cl));
+  script << (symmetric ? "set palette defined (0 'blue', 1 'white', 2 'red')\n" : "set palette rgb 33,13,10\n");
+  script << fmt::format("set yrange [{}:-0.5]\nset xrange [-0.5:{}]\nset size ratio -1\n", n - 0.5, n - 0.5);
+  std::vector<std::string> files;
+  for (size_t p = 0; p < panels.size(); ++p) {
+    std::ostringstream data;
+    for (size_t a = 0; a < n; ++a) {
+      for (size_t b = 0; b < n; ++b) {
+        const double v = panels[p].values[a * n + b];
+        data << (std::isfinite(v) ? fmt::format("{:.5f}", v) : "NaN") << " ";
+      }
+      data << "\n";
+    }
+    files.push_back(fmt::format("{}.{}.dat", png, p));
+    write_file_atomically(files.back(), data.str());
+    script << fmt::format("set title '{}'\nplot '{}' matrix with image notitle, '{}' matrix using 1:2:(sprintf('%.3f',$3)) with labels notitle\n",
+                          quote(panels[p].title), quote(files.back()), quote(files.back()));
+  }
+  script << "unset multiplot\n";
+  const std::string sp = png + ".gp";
+  write_file_atomically(sp, script.str());
+  const bool ok = run_gnuplot(sp, png);
+  std::filesystem::remove(sp);
+  for (const auto& f : files) std::filesystem::remove(f);
+  return ok;
+}
+
+bool line_figure(const std::string& png, const std::vector<LineSeries>& series, const std::string& xl, const std::string& yl,
+                 bool log_y) {
+  std::ostringstream script;
+  script << fmt::format("set terminal pngcairo size 900,520 font 'sans,11' noenhanced\nset output '{}.tmp'\nset xlabel '{}'\nset ylabel '{}'\nset key outside right\nset grid\n",
+                        quote(png), quote(xl), quote(yl));
+  if (log_y) script << "set logscale y\n";
+  std::vector<std::string> files, plots;
+  for (size_t s = 0; s < series.size(); ++s) {
+    std::ostringstream data;
+    int rows = 0;
+    for (size_t k = 0; k < series[s].x.size(); ++k) {
+      if (!std::isfinite(series[s].y[k]) || (log_y && series[s].y[k] <= 0)) continue;
+      data << series[s].x[k] << " " << series[s].y[k] << "\n";
+      ++rows;
+    }
+    if (!rows) continue;
+    files.push_back(fmt::format("{}.{}.dat", png, s));
+    write_file_atomically(files.back(), data.str());
+    plots.push_back(fmt::format("'{}' with linespoints pt 7 ps 0.5 title '{}'", quote(files.back()), quote(series[s].title)));
+  }
+  if (plots.empty()) return false;
+  script << "plot ";
+  for (size_t k = 0; k < plots.size(); ++k) script << (k ? ", " : "") << plots[k];
+  script << "\n";
+  const std::string sp = png + ".gp";
+  write_file_atomically(sp, script.str());
+  const bool ok = run_gnuplot(sp, png);
+  std::filesystem::remove(sp);
+  for (const auto& f : files) std::filesystem::remove(f);
+  return ok;
+}
+
+}  // namespace demcal

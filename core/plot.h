@@ -1,0 +1,31 @@
+// Figures through gnuplot (Debian's gnuplot-nox, pngcairo terminal). Each function writes its
+// data and script beside the figure, runs gnuplot, renames the PNG into place and removes the
+// scratch files; it returns false when gnuplot is missing or fails, so callers can say so.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace demcal {
+
+struct HeatmapPanel {
+  std::string title;
+  std::vector<double> values;  // row-major, labels x labels; NaN for an empty cell
+};
+
+// Side-by-side heatmaps over one label set (rows top to bottom, columns left to right), with
+// the values printed in the cells and one colour range (or a symmetric one around zero).
+bool heatmap_figure(const std::string& png_path, const std::vector<std::string>& labels,
+                    const std::vector<HeatmapPanel>& panels, const std::string& x_label, const std::string& y_label,
+                    const std::string& colour_label, bool symmetric_around_zero = false);
+
+struct LineSeries {
+  std::string title;
+  std::vector<double> x, y;
+};
+
+// Line plot; `log_y` for a logarithmic y axis (non-positive values are dropped).
+bool line_figure(const std::string& png_path, const std::vector<LineSeries>& series, const std::string& x_label,
+                 const std::string& y_label, bool log_y);
+
+}  // namespace demcal
