@@ -18,13 +18,14 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The main job on its embedded default configuration. Until the calibration and slope stages
-# land it runs what exists: the engine's full verification and the simulated Table 2 (both
-# fidelities), written to reports/.
+# The main job on its embedded default configuration. Until the slope stage lands it runs what
+# exists: the engine's full verification, the simulated Table 2 (both fidelities) and its
+# calibration, written to reports/.
 replicate: build
 	@mkdir -p reports/verification
 	set -o pipefail; $(DEMCAL) verify --out reports/verification | tee reports/verification/verify.txt
 	$(DEMCAL) tilt --fidelity both --out reports/tilt
+	$(DEMCAL) calibrate --holdout --geometry-study --out reports/calibration
 
 # The CI tier: everything but the long tests.
 test: build

@@ -26,6 +26,7 @@ struct CalibrateCli {
   std::vector<double> mu_range = {0.1, 1.2};
   tilt::TiltTableOptions tilt;
   cal::CalibrationOptions cal;
+  std::vector<std::string> fit_cells;  // "upper:lower"
   bool holdout = false, geometry = false, quiet = false;
 };
 
@@ -52,6 +53,7 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
   cmd->add_option("--pitch", c->tilt.geometry.pitch_factor, "Sphere spacing / diameter")->capture_default_str();
   cmd->add_option("--protrusion", c->tilt.geometry.protrusion_factor, "Protrusion / diameter")->capture_default_str();
   cmd->add_option("--mortar-friction", c->tilt.contact.mortar_friction, "Sphere-mortar friction")->capture_default_str();
+  cmd->add_option("--fit-cells", c->fit_cells, "Fit only these cells, as upper:lower (default: every measured cell)");
   cmd->add_flag("--holdout", c->holdout, "Also fit the law on the diagonal and the first row only and report its prediction of the rest");
   cmd->add_flag("--geometry-study", c->geometry, "Also calibrate under three other sample geometries");
   cmd->add_option("--study-fidelity", c->study_fidelity, "Fidelity of the geometry study")->check(CLI::IsMember({"dem", "quasistatic"}))->capture_default_str();
@@ -68,6 +70,13 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
       const cal::TargetData targets = cal::read_targets(c->target, labels);
       if (targets.cells.empty()) throw std::runtime_error(c->target + ": no measured cells");
       c->cal.param = cal::parse_parametrisation(c->param);
+      for (const auto& fc : c->fit_cells) {
+        const auto colon = fc.find(':');
+        if (colon == std::string::npos) throw std::runtime_error(fmt::format("--fit-cells: '{}' is not upper:lower", fc));
+        const std::string u = fc.substr(0, colon), l = fc.substr(colon + 1);
+        if (!targets.find(u, l)) throw std::runtime_error(fmt::format("--fit-cells: {} has no measured value in {}", fc, c->target));
+        c->cal.fit_cells.emplace_back(u, l);
+      }
       c->cal.mu_lo = c->mu_range[0];
       c->cal.mu_hi = c->mu_range[1];
       if (const auto err = c->cal.validate(); !err.empty()) throw std::runtime_error(err);
@@ -140,7 +149,8 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
                      {"seed", c->tilt.seed},       {"mu_range", c->mu_range},        {"max_evals", c->cal.max_evals},
                      {"surface_points", c->cal.surface_points}, {"bootstrap", c->cal.bootstrap}, {"layout", c->layout},
                      {"pitch_over_diameter", c->tilt.geometry.pitch_factor}, {"protrusion_over_diameter", c->tilt.geometry.protrusion_factor},
-                     {"mortar_friction", c->tilt.contact.mortar_friction}, {"match_tolerance_mu", c->cal.match_tol}};
+                     {"mortar_friction", c->tilt.contact.mortar_friction}, {"match_tolerance_mu", c->cal.match_tol},
+                     {"fit_cells", c->fit_cells.empty() ? nlohmann::json("all") : nlohmann::json(c->fit_cells)}};
       in.provenance = provenance(command_line);
       in.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const auto summary = cal::write_calibration_outputs(in, model);

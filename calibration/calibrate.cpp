@@ -386,16 +386,21 @@ UnknownResult solve_pair(TiltModel& model, const PairProblem& p, Method method, 
   }
   u.reach_lo = target_mean + *std::min_element(gr.begin(), gr.end());
   u.reach_hi = target_mean + *std::max_element(gr.begin(), gr.end());
-  // Bracket: the sign change at the smallest mu_p, i.e. the least contact friction that
-  // reproduces the target; further crossings (the response can fall again where samples
-  // interlock or topple) are named in the result.
+  // Bracket: of the crossings of the target over the grid, the one nearest the measured value
+  // itself (the paper's reading, mu_p = mu_app, serves as the prior); the response need not be
+  // monotone, and every other crossing is named in the result.
   int bracket = -1, crossings = 0;
+  double nearest = HUGE_VAL;
+  for (int k = 0; k + 1 < static_cast<int>(gx.size()); ++k)
+    if ((gr[k] <= 0) != (gr[k + 1] <= 0)) {
+      const double dist = target_mean < gx[k] ? gx[k] - target_mean : target_mean > gx[k + 1] ? target_mean - gx[k + 1] : 0.0;
+      if (dist < nearest) nearest = dist, bracket = k;
+    }
   std::string others;
   for (int k = 0; k + 1 < static_cast<int>(gx.size()); ++k)
     if ((gr[k] <= 0) != (gr[k + 1] <= 0)) {
-      if (bracket < 0) bracket = k;
-      else others += fmt::format("{}[{:.2f}, {:.2f}]", others.empty() ? "" : ", ", gx[k], gx[k + 1]);
       ++crossings;
+      if (k != bracket) others += fmt::format("{}[{:.2f}, {:.2f}]", others.empty() ? "" : ", ", gx[k], gx[k + 1]);
     }
   size_t closest = std::min_element(gr.begin(), gr.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }) - gr.begin();
   double start = gx[closest];

@@ -33,3 +33,5 @@ demcal_test(calibration_tests fast
   ${PROJECT_SOURCE_DIR}/calibration/target_data_test.cpp
   ${PROJECT_SOURCE_DIR}/calibration/calibrate_test.cpp)
 target_link_libraries(calibration_tests PRIVATE demcal_calibration)
+demcal_test(calibration_long_tests long ${PROJECT_SOURCE_DIR}/calibration/calibrate_long_test.cpp)
+target_link_libraries(calibration_long_tests PRIVATE demcal_calibration)
