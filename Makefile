@@ -26,6 +26,7 @@ replicate: build
 	set -o pipefail; $(DEMCAL) verify --out reports/verification | tee reports/verification/verify.txt
 	$(DEMCAL) tilt --fidelity both --out reports/tilt
 	$(DEMCAL) calibrate --holdout --geometry-study --out reports/calibration
+	$(DEMCAL) calibrate --method all --fidelity quasistatic --out reports/calibration-methods
 
 # The CI tier: everything but the long tests.
 test: build

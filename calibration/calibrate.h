@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/response_surface.h"
 #include "calibration/target_data.h"
 #include "calibration/tilt_model.h"
 
@@ -56,24 +57,7 @@ struct CalibrationOptions {
   std::string validate() const;
 };
 
-// mu_app of one cell sampled over mu_p, per repeat, and its monotone interpolant.
-struct CellSurface {
-  std::string upper, lower;
-  std::vector<double> mu;                    // grid of mu_p
-  std::vector<std::vector<double>> repeats;  // [grid point][repeat]
-  std::vector<double> mean;                  // monotone (non-decreasing) mean over repeats
-  double value(double mu_p) const;           // interpolated mu_app
-  double slope(double mu_p) const;
-};
-std::vector<double> monotone_fit(const std::vector<double>& y);  // pool-adjacent-violators
-double monotone_interpolate(const std::vector<double>& x, const std::vector<double>& y, double at, double* slope = nullptr);
-
-struct Surfaces {
-  std::vector<CellSurface> cells;
-  long runs = 0;
-  double seconds = 0;
-  const CellSurface* find(const std::string& u, const std::string& l) const;
-};
+// Samples every target cell's response at o.surface_points values of mu_p in [mu_lo, mu_hi].
 Surfaces sample_surfaces(TiltModel& model, const TargetData& targets, const CalibrationOptions& o);
 
 struct UnknownResult {

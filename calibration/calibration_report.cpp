@@ -73,25 +73,32 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
     const auto ia = std::find(labels.begin(), labels.end(), r.upper), ib = std::find(labels.begin(), labels.end(), r.lower);
     if (ia != labels.end() && ib != labels.end()) diff[(ia - labels.begin()) * n + (ib - labels.begin())] = r.simulated - r.measured;
   }
+  const bool mu_png = heatmap_figure(in.directory + "/micro_friction.png", labels, {{"calibrated contact friction mu_p", mu}},
+                                     "lower sample (sphere class)", "upper sample (sphere class)", "mu_p (-)");
   const bool res_png = heatmap_figure(in.directory + "/residuals.png", labels,
-                                      {{"calibrated mu_p (contact)", mu}, {fmt::format("simulated - measured ({})", to_string(best.method)), diff}},
-                                      "lower sample (sphere class)", "upper sample (sphere class)", "mu (-)", false);
+                                      {{fmt::format("simulated - measured mu_app ({})", to_string(best.method)), diff}},
+                                      "lower sample (sphere class)", "upper sample (sphere class)", "difference (-)", true);
+  // Convergence: per method, the sum over its problems of the best objective reached so far (a
+  // problem not yet started counts with its first evaluation's value), against evaluations.
   std::vector<LineSeries> conv;
   for (const auto& m : in.methods) {
     LineSeries s{to_string(m.method), {}, {}};
-    // Objective summed over the problems, each at its latest evaluation.
-    std::map<std::string, double> latest;
+    std::map<std::string, double> first, best_so_far;
+    for (const auto& h : m.history)
+      if (!first.count(h.problem)) first[h.problem] = h.objective;
+    best_so_far = first;
     for (const auto& h : m.history) {
-      latest[h.problem] = h.objective;
+      best_so_far[h.problem] = std::min(best_so_far[h.problem], h.objective);
       double total = 0;
-      for (const auto& [k, v] : latest) total += v;
+      for (const auto& [k, v] : best_so_far) total += v;
       s.x.push_back(h.evaluation);
       s.y.push_back(total);
     }
     conv.push_back(s);
   }
-  const bool conv_png = line_figure(in.directory + "/convergence.png", conv, "simulator evaluation (cell or law)",
-                                    "sum of squared residuals (mu^2)", true);
+  const bool conv_png = line_figure(in.directory + "/convergence.png", conv,
+                                    "evaluation (of the simulator; of the surface for ceres-surface)",
+                                    "sum over problems of the best weighted squared residual (mu^2)", true);
 
   // summary.json
   nlohmann::json methods = nlohmann::json::array();
@@ -163,12 +170,12 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
   }
   if (!unmatched) md << "- none: every cell is within 0.01.\n";
   md << fmt::format("\nOver the fitted cells: RMSE {:.4f}, largest |error| {:.4f}.\n", best.rmse, best.max_abs);
-  md << (res_png ? "\n![calibrated friction and residuals](residuals.png)\n\n*Figure: left, the calibrated contact friction mu_p (-) "
-                   "per pair; right, simulated minus measured mu_app (-).*\n"
+  if (mu_png) md << "\n![calibrated contact friction](micro_friction.png)\n\n*Figure: the calibrated contact friction mu_p (-) per pair.*\n";
+  md << (res_png ? "\n![residuals](residuals.png)\n\n*Figure: simulated minus measured mu_app (-) per cell at the calibrated mu_p.*\n"
                  : "\n(gnuplot was not available: no figures.)\n");
   if (conv_png)
-    md << "\n![convergence](convergence.png)\n\n*Figure: sum over the problems of the latest weighted squared residual (mu^2) "
-          "against the simulator evaluation count, per method.*\n";
+    md << "\n![convergence](convergence.png)\n\n*Figure: sum over the problems of the best weighted squared residual so far (mu^2) "
+          "against the evaluation count, per method.*\n";
   if (in.holdout) {
     md << fmt::format("\n## Hold-out\n\nThe law fitted on the diagonal and the first row only ({} cells) predicts the other cells with "
                       "RMSE {:.4f} and largest |error| {:.4f} (fit RMSE {:.4f}). Coefficients: ",

@@ -2,7 +2,7 @@
 //   micro_friction.csv   the calibrated contact friction in the layout of Table 2 (the best method)
 //   residuals.csv        measured, simulated, difference per cell and method
 //   history.csv          every simulator evaluation: method, problem, parameters, objective, seconds
-//   residuals.png, convergence.png   figures (gnuplot)
+//   micro_friction.png, residuals.png, convergence.png   figures (gnuplot)
 //   report.md, summary.json
 #pragma once
 

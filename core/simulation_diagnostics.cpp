@@ -1,0 +1,129 @@
+// Energies, contact lists and look-ups of the simulation: read-only views of its state.
+#include <cmath>
+
+#include "core/simulation.h"
+
+namespace demcal {
+
+// ---------------------------------------------------------------------------------------------
+// Diagnostics
+
+template <int D>
+double Simulation<D>::kinetic_energy() const {
+  double ke = 0;
+  const Particles<D>& p = particles;
+  for (int i = 0; i < p.size(); ++i) {
+    if (p.body[i] >= 0) continue;
+    ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+    if (p.motion[i] == Motion::free) ke += 0.5 * p.inertia[i] * Space<D>::dot_spin(p.w[i], p.w[i]);
+  }
+  for (const auto& c : clumps) ke += 0.5 * (c.mass * c.v.squaredNorm() + Space<D>::dot_spin(c.w, c.angular_momentum));
+  return ke;
+}
+
+template <int D>
+double Simulation<D>::elastic_energy() const {
+  const Particles<D>& p = particles;
+  const int nm = materials.size();
+  auto spring = [&](const PairParameters& pp, const ContactState& s, double overlap) {
+    double e = law.choice().normal == NormalModel::linear ? 0.5 * pp.normal_stiffness * overlap * overlap
+                                                          : 0.4 * s.constants.hertz_stiffness * std::pow(overlap, 2.5);
+    if (law.choice().tangential == TangentialModel::history)
+      e += 0.5 * pp.tangential_stiffness * s.history.tangential_spring.squaredNorm();
+    return e;
+  };
+  double e = 0;
+  for (int i = 0; i < p.size(); ++i)
+    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
+      const int j = rows_.partner[k];
+      const double ov = p.radius[i] + p.radius[j] - (p.x[i] - p.x[j]).norm();
+      if (ov > 0 && pair_touching_[k]) e += spring(pair_params_[p.material[i] * nm + p.material[j]], pair_state_[k], ov);
+    }
+  for (size_t w = 0; w < walls.size(); ++w)
+    for (size_t k = 0; k < wall_contacts_[w].particle.size(); ++k) {
+      const int i = wall_contacts_[w].particle[k];
+      double ov;
+      Vec<D> nrm;
+      if (walls[w].contact(p.x[i], p.radius[i], ov, nrm) && wall_contacts_[w].touching[k])
+        e += spring(pair_params_[p.material[i] * nm + walls[w].material()], wall_contacts_[w].state[k], ov);
+    }
+  return e;
+}
+
+template <int D>
+double Simulation<D>::gravitational_energy() const {
+  const Vec<D> g = gravity.at(time_);
+  double e = 0;
+  for (int i = 0; i < particles.size(); ++i)
+    if (particles.body[i] < 0 && particles.motion[i] == Motion::free) e -= particles.mass[i] * g.dot(particles.x[i]);
+  for (const auto& c : clumps)
+    if (c.motion == Motion::free) e -= c.mass * g.dot(c.x);
+  return e;
+}
+
+template <int D>
+long Simulation<D>::contact_count() const {
+  long n = 0;
+  for (auto t : pair_touching_) n += t;
+  for (const auto& w : wall_contacts_)
+    for (auto t : w.touching) n += t;
+  return n;
+}
+
+template <int D>
+std::vector<ContactRecord<D>> Simulation<D>::contacts() const {
+  std::vector<ContactRecord<D>> out;
+  const Particles<D>& p = particles;
+  const int nm = materials.size();
+  for (int i = 0; i < p.size(); ++i)
+    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
+      if (!pair_touching_[k]) continue;
+      const int j = rows_.partner[k];
+      const Vec<D> dx = p.x[i] - p.x[j];
+      const double d = dx.norm(), ov = p.radius[i] + p.radius[j] - d;
+      if (ov <= 0) continue;
+      ContactRecord<D> c;
+      c.i = i;
+      c.j = j;
+      c.normal = dx / d;
+      c.point = p.x[i] - (p.radius[i] - 0.5 * ov) * c.normal;
+      c.overlap = ov;
+      c.elastic_normal_force = law.elastic_normal_force(pair_params_[p.material[i] * nm + p.material[j]], pair_state_[k].constants, ov);
+      c.friction = pair_state_[k].constants.friction;
+      out.push_back(c);
+    }
+  for (size_t w = 0; w < walls.size(); ++w)
+    for (size_t k = 0; k < wall_contacts_[w].particle.size(); ++k) {
+      if (!wall_contacts_[w].touching[k]) continue;
+      const int i = wall_contacts_[w].particle[k];
+      ContactRecord<D> c;
+      if (!walls[w].contact(p.x[i], p.radius[i], c.overlap, c.normal)) continue;
+      c.i = i;
+      c.wall = static_cast<int>(w);
+      c.point = p.x[i] - (p.radius[i] - c.overlap) * c.normal;
+      const auto& st = wall_contacts_[w].state[k];
+      c.elastic_normal_force = law.elastic_normal_force(pair_params_[p.material[i] * nm + walls[w].material()], st.constants, c.overlap);
+      c.friction = st.constants.friction;
+      out.push_back(c);
+    }
+  return out;
+}
+
+template <int D>
+int Simulation<D>::index_of(std::int64_t id) const {
+  auto it = index_of_id_.find(id);
+  return it == index_of_id_.end() ? -1 : it->second;
+}
+
+#define DEMCAL_DIAGNOSTICS(D)                                                     \
+  template double Simulation<D>::kinetic_energy() const;                          \
+  template double Simulation<D>::elastic_energy() const;                          \
+  template double Simulation<D>::gravitational_energy() const;                    \
+  template long Simulation<D>::contact_count() const;                             \
+  template std::vector<ContactRecord<D>> Simulation<D>::contacts() const;        \
+  template int Simulation<D>::index_of(std::int64_t) const;
+DEMCAL_DIAGNOSTICS(2)
+DEMCAL_DIAGNOSTICS(3)
+#undef DEMCAL_DIAGNOSTICS
+
+}  // namespace demcal
