@@ -63,7 +63,10 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
                         num(r.simulated - r.measured, 5), r.fitted ? 1 : 0);
     for (const auto& h : m.history) {
       std::string x;
-      for (double v : h.x) x += (x.empty() ? "" : ";") + fmt::format("{:.6f}", v);
+      for (double v : h.x) {
+        if (!x.empty()) x += ';';
+        x += fmt::format("{:.6f}", v);
+      }
       hs << fmt::format("{},{},{},{},{:.6g},{:.3f}\n", to_string(m.method), h.evaluation, h.problem, x, h.objective, h.seconds);
     }
   }

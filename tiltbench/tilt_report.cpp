@@ -169,9 +169,11 @@ nlohmann::json write_tilt_outputs(const TiltReportInput& in) {
     summary["rmse_mu"] = cells ? std::sqrt(ss / cells) : 0.0;
     summary["max_abs_error_mu"] = worst;
   }
-  const bool png = in.measured && heatmap_figure(in.directory + "/heatmaps.png", labels,
-                                                 {{"Table 2, measured", measured}, {fmt::format("simulated ({})", to_string(primary)), mean}},
-                                                 "lower sample (sphere class)", "upper sample (sphere class)",
+  std::vector<HeatmapPanel> panels;
+  panels.push_back(HeatmapPanel{"Table 2, measured", measured});
+  panels.push_back(HeatmapPanel{fmt::format("simulated ({})", to_string(primary)), mean});
+  const std::string figure = in.directory + "/heatmaps.png";
+  const bool png = in.measured && heatmap_figure(figure, labels, panels, "lower sample (sphere class)", "upper sample (sphere class)",
                                                  "mu_app = tan(slip angle) (-)");
 
   // report.md
