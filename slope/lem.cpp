@@ -1,0 +1,222 @@
+#include "slope/lem.h"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/text_input.h"
+
+namespace demcal::slope {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDeg = std::numbers::pi / 180;
+}  // namespace
+
+SlopeOutline SlopeOutline::from_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the slope outline", path));
+  const auto rows = read_csv_rows(in);
+  if (rows.empty() || rows[0].fields.size() < 2 || rows[0].fields[0] != "x_m" || rows[0].fields[1] != "y_m")
+    throw std::runtime_error(fmt::format("{}: the header must start with x_m,y_m", path));
+  std::vector<Eigen::Vector2d> v;
+  for (size_t r = 1; r < rows.size(); ++r) {
+    double x, y;
+    if (rows[r].fields.size() < 2 || !parse_double(rows[r].fields[0], x) || !parse_double(rows[r].fields[1], y))
+      throw std::runtime_error(fmt::format("{}:{}: expected numbers x_m,y_m", path, rows[r].line));
+    v.emplace_back(x, y);
+  }
+  if (v.size() < 3) throw std::runtime_error(fmt::format("{}: an outline needs at least 3 vertices", path));
+  return SlopeOutline(std::move(v));
+}
+
+SlopeOutline::SlopeOutline(std::vector<Eigen::Vector2d> vertices) : v_(std::move(vertices)) {
+  x_min_ = y_min_ = HUGE_VAL;
+  x_max_ = y_max_ = -HUGE_VAL;
+  for (const auto& p : v_) {
+    x_min_ = std::min(x_min_, p.x());
+    x_max_ = std::max(x_max_, p.x());
+    y_min_ = std::min(y_min_, p.y());
+    y_max_ = std::max(y_max_, p.y());
+  }
+  const double span = x_max_ - x_min_;
+  rises_ = ground(x_max_ - 1e-6 * span) >= ground(x_min_ + 1e-6 * span) ? 1 : -1;
+}
+
+double SlopeOutline::ground(double x) const {
+  double top = -HUGE_VAL;
+  for (size_t k = 0; k < v_.size(); ++k) {
+    const auto& a = v_[k];
+    const auto& b = v_[(k + 1) % v_.size()];
+    const double lo = std::min(a.x(), b.x()), hi = std::max(a.x(), b.x());
+    if (x < lo || x > hi) continue;
+    const double y = hi - lo < 1e-12 ? std::max(a.y(), b.y()) : a.y() + (b.y() - a.y()) * (x - a.x()) / (b.x() - a.x());
+    top = std::max(top, y);
+  }
+  return std::isfinite(top) ? top : kNaN;
+}
+
+namespace {
+
+struct Slice {
+  double width, weight, alpha;  // m, N per metre, rad (positive where the base drives the mass)
+};
+
+double arc(const Circle& c, double x) {
+  const double d = c.radius * c.radius - (x - c.xc) * (x - c.xc);
+  return d >= 0 ? c.yc - std::sqrt(d) : kNaN;
+}
+
+// Bishop's simplified method: moment equilibrium about the centre, vertical force equilibrium
+// per slice, interslice shear neglected.
+double bishop(const std::vector<Slice>& s, const Soil& soil) {
+  const double tphi = std::tan(soil.friction_deg * kDeg);
+  double drive = 0;
+  for (const auto& q : s) drive += q.weight * std::sin(q.alpha);
+  if (!(drive > 0)) return kNaN;
+  double f = 1.0;
+  for (int it = 0; it < 200; ++it) {
+    double resist = 0;
+    for (const auto& q : s) {
+      const double m = std::cos(q.alpha) + std::sin(q.alpha) * tphi / f;
+      if (m < 0.05) return kNaN;  // the toe slices' m_alpha collapses: not a valid circle for the method
+      resist += (soil.cohesion * q.width + q.weight * tphi) / m;
+    }
+    const double next = resist / drive;
+    if (std::abs(next - f) < 1e-10 * next) return next;
+    f = next;
+  }
+  return f;
+}
+
+}  // namespace
+
+SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, int slices) {
+  SlipResult out;
+  if (!(c.radius > 0)) return out;
+  if (c.yc - c.radius < slope.y_min() - 1e-9) return out;  // cuts the firm base
+  // Where the arc runs below the ground: the sliding mass.
+  const double a = std::max(slope.x_min(), c.xc - c.radius), b = std::min(slope.x_max(), c.xc + c.radius);
+  if (!(b > a)) return out;
+  const int n = 400;
+  auto depth = [&](double x) { return slope.ground(x) - arc(c, x); };
+  double best_len = 0, x1 = 0, x2 = 0;
+  double start = kNaN, prev_x = a, prev_d = depth(a);
+  if (prev_d > 0) return out;  // the mass would run past the outline's end
+  for (int k = 1; k <= n; ++k) {
+    const double x = a + (b - a) * k / n, d = depth(x);
+    if (!std::isfinite(d)) return out;
+    if (prev_d <= 0 && d > 0) {
+      double lo = prev_x, hi = x;
+      for (int it = 0; it < 50; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (depth(mid) > 0 ? hi : lo) = mid;
+      }
+      start = hi;
+    }
+    if (prev_d > 0 && d <= 0 && std::isfinite(start)) {
+      double lo = prev_x, hi = x;
+      for (int it = 0; it < 50; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (depth(mid) > 0 ? lo : hi) = mid;
+      }
+      if (lo - start > best_len) best_len = lo - start, x1 = start, x2 = lo;
+      start = kNaN;
+    }
+    prev_x = x;
+    prev_d = d;
+  }
+  if (std::isfinite(start) || !(best_len > 0)) return out;  // still inside the mass at the end
+  std::vector<Slice> s;
+  const double w = (x2 - x1) / slices;
+  double area = 0;
+  for (int k = 0; k < slices; ++k) {
+    const double xl = x1 + k * w, xr = xl + w, xm = 0.5 * (xl + xr);
+    const double h = (std::max(0.0, depth(xl)) + 4 * std::max(0.0, depth(xm)) + std::max(0.0, depth(xr))) / 6;
+    const double slope_dy = (xm - c.xc) / std::sqrt(c.radius * c.radius - (xm - c.xc) * (xm - c.xc));
+    s.push_back({w, soil.unit_weight * h * w, slope.rises_with_x() * std::atan(slope_dy)});
+    area += h * w;
+  }
+  const double f = bishop(s, soil);
+  if (!std::isfinite(f) || f <= 0) return out;
+  out.valid = true;
+  out.factor_of_safety = f;
+  out.x_entry = x1;
+  out.x_exit = x2;
+  out.sliding_area = area;
+  return out;
+}
+
+CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil, const SearchOptions& o) {
+  CriticalCircle best;
+  best.result.factor_of_safety = HUGE_VAL;
+  const double w = slope.x_max() - slope.x_min(), h = slope.y_max() - slope.y_min();
+  auto evaluate = [&](const Circle& c) {
+    ++best.circles_tried;
+    const SlipResult r = analyse_circle(slope, soil, c, o.slices);
+    if (!r.valid) return HUGE_VAL;
+    // Skip shallow skims of the surface.
+    double deepest = 0;
+    for (int k = 0; k <= 20; ++k) {
+      const double x = r.x_entry + (r.x_exit - r.x_entry) * k / 20;
+      deepest = std::max(deepest, slope.ground(x) - arc(c, x));
+    }
+    if (deepest < o.min_depth) return HUGE_VAL;
+    if (r.factor_of_safety < best.result.factor_of_safety) {
+      best.circle = c;
+      best.result = r;
+    }
+    return r.factor_of_safety;
+  };
+  // Grid: centres over the outline's width and up to 1.5 heights above its top; radii from
+  // touching the top to touching the base.
+  std::vector<std::pair<double, Circle>> grid;
+  for (int i = 0; i < o.centres_x; ++i)
+    for (int j = 0; j < o.centres_y; ++j) {
+      const double xc = slope.x_min() + w * (i + 0.5) / o.centres_x;
+      const double yc = slope.y_max() + 1.5 * h * (j + 0.5) / o.centres_y;
+      const double r_lo = yc - slope.y_max(), r_hi = yc - slope.y_min();
+      for (int k = 1; k <= o.radii; ++k) {
+        const Circle c{xc, yc, r_lo + (r_hi - r_lo) * k / o.radii};
+        const double f = evaluate(c);
+        if (std::isfinite(f) && f < HUGE_VAL) grid.emplace_back(f, c);
+      }
+    }
+  if (grid.empty()) return best;
+  std::sort(grid.begin(), grid.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Refinements from the best grid circles whose centres are at least a grid cell apart.
+  std::vector<Circle> starts;
+  for (const auto& [f, c] : grid) {
+    bool distinct = true;
+    for (const auto& s : starts) distinct = distinct && std::hypot(s.xc - c.xc, s.yc - c.yc) > w / o.centres_x;
+    if (distinct) starts.push_back(c);
+    if (static_cast<int>(starts.size()) >= o.refine_starts) break;
+  }
+  struct Ctx {
+    std::function<double(const std::vector<double>&)> f;
+  } ctx{[&](const std::vector<double>& x) { return evaluate({x[0], x[1], x[2]}); }};
+  for (const auto& s : starts) {
+    nlopt::opt opt(nlopt::LN_NELDERMEAD, 3);
+    opt.set_xtol_abs(1e-4);
+    opt.set_maxeval(800);
+    opt.set_initial_step({0.02 * w, 0.02 * h, 0.02 * h});
+    opt.set_min_objective([](const std::vector<double>& x, std::vector<double>&, void* d) { return static_cast<Ctx*>(d)->f(x); }, &ctx);
+    std::vector<double> x = {s.xc, s.yc, s.radius};
+    double fmin;
+    try {
+      opt.optimize(x, fmin);
+    } catch (const std::exception&) {
+      // the best circle found so far stands
+    }
+  }
+  return best;
+}
+
+}  // namespace demcal::slope

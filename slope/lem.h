@@ -1,0 +1,74 @@
+// Limit-equilibrium analysis of a slope on circular slip surfaces: Bishop's simplified method,
+// with a search for the critical circle (a grid of centres and radii, then Nelder-Mead
+// refinements with NLopt from the best grid circles). Dry slope (no pore pressure), homogeneous
+// Mohr-Coulomb soil (c, phi, unit weight), plane strain, per metre of slope.
+//
+// The outline is a closed polygon (any orientation) of the soil's cross-section; its upper
+// envelope is the ground surface and its lowest point the firm base a slip circle may not cut.
+// Either slope direction works: the sliding mass moves down the ground surface.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace demcal::slope {
+
+struct Soil {
+  double cohesion = 10e3;        // Pa
+  double friction_deg = 30;      // deg
+  double unit_weight = 20e3;     // N/m^3
+};
+
+struct Circle {
+  double xc = 0, yc = 0, radius = 0;  // m
+};
+
+struct SlipResult {
+  bool valid = false;
+  double factor_of_safety = 0;
+  double x_entry = 0, x_exit = 0;   // where the circle meets the ground, m
+  double sliding_area = 0;          // m^2
+};
+
+class SlopeOutline {
+ public:
+  // CSV with header x_m,y_m[,note]; errors name file and line.
+  static SlopeOutline from_csv(const std::string& path);
+  explicit SlopeOutline(std::vector<Eigen::Vector2d> vertices);
+  // Height of the ground surface above x (the polygon's upper envelope).
+  double ground(double x) const;
+  double x_min() const { return x_min_; }
+  double x_max() const { return x_max_; }
+  double y_min() const { return y_min_; }
+  double y_max() const { return y_max_; }
+  // +1 when the ground rises with x (the slope faces -x), -1 otherwise.
+  int rises_with_x() const { return rises_; }
+  const std::vector<Eigen::Vector2d>& vertices() const { return v_; }
+
+ private:
+  std::vector<Eigen::Vector2d> v_;
+  double x_min_, x_max_, y_min_, y_max_;
+  int rises_ = 1;
+};
+
+// Factor of safety of one circle with `slices` slices; invalid when the circle does not cut
+// out a sliding mass, leaves the outline's x range or dips below its base.
+SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, int slices = 60);
+
+struct SearchOptions {
+  int centres_x = 24, centres_y = 24, radii = 24;  // grid
+  int slices = 60;
+  double min_depth = 0.5;  // m: the deepest point of the mass below the ground, to skip surface skims
+  int refine_starts = 6;   // Nelder-Mead refinements from the best distinct grid circles
+};
+
+struct CriticalCircle {
+  Circle circle;
+  SlipResult result;
+  int circles_tried = 0;
+};
+
+CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil, const SearchOptions& options = {});
+
+}  // namespace demcal::slope
