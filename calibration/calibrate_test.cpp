@@ -70,7 +70,9 @@ TEST_F(Recovery, EveryConvergedMethodRecoversThePerPairFriction) {
       EXPECT_NEAR(u.mu, true_mu(u.a, u.b), 0.005) << to_string(m) << " " << u.a << "/" << u.b << " " << u.detail;
     }
     std::printf("%s: %d of %zu pairs converged, %ld runs\n", to_string(m), converged, r.unknowns.size(), r.runs);
-    if (m == Method::root || m == Method::nlopt_bobyqa) EXPECT_GE(converged, 5) << to_string(m);
+    if (m == Method::root || m == Method::nlopt_bobyqa) {
+      EXPECT_GE(converged, 5) << to_string(m);
+    }
   }
 }
 
@@ -117,7 +119,6 @@ TEST(Calibration, ReportNamesEveryCellItCannotMatch) {
   const TargetData t = read_targets(data("table2_sliding_friction.csv"), labels);
   CalibrationOptions co;
   co.bootstrap = 0;
-  for (auto& c : t.cells) (void)c;
   TargetData sub;
   sub.source = t.source;
   for (const auto& c : t.cells)
@@ -132,8 +133,9 @@ TEST(Calibration, ReportNamesEveryCellItCannotMatch) {
   std::ifstream md(in.directory + "/report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), {});
   for (const auto& c : r.residuals)
-    if (!(std::abs(c.simulated - c.measured) <= 0.01))
+    if (!(std::abs(c.simulated - c.measured) <= 0.01)) {
       EXPECT_NE(text.find("- " + c.upper + "/" + c.lower + ": measured"), std::string::npos) << c.upper << "/" << c.lower;
+    }
   EXPECT_TRUE(std::filesystem::exists(in.directory + "/micro_friction.csv"));
 }
 

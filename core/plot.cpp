@@ -11,10 +11,16 @@
 namespace demcal {
 
 namespace {
-bool run_gnuplot(const std::string& script_path, const std::string& png) {
+// Writes the script beside the figure, runs it, moves the PNG into place and removes the
+// script and the data files it read.
+bool run_gnuplot(const std::string& script, const std::string& png, const std::vector<std::string>& data_files) {
+  const std::string script_path = png + ".gp";
+  write_file_atomically(script_path, script);
   const int rc = std::system(fmt::format("command -v gnuplot >/dev/null 2>&1 && gnuplot '{}' 2>/dev/null && mv '{}.tmp' '{}'",
                                          script_path, png, png).c_str());
   std::filesystem::remove(png + ".tmp");
+  std::filesystem::remove(script_path);
+  for (const auto& f : data_files) std::filesystem::remove(f);
   return rc == 0 && std::filesystem::exists(png);
 }
 std::string quote(const std::string& s) {
@@ -65,12 +71,7 @@ bool heatmap_figure(const std::string& png, const std::vector<std::string>& labe
                           quote(panels[p].title), quote(files.back()), quote(files.back()));
   }
   script << "unset multiplot\n";
-  const std::string sp = png + ".gp";
-  write_file_atomically(sp, script.str());
-  const bool ok = run_gnuplot(sp, png);
-  std::filesystem::remove(sp);
-  for (const auto& f : files) std::filesystem::remove(f);
-  return ok;
+  return run_gnuplot(script.str(), png, files);
 }
 
 bool line_figure(const std::string& png, const std::vector<LineSeries>& series, const std::string& xl, const std::string& yl,
@@ -97,12 +98,7 @@ bool line_figure(const std::string& png, const std::vector<LineSeries>& series, 
   script << "plot ";
   for (size_t k = 0; k < plots.size(); ++k) script << (k ? ", " : "") << plots[k];
   script << "\n";
-  const std::string sp = png + ".gp";
-  write_file_atomically(sp, script.str());
-  const bool ok = run_gnuplot(sp, png);
-  std::filesystem::remove(sp);
-  for (const auto& f : files) std::filesystem::remove(f);
-  return ok;
+  return run_gnuplot(script.str(), png, files);
 }
 
 }  // namespace demcal
