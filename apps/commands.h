@@ -18,5 +18,6 @@ void add_verify_command(CLI::App& app, int& exit_code, const std::string& comman
 void add_bench_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_line);
 
 }  // namespace demcal::cli

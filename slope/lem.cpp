@@ -20,6 +20,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = std::numbers::pi / 180;
 }  // namespace
 
+LemMethod parse_lem_method(const std::string& n) {
+  if (n == "bishop") return LemMethod::bishop;
+  if (n == "spencer") return LemMethod::spencer;
+  throw std::invalid_argument(fmt::format("unknown method '{}' (expected bishop or spencer)", n));
+}
+const char* to_string(LemMethod m) { return m == LemMethod::bishop ? "bishop" : "spencer"; }
+
 SlopeOutline SlopeOutline::from_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open the slope outline", path));
@@ -96,9 +103,82 @@ double bishop(const std::vector<Slice>& s, const Soil& soil) {
   return f;
 }
 
+// Spencer's method: interslice forces parallel, at angle theta; force and moment equilibrium
+// (Duncan & Wright's form). Q_i is the resultant interslice force change of slice i; F must keep
+// every slice's denominator cos(a - theta) + sin(a - theta) tan(phi) / F positive.
+struct SpencerSums {
+  double force, moment;
+};
+
+SpencerSums spencer_sums(const std::vector<Slice>& s, const Soil& soil, double f, double theta) {
+  const double tphi = std::tan(soil.friction_deg * kDeg);
+  SpencerSums out{0, 0};
+  for (const auto& q : s) {
+    const double ca = std::cos(q.alpha), d = q.alpha - theta;
+    const double num = soil.cohesion * q.width / ca / f + tphi * q.weight * ca / f - q.weight * std::sin(q.alpha);
+    const double den = std::cos(d) + std::sin(d) * tphi / f;
+    const double Q = num / den;
+    out.force += Q;
+    out.moment += Q * std::cos(d);
+  }
+  return out;
+}
+
+// Smallest F keeping every denominator above 0.05 for this theta.
+double spencer_f_floor(const std::vector<Slice>& s, const Soil& soil, double theta) {
+  const double tphi = std::tan(soil.friction_deg * kDeg);
+  double floor = 0.05;
+  for (const auto& q : s) {
+    const double d = q.alpha - theta, c = std::cos(d), sn = std::sin(d);
+    if (c <= 0.05) return HUGE_VAL;
+    if (sn < 0) floor = std::max(floor, -sn * tphi / (c - 0.05));
+  }
+  return floor;
+}
+
+// Root in F of one of the sums above the floor (both fall from + to - as F grows there).
+double spencer_root(const std::vector<Slice>& s, const Soil& soil, double theta, bool moment) {
+  const double lo0 = spencer_f_floor(s, soil, theta);
+  if (!std::isfinite(lo0)) return kNaN;
+  auto g = [&](double f) {
+    const SpencerSums v = spencer_sums(s, soil, f, theta);
+    return moment ? v.moment : v.force;
+  };
+  double lo = lo0 * 1.0001, hi = 20;
+  double glo = g(lo), ghi = g(hi);
+  if (!(glo > 0 && ghi < 0)) return kNaN;
+  for (int it = 0; it < 80; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (g(mid) > 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double spencer(const std::vector<Slice>& s, const Soil& soil, double& theta_out) {
+  auto diff = [&](double t) { return spencer_root(s, soil, t, false) - spencer_root(s, soil, t, true); };
+  double prev_t = -0.5, prev_d = diff(prev_t);
+  for (double t = -0.48; t <= 1.0; t += 0.02) {
+    const double d = diff(t);
+    if (std::isfinite(d) && std::isfinite(prev_d) && (d < 0) != (prev_d < 0)) {
+      double lo = prev_t, hi = t, dlo = prev_d;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi), dm = diff(mid);
+        if (!std::isfinite(dm)) break;
+        if ((dm < 0) == (dlo < 0)) lo = mid, dlo = dm;
+        else hi = mid;
+      }
+      theta_out = 0.5 * (lo + hi);
+      return spencer_root(s, soil, theta_out, true);
+    }
+    prev_t = t;
+    prev_d = d;
+  }
+  return kNaN;
+}
+
 }  // namespace
 
-SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, int slices) {
+SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, LemMethod method, int slices) {
   SlipResult out;
   if (!(c.radius > 0)) return out;
   if (c.yc - c.radius < slope.y_min() - 1e-9) return out;  // cuts the firm base
@@ -144,10 +224,12 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
     s.push_back({w, soil.unit_weight * h * w, slope.rises_with_x() * std::atan(slope_dy)});
     area += h * w;
   }
-  const double f = bishop(s, soil);
+  double theta = 0;
+  const double f = method == LemMethod::bishop ? bishop(s, soil) : spencer(s, soil, theta);
   if (!std::isfinite(f) || f <= 0) return out;
   out.valid = true;
   out.factor_of_safety = f;
+  out.interslice_angle_deg = theta / kDeg;
   out.x_entry = x1;
   out.x_exit = x2;
   out.sliding_area = area;
@@ -158,9 +240,11 @@ CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil,
   CriticalCircle best;
   best.result.factor_of_safety = HUGE_VAL;
   const double w = slope.x_max() - slope.x_min(), h = slope.y_max() - slope.y_min();
+  // The grid is scanned with Bishop's method (cheap); the refinements use the method asked for.
+  LemMethod method = LemMethod::bishop;
   auto evaluate = [&](const Circle& c) {
     ++best.circles_tried;
-    const SlipResult r = analyse_circle(slope, soil, c, o.slices);
+    const SlipResult r = analyse_circle(slope, soil, c, method, o.slices);
     if (!r.valid) return HUGE_VAL;
     // Skip shallow skims of the surface.
     double deepest = 0;
@@ -202,10 +286,10 @@ CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil,
   struct Ctx {
     std::function<double(const std::vector<double>&)> f;
   } ctx{[&](const std::vector<double>& x) { return evaluate({x[0], x[1], x[2]}); }};
-  for (const auto& s : starts) {
+  auto refine = [&](const Circle& s, int evals) {
     nlopt::opt opt(nlopt::LN_NELDERMEAD, 3);
     opt.set_xtol_abs(1e-4);
-    opt.set_maxeval(800);
+    opt.set_maxeval(evals);
     opt.set_initial_step({0.02 * w, 0.02 * h, 0.02 * h});
     opt.set_min_objective([](const std::vector<double>& x, std::vector<double>&, void* d) { return static_cast<Ctx*>(d)->f(x); }, &ctx);
     std::vector<double> x = {s.xc, s.yc, s.radius};
@@ -215,6 +299,16 @@ CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil,
     } catch (const std::exception&) {
       // the best circle found so far stands
     }
+  };
+  for (const auto& s : starts) refine(s, 800);
+  if (o.method != LemMethod::bishop) {
+    // Spencer's method from Bishop's critical circle: its circle lies close by, and Spencer's
+    // evaluation costs a search over theta.
+    const Circle from = best.circle;
+    method = o.method;
+    best.result.factor_of_safety = HUGE_VAL;
+    evaluate(from);
+    refine(from, 300);
   }
   return best;
 }

@@ -1,6 +1,6 @@
-// Limit-equilibrium analysis of a slope on circular slip surfaces: Bishop's simplified method,
-// with a search for the critical circle (a grid of centres and radii, then Nelder-Mead
-// refinements with NLopt from the best grid circles). Dry slope (no pore pressure), homogeneous
+// Limit-equilibrium analysis of a slope on circular slip surfaces: Bishop's simplified method
+// and Spencer's method, with a search for the critical circle (a grid of centres and radii,
+// then Nelder-Mead refinements with NLopt from the best grid circles). Dry slope (no pore pressure), homogeneous
 // Mohr-Coulomb soil (c, phi, unit weight), plane strain, per metre of slope.
 //
 // The outline is a closed polygon (any orientation) of the soil's cross-section; its upper
@@ -20,6 +20,10 @@ struct Soil {
   double unit_weight = 20e3;     // N/m^3
 };
 
+enum class LemMethod { bishop, spencer };
+LemMethod parse_lem_method(const std::string& name);  // throws std::invalid_argument
+const char* to_string(LemMethod m);
+
 struct Circle {
   double xc = 0, yc = 0, radius = 0;  // m
 };
@@ -27,6 +31,7 @@ struct Circle {
 struct SlipResult {
   bool valid = false;
   double factor_of_safety = 0;
+  double interslice_angle_deg = 0;  // Spencer's theta (0 for Bishop)
   double x_entry = 0, x_exit = 0;   // where the circle meets the ground, m
   double sliding_area = 0;          // m^2
 };
@@ -54,13 +59,15 @@ class SlopeOutline {
 
 // Factor of safety of one circle with `slices` slices; invalid when the circle does not cut
 // out a sliding mass, leaves the outline's x range or dips below its base.
-SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, int slices = 60);
+SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c,
+                          LemMethod method = LemMethod::bishop, int slices = 60);
 
 struct SearchOptions {
   int centres_x = 24, centres_y = 24, radii = 24;  // grid
   int slices = 60;
   double min_depth = 0.5;  // m: the deepest point of the mass below the ground, to skip surface skims
   int refine_starts = 6;   // Nelder-Mead refinements from the best distinct grid circles
+  LemMethod method = LemMethod::bishop;
 };
 
 struct CriticalCircle {

@@ -15,7 +15,7 @@ std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR
 // Published: 1.383 (Cheng), 1.380 (Slide2), 1.38 (RS2 strength reduction); independent re-runs
 // of Bishop's simplified method on this outline give 1.401 (data/slope, NOTES). Our Bishop
 // optimum is checked against that re-run; against 1.38 it is +1.7%, just outside the 1.5% that
-// issue 5 asks for (left open there, with Spencer's method still to come).
+// issue 5 asks for (left open there).
 TEST(Lem, ChengSlopeBishopFactorOfSafetyMatchesTheIndependentRerun) {
   const SlopeOutline slope = SlopeOutline::from_csv(data("slope_geometry_cheng2007.csv"));
   const Soil soil{10e3, 30, 20e3};
@@ -40,6 +40,23 @@ TEST(Lem, CohesionlessSlopeTendsToTheInfiniteSlopeFactor) {
   const double infinite = std::tan(30 * std::numbers::pi / 180);
   EXPECT_GE(c.result.factor_of_safety, infinite * 0.98);
   EXPECT_LE(c.result.factor_of_safety, infinite * 1.10);
+}
+
+TEST(Lem, SpencerOnChengsSlopeIsCloseToBishopAndToItsIndependentRerun) {
+  const SlopeOutline slope = SlopeOutline::from_csv(data("slope_geometry_cheng2007.csv"));
+  const Soil soil{10e3, 30, 20e3};
+  SearchOptions o;
+  o.method = LemMethod::spencer;
+  const CriticalCircle c = find_critical_circle(slope, soil, o);
+  ASSERT_TRUE(c.result.valid);
+  std::printf("Spencer: FOS %.4f, theta %.2f deg, circle centre (%.2f, %.2f) m, radius %.2f m, %d circles\n", c.result.factor_of_safety,
+              c.result.interslice_angle_deg, c.circle.xc, c.circle.yc, c.circle.radius, c.circles_tried);
+  EXPECT_NEAR(c.result.factor_of_safety, 1.398, 0.005 * 1.398);  // published re-run of Spencer's method
+  // On one circle Spencer's theta-adjusted result stays within 2% of Bishop's.
+  const Circle one{7, 27, 17.3};
+  const auto b = analyse_circle(slope, soil, one, LemMethod::bishop), s = analyse_circle(slope, soil, one, LemMethod::spencer);
+  ASSERT_TRUE(b.valid && s.valid);
+  EXPECT_NEAR(s.factor_of_safety, b.factor_of_safety, 0.02 * b.factor_of_safety);
 }
 
 TEST(Lem, RejectsCirclesThatCutTheBaseOrMissTheGround) {

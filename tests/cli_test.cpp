@@ -37,7 +37,7 @@ fs::path fresh_dir(const std::string& name) {
 std::string scene(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/scenes/" + name; }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate"}) {
+  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << r.output;
@@ -211,6 +211,17 @@ TEST(Cli, CalibrateWritesItsTablesFromLongData) {
                        "/data/table1_samples.csv --out " + (dir / "out2").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.output.find("cannot open the target data"), std::string::npos) << bad.output;
+}
+
+TEST(Cli, LemPrintsTheFactorOfSafetyAndWritesTheCircle) {
+  const fs::path out = fresh_dir("lem");
+  const auto r = run("lem --outline " + std::string(DEMCAL_SOURCE_DIR) + "/data/slope/slope_geometry_cheng2007.csv --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("factor of safety 1.40"), std::string::npos) << r.output;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_NEAR(summary["factor_of_safety"].get<double>(), 1.401, 0.007);
+  EXPECT_TRUE(fs::exists(out / "critical_circle.csv"));
+  EXPECT_EQ(run("lem --outline " + (out / "missing.csv").string()).code, 2);
 }
 
 TEST(Cli, VerifyQuickPassesAndSpeaksJson) {

@@ -1,0 +1,68 @@
+// demcal lem: limit-equilibrium factor of safety and critical circle of a slope outline.
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "core/provenance.h"
+#include "slope/lem.h"
+
+namespace demcal::cli {
+
+namespace {
+struct LemCli {
+  std::string outline = "data/slope/slope_geometry_cheng2007.csv";
+  double cohesion_kpa = 10, friction_deg = 30, unit_weight = 20;
+  std::string method = "bishop";
+  std::string out = "out/lem";
+  int slices = 60;
+};
+}  // namespace
+
+void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_line) {
+  auto c = std::make_shared<LemCli>();
+  CLI::App* cmd = app.add_subcommand("lem", "Limit-equilibrium factor of safety of a slope (Bishop, Spencer) and its critical circle");
+  cmd->add_option("--outline", c->outline, "Slope cross-section: CSV x_m,y_m (a closed polygon)")->capture_default_str();
+  cmd->add_option("--cohesion-kpa", c->cohesion_kpa, "Cohesion c, kPa")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--friction-deg", c->friction_deg, "Friction angle phi, deg")->check(CLI::Range(0.0, 89.0))->capture_default_str();
+  cmd->add_option("--unit-weight", c->unit_weight, "Unit weight, kN/m^3")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--method", c->method, "bishop or spencer")->check(CLI::IsMember({"bishop", "spencer"}))->capture_default_str();
+  cmd->add_option("--slices", c->slices, "Slices per circle")->check(CLI::Range(4, 10000))->capture_default_str();
+  cmd->add_option("--out", c->out, "Output folder (summary.json, critical_circle.csv)")->capture_default_str();
+  cmd->footer("Dry homogeneous Mohr-Coulomb soil, circular slip surfaces, plane strain (docs: slope/README.md).");
+  cmd->callback([c, &exit_code, command_line]() {
+    try {
+      const auto slope = slope::SlopeOutline::from_csv(c->outline);
+      const slope::Soil soil{c->cohesion_kpa * 1e3, c->friction_deg, c->unit_weight * 1e3};
+      slope::SearchOptions o;
+      o.method = slope::parse_lem_method(c->method);
+      o.slices = c->slices;
+      const auto crit = slope::find_critical_circle(slope, soil, o);
+      if (!crit.result.valid) throw std::runtime_error("no valid slip circle was found for this outline");
+      const auto& r = crit.result;
+      fmt::print("{}: factor of safety {:.4f}; critical circle centre ({:.3f}, {:.3f}) m, radius {:.3f} m, from x = {:.3f} to {:.3f} m{}\n",
+                 c->method, r.factor_of_safety, crit.circle.xc, crit.circle.yc, crit.circle.radius, r.x_entry, r.x_exit,
+                 o.method == slope::LemMethod::spencer ? fmt::format(", interslice angle {:.2f} deg", r.interslice_angle_deg) : "");
+      std::string csv = "x_m,y_m\n";
+      for (int k = 0; k <= 100; ++k) {
+        const double x = r.x_entry + (r.x_exit - r.x_entry) * k / 100;
+        const double y = crit.circle.yc - std::sqrt(std::max(0.0, crit.circle.radius * crit.circle.radius - (x - crit.circle.xc) * (x - crit.circle.xc)));
+        csv += fmt::format("{:.5f},{:.5f}\n", x, y);
+      }
+      write_file_atomically(c->out + "/critical_circle.csv", csv);
+      const nlohmann::json summary = {
+          {"command", "lem"}, {"outline", c->outline}, {"method", c->method},
+          {"cohesion_kPa", c->cohesion_kpa}, {"friction_deg", c->friction_deg}, {"unit_weight_kN_m3", c->unit_weight},
+          {"factor_of_safety", r.factor_of_safety}, {"interslice_angle_deg", r.interslice_angle_deg},
+          {"circle", {{"xc_m", crit.circle.xc}, {"yc_m", crit.circle.yc}, {"radius_m", crit.circle.radius}}},
+          {"x_entry_m", r.x_entry}, {"x_exit_m", r.x_exit}, {"sliding_area_m2", r.sliding_area},
+          {"circles_tried", crit.circles_tried}, {"slices", c->slices}, {"provenance", provenance(command_line)}};
+      write_file_atomically(c->out + "/summary.json", summary.dump(2) + "\n");
+      exit_code = kOk;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "demcal lem: {}\n", e.what());
+      exit_code = kBadInput;
+    }
+  });
+}
+
+}  // namespace demcal::cli
