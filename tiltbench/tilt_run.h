@@ -31,7 +31,7 @@ struct TiltSchedule {
   double settle_time = 1.0;        // s, the longest each settling stage may take
   double dt_fraction = 0.3;        // time step / sqrt(m_upper / (N k)), N = all spheres of both samples
   double fast_rate_deg = 20;       // deg/s
-  double slow_rate_deg = 2;        // deg/s
+  double slow_rate_deg = 1;        // deg/s
   double slow_margin_deg = 4;      // deg before the fast-phase slip to resume from
   double max_angle_deg = 60;
   double slip_distance = 1e-3;     // m down the platform that confirms a slip

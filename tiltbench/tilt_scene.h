@@ -4,8 +4,8 @@
 // The platform frame is the world frame and gravity rotates in it about -y at the tilt rate, so
 // the upper sample slides toward +x. Rotating gravity instead of the platform leaves out only the
 // fictitious forces of the rotating frame: at 20 deg/s and 0.3 m from the axis the centrifugal
-// acceleration is w^2 r = 0.04 m/s^2 = 0.4% of g, and at the 2 deg/s of the measured phase
-// 4e-5 g; the Euler force vanishes at a constant rate and the Coriolis force needs a velocity,
+// acceleration is w^2 r = 0.04 m/s^2 = 0.4% of g, and at the 1 deg/s of the measured phase
+// 1e-5 g; the Euler force vanishes at a constant rate and the Coriolis force needs a velocity,
 // which the upper sample does not have before it slips.
 #pragma once
 
