@@ -28,6 +28,7 @@ nlohmann::json counters_json(const Simulation<D>& sim) {
   return {{"steps", c.steps},
           {"neighbor_builds", c.neighbor_builds},
           {"contacts_formed", c.contacts_formed},
+          {"bonds_broken", c.bonds_broken},
           {"clamped_size_lookups", c.clamped_size_lookups},
           {"max_overlap_ratio", c.max_overlap_ratio},
           {"contacts_now", sim.contact_count()}};
@@ -59,6 +60,8 @@ int run_scene(Simulation<D>& sim, Scene& scene, const RunOptions& opt, const std
   };
   try {
     sim.initialize();
+    if (sim.law.choice().cohesion == CohesionModel::bond)
+      summary["bonded_contacts_at_start"] = sim.bond_contacts(scene.bond_gap_fraction, scene.thickness);
   } catch (const std::exception& e) {
     fmt::print(stderr, "demcal run: {}: {}\n", scene.path, e.what());
     return kBadInput;

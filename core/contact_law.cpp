@@ -15,6 +15,8 @@ const std::vector<SubModelEntry>& contact_submodel_registry() {
       {"tangential", "mindlin", "incremental Mindlin spring k_t = 8 G* sqrt(R* d), Coulomb cap"},
       {"rolling", "none", "no rolling resistance"},
       {"rolling", "epsd", "elastic-plastic spring-type rolling resistance, limit mu_r R* F_n"},
+      {"cohesion", "none", "no cohesion: contacts carry no tension"},
+      {"cohesion", "bond", "contact bonds (set by bond_contacts) carry tension and shear up to strength x width"},
   };
   return registry;
 }
@@ -33,8 +35,11 @@ std::string set_submodel(ContactModelChoice& choice, const std::string& slot, co
   } else if (slot == "rolling") {
     if (keyword == "none") { choice.rolling = RollingModel::none; return {}; }
     if (keyword == "epsd") { choice.rolling = RollingModel::epsd; return {}; }
+  } else if (slot == "cohesion") {
+    if (keyword == "none") { choice.cohesion = CohesionModel::none; return {}; }
+    if (keyword == "bond") { choice.cohesion = CohesionModel::bond; return {}; }
   } else {
-    return fmt::format("unknown contact sub-model slot '{}' (expected normal, damping, tangential or rolling)", slot);
+    return fmt::format("unknown contact sub-model slot '{}' (expected normal, damping, tangential, rolling or cohesion)", slot);
   }
   std::string allowed;
   for (const auto& e : contact_submodel_registry())
@@ -49,7 +54,8 @@ std::string describe(const ContactModelChoice& c) {
                            : c.tangential == TangentialModel::history ? "history"
                                                                       : "mindlin";
   const char* rolling = c.rolling == RollingModel::none ? "none" : "epsd";
-  return fmt::format("normal={} damping={} tangential={} rolling={}", normal, damping, tangential, rolling);
+  const char* cohesion = c.cohesion == CohesionModel::none ? "none" : "bond";
+  return fmt::format("normal={} damping={} tangential={} rolling={} cohesion={}", normal, damping, tangential, rolling, cohesion);
 }
 
 ContactConstants ContactLaw::constants(const PairParameters& p, double friction, double effective_radius,

@@ -10,6 +10,11 @@
 //   rolling     none | epsd    : elastic-plastic spring-type resistance (Iwashita & Oda; Ai et
 //               al. 2011 type C without its viscous term), k_r = 2.25 k_n mu_r^2 R*^2 with k_n
 //               the normal tangent stiffness, limited at mu_r R* F_n
+//   cohesion    none | bond    : contact bond (PFC style). Contacts bonded by
+//               Simulation::bond_contacts() carry tension (the linear spring continues past
+//               d = 0) up to a normal strength and a tangential force up to a shear strength,
+//               with no Coulomb cap; exceeding either breaks the bond for good and the contact
+//               is an ordinary frictional one from then on. Needs normal = linear.
 //
 // The law is a small value type: parameters (PairParameters, fixed per material pair;
 // ContactConstants, fixed for one contact's life), per-contact history (ContactHistory) and a
@@ -20,6 +25,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,17 +37,19 @@ enum class NormalModel { linear, hertz };
 enum class DampingModel { none, restitution };
 enum class TangentialModel { none, history, mindlin };
 enum class RollingModel { none, epsd };
+enum class CohesionModel { none, bond };
 
 struct ContactModelChoice {
   NormalModel normal = NormalModel::linear;
   DampingModel damping = DampingModel::restitution;
   TangentialModel tangential = TangentialModel::history;
   RollingModel rolling = RollingModel::none;
+  CohesionModel cohesion = CohesionModel::none;
 };
 
 // One row of the sub-model registry: every keyword a scene file may use.
 struct SubModelEntry {
-  const char* slot;      // "normal", "damping", "tangential", "rolling"
+  const char* slot;      // "normal", "damping", "tangential", "rolling", "cohesion"
   const char* keyword;   // e.g. "hertz"
   const char* summary;
 };
@@ -61,6 +69,8 @@ struct PairParameters {
   double damping_ratio = 0;           // linear: zeta; hertz: Tsuji alpha; 0 without damping
   double tangential_damping_fraction = 0;
   double rolling_friction = 0;        // mu_r
+  double bond_tensile_strength = 0;   // Pa (cohesion = bond)
+  double bond_shear_strength = 0;     // Pa
 };
 
 // Fixed for the life of one contact; computed when it forms, so the force loop does not look
@@ -76,6 +86,10 @@ template <int D>
 struct ContactHistory {
   Vec<D> tangential_spring = Vec<D>::Zero();  // accumulated tangential displacement, m
   Spin<D> rolling_moment = Space<D>::zero_spin();  // elastic-plastic rolling moment, N m
+  // Strengths of this contact's bond, N; both zero when it is not bonded (or has broken).
+  double bond_tensile = 0;
+  double bond_shear = 0;
+  bool bonded() const { return bond_tensile > 0 || bond_shear > 0; }
 };
 
 template <int D>
@@ -93,6 +107,7 @@ struct ContactOutput {
   Spin<D> rolling_torque;       // on i (and minus this on j), N m
   double normal_force;          // signed magnitude along n (can be < 0 at the dashpot's end)
   bool sliding;
+  bool bond_broke = false;      // the bond broke in this call
 };
 
 class ContactLaw {
@@ -153,6 +168,17 @@ inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const Contact
   out.normal_force = fn;
   out.sliding = false;
   out.rolling_torque = S::zero_spin();
+  if (h.bonded() && -fn > h.bond_tensile) {
+    h.bond_tensile = h.bond_shear = 0;  // pulled apart beyond the bond's tensile strength
+    out.bond_broke = true;
+  }
+  if (d <= 0 && !h.bonded()) {
+    // Separated: only a bond acts across a gap.
+    h = ContactHistory<D>{};
+    out.force = Vec<D>::Zero();
+    out.normal_force = 0;
+    return out;
+  }
   Vec<D> force = fn * n;
 
   if (choice_.tangential != TangentialModel::none) {
@@ -173,7 +199,11 @@ inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const Contact
                           : 8.0 * p.effective_shear * std::sqrt(c.effective_radius * d);
     const double ct = p.tangential_damping_fraction * dashpot;
     Vec<D> ft = -kt * xi - ct * vt;
-    const double cap = c.friction * (fn > 0 ? fn : 0.0);
+    if (h.bonded() && ft.squaredNorm() > h.bond_shear * h.bond_shear) {
+      h.bond_tensile = h.bond_shear = 0;  // a bond holds until its shear strength is exceeded
+      out.bond_broke = true;
+    }
+    const double cap = h.bonded() ? std::numeric_limits<double>::infinity() : c.friction * (fn > 0 ? fn : 0.0);
     const double ft2 = ft.squaredNorm();
     if (ft2 > cap * cap) {
       // Gross sliding: the force sits on the Coulomb cone and the spring holds only what the

@@ -109,3 +109,57 @@ TEST(ContactModelRegistry, EveryKeywordIsAcceptedAndUnknownOnesNamed) {
 
 }  // namespace
 }  // namespace demcal
+
+namespace demcal {
+namespace {
+
+ContactLaw bond_law() {
+  ContactModelChoice choice;
+  choice.damping = DampingModel::none;
+  choice.cohesion = CohesionModel::bond;
+  return ContactLaw(choice);
+}
+
+TEST(ContactBond, CarriesTensionUpToItsStrengthThenLetsGo) {
+  const ContactLaw law = bond_law();
+  const auto p = linear_pair();
+  const auto c = law.constants(p, 0.5, 0.05, 1.0);
+  ContactHistory<2> h;
+  h.bond_tensile = 50.0;  // N
+  h.bond_shear = 80.0;
+  // 40 um of gap: the spring pulls with k_n d = -40 N, below the strength.
+  auto out = law.force<2>(p, c, {-4e-5, Vec<2>::UnitY(), Vec<2>::Zero(), 0.0, 1e-5}, h);
+  EXPECT_NEAR(out.normal_force, -40.0, 1e-9);
+  EXPECT_NEAR(out.force.y(), -40.0, 1e-9);
+  EXPECT_TRUE(h.bonded());
+  EXPECT_FALSE(out.bond_broke);
+  // 60 um: 60 N > 50 N breaks the bond, and a broken bond across a gap carries nothing.
+  out = law.force<2>(p, c, {-6e-5, Vec<2>::UnitY(), Vec<2>::Zero(), 0.0, 1e-5}, h);
+  EXPECT_TRUE(out.bond_broke);
+  EXPECT_FALSE(h.bonded());
+  EXPECT_EQ(out.force.norm(), 0.0);
+}
+
+TEST(ContactBond, HoldsShearBeyondCoulombUntilShearStrength) {
+  const ContactLaw law = bond_law();
+  const auto p = linear_pair();  // k_t = 2e5 N/m
+  const auto c = law.constants(p, 0.5, 0.05, 1.0);
+  ContactHistory<2> h;
+  h.bond_tensile = 50.0;
+  h.bond_shear = 80.0;
+  // Normal force 10 N (cap mu F_n = 5 N); a tangential spring of 0.25 mm holds 50 N.
+  const double dt = 1e-3;
+  const Vec<2> v(0.25e-3 / dt, 0);
+  auto out = law.force<2>(p, c, {1e-5, Vec<2>::UnitY(), v, 0.0, dt}, h);
+  EXPECT_NEAR(out.force.x(), -50.0, 1e-9);
+  EXPECT_FALSE(out.sliding);
+  EXPECT_TRUE(h.bonded());
+  // Another 0.25 mm asks for 100 N > 80 N: the bond breaks and the contact slides at mu F_n.
+  out = law.force<2>(p, c, {1e-5, Vec<2>::UnitY(), v, 0.0, dt}, h);
+  EXPECT_TRUE(out.bond_broke);
+  EXPECT_TRUE(out.sliding);
+  EXPECT_NEAR(out.force.x(), -5.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace demcal

@@ -19,6 +19,10 @@ std::string Material::validate() const {
   if (!(tangential_damping_fraction >= 0)) return "tangential_damping_fraction must be >= 0";
   if (!(friction >= 0 && std::isfinite(friction))) return fmt::format("friction must be >= 0, got {}", friction);
   if (!(rolling_friction >= 0)) return fmt::format("rolling_friction must be >= 0, got {}", rolling_friction);
+  if (!(bond_tensile_strength >= 0 && std::isfinite(bond_tensile_strength)))
+    return fmt::format("bond_tensile_strength must be >= 0 Pa, got {}", bond_tensile_strength);
+  if (!(bond_shear_strength >= 0 && std::isfinite(bond_shear_strength)))
+    return fmt::format("bond_shear_strength must be >= 0 Pa, got {}", bond_shear_strength);
   return {};
 }
 
@@ -36,6 +40,8 @@ MaterialPair mix(const Material& a, const Material& b) {
   p.tangential_damping_fraction = std::min(a.tangential_damping_fraction, b.tangential_damping_fraction);
   p.friction = std::min(a.friction, b.friction);
   p.rolling_friction = std::min(a.rolling_friction, b.rolling_friction);
+  p.bond_tensile_strength = std::min(a.bond_tensile_strength, b.bond_tensile_strength);
+  p.bond_shear_strength = std::min(a.bond_shear_strength, b.bond_shear_strength);
   return p;
 }
 

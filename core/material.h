@@ -21,6 +21,11 @@ struct Material {
   double tangential_damping_fraction = 0.5;
   double friction = 0.5;            // sliding friction coefficient mu (Coulomb)
   double rolling_friction = 0.0;    // rolling resistance coefficient mu_r (lever arm / R*)
+  // Contact-bond strengths (cohesion sub-model `bond`), Pa: the bond of a contact holds a
+  // tension up to bond_tensile_strength x A and a shear force up to bond_shear_strength x A,
+  // A = 2 min(r_i, r_j) t for discs of thickness t, pi min(r_i, r_j)^2 for spheres.
+  double bond_tensile_strength = 0.0;
+  double bond_shear_strength = 0.0;
 
   // Returns an empty string when the material is valid, otherwise what is wrong.
   std::string validate() const;
@@ -36,6 +41,8 @@ struct MaterialPair {
   double tangential_damping_fraction;
   double friction;           // min(mu1, mu2), unless overridden by a pair entry
   double rolling_friction;   // min
+  double bond_tensile_strength;  // min, Pa
+  double bond_shear_strength;    // min, Pa
 };
 
 MaterialPair mix(const Material& a, const Material& b);

@@ -191,6 +191,8 @@ Material parse_material(Section& s) {
   m.tangential_damping_fraction = s.number("tangential_damping_fraction", m.tangential_damping_fraction, 0);
   m.friction = s.number("friction", m.friction, 0);
   m.rolling_friction = s.number("rolling_friction", m.rolling_friction, 0);
+  m.bond_tensile_strength = s.number("bond_tensile_strength", m.bond_tensile_strength, 0);
+  m.bond_shear_strength = s.number("bond_shear_strength", m.bond_shear_strength, 0);
   s.finish();
   return m;
 }
@@ -445,10 +447,14 @@ std::unique_ptr<Simulation<D>> build(Section& root, Section& simsec, Common& c, 
   if (const toml::table* t = root.table("contact")) {
     Section s(*t, "contact", c.origin);
     ContactModelChoice choice;
-    for (const char* slot : {"normal", "damping", "tangential", "rolling"}) {
+    for (const char* slot : {"normal", "damping", "tangential", "rolling", "cohesion"}) {
       if (!s.has(slot)) continue;
       const std::string err = set_submodel(choice, slot, s.text(slot, ""));
       if (!err.empty()) s.fail(slot, err);
+    }
+    if (s.has("bond_gap_fraction")) {
+      if (choice.cohesion != CohesionModel::bond) s.fail("bond_gap_fraction", "applies with cohesion = \"bond\" only");
+      scene.bond_gap_fraction = s.number("bond_gap_fraction", 0, 0);
     }
     s.finish();
     sim->law = ContactLaw(choice);
@@ -532,6 +538,7 @@ Scene parse_scene(const std::string& text, const std::string& origin, const std:
   scene.duration = simsec.number_required("duration", 0);
   scene.seed = static_cast<unsigned long>(simsec.integer("seed", 1, 0, std::numeric_limits<long>::max()));
   c.thickness = simsec.number("thickness", 1.0, 1e-12);
+  scene.thickness = c.thickness;
   if (scene.dimension == 3 && simsec.has("thickness") && c.thickness != 1.0)
     simsec.fail("thickness", "applies to 2D scenes only");
   c.rng.seed(scene.seed);

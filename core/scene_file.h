@@ -34,6 +34,9 @@ struct Scene {
   int dimension = 2;
   double duration = 0;      // s
   unsigned long seed = 1;
+  // cohesion = bond: pairs closer than this fraction of the smaller radius are bonded at t = 0.
+  double bond_gap_fraction = 0;
+  double thickness = 1.0;   // m, 2D disc thickness (bond widths)
   OutputSettings output;
   std::unique_ptr<Simulation<2>> sim2;
   std::unique_ptr<Simulation<3>> sim3;

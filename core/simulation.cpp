@@ -76,6 +76,8 @@ void Simulation<D>::initialize() {
     if (w.attached_clump() >= static_cast<int>(clumps.size()))
       throw std::runtime_error(fmt::format("wall '{}': attached to clump {} of {}", w.name, w.attached_clump(), clumps.size()));
   }
+  if (law.choice().cohesion == CohesionModel::bond && law.choice().normal != NormalModel::linear)
+    throw std::runtime_error("contact: cohesion = bond needs normal = linear (a Hertz spring has no tension branch)");
   omp_set_dynamic(0);
   materials.finalize();
 
@@ -91,6 +93,8 @@ void Simulation<D>::initialize() {
       pp.effective_shear = mp.effective_shear;
       pp.tangential_damping_fraction = mp.tangential_damping_fraction;
       pp.rolling_friction = mp.rolling_friction;
+      pp.bond_tensile_strength = mp.bond_tensile_strength;
+      pp.bond_shear_strength = mp.bond_shear_strength;
       if (law.choice().damping == DampingModel::restitution)
         pp.damping_ratio = law.choice().normal == NormalModel::linear ? linear_damping_ratio_from_restitution(mp.restitution)
                                                                        : hertz_damping_from_restitution(mp.restitution);
@@ -165,6 +169,44 @@ ContactConstants Simulation<D>::new_contact(int i, int j, long& clamped) const {
   const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
   const double m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
   return law.constants(pair_params_[a * materials.size() + b], mu.mu, r_eff, m_eff);
+}
+
+template <int D>
+long Simulation<D>::bond_contacts(double gap_fraction, double thickness) {
+  if (!initialized_) throw std::logic_error("Simulation::initialize() must be called before bond_contacts()");
+  if (law.choice().cohesion != CohesionModel::bond) throw std::logic_error("bond_contacts() needs cohesion = bond");
+  if (!(gap_fraction >= 0) || !(thickness > 0)) throw std::invalid_argument("bond_contacts: gap_fraction >= 0 and thickness > 0");
+  const Particles<D>& p = particles;
+  const int nm = materials.size();
+  long bonded = 0, clamped = 0;
+  for (int i = 0; i < p.size(); ++i)
+    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
+      const int j = rows_.partner[k];
+      const double r_small = std::min(p.radius[i], p.radius[j]);
+      const double gap = (p.x[i] - p.x[j]).norm() - p.radius[i] - p.radius[j];
+      if (gap > gap_fraction * r_small) continue;
+      ContactState& s = pair_state_[k];
+      if (!pair_touching_[k]) {
+        pair_touching_[k] = 1;
+        s.history = ContactHistory<D>{};
+        s.constants = new_contact(i, j, clamped);
+      }
+      const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
+      const double area = D == 2 ? 2 * r_small * thickness : 3.141592653589793 * r_small * r_small;
+      s.history.bond_tensile = pp.bond_tensile_strength * area;
+      s.history.bond_shear = pp.bond_shear_strength * area;
+      if (s.history.bonded()) ++bonded;
+    }
+  counters_.clamped_size_lookups += clamped;
+  compute_forces();  // a bond across a small gap pulls from now on
+  return bonded;
+}
+
+template <int D>
+long Simulation<D>::bonded_contact_count() const {
+  long n = 0;
+  for (size_t k = 0; k < pair_state_.size(); ++k) n += pair_touching_[k] && pair_state_[k].history.bonded();
+  return n;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -281,13 +323,13 @@ void Simulation<D>::pair_forces() {
   const double dt = options.dt;
   const int threads = options.threads;
   double max_ratio = counters_.max_overlap_ratio;
-  long clamped = 0, formed = 0;
+  long clamped = 0, formed = 0, broken = 0;
   if (static_cast<int>(thread_force_.size()) < threads) {  // the thread count may change between steps
     thread_force_.resize(threads);
     thread_torque_.resize(threads);
   }
 
-#pragma omp parallel num_threads(threads) reduction(max : max_ratio) reduction(+ : clamped, formed)
+#pragma omp parallel num_threads(threads) reduction(max : max_ratio) reduction(+ : clamped, formed, broken)
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
@@ -311,11 +353,11 @@ void Simulation<D>::pair_forces() {
         const Vec<D> dx = xi - p.x[j];
         const double rs = ri + p.radius[j];
         const double d2 = dx.squaredNorm();
-        if (d2 >= rs * rs) {
+        ContactState& s = pair_state_[k];
+        if (d2 >= rs * rs && !(pair_touching_[k] && s.history.bonded())) {
           pair_touching_[k] = 0;
           continue;
         }
-        ContactState& s = pair_state_[k];
         if (!pair_touching_[k]) {
           pair_touching_[k] = 1;
           s.history = ContactHistory<D>{};
@@ -330,6 +372,10 @@ void Simulation<D>::pair_forces() {
         const ContactInput<D> in{overlap, nrm, vrel, p.w[i] - p.w[j], dt};
         const ContactOutput<D> out =
             law.force(pair_params_[p.material[i] * nm + p.material[j]], s.constants, in, s.history);
+        if (out.bond_broke) {
+          ++broken;
+          if (overlap <= 0) pair_touching_[k] = 0;
+        }
         const Spin<D> arm = S::cross(nrm, out.force);
         fi += out.force;
         f[j] -= out.force;
@@ -355,6 +401,7 @@ void Simulation<D>::pair_forces() {
   counters_.max_overlap_ratio = max_ratio;
   counters_.clamped_size_lookups += clamped;
   counters_.contacts_formed += formed;
+  counters_.bonds_broken += broken;
 }
 
 template <int D>

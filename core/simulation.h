@@ -95,6 +95,7 @@ struct RunCounters {
   long clamped_size_lookups = 0;   // size-pair lookups outside the table's range
   long contacts_formed = 0;
   double max_overlap_ratio = 0;    // largest overlap / smaller radius seen so far
+  long bonds_broken = 0;           // cohesion = bond
 };
 
 template <int D>
@@ -116,6 +117,13 @@ class Simulation {
   // Advances by `duration` seconds (rounded to whole steps).
   void advance(double duration);
   void advance_steps(long n);
+
+  // Cohesion = bond: bonds every particle pair closer than gap_fraction x the smaller radius
+  // (0: touching only), with the pair's bond strengths times the contact width 2 r_min t (2D,
+  // disc thickness t in m) or pi r_min^2 (3D). Returns the number of bonded contacts. Call
+  // after initialize(); particle-wall contacts are never bonded.
+  long bond_contacts(double gap_fraction = 0, double thickness = 1.0);
+  long bonded_contact_count() const;
 
   double time() const { return time_; }
   const RunCounters& counters() const { return counters_; }

@@ -226,3 +226,50 @@ TEST(Simulation, ClumpFaceRestsOnFixedSpheresAndCarriesTheWeight) {
 
 }  // namespace
 }  // namespace demcal
+
+namespace demcal {
+namespace {
+
+// A disc hanging by one contact bond from a fixed disc: below the bond's tensile strength it
+// comes to rest at the static extension m g / k_n; above it the bond breaks and the disc falls.
+double hanging_disc_gap(double bond_strength_pa, long& broken, long& bonded) {
+  Simulation<2> sim;
+  Material m;
+  m.normal_stiffness = 1e6;
+  m.restitution = 0.3;
+  m.friction = 0.5;
+  m.bond_tensile_strength = bond_strength_pa;
+  m.bond_shear_strength = bond_strength_pa;
+  const int id = sim.materials.add(m);
+  ContactModelChoice choice;
+  choice.cohesion = CohesionModel::bond;
+  sim.law = ContactLaw(choice);
+  const double r = 0.05, mass = particle_mass<2>(r, m.density, 1.0);
+  sim.particles.add(Vec<2>(0, 0), r, mass, particle_inertia<2>(r, mass), id, Motion::fixed, Vec<2>::Zero(), 0.0, 1);
+  sim.particles.add(Vec<2>(0, -2 * r), r, mass, particle_inertia<2>(r, mass), id, Motion::free, Vec<2>::Zero(), 0.0, 2);
+  sim.gravity.g0 = Vec<2>(0, -9.81);
+  sim.options.dt = 2e-5;
+  sim.options.local_damping = 0.5;
+  sim.initialize();
+  bonded = sim.bond_contacts(0.0, 1.0);
+  sim.advance(0.5);
+  broken = sim.counters().bonds_broken;
+  const int a = sim.index_of(1), b = sim.index_of(2);
+  return (sim.particles.x[a] - sim.particles.x[b]).norm() - 2 * r;
+}
+
+TEST(Simulation, BondHoldsAHangingDiscAtTheStaticExtensionOrBreaks) {
+  const double r = 0.05, weight = particle_mass<2>(r, 2650, 1.0) * 9.81;  // 204 N
+  long broken = -1, bonded = -1;
+  // Bond width 2 r t = 0.1 m^2: 4 kPa holds 400 N, 1 kPa only 100 N.
+  const double gap = hanging_disc_gap(4e3, broken, bonded);
+  EXPECT_EQ(bonded, 1);
+  EXPECT_EQ(broken, 0);
+  EXPECT_NEAR(gap, weight / 1e6, 1e-3 * weight / 1e6);
+  const double fallen = hanging_disc_gap(1e3, broken, bonded);
+  EXPECT_EQ(broken, 1);
+  EXPECT_GT(fallen, 0.5);  // it fell freely for most of the 0.5 s
+}
+
+}  // namespace
+}  // namespace demcal
