@@ -19,5 +19,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
 void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_slope_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_shear_command(CLI::App& app, int& exit_code, const std::string& command_line);
 
 }  // namespace demcal::cli

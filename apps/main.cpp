@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   demcal::cli::add_tilt_command(app, exit_code, command_line);
   demcal::cli::add_calibrate_command(app, exit_code, command_line);
   demcal::cli::add_lem_command(app, exit_code, command_line);
+  demcal::cli::add_slope_command(app, exit_code, command_line);
+  demcal::cli::add_shear_command(app, exit_code, command_line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -94,4 +94,72 @@ void Hdf5File::close() {
   std::filesystem::rename(tmp_, path_);
 }
 
+namespace {
+// An open file for reading, closed on scope exit.
+struct ReadHandle {
+  explicit ReadHandle(const std::string& path) : path(path) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id < 0) throw std::runtime_error(fmt::format("{}: cannot open as HDF5", path));
+  }
+  ~ReadHandle() { H5Fclose(id); }
+  std::string path;
+  hid_t id;
+};
+
+template <class T>
+std::vector<T> read_any(const std::string& path, const std::string& name, hid_t type, H5T_class_t expected) {
+  ReadHandle f(path);
+  const hid_t set = H5Dopen2(f.id, name.c_str(), H5P_DEFAULT);
+  if (set < 0) throw std::runtime_error(fmt::format("{}: no dataset {}", path, name));
+  const hid_t ftype = H5Dget_type(set);
+  const bool ok_type = H5Tget_class(ftype) == expected;
+  H5Tclose(ftype);
+  const hid_t space = H5Dget_space(set);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  H5Sclose(space);
+  std::vector<T> out(n > 0 ? static_cast<size_t>(n) : 0);
+  const herr_t st = ok_type && n > 0 ? H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) : (ok_type ? 0 : -1);
+  H5Dclose(set);
+  if (st < 0) throw std::runtime_error(fmt::format("{}: dataset {} is not of the expected type", path, name));
+  return out;
+}
+}  // namespace
+
+std::vector<double> read_hdf5_doubles(const std::string& path, const std::string& dataset) {
+  return read_any<double>(path, dataset, H5T_NATIVE_DOUBLE, H5T_FLOAT);
+}
+
+std::vector<std::int64_t> read_hdf5_int64s(const std::string& path, const std::string& dataset) {
+  return read_any<std::int64_t>(path, dataset, H5T_NATIVE_INT64, H5T_INTEGER);
+}
+
+std::string read_hdf5_string_attribute(const std::string& path, const std::string& object, const std::string& key) {
+  ReadHandle f(path);
+  const hid_t attr = H5Aopen_by_name(f.id, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (attr < 0) throw std::runtime_error(fmt::format("{}: no attribute {} on {}", path, key, object));
+  const hid_t type = H5Aget_type(attr);
+  const size_t size = H5Tget_size(type);
+  std::string value(size, '\0');
+  const herr_t st = H5Tget_class(type) == H5T_STRING ? H5Aread(attr, type, value.data()) : -1;
+  H5Tclose(type);
+  H5Aclose(attr);
+  if (st < 0) throw std::runtime_error(fmt::format("{}: attribute {} on {} is not a string", path, key, object));
+  while (!value.empty() && value.back() == '\0') value.pop_back();
+  return value;
+}
+
+double read_hdf5_double_attribute(const std::string& path, const std::string& object, const std::string& key) {
+  ReadHandle f(path);
+  const hid_t attr = H5Aopen_by_name(f.id, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (attr < 0) throw std::runtime_error(fmt::format("{}: no attribute {} on {}", path, key, object));
+  double v = 0;
+  const hid_t type = H5Aget_type(attr);
+  const herr_t st = H5Tget_class(type) == H5T_FLOAT ? H5Aread(attr, H5T_NATIVE_DOUBLE, &v) : -1;
+  H5Tclose(type);
+  H5Aclose(attr);
+  if (st < 0) throw std::runtime_error(fmt::format("{}: attribute {} on {} is not a number", path, key, object));
+  return v;
+}
+
 }  // namespace demcal

@@ -29,4 +29,11 @@ class Hdf5File {
   long long file_ = -1;
 };
 
+// Reading back (e.g. a saved packing). Each throws std::runtime_error naming the file and the
+// object when it is missing or of another type.
+std::vector<double> read_hdf5_doubles(const std::string& path, const std::string& dataset);
+std::vector<std::int64_t> read_hdf5_int64s(const std::string& path, const std::string& dataset);
+std::string read_hdf5_string_attribute(const std::string& path, const std::string& object, const std::string& key);
+double read_hdf5_double_attribute(const std::string& path, const std::string& object, const std::string& key);
+
 }  // namespace demcal

@@ -101,4 +101,39 @@ bool line_figure(const std::string& png, const std::vector<LineSeries>& series, 
   return run_gnuplot(script.str(), png, files);
 }
 
+bool field_figure(const std::string& png, const std::vector<double>& x, const std::vector<double>& y,
+                  const std::vector<double>& r, const std::vector<double>& value, const std::string& cl,
+                  const std::vector<FieldOverlay>& lines, const std::vector<FieldLabel>& labels, const std::string& title) {
+  if (x.empty() || x.size() != y.size() || x.size() != r.size() || x.size() != value.size()) return false;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (double v : value)
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  if (!std::isfinite(lo)) return false;
+  if (!(hi > lo)) hi = lo + 1e-12;
+  std::vector<std::string> files;
+  std::ostringstream data;
+  for (size_t i = 0; i < x.size(); ++i) data << fmt::format("{:.4f} {:.4f} {:.4f} {:.6g}\n", x[i], y[i], r[i], value[i]);
+  files.push_back(png + ".discs.dat");
+  write_file_atomically(files.back(), data.str());
+  std::ostringstream script;
+  script << fmt::format("set terminal pngcairo size 1400,720 font 'sans,11' noenhanced\nset output '{}.tmp'\nset title '{}'\n"
+                        "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\nset cblabel '{}'\nset cbrange [{}:{}]\n"
+                        "set palette rgb 33,13,10\nset format cb '%g'\nset key outside bottom horizontal\nset style fill solid noborder\n",
+                        quote(png), quote(title), quote(cl), lo, hi);
+  for (const auto& l : labels)
+    script << fmt::format("set label '{}' at {},{} front point pt 7 ps 1.2 lc rgb 'black' offset 0.6,0.6\n", quote(l.text), l.x, l.y);
+  script << fmt::format("plot '{}' using 1:2:3:4 with circles lc palette notitle", quote(files.back()));
+  const char* colours[] = {"black", "magenta", "dark-green", "blue", "orange"};
+  for (size_t k = 0; k < lines.size(); ++k) {
+    if (lines[k].x.empty()) continue;
+    std::ostringstream d;
+    for (size_t j = 0; j < lines[k].x.size(); ++j) d << lines[k].x[j] << " " << lines[k].y[j] << "\n";
+    files.push_back(fmt::format("{}.{}.dat", png, k));
+    write_file_atomically(files.back(), d.str());
+    script << fmt::format(", '{}' with lines lw 2.5 lc rgb '{}' title '{}'", quote(files.back()), colours[k % 5], quote(lines[k].title));
+  }
+  script << "\n";
+  return run_gnuplot(script.str(), png, files);
+}
+
 }  // namespace demcal

@@ -28,4 +28,19 @@ struct LineSeries {
 bool line_figure(const std::string& png_path, const std::vector<LineSeries>& series, const std::string& x_label,
                  const std::string& y_label, bool log_y);
 
+// A scalar field on discs (x, y, radius in m, value), drawn as filled circles coloured by
+// value, equal axes, with polylines (e.g. a slip circle, a sliding surface) and labelled
+// points on top.
+struct FieldOverlay {
+  std::string title;
+  std::vector<double> x, y;
+};
+struct FieldLabel {
+  std::string text;
+  double x, y;
+};
+bool field_figure(const std::string& png_path, const std::vector<double>& x, const std::vector<double>& y,
+                  const std::vector<double>& radius, const std::vector<double>& value, const std::string& colour_label,
+                  const std::vector<FieldOverlay>& lines, const std::vector<FieldLabel>& labels, const std::string& title);
+
 }  // namespace demcal

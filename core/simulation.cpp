@@ -81,24 +81,7 @@ void Simulation<D>::initialize() {
   omp_set_dynamic(0);
   materials.finalize();
 
-  const int nm = materials.size();
-  pair_params_.assign(static_cast<size_t>(nm) * nm, PairParameters{});
-  for (int a = 0; a < nm; ++a)
-    for (int b = 0; b < nm; ++b) {
-      const MaterialPair& mp = materials.pair(a, b);
-      PairParameters& pp = pair_params_[a * nm + b];
-      pp.normal_stiffness = mp.normal_stiffness;
-      pp.tangential_stiffness = mp.tangential_stiffness;
-      pp.effective_youngs = mp.effective_youngs;
-      pp.effective_shear = mp.effective_shear;
-      pp.tangential_damping_fraction = mp.tangential_damping_fraction;
-      pp.rolling_friction = mp.rolling_friction;
-      pp.bond_tensile_strength = mp.bond_tensile_strength;
-      pp.bond_shear_strength = mp.bond_shear_strength;
-      if (law.choice().damping == DampingModel::restitution)
-        pp.damping_ratio = law.choice().normal == NormalModel::linear ? linear_damping_ratio_from_restitution(mp.restitution)
-                                                                       : hertz_damping_from_restitution(mp.restitution);
-    }
+  derive_pair_parameters();
 
   if (options.sort_spatially && clumps.empty()) {
     // Clump members keep their insertion order so a clump's members stay contiguous.
@@ -161,6 +144,61 @@ void Simulation<D>::initialize() {
 }
 
 template <int D>
+void Simulation<D>::derive_pair_parameters() {
+  const int nm = materials.size();
+  pair_params_.assign(static_cast<size_t>(nm) * nm, PairParameters{});
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b) {
+      const MaterialPair& mp = materials.pair(a, b);
+      PairParameters& pp = pair_params_[a * nm + b];
+      pp.normal_stiffness = mp.normal_stiffness;
+      pp.tangential_stiffness = mp.tangential_stiffness;
+      pp.effective_youngs = mp.effective_youngs;
+      pp.effective_shear = mp.effective_shear;
+      pp.tangential_damping_fraction = mp.tangential_damping_fraction;
+      pp.rolling_friction = mp.rolling_friction;
+      pp.bond_tensile_strength = mp.bond_tensile_strength;
+      pp.bond_shear_strength = mp.bond_shear_strength;
+      if (law.choice().damping == DampingModel::restitution)
+        pp.damping_ratio = law.choice().normal == NormalModel::linear ? linear_damping_ratio_from_restitution(mp.restitution)
+                                                                       : hertz_damping_from_restitution(mp.restitution);
+    }
+}
+
+template <int D>
+void Simulation<D>::update_materials() {
+  if (!initialized_) throw std::logic_error("Simulation::initialize() must be called before update_materials()");
+  for (int m = 0; m < materials.size(); ++m)
+    if (const auto err = materials[m].validate(); !err.empty())
+      throw std::runtime_error(fmt::format("material '{}': {}", materials[m].name, err));
+  materials.finalize();
+  derive_pair_parameters();
+}
+
+template <int D>
+void Simulation<D>::refresh_contacts() {
+  if (!initialized_) throw std::logic_error("Simulation::initialize() must be called before refresh_contacts()");
+  long clamped = 0;
+  for (int i = 0; i < particles.size(); ++i)
+    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k)
+      if (pair_touching_[k]) pair_state_[k].constants = new_contact(i, rows_.partner[k], clamped);
+  counters_.clamped_size_lookups += clamped;
+  const int nm = materials.size();
+  for (size_t w = 0; w < walls.size(); ++w) {
+    WallContacts& list = wall_contacts_[w];
+    for (size_t k = 0; k < list.particle.size(); ++k) {
+      if (!list.touching[k]) continue;
+      const int i = list.particle[k];
+      const int a = particles.material[i], b = walls[w].material();
+      const double carrier_inv_mass = walls[w].attached_clump() >= 0 ? clumps[walls[w].attached_clump()].inv_mass : 0.0;
+      list.state[k].constants = law.constants(pair_params_[a * nm + b], friction.wall(materials.pair(a, b).friction), particles.radius[i],
+                                              1.0 / (particles.inv_mass[i] + carrier_inv_mass));
+    }
+  }
+  compute_forces();
+}
+
+template <int D>
 ContactConstants Simulation<D>::new_contact(int i, int j, long& clamped) const {
   const Particles<D>& p = particles;
   const int a = p.material[i], b = p.material[j];
@@ -184,8 +222,12 @@ long Simulation<D>::bond_contacts(double gap_fraction, double thickness) {
       const int j = rows_.partner[k];
       const double r_small = std::min(p.radius[i], p.radius[j]);
       const double gap = (p.x[i] - p.x[j]).norm() - p.radius[i] - p.radius[j];
-      if (gap > gap_fraction * r_small) continue;
       ContactState& s = pair_state_[k];
+      if (gap > gap_fraction * r_small) {
+        s.history.bond_tensile = s.history.bond_shear = 0;
+        if (gap >= 0) pair_touching_[k] = 0;
+        continue;
+      }
       if (!pair_touching_[k]) {
         pair_touching_[k] = 1;
         s.history = ContactHistory<D>{};

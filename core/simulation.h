@@ -120,10 +120,18 @@ class Simulation {
 
   // Cohesion = bond: bonds every particle pair closer than gap_fraction x the smaller radius
   // (0: touching only), with the pair's bond strengths times the contact width 2 r_min t (2D,
-  // disc thickness t in m) or pi r_min^2 (3D). Returns the number of bonded contacts. Call
-  // after initialize(); particle-wall contacts are never bonded.
+  // disc thickness t in m) or pi r_min^2 (3D); every other pair loses its bond. Returns the
+  // number of bonded contacts. Call after initialize(); particle-wall contacts are never bonded.
   long bond_contacts(double gap_fraction = 0, double thickness = 1.0);
   long bonded_contact_count() const;
+
+  // Changes of material or friction rule in the middle of a run (a staged simulation): after
+  // editing `materials` (a material's properties, not their number) call update_materials();
+  // after that or after replacing `friction`, refresh_contacts() gives every existing contact
+  // the new constants (mu from the rule, damping), keeping its history. Bond strengths change
+  // only through bond_contacts().
+  void update_materials();
+  void refresh_contacts();
 
   double time() const { return time_; }
   const RunCounters& counters() const { return counters_; }
@@ -136,6 +144,10 @@ class Simulation {
   double elastic_energy() const;  // normal and tangential springs of the current contacts
   double gravitational_energy() const;  // -sum m g . x (g at the current time)
   long contact_count() const;
+  // Equilibrium measure: sum over free particles of |net force| (with Cundall's damping taken
+  // back out) / sum of their weights m |g|. 0 at rest; PFC's "mean unbalanced force ratio"
+  // normalises by the mean contact force instead.
+  double unbalanced_force_ratio() const;
   std::vector<ContactRecord<D>> contacts() const;
   // Index of the particle with user id `id`, -1 if none.
   int index_of(std::int64_t id) const;
@@ -159,6 +171,7 @@ class Simulation {
   };
   void place_attached_walls();
   double wall_travel(size_t w) const;
+  void derive_pair_parameters();
 
   void build_neighbors();
   void compute_forces();

@@ -115,11 +115,42 @@ int Simulation<D>::index_of(std::int64_t id) const {
   return it == index_of_id_.end() ? -1 : it->second;
 }
 
+template <int D>
+double Simulation<D>::unbalanced_force_ratio() const {
+  const double a = options.local_damping;
+  const double g = gravity.at(time_).norm();
+  // The stored force has the local damping applied (component k scaled by 1 - a s_f s_v);
+  // dividing that factor back out gives the force the contacts and gravity leave unbalanced.
+  auto undamped = [a](const Vec<D>& f, const Vec<D>& v) {
+    double s = 0;
+    for (int k = 0; k < D; ++k) {
+      const double sign = (f[k] > 0 ? 1.0 : f[k] < 0 ? -1.0 : 0.0) * (v[k] > 0 ? 1.0 : v[k] < 0 ? -1.0 : 0.0);
+      const double fk = f[k] / (1 - a * sign);
+      s += fk * fk;
+    }
+    return std::sqrt(s);
+  };
+  double unbalanced = 0, weight = 0;
+  const Particles<D>& p = particles;
+  for (int i = 0; i < p.size(); ++i) {
+    if (p.body[i] >= 0 || p.motion[i] != Motion::free) continue;
+    unbalanced += undamped(p.f[i], p.v[i]);
+    weight += p.mass[i] * g;
+  }
+  for (const auto& c : clumps) {
+    if (c.motion != Motion::free) continue;
+    unbalanced += undamped(c.force, c.v);
+    weight += c.mass * g;
+  }
+  return weight > 0 ? unbalanced / weight : 0.0;
+}
+
 #define DEMCAL_DIAGNOSTICS(D)                                                     \
   template double Simulation<D>::kinetic_energy() const;                          \
   template double Simulation<D>::elastic_energy() const;                          \
   template double Simulation<D>::gravitational_energy() const;                    \
   template long Simulation<D>::contact_count() const;                             \
+  template double Simulation<D>::unbalanced_force_ratio() const;                  \
   template std::vector<ContactRecord<D>> Simulation<D>::contacts() const;        \
   template int Simulation<D>::index_of(std::int64_t) const;
 DEMCAL_DIAGNOSTICS(2)

@@ -1,0 +1,122 @@
+// demcal slope: Cheng's two-inclination slope in 2D DEM with the paper's friction models, the
+// limit-equilibrium references and the DEM strength reduction (docs/slope.md).
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "apps/progress.h"
+#include "core/provenance.h"
+#include "core/simulation.h"
+#include "slope/slope_report.h"
+
+namespace demcal::cli {
+
+namespace {
+
+struct SlopeCli {
+  slope::StudyOptions o;
+  std::string model = "all", strength = "both", reading = "radius", lookup = "nearest";
+  std::string out = "out/slope";
+  std::string table4 = "data/slope/table4_slope_displacements.csv";
+  double bond_kpa = 60;
+  bool no_reduction = false, quiet = false;
+};
+
+nlohmann::json settings_json(const SlopeCli& c) {
+  const auto& o = c.o;
+  const auto& p = o.packing;
+  const auto& m = o.model;
+  return {{"outline", o.outline}, {"measuring_points", o.measuring_points}, {"packing_file", o.packing_file},
+          {"models", c.model}, {"strengths", c.strength},
+          {"size_reading", c.reading}, {"size_lo_m", p.size_lo}, {"size_hi_m", p.size_hi}, {"target_count", p.target_count},
+          {"density_kg_m3", p.density}, {"youngs_modulus_Pa", p.youngs_modulus}, {"poisson_ratio", p.poisson_ratio},
+          {"settle_friction", p.settle_friction}, {"seed", p.seed}, {"threads", m.threads},
+          {"mu_original", m.mu_original}, {"paper_table", m.paper_table}, {"calibrated_table", m.calibrated_table},
+          {"size_lookup", c.lookup}, {"size_mapping", "model diameter range -> table classes 30-60 mm, linear"},
+          {"bond_strength_kPa", c.bond_kpa}, {"bond_gap_fraction", m.bond_gap_fraction}, {"rolling_friction", m.rolling_friction},
+          {"wall_friction", m.wall_friction}, {"bonded_duration_s", m.duration}, {"frictional_duration_s", o.frictional_duration},
+          {"output_every_s", m.output_every}, {"dt_fraction", m.dt_fraction}, {"local_damping", m.local_damping},
+          {"restitution", m.restitution}, {"point_radius_m", m.point_radius},
+          {"strength_reduction", !c.no_reduction}, {"reduction_duration_s", o.reduction.duration},
+          {"reduction_movement_m", o.reduction.movement}, {"reduction_moving_fraction", o.reduction.moving_fraction},
+          {"surface_column_width_m", o.surface.column_width}, {"surface_fraction", o.surface.fraction},
+          {"published_soil", {{"cohesion_kPa", o.published_soil.cohesion / 1e3}, {"friction_deg", o.published_soil.friction_deg},
+                              {"unit_weight_kN_m3", o.published_soil.unit_weight / 1e3}}}};
+}
+
+}  // namespace
+
+void add_slope_command(CLI::App& app, int& exit_code, const std::string& command_line) {
+  auto c = std::make_shared<SlopeCli>();
+  auto& o = c->o;
+  CLI::App* cmd = app.add_subcommand("slope", "Cheng's slope in 2D DEM: original / paper / calibrated friction, measuring points, sliding surface, LEM and strength reduction");
+  cmd->add_option("--model", c->model, "original, paper, calibrated or all")->check(CLI::IsMember({"original", "paper", "calibrated", "all"}))->capture_default_str();
+  cmd->add_option("--strength", c->strength, "bonded (bonds + rolling resistance), frictional (the paper's material) or both")
+      ->check(CLI::IsMember({"bonded", "frictional", "both"}))->capture_default_str();
+  cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
+  cmd->add_option("--packing", o.packing_file, "Start from this saved packing (packing.h5) instead of generating one");
+  cmd->add_option("--outline", o.outline, "Slope outline CSV (x_m,y_m)")->capture_default_str();
+  cmd->add_option("--measuring-points", o.measuring_points, "Measuring points CSV (point,x_m,y_m)")->capture_default_str();
+  cmd->add_option("--table4", c->table4, "The paper's Table 4 (CSV)")->capture_default_str();
+  cmd->add_option("--size-reading", c->reading, "The paper's 'particle size 0.1-0.3' as a radius or a diameter range")
+      ->check(CLI::IsMember({"radius", "diameter"}))->capture_default_str();
+  cmd->add_option("--size-lo", o.packing.size_lo, "Lower end of the size range, m")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--size-hi", o.packing.size_hi, "Upper end of the size range, m")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--count", o.packing.target_count, "Count-driven: scale the size range so about this many discs fill the outline (0: size-driven)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--seed", o.packing.seed, "Packing seed")->capture_default_str();
+  cmd->add_option("--threads", o.model.threads, "Threads")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--duration", o.model.duration, "Bonded runs: simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--frictional-duration", o.frictional_duration, "Frictional runs (they ravel): simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--dt-fraction", o.model.dt_fraction, "Time step / sqrt(m_min / k_n)")->check(CLI::Range(1e-4, 0.5))->capture_default_str();
+  cmd->add_option("--bond-strength-kpa", c->bond_kpa, "Bond tensile = shear strength s_b, kPa (default from `demcal shear --target-cohesion-kpa 10`)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--rolling-friction", o.model.rolling_friction, "Rolling resistance mu_r of the bonded material")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--lookup", c->lookup, "Size-pair lookup: nearest or bilinear")->check(CLI::IsMember({"nearest", "bilinear"}))->capture_default_str();
+  cmd->add_option("--paper-table", o.model.paper_table, "The measured size-pair table (Table 2)")->capture_default_str();
+  cmd->add_option("--calibrated-table", o.model.calibrated_table, "The micro-friction table from `demcal calibrate`")->capture_default_str();
+  cmd->add_flag("--no-strength-reduction", c->no_reduction, "Skip the DEM strength reduction search");
+  cmd->add_option("--reduction-duration", o.reduction.duration, "Strength reduction: simulated time per trial, s")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_flag("--quiet", c->quiet, "No progress line");
+  cmd->footer("Units: SI; displacements in mm in the CSV files. Assumptions (sizes, stiffness rule, bonds, measuring points): docs/slope.md.");
+  cmd->callback([c, &exit_code, command_line]() {
+    auto& o = c->o;
+    try {
+      o.packing.reading = slope::parse_size_reading(c->reading);
+      o.packing.threads = o.model.threads;
+      o.model.lookup = c->lookup == "bilinear" ? SizeLookup::bilinear : SizeLookup::nearest;
+      o.model.bond_strength = c->bond_kpa * 1e3;
+      o.reduction.enabled = !c->no_reduction;
+      if (c->model != "all") o.models = {slope::parse_friction_model(c->model)};
+      if (c->strength == "bonded") o.strengths = {slope::Strength::bonded};
+      if (c->strength == "frictional") o.strengths = {slope::Strength::frictional};
+      if (c->strength == "frictional") o.reduction.enabled = false;
+      if (o.reduction.enabled && c->model != "all") o.reduction.model = o.models.front();
+      // Refuse missing inputs before any simulation.
+      for (const auto& f : {o.outline, o.measuring_points, c->table4})
+        if (!std::filesystem::exists(f)) throw std::runtime_error(fmt::format("{}: no such file", f));
+      for (auto m : o.models) {
+        slope::ModelOptions mo = o.model;
+        mo.model = m;
+        if (m != slope::FrictionModel::original) (void)slope::load_model_table(mo);
+      }
+      Progress progress("slope", c->quiet);
+      const auto res = slope::run_slope_study(o, [&](const std::string&, double f) { progress.update(std::min(1.0, f)); });
+      progress.done();
+      const auto summary = slope::write_slope_outputs(c->out, o, res, c->table4, provenance(command_line), settings_json(*c));
+      fmt::print("slope: {} discs ({} reading, radii {:.3f}-{:.3f} m); {} runs; strength reduction F = {}; {:.1f} s in all -> {}\n",
+                 res.packing.size(), to_string(res.packing.options.reading), res.packing.radius_lo, res.packing.radius_hi,
+                 res.runs.size(), res.reduction.found ? fmt::format("{:.3f}", res.reduction.factor) : std::string("not bracketed"),
+                 summary["timing"]["total_s"].get<double>(), c->out);
+      exit_code = kOk;
+    } catch (const SimulationUnstable& e) {
+      fmt::print(stderr, "demcal slope: {}\n", e.what());
+      exit_code = kUnstable;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "demcal slope: {}\n", e.what());
+      exit_code = kBadInput;
+    }
+  });
+}
+
+}  // namespace demcal::cli

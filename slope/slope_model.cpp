@@ -1,0 +1,224 @@
+#include "slope/slope_model.h"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+
+#include "core/simulation.h"
+#include "core/text_input.h"
+
+namespace demcal::slope {
+
+FrictionModel parse_friction_model(const std::string& name) {
+  if (name == "original") return FrictionModel::original;
+  if (name == "paper") return FrictionModel::paper;
+  if (name == "calibrated") return FrictionModel::calibrated;
+  throw std::invalid_argument(fmt::format("unknown friction model '{}' (expected original, paper or calibrated)", name));
+}
+
+const char* to_string(FrictionModel m) {
+  switch (m) {
+    case FrictionModel::original: return "original";
+    case FrictionModel::paper: return "paper";
+    case FrictionModel::calibrated: return "calibrated";
+  }
+  return "?";
+}
+
+Strength parse_strength(const std::string& name) {
+  if (name == "frictional") return Strength::frictional;
+  if (name == "bonded") return Strength::bonded;
+  throw std::invalid_argument(fmt::format("unknown strength '{}' (expected frictional or bonded)", name));
+}
+
+const char* to_string(Strength s) { return s == Strength::frictional ? "frictional" : "bonded"; }
+
+std::vector<MeasuringPoint> read_measuring_points(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the measuring-point file", path));
+  std::vector<MeasuringPoint> pts;
+  bool header = true;
+  for (const auto& row : read_csv_rows(in)) {
+    if (header) {
+      if (row.fields.size() < 3 || row.fields[0] != "point" || row.fields[1] != "x_m" || row.fields[2] != "y_m")
+        throw std::runtime_error(fmt::format("{}:{}: expected the header point,x_m,y_m[,note]", path, row.line));
+      header = false;
+      continue;
+    }
+    if (row.fields.size() < 3) throw std::runtime_error(fmt::format("{}:{}: expected point,x_m,y_m", path, row.line));
+    MeasuringPoint p;
+    double number = 0;
+    if (!parse_double(row.fields[0], number) || number != std::floor(number))
+      throw std::runtime_error(fmt::format("{}:{}: point: expected a whole number, got '{}'", path, row.line, row.fields[0]));
+    if (!parse_double(row.fields[1], p.x) || !parse_double(row.fields[2], p.y))
+      throw std::runtime_error(fmt::format("{}:{}: x_m, y_m: expected numbers in metres", path, row.line));
+    p.number = static_cast<int>(number);
+    if (row.fields.size() > 3) p.note = row.fields[3];
+    pts.push_back(p);
+  }
+  if (pts.empty()) throw std::runtime_error(fmt::format("{}: no measuring points", path));
+  return pts;
+}
+
+std::string ModelOptions::validate() const {
+  if (!(mu_original >= 0)) return "mu_original must be >= 0";
+  if (strength == Strength::bonded && !(bond_strength > 0)) return "bonded strength needs bond_strength > 0 Pa";
+  if (!(rolling_friction >= 0)) return "rolling_friction must be >= 0";
+  if (!(strength_reduction > 0)) return "strength_reduction must be > 0";
+  if (!(duration > 0) || !(output_every > 0)) return "duration and output_every must be > 0 s";
+  if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return fmt::format("dt_fraction must lie in (0, 0.5], got {}", dt_fraction);
+  if (!(local_damping >= 0 && local_damping < 1)) return "local_damping must lie in [0, 1)";
+  if (!(point_radius > 0)) return "point_radius must be > 0 m";
+  if (threads < 1) return "threads must be >= 1";
+  return {};
+}
+
+SizePairTable load_model_table(const ModelOptions& o) {
+  const std::string& path = o.model == FrictionModel::paper ? o.paper_table : o.calibrated_table;
+  if (!std::ifstream(path))
+    throw std::runtime_error(fmt::format("{}: cannot open the {} friction table{}", path, to_string(o.model),
+                                         o.model == FrictionModel::calibrated ? " (made by `demcal calibrate`)" : ""));
+  // A fitted table can be slightly asymmetric; a contact has no order, so use the mean.
+  const SizePairTable raw = SizePairTable::from_csv(path, {}, 0.05);
+  const int n = raw.classes();
+  std::vector<double> mu(static_cast<size_t>(n) * n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) mu[a * n + b] = 0.5 * (raw.at(a, b) + raw.at(b, a)) / o.strength_reduction;
+  return SizePairTable::from_values(raw.labels(), raw.diameters(), mu);
+}
+
+ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& points, const ModelOptions& o,
+                         const std::function<void(double)>& progress) {
+  if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("slope model: " + err);
+  const PackingOptions& po = pk.options;
+  const double f = o.strength_reduction;
+  Simulation<2> sim;
+  Material m = packing_material(po);
+  m.restitution = o.restitution;
+  m.friction = o.mu_original / f;
+  if (o.strength == Strength::bonded) {
+    m.rolling_friction = o.rolling_friction / f;
+    m.bond_tensile_strength = m.bond_shear_strength = o.bond_strength / f;
+  }
+  const int mat = sim.materials.add(m);
+  Material wall = m;
+  wall.name = "boundary";
+  wall.friction = o.wall_friction / f;
+  wall.bond_tensile_strength = wall.bond_shear_strength = 0;
+  const int wall_mat = sim.materials.add(wall);
+
+  ContactModelChoice choice;
+  if (o.strength == Strength::bonded) {
+    choice.cohesion = CohesionModel::bond;
+    if (o.rolling_friction > 0) choice.rolling = RollingModel::epsd;
+  }
+  sim.law = ContactLaw(choice);
+  if (o.model == FrictionModel::original) {
+    sim.friction = FrictionRule::constant(o.mu_original / f);
+  } else {
+    sim.friction = FrictionRule::size_pair(load_model_table(o), o.lookup, 2 * pk.radius_lo, 2 * pk.radius_hi);
+  }
+  // The walls take the material-pair mu (a wall has no size) except under the constant rule,
+  // whose mu is the original one anyway.
+  for (int i = 0; i < pk.size(); ++i) {
+    const double mass = particle_mass<2>(pk.radius[i], pk.density, pk.thickness);
+    sim.particles.add(Vec<2>(pk.x[i], pk.y[i]), pk.radius[i], mass, particle_inertia<2>(pk.radius[i], mass), mat,
+                      Motion::free, Vec<2>::Zero(), 0.0, i);
+  }
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300;
+  for (int i = 0; i < pk.size(); ++i) {
+    x_lo = std::min(x_lo, pk.x[i] - pk.radius[i]);
+    x_hi = std::max(x_hi, pk.x[i] + pk.radius[i]);
+    y_lo = std::min(y_lo, pk.y[i] - pk.radius[i]);
+  }
+  // The box walls of the generation: the packing touches them where it was settled.
+  const double left = std::min(x_lo, 0.0), right = std::max(x_hi, 0.0), bottom = std::min(y_lo, 0.0);
+  sim.walls.push_back(Wall<2>::plane({left, bottom}, {0, 1}, wall_mat));
+  sim.walls.back().name = "bottom";
+  sim.walls.push_back(Wall<2>::plane({left, bottom}, {1, 0}, wall_mat));
+  sim.walls.back().name = "left";
+  sim.walls.push_back(Wall<2>::plane({right, bottom}, {-1, 0}, wall_mat));
+  sim.walls.back().name = "right";
+  sim.gravity.g0 = Vec<2>(0, -po.gravity);
+  sim.options.local_damping = o.local_damping;
+  sim.options.threads = o.threads;
+  const double m_min = particle_mass<2>(pk.radius_lo, pk.density, pk.thickness);
+  sim.options.dt = o.dt_fraction * std::sqrt(m_min / m.normal_stiffness);
+  sim.initialize();
+
+  ModelRun run;
+  run.options = o;
+  run.dt = sim.options.dt;
+  run.friction_rule = sim.friction.describe();
+  run.warnings = sim.warnings();
+  if (o.strength == Strength::bonded) run.bonds_at_start = sim.bond_contacts(o.bond_gap_fraction, pk.thickness);
+  {
+    double sum = 0;
+    long n = 0;
+    for (const auto& c : sim.contacts())
+      if (c.j >= 0) sum += c.friction, ++n;
+    run.mean_friction = n ? sum / n : 0;
+  }
+
+  // Discs of each measuring point, chosen at the start.
+  const int np = static_cast<int>(points.size());
+  std::vector<std::vector<int>> members(np);
+  for (int k = 0; k < np; ++k) {
+    for (int i = 0; i < pk.size(); ++i)
+      if (std::hypot(pk.x[i] - points[k].x, pk.y[i] - points[k].y) <= o.point_radius) members[k].push_back(i);
+    if (members[k].empty())
+      throw std::runtime_error(fmt::format("measuring point {} at ({}, {}) m has no disc within {} m", points[k].number,
+                                           points[k].x, points[k].y, o.point_radius));
+    run.point_discs.push_back(static_cast<int>(members[k].size()));
+  }
+  run.ux.assign(np, {});
+  run.uy.assign(np, {});
+  auto sample = [&]() {
+    run.time.push_back(sim.time());
+    for (int k = 0; k < np; ++k) {
+      double sx = 0, sy = 0;
+      for (int id : members[k]) {
+        const int i = sim.index_of(id);
+        sx += sim.particles.x[i].x() - pk.x[id];
+        sy += sim.particles.x[i].y() - pk.y[id];
+      }
+      run.ux[k].push_back(sx / members[k].size());
+      run.uy[k].push_back(sy / members[k].size());
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  sample();
+  const long steps_per_sample = std::max(1L, std::lround(o.output_every / sim.options.dt));
+  const long total = std::lround(o.duration / sim.options.dt);
+  const long half = total / 2;
+  for (long done = 0; done < total;) {
+    const long n = std::min(steps_per_sample, (done < half ? half : total) - done);
+    sim.advance_steps(n);
+    done += n;
+    if (done == half)
+      for (int id = 0; id < pk.size(); ++id) {
+        const int i = sim.index_of(id);
+        run.xm.push_back(sim.particles.x[i].x());
+        run.ym.push_back(sim.particles.x[i].y());
+      }
+    sample();
+    if (progress) progress(double(done) / total);
+  }
+  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.steps = sim.counters().steps;
+  run.bonds_broken = sim.counters().bonds_broken;
+  run.clamped_lookups = sim.counters().clamped_size_lookups;
+  run.kinetic_energy_end = sim.kinetic_energy();
+  for (int id = 0; id < pk.size(); ++id) {
+    const int i = sim.index_of(id);
+    run.x0.push_back(pk.x[id]);
+    run.y0.push_back(pk.y[id]);
+    run.x1.push_back(sim.particles.x[i].x());
+    run.y1.push_back(sim.particles.x[i].y());
+    run.max_speed_end = std::max(run.max_speed_end, sim.particles.v[i].norm());
+  }
+  return run;
+}
+
+}  // namespace demcal::slope

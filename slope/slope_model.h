@@ -1,0 +1,95 @@
+// One DEM run of Cheng's slope from a saved packing: which friction rule the contacts use
+// (the paper's three models), what strength the material has, and the measuring points.
+//
+//   original    mu = 0.58 at every contact (Table 3)
+//   paper       the measured Table 2 by the size-pair rule: the packing's diameter range is
+//               mapped linearly onto the table's classes (30-60 mm); nearest class or bilinear
+//   calibrated  the same with the micro-friction table fitted by `demcal calibrate`
+//               (made symmetric by averaging (a,b) and (b,a))
+//
+// Strength: `frictional` is the paper's material (friction only: this slope's 45 deg face
+// cannot stand on friction alone, it ravels); `bonded` adds contact bonds made at the start
+// between touching discs (tensile = shear strength s_b, per contact width 2 r_min t) and
+// rolling resistance; s_b is set from a target cohesion through the direct-shear ratio
+// (direct_shear.h). Walls: fixed planes left, right and bottom, friction mu_wall.
+//
+// The run: gravity on from the packing's rest state (velocities zero), Cundall local damping,
+// dt = dt_fraction sqrt(m_min / k_n) with k_n from E, nu (lattice_springs_2d).
+// Measuring point displacement = mean displacement of the discs whose centres lie within
+// `point_radius` of the point at the start (stated in docs/slope.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/friction_rule.h"
+#include "slope/packing.h"
+
+namespace demcal::slope {
+
+enum class FrictionModel { original, paper, calibrated };
+FrictionModel parse_friction_model(const std::string& name);  // throws std::invalid_argument
+const char* to_string(FrictionModel m);
+
+enum class Strength { frictional, bonded };
+Strength parse_strength(const std::string& name);
+const char* to_string(Strength s);
+
+struct MeasuringPoint {
+  int number = 0;
+  double x = 0, y = 0;  // m
+  std::string note;
+};
+// CSV point,x_m,y_m[,note]; errors name file and line.
+std::vector<MeasuringPoint> read_measuring_points(const std::string& path);
+
+struct ModelOptions {
+  FrictionModel model = FrictionModel::original;
+  double mu_original = 0.58;
+  std::string paper_table = "data/table2_sliding_friction.csv";
+  std::string calibrated_table = "reports/calibration/micro_friction.csv";
+  SizeLookup lookup = SizeLookup::nearest;
+  Strength strength = Strength::bonded;
+  double bond_strength = 0;       // Pa, tensile = shear (bonded)
+  double bond_gap_fraction = 0.1; // pairs closer than this x r_min are bonded at the start
+  double rolling_friction = 0.1;  // mu_r (bonded)
+  double strength_reduction = 1;  // F: every mu, mu_r and s_b divided by F
+  double wall_friction = 0.58;
+  double duration = 5.0;          // s
+  double output_every = 0.05;     // s between measuring-point samples
+  double dt_fraction = 0.2;
+  double local_damping = 0.7;
+  double restitution = 0.5;
+  double point_radius = 0.5;      // m
+  int threads = 1;
+  std::string validate() const;
+};
+
+struct ModelRun {
+  ModelOptions options;
+  std::vector<double> time;                 // s
+  // Per measuring point: displacement samples, m (aligned with time).
+  std::vector<std::vector<double>> ux, uy;
+  std::vector<int> point_discs;             // discs averaged per point
+  // Per disc (packing order): positions at the start, half way and at the end, m.
+  std::vector<double> x0, y0, xm, ym, x1, y1;
+  double dt = 0;
+  long steps = 0;
+  double wall_seconds = 0;
+  long bonds_at_start = 0, bonds_broken = 0;
+  long clamped_lookups = 0;
+  double mean_friction = 0;                 // mean mu over the contacts formed at the start
+  double max_speed_end = 0;                 // m/s, fastest disc at the end
+  double kinetic_energy_end = 0;            // J
+  std::string friction_rule;                // describe()
+  std::vector<std::string> warnings;
+};
+
+// `progress` (may be empty) gets the fraction of the duration done.
+ModelRun run_slope_model(const Packing& packing, const std::vector<MeasuringPoint>& points, const ModelOptions& options,
+                         const std::function<void(double)>& progress = {});
+
+// The size-pair table a model uses, divided by F (strength reduction); throws naming the file.
+SizePairTable load_model_table(const ModelOptions& options);
+
+}  // namespace demcal::slope
