@@ -15,10 +15,11 @@ namespace {
 
 struct SlopeCli {
   slope::StudyOptions o;
-  std::string model = "all", strength = "both", reading = "radius", lookup = "nearest";
+  std::string model = "all", strength = "both", reading = "radius", lookup = "nearest", reference = "equilibrium";
   std::string out = "out/slope";
   std::string table4 = "data/slope/table4_slope_displacements.csv";
   double bond_kpa = 60;
+  double dem_cohesion_kpa = 23.0;
   bool no_reduction = false, quiet = false;
 };
 
@@ -35,11 +36,13 @@ nlohmann::json settings_json(const SlopeCli& c) {
           {"size_lookup", c.lookup}, {"size_mapping", "model diameter range -> table classes 30-60 mm, linear"},
           {"bond_strength_kPa", c.bond_kpa}, {"bond_gap_fraction", m.bond_gap_fraction}, {"rolling_friction", m.rolling_friction},
           {"wall_friction", m.wall_friction}, {"bonded_duration_s", m.duration}, {"frictional_duration_s", o.frictional_duration},
+          {"reference", c.reference}, {"equilibrium_ratio", m.equilibrium_ratio}, {"equilibrium_max_time_s", m.equilibrium_max_time},
           {"output_every_s", m.output_every}, {"dt_fraction", m.dt_fraction}, {"local_damping", m.local_damping},
           {"restitution", m.restitution}, {"point_radius_m", m.point_radius},
           {"strength_reduction", !c.no_reduction}, {"reduction_duration_s", o.reduction.duration},
           {"reduction_movement_m", o.reduction.movement}, {"reduction_moving_fraction", o.reduction.moving_fraction},
           {"surface_column_width_m", o.surface.column_width}, {"surface_fraction", o.surface.fraction},
+          {"dem_macro_strength", {{"cohesion_kPa", c.dem_cohesion_kpa}, {"friction_deg", o.dem_friction_deg}}},
           {"published_soil", {{"cohesion_kPa", o.published_soil.cohesion / 1e3}, {"friction_deg", o.published_soil.friction_deg},
                               {"unit_weight_kN_m3", o.published_soil.unit_weight / 1e3}}}};
 }
@@ -58,6 +61,9 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--outline", o.outline, "Slope outline CSV (x_m,y_m)")->capture_default_str();
   cmd->add_option("--measuring-points", o.measuring_points, "Measuring points CSV (point,x_m,y_m)")->capture_default_str();
   cmd->add_option("--table4", c->table4, "The paper's Table 4 (CSV)")->capture_default_str();
+  cmd->add_option("--reference", c->reference,
+                  "Where displacement is zero: equilibrium (the trimmed slope first at rest as an elastic body) or trimmed (as cut, the paper's sequence)")
+      ->check(CLI::IsMember({"equilibrium", "trimmed"}))->capture_default_str();
   cmd->add_option("--size-reading", c->reading, "The paper's 'particle size 0.1-0.3' as a radius or a diameter range")
       ->check(CLI::IsMember({"radius", "diameter"}))->capture_default_str();
   cmd->add_option("--size-lo", o.packing.size_lo, "Lower end of the size range, m")->check(CLI::PositiveNumber)->capture_default_str();
@@ -75,6 +81,9 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--lookup", c->lookup, "Size-pair lookup: nearest or bilinear")->check(CLI::IsMember({"nearest", "bilinear"}))->capture_default_str();
   cmd->add_option("--paper-table", o.model.paper_table, "The measured size-pair table (Table 2)")->capture_default_str();
   cmd->add_option("--calibrated-table", o.model.calibrated_table, "The micro-friction table from `demcal calibrate`")->capture_default_str();
+  cmd->add_option("--dem-cohesion-kpa", c->dem_cohesion_kpa, "LEM reference for the bonded DEM material: its cohesion from `demcal shear`, kPa (0: skip)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--dem-friction-deg", o.dem_friction_deg, "... and its friction angle from `demcal shear`, deg")->check(CLI::Range(0.0, 89.0))->capture_default_str();
   cmd->add_flag("--no-strength-reduction", c->no_reduction, "Skip the DEM strength reduction search");
   cmd->add_option("--reduction-duration", o.reduction.duration, "Strength reduction: simulated time per trial, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--quiet", c->quiet, "No progress line");
@@ -84,8 +93,10 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
     try {
       o.packing.reading = slope::parse_size_reading(c->reading);
       o.packing.threads = o.model.threads;
+      o.model.reference = slope::parse_reference(c->reference);
       o.model.lookup = c->lookup == "bilinear" ? SizeLookup::bilinear : SizeLookup::nearest;
       o.model.bond_strength = c->bond_kpa * 1e3;
+      o.dem_cohesion = c->dem_cohesion_kpa * 1e3;
       o.reduction.enabled = !c->no_reduction;
       if (c->model != "all") o.models = {slope::parse_friction_model(c->model)};
       if (c->strength == "bonded") o.strengths = {slope::Strength::bonded};

@@ -50,6 +50,10 @@ int MaterialTable::add(const Material& m) {
   return static_cast<int>(materials_.size()) - 1;
 }
 
+void MaterialTable::replace(int id, const Material& m) {
+  materials_.at(static_cast<size_t>(id)) = m;
+}
+
 int MaterialTable::find(const std::string& name) const {
   for (int i = 0; i < size(); ++i)
     if (materials_[i].name == name) return i;

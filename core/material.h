@@ -52,6 +52,9 @@ MaterialPair mix(const Material& a, const Material& b);
 class MaterialTable {
  public:
   int add(const Material& m);  // returns the id
+  // Replaces material `id` (throws std::out_of_range); call finalize() (or
+  // Simulation::update_materials()) before the pair table is read again.
+  void replace(int id, const Material& m);
   int find(const std::string& name) const;  // -1 when absent
   const Material& operator[](int id) const { return materials_[id]; }
   int size() const { return static_cast<int>(materials_.size()); }

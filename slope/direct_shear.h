@@ -33,7 +33,7 @@ struct ShearOptions {
   double bond_strength = 0;             // Pa (0: frictional only)
   double bond_gap_fraction = 0.1;       // pairs closer than this x r_min are bonded
   double friction = 0.58;
-  double rolling_friction = 0.1;
+  double rolling_friction = 0.5;        // as the slope's bonded material
   double dt_fraction = 0.2;
   double local_damping = 0.7;
   int threads = 1;

@@ -34,6 +34,14 @@ Strength parse_strength(const std::string& name) {
 
 const char* to_string(Strength s) { return s == Strength::frictional ? "frictional" : "bonded"; }
 
+Reference parse_reference(const std::string& name) {
+  if (name == "trimmed") return Reference::trimmed;
+  if (name == "equilibrium") return Reference::equilibrium;
+  throw std::invalid_argument(fmt::format("unknown reference '{}' (expected trimmed or equilibrium)", name));
+}
+
+const char* to_string(Reference r) { return r == Reference::trimmed ? "trimmed" : "equilibrium"; }
+
 std::vector<MeasuringPoint> read_measuring_points(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open the measuring-point file", path));
@@ -70,6 +78,7 @@ std::string ModelOptions::validate() const {
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return fmt::format("dt_fraction must lie in (0, 0.5], got {}", dt_fraction);
   if (!(local_damping >= 0 && local_damping < 1)) return "local_damping must lie in [0, 1)";
   if (!(point_radius > 0)) return "point_radius must be > 0 m";
+  if (!(equilibrium_ratio > 0) || !(equilibrium_max_time > 0)) return "equilibrium_ratio and equilibrium_max_time must be > 0";
   if (threads < 1) return "threads must be >= 1";
   return {};
 }
@@ -101,6 +110,11 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
     m.rolling_friction = o.rolling_friction / f;
     m.bond_tensile_strength = m.bond_shear_strength = o.bond_strength / f;
   }
+  const bool elastic_stage = o.reference == Reference::equilibrium;
+  const Material model_material = m;
+  // Unbreakable: 1e12 Pa over a contact width carries any load this slope can put on it.
+  constexpr double kUnbreakable = 1e12;
+  if (elastic_stage) m.bond_tensile_strength = m.bond_shear_strength = kUnbreakable;
   const int mat = sim.materials.add(m);
   Material wall = m;
   wall.name = "boundary";
@@ -109,10 +123,8 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
   const int wall_mat = sim.materials.add(wall);
 
   ContactModelChoice choice;
-  if (o.strength == Strength::bonded) {
-    choice.cohesion = CohesionModel::bond;
-    if (o.rolling_friction > 0) choice.rolling = RollingModel::epsd;
-  }
+  if (o.strength == Strength::bonded || elastic_stage) choice.cohesion = CohesionModel::bond;
+  if (o.strength == Strength::bonded && o.rolling_friction > 0) choice.rolling = RollingModel::epsd;
   sim.law = ContactLaw(choice);
   if (o.model == FrictionModel::original) {
     sim.friction = FrictionRule::constant(o.mu_original / f);
@@ -152,7 +164,41 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
   run.dt = sim.options.dt;
   run.friction_rule = sim.friction.describe();
   run.warnings = sim.warnings();
-  if (o.strength == Strength::bonded) run.bonds_at_start = sim.bond_contacts(o.bond_gap_fraction, pk.thickness);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (elastic_stage) {
+    sim.bond_contacts(o.bond_gap_fraction, pk.thickness);
+    const double chunk = 0.1;  // s between equilibrium checks
+    while (sim.time() < o.equilibrium_max_time - 1e-12) {
+      sim.advance(chunk);
+      run.equilibrium_ratio_reached = sim.unbalanced_force_ratio();
+      if (run.equilibrium_ratio_reached < o.equilibrium_ratio) {
+        run.equilibrium_reached = true;
+        break;
+      }
+    }
+    run.equilibrium_time = sim.time();
+    if (!run.equilibrium_reached)
+      run.warnings.push_back(fmt::format("the elastic stage stopped at {:.1f} s with unbalanced force ratio {:.2e} (> {:.0e})",
+                                         run.equilibrium_time, run.equilibrium_ratio_reached, o.equilibrium_ratio));
+    // Switch to the model's strength: the velocities are those of the rest state (near zero).
+    sim.materials.replace(mat, model_material);
+    sim.update_materials();
+    sim.refresh_contacts();
+  }
+  const double t_start = sim.time();
+  // Reference positions, packing order.
+  std::vector<double> rx(pk.size()), ry(pk.size());
+  for (int id = 0; id < pk.size(); ++id) {
+    const int i = sim.index_of(id);
+    rx[id] = sim.particles.x[i].x();
+    ry[id] = sim.particles.x[i].y();
+  }
+  if (o.strength == Strength::bonded) {
+    run.bonds_at_start = sim.bond_contacts(o.bond_gap_fraction, pk.thickness);
+  } else if (elastic_stage) {
+    sim.bond_contacts(0.0, pk.thickness);  // strength 0: every bond goes, the contacts stay
+  }
+  const long broken_before = sim.counters().bonds_broken;
   {
     double sum = 0;
     long n = 0;
@@ -166,7 +212,7 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
   std::vector<std::vector<int>> members(np);
   for (int k = 0; k < np; ++k) {
     for (int i = 0; i < pk.size(); ++i)
-      if (std::hypot(pk.x[i] - points[k].x, pk.y[i] - points[k].y) <= o.point_radius) members[k].push_back(i);
+      if (std::hypot(rx[i] - points[k].x, ry[i] - points[k].y) <= o.point_radius) members[k].push_back(i);
     if (members[k].empty())
       throw std::runtime_error(fmt::format("measuring point {} at ({}, {}) m has no disc within {} m", points[k].number,
                                            points[k].x, points[k].y, o.point_radius));
@@ -175,19 +221,18 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
   run.ux.assign(np, {});
   run.uy.assign(np, {});
   auto sample = [&]() {
-    run.time.push_back(sim.time());
+    run.time.push_back(sim.time() - t_start);
     for (int k = 0; k < np; ++k) {
       double sx = 0, sy = 0;
       for (int id : members[k]) {
         const int i = sim.index_of(id);
-        sx += sim.particles.x[i].x() - pk.x[id];
-        sy += sim.particles.x[i].y() - pk.y[id];
+        sx += sim.particles.x[i].x() - rx[id];
+        sy += sim.particles.x[i].y() - ry[id];
       }
       run.ux[k].push_back(sx / members[k].size());
       run.uy[k].push_back(sy / members[k].size());
     }
   };
-  const auto t0 = std::chrono::steady_clock::now();
   sample();
   const long steps_per_sample = std::max(1L, std::lround(o.output_every / sim.options.dt));
   const long total = std::lround(o.duration / sim.options.dt);
@@ -206,14 +251,14 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
     if (progress) progress(double(done) / total);
   }
   run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run.steps = sim.counters().steps;
-  run.bonds_broken = sim.counters().bonds_broken;
+  run.steps = sim.counters().steps;  // the elastic stage included: the wall time covers it
+  run.bonds_broken = sim.counters().bonds_broken - broken_before;
   run.clamped_lookups = sim.counters().clamped_size_lookups;
   run.kinetic_energy_end = sim.kinetic_energy();
   for (int id = 0; id < pk.size(); ++id) {
     const int i = sim.index_of(id);
-    run.x0.push_back(pk.x[id]);
-    run.y0.push_back(pk.y[id]);
+    run.x0.push_back(rx[id]);
+    run.y0.push_back(ry[id]);
     run.x1.push_back(sim.particles.x[i].x());
     run.y1.push_back(sim.particles.x[i].y());
     run.max_speed_end = std::max(run.max_speed_end, sim.particles.v[i].norm());

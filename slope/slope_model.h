@@ -17,6 +17,17 @@
 // dt = dt_fraction sqrt(m_min / k_n) with k_n from E, nu (lattice_springs_2d).
 // Measuring point displacement = mean displacement of the discs whose centres lie within
 // `point_radius` of the point at the start (stated in docs/slope.md).
+//
+// Reference state (where displacement is zero):
+//   trimmed      the packing as cut from the settled box, velocities zero: the paper's sequence.
+//                The first metre of motion is then the elastic rebound of the trimmed mass
+//                (the overburden of the box is gone), whatever the friction model.
+//   equilibrium  the trimmed packing is first brought to rest under gravity with every
+//                contact bonded unbreakably (an elastic body: no slip, no failure), until the
+//                unbalanced force ratio falls below `equilibrium_ratio`; then the model's
+//                strength is switched on (bonds re-made at the model strength, or removed for
+//                `frictional`) and displacement counts from there. This isolates the
+//                response of the model's strength from the trimming rebound.
 #pragma once
 
 #include <string>
@@ -28,11 +39,14 @@
 namespace demcal::slope {
 
 enum class FrictionModel { original, paper, calibrated };
+enum class Reference { trimmed, equilibrium };
 FrictionModel parse_friction_model(const std::string& name);  // throws std::invalid_argument
 const char* to_string(FrictionModel m);
 
 enum class Strength { frictional, bonded };
 Strength parse_strength(const std::string& name);
+Reference parse_reference(const std::string& name);  // throws std::invalid_argument
+const char* to_string(Reference r);
 const char* to_string(Strength s);
 
 struct MeasuringPoint {
@@ -52,7 +66,7 @@ struct ModelOptions {
   Strength strength = Strength::bonded;
   double bond_strength = 0;       // Pa, tensile = shear (bonded)
   double bond_gap_fraction = 0.1; // pairs closer than this x r_min are bonded at the start
-  double rolling_friction = 0.1;  // mu_r (bonded)
+  double rolling_friction = 0.5;  // mu_r (bonded); 0.5 gives the packing phi ~ 30 deg in direct shear
   double strength_reduction = 1;  // F: every mu, mu_r and s_b divided by F
   double wall_friction = 0.58;
   double duration = 5.0;          // s
@@ -61,6 +75,9 @@ struct ModelOptions {
   double local_damping = 0.7;
   double restitution = 0.5;
   double point_radius = 0.5;      // m
+  Reference reference = Reference::equilibrium;
+  double equilibrium_ratio = 1e-3;     // unbalanced force ratio that ends the elastic stage
+  double equilibrium_max_time = 6.0;   // s; the elastic stage stops here even if not at rest
   int threads = 1;
   std::string validate() const;
 };
@@ -71,18 +88,22 @@ struct ModelRun {
   // Per measuring point: displacement samples, m (aligned with time).
   std::vector<std::vector<double>> ux, uy;
   std::vector<int> point_discs;             // discs averaged per point
-  // Per disc (packing order): positions at the start, half way and at the end, m.
+  // Per disc (packing order): positions at the reference state, half way and at the end, m.
   std::vector<double> x0, y0, xm, ym, x1, y1;
   double dt = 0;
-  long steps = 0;
+  long steps = 0;                           // the elastic stage's included
   double wall_seconds = 0;
   long bonds_at_start = 0, bonds_broken = 0;
   long clamped_lookups = 0;
-  double mean_friction = 0;                 // mean mu over the contacts formed at the start
+  double mean_friction = 0;                 // mean mu over the contacts at the reference state
   double max_speed_end = 0;                 // m/s, fastest disc at the end
   double kinetic_energy_end = 0;            // J
   std::string friction_rule;                // describe()
   std::vector<std::string> warnings;
+  // The elastic stage of the equilibrium reference (zero for `trimmed`).
+  double equilibrium_time = 0;              // s of simulated time
+  double equilibrium_ratio_reached = 0;     // unbalanced force ratio at its end
+  bool equilibrium_reached = false;
 };
 
 // `progress` (may be empty) gets the fraction of the duration done.

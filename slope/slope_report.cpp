@@ -10,6 +10,7 @@
 #include "core/plot.h"
 #include "core/provenance.h"
 #include "core/text_input.h"
+#include "slope/slope_markdown.h"
 
 namespace demcal::slope {
 
@@ -98,8 +99,6 @@ nlohmann::json distance_json(const SurfaceDistance& d) {
           {"points", d.points}};
 }
 
-std::string mm(double metres) { return fmt::format("{:.1f}", 1e3 * metres); }
-
 }  // namespace
 
 nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o, const StudyResult& res,
@@ -162,10 +161,11 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
     }
   // Sliding surfaces, circles, distances.
   const LemReference* published = nullptr;
-  const LemReference* own = nullptr;
+  const LemReference* own_frictional = nullptr;  // c = 0, phi = atan mu
+  const LemReference* own_bonded = nullptr;      // the bonded material's direct-shear strength
   for (const auto& l : res.lem) {
     if (l.name == "published soil" && l.method == LemMethod::bishop) published = &l;
-    if (l.name != "published soil") own = &l;
+    if (l.name != "published soil") (l.soil.cohesion > 0 ? own_bonded : own_frictional) = &l;
   }
   {
     std::ostringstream csv;
@@ -203,6 +203,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
     if (sr.run.options.model != FrictionModel::original) continue;
     std::vector<FieldOverlay> lines;
     if (published) lines.push_back(circle_overlay(*published));
+    const LemReference* own = sr.run.options.strength == Strength::frictional ? own_frictional : own_bonded;
     if (own) lines.push_back(circle_overlay(*own));
     if (!sr.surface.points.empty()) lines.push_back(surface_overlay("DEM sliding surface (second half)", sr.surface));
     field(fmt::format("field_{}.png", run_name(sr.run)), sr.run, false,
@@ -211,7 +212,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   if (res.reduction.failed_run) {
     std::vector<FieldOverlay> lines;
     if (published) lines.push_back(circle_overlay(*published));
-    if (own) lines.push_back(circle_overlay(*own));
+    if (own_bonded) lines.push_back(circle_overlay(*own_bonded));
     lines.push_back(surface_overlay("DEM sliding surface", res.failure_surface));
     field("field_strength_reduction.png", *res.reduction.failed_run, true,
           fmt::format("strength reduction F = {:.3f} (fails): movement in the second half", res.reduction.factor), lines);
@@ -261,6 +262,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
                     {"friction_rule", r.friction_rule}, {"mean_contact_friction", r.mean_friction},
                     {"duration_s", r.time.back()}, {"dt_s", r.dt}, {"steps", r.steps}, {"wall_seconds", r.wall_seconds},
                     {"particle_steps_per_second", r.steps * double(pk.size()) / std::max(r.wall_seconds, 1e-9)},
+                    {"reference", to_string(r.options.reference)}, {"equilibrium_time_s", r.equilibrium_time}, {"equilibrium_ratio_reached", r.equilibrium_ratio_reached}, {"equilibrium_reached", r.equilibrium_reached},
                     {"bonds_at_start", r.bonds_at_start}, {"bonds_broken", r.bonds_broken},
                     {"clamped_size_lookups", r.clamped_lookups}, {"kinetic_energy_end_J", r.kinetic_energy_end},
                     {"max_speed_end_m_s", r.max_speed_end}, {"late_moving_fraction", sr.late_moving_fraction},
@@ -307,6 +309,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
       {"provenance", prov},
   };
   write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+  write_file_atomically(dir + "/report.md", slope_report_markdown(summary, dir));
   return summary;
 }
 

@@ -15,6 +15,7 @@ std::string StudyOptions::validate() const {
   }
   if (models.empty() || strengths.empty()) return "no model or strength chosen";
   if (!(frictional_duration > 0)) return "frictional_duration must be > 0 s";
+  if (!(dem_cohesion >= 0) || !(dem_friction_deg >= 0 && dem_friction_deg < 90)) return "dem_cohesion >= 0 Pa and 0 <= dem_friction_deg < 90";
   const auto& r = reduction;
   if (r.enabled && !(r.duration > 0 && r.movement > 0 && r.moving_fraction > 0 && r.moving_fraction < 1 && r.first > 0 &&
                      r.step > 1 && r.max_factor > r.first && r.tolerance > 0))
@@ -71,6 +72,10 @@ StudyResult run_slope_study(const StudyOptions& o, const std::function<void(cons
   so.method = LemMethod::bishop;
   const Soil own{0.0, std::atan(o.model.mu_original) * 180 / M_PI, res.packing.unit_weight};
   res.lem.push_back({"DEM contact friction (c = 0)", own, LemMethod::bishop, find_critical_circle(outline, own, so)});
+  if (o.dem_cohesion > 0) {
+    const Soil measured{o.dem_cohesion, o.dem_friction_deg, res.packing.unit_weight};
+    res.lem.push_back({"DEM bonded material (direct shear)", measured, LemMethod::bishop, find_critical_circle(outline, measured, so)});
+  }
 
   t0 = std::chrono::steady_clock::now();
   const int total = static_cast<int>(o.models.size() * o.strengths.size());
