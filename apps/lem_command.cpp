@@ -14,7 +14,7 @@ struct LemCli {
   double cohesion_kpa = 10, friction_deg = 30, unit_weight = 20;
   std::string method = "bishop";
   std::string out = "out/lem";
-  int slices = 60;
+  int slices = 120;
 };
 }  // namespace
 

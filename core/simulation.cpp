@@ -245,6 +245,29 @@ long Simulation<D>::bond_contacts(double gap_fraction, double thickness) {
 }
 
 template <int D>
+long Simulation<D>::restrength_bonds(double thickness) {
+  if (!initialized_) throw std::logic_error("Simulation::initialize() must be called before restrength_bonds()");
+  if (!(thickness > 0)) throw std::invalid_argument("restrength_bonds: thickness > 0");
+  const Particles<D>& p = particles;
+  const int nm = materials.size();
+  long bonded = 0;
+  for (int i = 0; i < p.size(); ++i)
+    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
+      ContactState& s = pair_state_[k];
+      if (!pair_touching_[k] || !s.history.bonded()) continue;
+      const int j = rows_.partner[k];
+      const double r_small = std::min(p.radius[i], p.radius[j]);
+      const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
+      const double area = D == 2 ? 2 * r_small * thickness : 3.141592653589793 * r_small * r_small;
+      s.history.bond_tensile = pp.bond_tensile_strength * area;
+      s.history.bond_shear = pp.bond_shear_strength * area;
+      bonded += s.history.bonded();
+    }
+  compute_forces();
+  return bonded;
+}
+
+template <int D>
 long Simulation<D>::bonded_contact_count() const {
   long n = 0;
   for (size_t k = 0; k < pair_state_.size(); ++k) n += pair_touching_[k] && pair_state_[k].history.bonded();

@@ -123,13 +123,17 @@ class Simulation {
   // disc thickness t in m) or pi r_min^2 (3D); every other pair loses its bond. Returns the
   // number of bonded contacts. Call after initialize(); particle-wall contacts are never bonded.
   long bond_contacts(double gap_fraction = 0, double thickness = 1.0);
+  // The bonds that exist keep their pairs and take the strengths of the current pair
+  // parameters (after update_materials()); no pair gains a bond, and a zero strength removes
+  // it. For a staged run whose bonds must not be re-chosen. Returns the bonded contacts left.
+  long restrength_bonds(double thickness = 1.0);
   long bonded_contact_count() const;
 
   // Changes of material or friction rule in the middle of a run (a staged simulation): after
   // editing `materials` (a material's properties, not their number) call update_materials();
   // after that or after replacing `friction`, refresh_contacts() gives every existing contact
   // the new constants (mu from the rule, damping), keeping its history. Bond strengths change
-  // only through bond_contacts().
+  // only through bond_contacts() or restrength_bonds().
   void update_materials();
   void refresh_contacts();
 

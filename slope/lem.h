@@ -60,11 +60,11 @@ class SlopeOutline {
 // Factor of safety of one circle with `slices` slices; invalid when the circle does not cut
 // out a sliding mass, leaves the outline's x range or dips below its base.
 SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c,
-                          LemMethod method = LemMethod::bishop, int slices = 60);
+                          LemMethod method = LemMethod::bishop, int slices = 120);
 
 struct SearchOptions {
   int centres_x = 24, centres_y = 24, radii = 24;  // grid
-  int slices = 60;
+  int slices = 120;  // converged: 120 and 400 give the same F to 1e-4
   double min_depth = 0.5;  // m: the deepest point of the mass below the ground, to skip surface skims
   int refine_starts = 6;   // Nelder-Mead refinements from the best distinct grid circles
   LemMethod method = LemMethod::bishop;

@@ -13,9 +13,10 @@ std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR
 
 // Cheng, Lansivaara & Wei (2007) / RS2 verification 63: c = 10 kPa, phi = 30 deg, 20 kN/m^3.
 // Published: 1.383 (Cheng), 1.380 (Slide2), 1.38 (RS2 strength reduction); independent re-runs
-// of Bishop's simplified method on this outline give 1.401 (data/slope, NOTES). Our Bishop
-// optimum is checked against that re-run; against 1.38 it is +1.7%, just outside the 1.5% that
-// issue 5 asks for (left open there).
+// of Bishop's simplified method on this outline give 1.401 (data/slope, NOTES), +1.52% over
+// 1.38. Our Bishop optimum (1.4013 with 120 slices) is checked against that re-run and within
+// 1.5% of Cheng's own 1.383; against 1.38 it is +1.54%, as the re-run is. Spencer's meets 1.5%
+// of 1.38 (next test).
 TEST(Lem, ChengSlopeBishopFactorOfSafetyMatchesTheIndependentRerun) {
   const SlopeOutline slope = SlopeOutline::from_csv(data("slope_geometry_cheng2007.csv"));
   const Soil soil{10e3, 30, 20e3};
@@ -24,7 +25,8 @@ TEST(Lem, ChengSlopeBishopFactorOfSafetyMatchesTheIndependentRerun) {
   std::printf("Bishop: FOS %.4f, circle centre (%.2f, %.2f) m, radius %.2f m, entry %.2f, exit %.2f, %d circles\n",
               c.result.factor_of_safety, c.circle.xc, c.circle.yc, c.circle.radius, c.result.x_entry, c.result.x_exit,
               c.circles_tried);
-  EXPECT_NEAR(c.result.factor_of_safety, 1.401, 0.005 * 1.401);
+  EXPECT_NEAR(c.result.factor_of_safety, 1.401, 0.002 * 1.401);
+  EXPECT_NEAR(c.result.factor_of_safety, 1.383, 0.015 * 1.383);
   EXPECT_NEAR(c.result.x_entry, 10.0, 0.5);  // the critical circle passes through the toe
 }
 
@@ -51,7 +53,8 @@ TEST(Lem, SpencerOnChengsSlopeIsCloseToBishopAndToItsIndependentRerun) {
   ASSERT_TRUE(c.result.valid);
   std::printf("Spencer: FOS %.4f, theta %.2f deg, circle centre (%.2f, %.2f) m, radius %.2f m, %d circles\n", c.result.factor_of_safety,
               c.result.interslice_angle_deg, c.circle.xc, c.circle.yc, c.circle.radius, c.circles_tried);
-  EXPECT_NEAR(c.result.factor_of_safety, 1.398, 0.005 * 1.398);  // published re-run of Spencer's method
+  EXPECT_NEAR(c.result.factor_of_safety, 1.398, 0.002 * 1.398);  // published re-run of Spencer's method
+  EXPECT_NEAR(c.result.factor_of_safety, 1.38, 0.015 * 1.38);    // issue 5: within 1.5% of the published 1.38
   // On one circle Spencer's theta-adjusted result stays within 2% of Bishop's.
   const Circle one{7, 27, 17.3};
   const auto b = analyse_circle(slope, soil, one, LemMethod::bishop), s = analyse_circle(slope, soil, one, LemMethod::spencer);

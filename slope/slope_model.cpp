@@ -193,10 +193,13 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
     rx[id] = sim.particles.x[i].x();
     ry[id] = sim.particles.x[i].y();
   }
-  if (o.strength == Strength::bonded) {
+  // The model's bonds: made now from the trimmed state, or after the elastic stage the same
+  // bonds at the model's strength (re-choosing them would pull gaps shut or free stretched
+  // pairs and move the slope off its rest state); strength 0 (frictional) removes them all.
+  if (elastic_stage) {
+    run.bonds_at_start = sim.restrength_bonds(pk.thickness);
+  } else if (o.strength == Strength::bonded) {
     run.bonds_at_start = sim.bond_contacts(o.bond_gap_fraction, pk.thickness);
-  } else if (elastic_stage) {
-    sim.bond_contacts(0.0, pk.thickness);  // strength 0: every bond goes, the contacts stay
   }
   const long broken_before = sim.counters().bonds_broken;
   {

@@ -60,7 +60,7 @@ struct StudyOptions {
   // Cohesion 0 leaves this reference out.
   double dem_cohesion = 23.0e3;     // Pa
   double dem_friction_deg = 26.5;   // deg
-  int lem_slices = 60;
+  int lem_slices = 120;  // 60 slices let the circle search stop on a neighbouring minimum (+0.2%)
   std::string validate() const;
 };
 
