@@ -18,15 +18,16 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The main job on its embedded default configuration. Until the slope stage lands it runs what
-# exists: the engine's full verification, the simulated Table 2 (both fidelities) and its
-# calibration, written to reports/.
+# The main job on its embedded default configuration: the engine's full verification, the
+# simulated Table 2 (both fidelities), its calibration and the slope with the calibrated
+# table, written to reports/ (the replication report of issue 6 will tie them together).
 replicate: build
 	@mkdir -p reports/verification
 	set -o pipefail; $(DEMCAL) verify --out reports/verification | tee reports/verification/verify.txt
 	$(DEMCAL) tilt --fidelity both --out reports/tilt
 	$(DEMCAL) calibrate --holdout --geometry-study --out reports/calibration
 	$(DEMCAL) calibrate --method all --fidelity quasistatic --out reports/calibration-methods
+	$(DEMCAL) slope --threads $(JOBS) --out reports/slope
 
 # The CI tier: everything but the long tests.
 test: build

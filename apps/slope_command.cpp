@@ -19,7 +19,7 @@ struct SlopeCli {
   std::string out = "out/slope";
   std::string table4 = "data/slope/table4_slope_displacements.csv";
   double bond_kpa = 60;
-  double dem_cohesion_kpa = 23.0;
+  double dem_cohesion_kpa = 20.7;
   bool no_reduction = false, quiet = false;
 };
 

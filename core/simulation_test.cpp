@@ -232,7 +232,9 @@ namespace {
 
 // A disc hanging by one contact bond from a fixed disc: below the bond's tensile strength it
 // comes to rest at the static extension m g / k_n; above it the bond breaks and the disc falls.
-double hanging_disc_gap(double bond_strength_pa, long& broken, long& bonded) {
+// A disc hanging from a fixed one by a bond; if `later_strength_pa` >= 0 the bond strength is
+// changed to it half way (update_materials + restrength_bonds) and the run goes on.
+double hanging_disc_gap(double bond_strength_pa, long& broken, long& bonded, double later_strength_pa = -1) {
   Simulation<2> sim;
   Material m;
   m.normal_stiffness = 1e6;
@@ -253,6 +255,13 @@ double hanging_disc_gap(double bond_strength_pa, long& broken, long& bonded) {
   sim.initialize();
   bonded = sim.bond_contacts(0.0, 1.0);
   sim.advance(0.5);
+  if (later_strength_pa >= 0) {
+    m.bond_tensile_strength = m.bond_shear_strength = later_strength_pa;
+    sim.materials.replace(id, m);
+    sim.update_materials();
+    bonded = sim.restrength_bonds(1.0);
+    sim.advance(0.5);
+  }
   broken = sim.counters().bonds_broken;
   const int a = sim.index_of(1), b = sim.index_of(2);
   return (sim.particles.x[a] - sim.particles.x[b]).norm() - 2 * r;
@@ -269,6 +278,24 @@ TEST(Simulation, BondHoldsAHangingDiscAtTheStaticExtensionOrBreaks) {
   const double fallen = hanging_disc_gap(1e3, broken, bonded);
   EXPECT_EQ(broken, 1);
   EXPECT_GT(fallen, 0.5);  // it fell freely for most of the 0.5 s
+}
+
+TEST(Simulation, RestrengthenedBondHoldsOrLetsGoWithoutMovingTheRest) {
+  const double r = 0.05, weight = particle_mass<2>(r, 2650, 1.0) * 9.81;
+  long broken = -1, bonded = -1;
+  // 4 kPa, then 8 kPa: the same bond, still at the static extension.
+  const double held = hanging_disc_gap(4e3, broken, bonded, 8e3);
+  EXPECT_EQ(bonded, 1);
+  EXPECT_EQ(broken, 0);
+  EXPECT_NEAR(held, weight / 1e6, 1e-3 * weight / 1e6);
+  // 4 kPa, then 1 kPa (100 N < 204 N): it breaks at once and the disc falls for 0.5 s.
+  const double fallen = hanging_disc_gap(4e3, broken, bonded, 1e3);
+  EXPECT_EQ(broken, 1);
+  EXPECT_GT(fallen, 0.5 * 0.5 * 9.81 * 0.25 * 0.8);
+  // Strength 0 removes the bond; the disc falls.
+  const double released = hanging_disc_gap(4e3, broken, bonded, 0.0);
+  EXPECT_EQ(bonded, 0);
+  EXPECT_GT(released, 0.5);
 }
 
 }  // namespace

@@ -216,9 +216,18 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
   for (int k = 0; k < np; ++k) {
     for (int i = 0; i < pk.size(); ++i)
       if (std::hypot(rx[i] - points[k].x, ry[i] - points[k].y) <= o.point_radius) members[k].push_back(i);
-    if (members[k].empty())
-      throw std::runtime_error(fmt::format("measuring point {} at ({}, {}) m has no disc within {} m", points[k].number,
-                                           points[k].x, points[k].y, o.point_radius));
+    if (members[k].empty()) {
+      // Coarse packings: the nearest disc stands for the point if the point lies inside it
+      // or in the pore beside it.
+      int nearest = -1;
+      double best = 2 * pk.radius_hi;
+      for (int i = 0; i < pk.size(); ++i)
+        if (const double d = std::hypot(rx[i] - points[k].x, ry[i] - points[k].y); d <= best) best = d, nearest = i;
+      if (nearest < 0)
+        throw std::runtime_error(fmt::format("measuring point {} at ({}, {}) m has no disc within {} m", points[k].number,
+                                             points[k].x, points[k].y, std::max(o.point_radius, 2 * pk.radius_hi)));
+      members[k].push_back(nearest);
+    }
     run.point_discs.push_back(static_cast<int>(members[k].size()));
   }
   run.ux.assign(np, {});

@@ -16,7 +16,8 @@
 // The run: gravity on from the packing's rest state (velocities zero), Cundall local damping,
 // dt = dt_fraction sqrt(m_min / k_n) with k_n from E, nu (lattice_springs_2d).
 // Measuring point displacement = mean displacement of the discs whose centres lie within
-// `point_radius` of the point at the start (stated in docs/slope.md).
+// `point_radius` of the point at the reference state, or of the nearest disc when none does
+// (coarse packings; refused beyond 2 r_max) (stated in docs/slope.md).
 //
 // Reference state (where displacement is zero):
 //   trimmed      the packing as cut from the settled box, velocities zero: the paper's sequence.

@@ -56,10 +56,10 @@ struct StudyOptions {
   Soil published_soil;           // Cheng's c, phi, gamma
   // The bonded DEM material's own macroscopic strength, measured by `demcal shear` (direct
   // shear of this packing recipe with the bonds and rolling resistance of the bonded model:
-  // c = 23.0 +- 2.4 kPa, phi = 26.5 deg at s_b = 60 kPa, mu_r = 0.5); unit weight = packing's.
+  // c = 20.7 +- 2.0 kPa, phi = 30.9 deg at s_b = 60 kPa, mu_r = 0.5); unit weight = packing's.
   // Cohesion 0 leaves this reference out.
-  double dem_cohesion = 23.0e3;     // Pa
-  double dem_friction_deg = 26.5;   // deg
+  double dem_cohesion = 20.7e3;     // Pa
+  double dem_friction_deg = 30.9;   // deg
   int lem_slices = 120;  // 60 slices let the circle search stop on a neighbouring minimum (+0.2%)
   std::string validate() const;
 };

@@ -41,3 +41,5 @@ demcal_test(slope_tests fast
   ${PROJECT_SOURCE_DIR}/slope/packing_test.cpp
   ${PROJECT_SOURCE_DIR}/slope/slope_model_test.cpp)
 target_link_libraries(slope_tests PRIVATE demcal_slope)
+demcal_test(slope_long_tests long ${PROJECT_SOURCE_DIR}/slope/direct_shear_long_test.cpp)
+target_link_libraries(slope_long_tests PRIVATE demcal_slope)

@@ -37,7 +37,7 @@ fs::path fresh_dir(const std::string& name) {
 std::string scene(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/scenes/" + name; }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem"}) {
+  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem", "slope", "shear"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << r.output;
@@ -222,6 +222,43 @@ TEST(Cli, LemPrintsTheFactorOfSafetyAndWritesTheCircle) {
   EXPECT_NEAR(summary["factor_of_safety"].get<double>(), 1.401, 0.007);
   EXPECT_TRUE(fs::exists(out / "critical_circle.csv"));
   EXPECT_EQ(run("lem --outline " + (out / "missing.csv").string()).code, 2);
+}
+
+// A coarse slope (about 400 discs, count-driven) end to end: every output is there, the
+// report names its assumptions, and a bad input is refused before anything is written.
+TEST(Cli, CoarseSlopeWritesEveryOutputAndRefusesBadInput) {
+  const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";
+  const std::string inputs = " --outline " + data + "slope/slope_geometry_cheng2007.csv --measuring-points " + data +
+                             "slope/measuring_points.csv --table4 " + data + "slope/table4_slope_displacements.csv --paper-table " +
+                             data + "table2_sliding_friction.csv";
+  const fs::path out = fresh_dir("slope");
+  const auto r = run("slope --quiet --count 400 --model original --duration 0.5 --frictional-duration 0.5 --no-strength-reduction" +
+                     inputs + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"packing.h5", "measuring_points.csv", "table4_simulated.csv", "fig_point1_horizontal.png", "sliding_surface.csv",
+                        "critical_circles.csv", "slope.h5", "summary.json", "report.md", "vtk/packing.vtp", "vtk/original_bonded_end.vtp"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_NEAR(summary["packing"]["discs"].get<int>(), 400, 60);
+  ASSERT_EQ(summary["runs"].size(), 2u);  // original, bonded and frictional
+  for (const auto& run : summary["runs"]) ASSERT_EQ(run["measuring_points"].size(), 3u);
+  // Published soil: Bishop 1.401 on this outline.
+  EXPECT_NEAR(summary["lem"][0]["factor_of_safety"].get<double>(), 1.401, 0.003);
+  std::ifstream md(out / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  for (const char* s : {"## Table 4", "particle size 0.1-0.3", "measuring points", "displacement reference", "Where this model differs"})
+    EXPECT_NE(report.find(s), std::string::npos) << s;
+  // Table 4 has the paper's six rows.
+  std::ifstream t4(out / "table4_simulated.csv");
+  int lines = 0;
+  for (std::string line; std::getline(t4, line);) ++lines;
+  EXPECT_EQ(lines, 7);
+
+  const fs::path bad = fresh_dir("slope_bad");
+  const auto refused = run("slope --quiet --measuring-points " + (bad / "none.csv").string() + " --out " + bad.string());
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("none.csv"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(bad / "summary.json"));
 }
 
 TEST(Cli, VerifyQuickPassesAndSpeaksJson) {
