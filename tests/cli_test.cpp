@@ -255,7 +255,9 @@ TEST(Cli, CoarseSlopeWritesEveryOutputAndRefusesBadInput) {
   EXPECT_EQ(lines, 7);
 
   const fs::path bad = fresh_dir("slope_bad");
-  const auto refused = run("slope --quiet --measuring-points " + (bad / "none.csv").string() + " --out " + bad.string());
+  const auto refused = run("slope --quiet --outline " + data + "slope/slope_geometry_cheng2007.csv --table4 " + data +
+                           "slope/table4_slope_displacements.csv --measuring-points " + (bad / "none.csv").string() + " --out " +
+                           bad.string());
   EXPECT_EQ(refused.code, 2) << refused.output;
   EXPECT_NE(refused.output.find("none.csv"), std::string::npos) << refused.output;
   EXPECT_FALSE(fs::exists(bad / "summary.json"));
