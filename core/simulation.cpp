@@ -209,6 +209,13 @@ ContactConstants Simulation<D>::new_contact(int i, int j, long& clamped) const {
   return law.constants(pair_params_[a * materials.size() + b], mu.mu, r_eff, m_eff);
 }
 
+// The cross-section a bond's strength (Pa) acts on: the contact width 2 r_min x thickness of a
+// disc pair, the disc of radius r_min of a sphere pair.
+template <int D>
+double bond_area(double r_small, double thickness) {
+  return D == 2 ? 2 * r_small * thickness : 3.141592653589793 * r_small * r_small;
+}
+
 template <int D>
 long Simulation<D>::bond_contacts(double gap_fraction, double thickness) {
   if (!initialized_) throw std::logic_error("Simulation::initialize() must be called before bond_contacts()");
@@ -234,7 +241,7 @@ long Simulation<D>::bond_contacts(double gap_fraction, double thickness) {
         s.constants = new_contact(i, j, clamped);
       }
       const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
-      const double area = D == 2 ? 2 * r_small * thickness : 3.141592653589793 * r_small * r_small;
+      const double area = bond_area<D>(r_small, thickness);
       s.history.bond_tensile = pp.bond_tensile_strength * area;
       s.history.bond_shear = pp.bond_shear_strength * area;
       if (s.history.bonded()) ++bonded;
@@ -258,7 +265,7 @@ long Simulation<D>::restrength_bonds(double thickness) {
       const int j = rows_.partner[k];
       const double r_small = std::min(p.radius[i], p.radius[j]);
       const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
-      const double area = D == 2 ? 2 * r_small * thickness : 3.141592653589793 * r_small * r_small;
+      const double area = bond_area<D>(r_small, thickness);
       s.history.bond_tensile = pp.bond_tensile_strength * area;
       s.history.bond_shear = pp.bond_shear_strength * area;
       bonded += s.history.bonded();
