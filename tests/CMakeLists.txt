@@ -13,6 +13,7 @@ demcal_test(core_unit_tests fast
   ${PROJECT_SOURCE_DIR}/core/bodies_test.cpp
   ${PROJECT_SOURCE_DIR}/core/contact_law_test.cpp
   ${PROJECT_SOURCE_DIR}/core/friction_rule_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/integrator_stability_test.cpp
   ${PROJECT_SOURCE_DIR}/core/restitution_test.cpp
   ${PROJECT_SOURCE_DIR}/core/scene_file_test.cpp
   ${PROJECT_SOURCE_DIR}/core/simulation_test.cpp
