@@ -21,5 +21,6 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
 void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_slope_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_shear_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_stability_command(CLI::App& app, int& exit_code, const std::string& command_line);
 
 }  // namespace demcal::cli

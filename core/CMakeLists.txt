@@ -13,6 +13,7 @@ add_library(demcal_core
   run_recorder.cpp
   scene_file.cpp
   simulation.cpp
+  stability_map.cpp
   simulation_diagnostics.cpp
   text_input.cpp
   timestep.cpp

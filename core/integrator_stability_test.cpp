@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/simulation.h"
+#include "core/stability_map.h"
 
 namespace demcal {
 namespace {
@@ -97,6 +98,30 @@ TEST(IntegratorStability, ExplicitEulerGainsEnergyAtEveryStepSize) {
   ASSERT_TRUE(fast.stopped);
   EXPECT_NE(fast.message.find("unstable at step"), std::string::npos) << fast.message;
   EXPECT_NE(fast.message.find("try dt <="), std::string::npos) << fast.message;
+}
+
+// The map of the replication report draws the same boundaries: for the undamped linear contact
+// the critical estimate is sqrt(m/k) = 1/omega, so the symplectic schemes hold to ratio 2.
+TEST(StabilityMap, BoundariesOfTheUndampedLinearContact) {
+  StabilityOptions o;
+  o.ratios = {0.1, 1.0, 1.9, 2.1};
+  const auto map = stability_map(o);
+  EXPECT_DOUBLE_EQ(largest_bounded_ratio(map, Integrator::velocity_verlet, NormalModel::linear, false), 1.9);
+  EXPECT_DOUBLE_EQ(largest_bounded_ratio(map, Integrator::symplectic_euler, NormalModel::linear, false), 1.9);
+  EXPECT_DOUBLE_EQ(largest_bounded_ratio(map, Integrator::explicit_euler, NormalModel::linear, false), 0.0);
+  for (const auto& p : map) {
+    if (p.normal != NormalModel::linear || p.damped) continue;
+    if (p.integrator == Integrator::explicit_euler) {
+      EXPECT_GT(p.growth, 1.0) << "ratio " << p.ratio;  // grows at every step size
+    } else if (p.ratio < 2) {
+      EXPECT_NEAR(p.growth, 1.0, 0.05) << to_string(p.integrator) << " ratio " << p.ratio;
+    }
+  }
+  // A damped contact loses its energy where it is stable.
+  const auto damped = stability_point(Integrator::velocity_verlet, NormalModel::linear, true, 0.5, o);
+  EXPECT_EQ(damped.verdict, "bounded");
+  EXPECT_LT(damped.growth, 0.01);
+  EXPECT_THROW(stability_point(Integrator::velocity_verlet, NormalModel::linear, false, -1, o), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "core/plot.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -133,6 +134,79 @@ bool field_figure(const std::string& png, const std::vector<double>& x, const st
     script << fmt::format(", '{}' with lines lw 2.5 lc rgb '{}' title '{}'", quote(files.back()), colours[k % 5], quote(lines[k].title));
   }
   script << "\n";
+  return run_gnuplot(script.str(), png, files);
+}
+
+bool category_map_figure(const std::string& png, const std::vector<std::string>& rows, const std::vector<double>& columns,
+                         const std::vector<int>& cells, const std::vector<std::string>& categories, const std::string& xl,
+                         const std::string& title) {
+  const size_t nr = rows.size(), nc = columns.size();
+  if (!nr || !nc || cells.size() != nr * nc || categories.empty()) return false;
+  static const char* kColours[] = {"#2ca02c", "#ff7f0e", "#d62728", "#1f77b4", "#9467bd", "#7f7f7f"};
+  std::ostringstream data;
+  for (size_t a = 0; a < nr; ++a)
+    for (size_t b = 0; b < nc; ++b) data << b << " " << a << " " << cells[a * nc + b] << "\n";
+  std::vector<std::string> files{png + ".cells.dat"};
+  write_file_atomically(files[0], data.str());
+  std::string xt, yt;
+  for (size_t b = 0; b < nc; ++b) xt += fmt::format("{}\"{:g}\" {}", b ? ", " : "", columns[b], b);
+  for (size_t a = 0; a < nr; ++a) yt += fmt::format("{}\"{}\" {}", a ? ", " : "", quote(rows[a]), a);
+  std::ostringstream script;
+  script << fmt::format("set terminal pngcairo size 1000,{} font 'sans,11' noenhanced\nset output '{}.tmp'\nset title '{}'\n",
+                        160 + 32 * nr, quote(png), quote(title));
+  script << fmt::format("set xtics ({})\nset ytics ({})\nset xlabel '{}'\nset xrange [-0.5:{}]\nset yrange [{}:-0.5]\n", xt, yt,
+                        quote(xl), nc - 0.5, nr - 0.5);
+  script << "set key outside right\nplot ";
+  for (size_t k = 0; k < categories.size(); ++k)
+    script << (k ? ", " : "")
+           << fmt::format("'{}' using 1:($3=={} ? $2 : 1/0) with points pt 5 ps 3.2 lc rgb '{}' title '{}'", quote(files[0]), k,
+                          kColours[k % 6], quote(categories[k]));
+  script << "\n";
+  return run_gnuplot(script.str(), png, files);
+}
+
+std::vector<int> pareto_front(const std::vector<ParetoPoint>& pts) {
+  std::vector<int> front;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    bool dominated = false;
+    for (size_t j = 0; j < pts.size() && !dominated; ++j)
+      dominated = j != i && pts[j].cost <= pts[i].cost && pts[j].error <= pts[i].error &&
+                  (pts[j].cost < pts[i].cost || pts[j].error < pts[i].error);
+    if (!dominated) front.push_back(static_cast<int>(i));
+  }
+  std::sort(front.begin(), front.end(), [&](int a, int b) { return pts[a].cost < pts[b].cost; });
+  return front;
+}
+
+bool pareto_figure(const std::string& png, const std::vector<ParetoPoint>& pts, const std::string& xl, const std::string& yl,
+                   const std::string& title, bool log_axes) {
+  if (pts.empty()) return false;
+  std::ostringstream all, front, marked;
+  // A reference with zero error cannot sit on a log axis: it is drawn at a tenth of the smallest error.
+  double floor = HUGE_VAL;
+  for (const auto& p : pts)
+    if (p.error > 0) floor = std::min(floor, p.error);
+  if (!std::isfinite(floor)) floor = 1;
+  auto err = [&](double e) { return log_axes && e <= 0 ? 0.1 * floor : e; };
+  for (const auto& p : pts) {
+    all << fmt::format("{:.6g} {:.6g} \"{}\"\n", p.cost, err(p.error), p.label);
+    if (p.marked) marked << fmt::format("{:.6g} {:.6g}\n", p.cost, err(p.error));
+  }
+  for (int i : pareto_front(pts)) front << fmt::format("{:.6g} {:.6g}\n", pts[i].cost, err(pts[i].error));
+  std::vector<std::string> files{png + ".all.dat", png + ".front.dat", png + ".marked.dat"};
+  write_file_atomically(files[0], all.str());
+  write_file_atomically(files[1], front.str());
+  write_file_atomically(files[2], marked.str().empty() ? std::string("NaN NaN\n") : marked.str());
+  std::ostringstream script;
+  script << fmt::format("set terminal pngcairo size 900,560 font 'sans,11' noenhanced\nset output '{}.tmp'\nset title '{}'\n"
+                        "set xlabel '{}'\nset ylabel '{}'\nset grid\nset key outside bottom center horizontal\n",
+                        quote(png), quote(title), quote(xl), quote(yl));
+  if (log_axes) script << "set logscale xy\n";
+  script << fmt::format("plot '{}' using 1:2 with points pt 7 ps 1.2 lc rgb '#1f77b4' title 'setting', "
+                        "'' using 1:2:3 with labels offset 1,0.6 left font 'sans,9' notitle, "
+                        "'{}' using 1:2 with lines lw 2 lc rgb '#2ca02c' title 'Pareto front', "
+                        "'{}' using 1:2 with points pt 6 ps 3 lw 2 lc rgb '#d62728' title 'default'\n",
+                        quote(files[0]), quote(files[1]), quote(files[2]));
   return run_gnuplot(script.str(), png, files);
 }
 

@@ -43,4 +43,24 @@ bool field_figure(const std::string& png_path, const std::vector<double>& x, con
                   const std::vector<double>& radius, const std::vector<double>& value, const std::string& colour_label,
                   const std::vector<FieldOverlay>& lines, const std::vector<FieldLabel>& labels, const std::string& title);
 
+// A map of categories: one row per label (top to bottom), one column per x value (drawn at
+// equal spacing, labelled with the value), each cell coloured by its category index into
+// `categories` (e.g. bounded / growing / unstable) with a legend.
+bool category_map_figure(const std::string& png_path, const std::vector<std::string>& row_labels,
+                         const std::vector<double>& columns, const std::vector<int>& cells,
+                         const std::vector<std::string>& categories, const std::string& x_label, const std::string& title);
+
+// Cost against error: one labelled point per setting, the Pareto front (no other point is both
+// cheaper and more accurate) joined by a line, and the `marked` point ringed (the default).
+struct ParetoPoint {
+  std::string label;
+  double cost = 0, error = 0;
+  bool marked = false;
+};
+bool pareto_figure(const std::string& png_path, const std::vector<ParetoPoint>& points, const std::string& cost_label,
+                   const std::string& error_label, const std::string& title, bool log_axes);
+
+// Indices of the Pareto-optimal points (minimise both cost and error), sorted by cost.
+std::vector<int> pareto_front(const std::vector<ParetoPoint>& points);
+
 }  // namespace demcal
