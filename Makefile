@@ -18,16 +18,13 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The main job on its embedded default configuration: the engine's full verification, the
-# simulated Table 2 (both fidelities), its calibration and the slope with the calibrated
-# table, written to reports/ (the replication report of issue 6 will tie them together).
+# The main job on its embedded default configuration: the engine's full verification, then
+# `demcal replicate` (tilt -> calibrate -> tilt -> slope -> LEM, speed-accuracy studies, the
+# stability map) writing reports/replication/REPORT.md. Unchanged stages are not recomputed.
 replicate: build
 	@mkdir -p reports/verification
 	set -o pipefail; $(DEMCAL) verify --out reports/verification | tee reports/verification/verify.txt
-	$(DEMCAL) tilt --fidelity both --out reports/tilt
-	$(DEMCAL) calibrate --holdout --geometry-study --out reports/calibration
-	$(DEMCAL) calibrate --method all --fidelity quasistatic --out reports/calibration-methods
-	$(DEMCAL) slope --threads $(JOBS) --out reports/slope
+	$(DEMCAL) replicate --threads $(JOBS) --out reports/replication
 
 # The CI tier: everything but the long tests.
 test: build

@@ -22,5 +22,6 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
 void add_slope_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_shear_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_stability_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_replicate_command(CLI::App& app, int& exit_code, const std::string& command_line);
 
 }  // namespace demcal::cli

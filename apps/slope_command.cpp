@@ -37,7 +37,7 @@ nlohmann::json settings_json(const SlopeCli& c) {
           {"bond_strength_kPa", c.bond_kpa}, {"bond_gap_fraction", m.bond_gap_fraction}, {"rolling_friction", m.rolling_friction},
           {"wall_friction", m.wall_friction}, {"bonded_duration_s", m.duration}, {"frictional_duration_s", o.frictional_duration},
           {"reference", c.reference}, {"equilibrium_ratio", m.equilibrium_ratio}, {"equilibrium_max_time_s", m.equilibrium_max_time},
-          {"output_every_s", m.output_every}, {"dt_fraction", m.dt_fraction}, {"local_damping", m.local_damping},
+          {"output_every_s", m.output_every}, {"dt_fraction", m.dt_fraction}, {"stiffness_scale", m.stiffness_scale}, {"local_damping", m.local_damping},
           {"restitution", m.restitution}, {"point_radius_m", m.point_radius},
           {"strength_reduction", !c.no_reduction}, {"reduction_duration_s", o.reduction.duration},
           {"reduction_movement_m", o.reduction.movement}, {"reduction_moving_fraction", o.reduction.moving_fraction},
@@ -75,6 +75,8 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--duration", o.model.duration, "Bonded runs: simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--frictional-duration", o.frictional_duration, "Frictional runs (they ravel): simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--dt-fraction", o.model.dt_fraction, "Time step / sqrt(m_min / k_n)")->check(CLI::Range(1e-4, 0.5))->capture_default_str();
+  cmd->add_option("--stiffness-scale", o.model.stiffness_scale, "Contact stiffness x this (speed-accuracy studies; dt follows)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--bond-strength-kpa", c->bond_kpa, "Bond tensile = shear strength s_b, kPa (default from `demcal shear --target-cohesion-kpa 10`)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--rolling-friction", o.model.rolling_friction, "Rolling resistance mu_r of the bonded material")->check(CLI::NonNegativeNumber)->capture_default_str();

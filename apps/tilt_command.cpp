@@ -6,6 +6,7 @@
 
 #include "apps/commands.h"
 #include "apps/progress.h"
+#include "core/plot.h"
 #include "core/provenance.h"
 #include "core/text_input.h"
 #include "tiltbench/tilt_report.h"
@@ -58,24 +59,35 @@ nlohmann::json settings_json(const TiltCli& c) {
           {"tilt", "gravity rotates about -y in the platform frame"}};
 }
 
-// dt and tilt-rate convergence against a reference run on the same geometry draws.
+// Speed against accuracy: each setting (time step, tilt rate, contact stiffness, damping, the
+// quasi-static fidelity) against a reference with dt / 4 and rate / 4 on the same geometry
+// draws; error = mean |slip angle - reference| over the pairs that slid in both, cost = wall
+// seconds per run. Writes convergence.csv and convergence.png (Pareto front, default ringed).
 int convergence_study(TiltCli& c, const std::vector<tilt::SizeClass>& classes, const std::string& command_line) {
   struct Setting {
     const char* name;
-    double dt_fraction, slow_rate;
+    double dt_fraction, slow_rate, stiffness, restitution;
   };
   const double dt0 = c.o.schedule.dt_fraction, r0 = c.o.schedule.slow_rate_deg;
-  const std::vector<Setting> settings = {{"reference", dt0 / 4, r0 / 4}, {"default", dt0, r0},      {"dt x2", 2 * dt0, r0},
-                                         {"dt / 2", dt0 / 2, r0},        {"rate x2", dt0, 2 * r0}, {"rate / 2", dt0, r0 / 2}};
+  const double k0 = c.o.contact.normal_stiffness, e0 = c.o.contact.restitution;
+  const std::vector<Setting> settings = {
+      {"reference", dt0 / 4, r0 / 4, k0, e0}, {"default", dt0, r0, k0, e0},         {"dt x2", 2 * dt0, r0, k0, e0},
+      {"dt / 2", dt0 / 2, r0, k0, e0},         {"rate x2", dt0, 2 * r0, k0, e0},     {"rate / 2", dt0, r0 / 2, k0, e0},
+      {"stiffness x4", dt0, r0, 4 * k0, e0},   {"stiffness / 4", dt0, r0, k0 / 4, e0}, {"damping: e = 0.9", dt0, r0, k0, 0.9},
+      {"damping: e = 0.1", dt0, r0, k0, 0.1},  {"quasi-static", dt0, r0, k0, e0}};  // the last: quasi-static fidelity
   if (c.o.pairs.size() > 6) c.o.pairs = {{"S3", "S3"}, {"S4", "S5"}, {"S6", "S6"}};
   std::vector<std::vector<tilt::TiltRecord>> all;
-  std::string csv = "setting,dt_fraction,slow_rate_deg_s,runs,mean_abs_diff_deg,max_abs_diff_deg,mean_wall_s_per_run\n";
+  std::string csv = "setting,fidelity,dt_fraction,slow_rate_deg_s,normal_stiffness_N_m,restitution,runs,mean_abs_diff_deg,max_abs_diff_deg,mean_wall_s_per_run\n";
   nlohmann::json rows = nlohmann::json::array();
-  for (const auto& s : settings) {
+  std::vector<ParetoPoint> points;
+  for (size_t si = 0; si < settings.size(); ++si) {
+    const auto& s = settings[si];
     tilt::TiltTableOptions o = c.o;
-    o.fidelity = tilt::Fidelity::dem;
+    o.fidelity = si + 1 == settings.size() ? tilt::Fidelity::quasistatic : tilt::Fidelity::dem;
     o.schedule.dt_fraction = s.dt_fraction;
     o.schedule.slow_rate_deg = s.slow_rate;
+    o.contact.normal_stiffness = s.stiffness;
+    o.contact.restitution = s.restitution;
     all.push_back(tilt::run_tilt_table(classes, o));
     double sum = 0, worst = 0, wall = 0;
     int m = 0;
@@ -90,16 +102,24 @@ int convergence_study(TiltCli& c, const std::vector<tilt::SizeClass>& classes, c
       ++m;
     }
     const double mean = m ? sum / m : 0.0, per_run = wall / all.back().size();
-    fmt::print("{:10} dt_fraction {:6.4f} slow rate {:5.2f} deg/s: |angle - reference| mean {:.4f}, max {:.4f} deg over {} runs; {:.3f} s per run\n",
-               s.name, s.dt_fraction, s.slow_rate, mean, worst, m, per_run);
-    csv += fmt::format("{},{},{},{},{:.5f},{:.5f},{:.4f}\n", s.name, s.dt_fraction, s.slow_rate, m, mean, worst, per_run);
-    rows.push_back({{"setting", s.name}, {"dt_fraction", s.dt_fraction}, {"slow_rate_deg_s", s.slow_rate}, {"runs", m},
-                    {"mean_abs_diff_deg", mean}, {"max_abs_diff_deg", worst}, {"wall_s_per_run", per_run}});
+    if (!c.quiet)
+      fmt::print("{:17} |angle - reference| mean {:.4f}, max {:.4f} deg over {} runs; {:.4f} s per run\n", s.name, mean, worst, m, per_run);
+    csv += fmt::format("{},{},{},{},{},{},{},{:.5f},{:.5f},{:.5f}\n", s.name, tilt::to_string(o.fidelity), s.dt_fraction, s.slow_rate,
+                       s.stiffness, s.restitution, m, mean, worst, per_run);
+    rows.push_back({{"setting", s.name}, {"fidelity", tilt::to_string(o.fidelity)}, {"dt_fraction", s.dt_fraction},
+                    {"slow_rate_deg_s", s.slow_rate}, {"normal_stiffness_N_m", s.stiffness}, {"restitution", s.restitution},
+                    {"runs", m}, {"mean_abs_diff_deg", mean}, {"max_abs_diff_deg", worst}, {"wall_s_per_run", per_run}});
+    points.push_back({s.name, per_run, mean, std::string(s.name) == "default"});
   }
   write_file_atomically(c.out + "/convergence.csv", csv);
+  const bool png = pareto_figure(c.out + "/convergence.png", points, "wall time per run (s)",
+                                 "mean |slip angle - reference| (deg)", "tilt test: error against cost", true);
+  nlohmann::json front = nlohmann::json::array();
+  for (int i : pareto_front(points)) front.push_back(points[i].label);
   write_file_atomically(c.out + "/summary.json",
-                        nlohmann::json{{"command", "tilt --convergence"}, {"rows", rows}, {"settings", settings_json(c)},
-                                       {"provenance", provenance(command_line)}}.dump(2) + "\n");
+                        nlohmann::json{{"command", "tilt --convergence"}, {"rows", rows}, {"pareto_front", front},
+                                       {"figure", png ? "convergence.png" : ""}, {"pairs", c.o.pairs.size()},
+                                       {"settings", settings_json(c)}, {"provenance", provenance(command_line)}}.dump(2) + "\n");
   return kOk;
 }
 
@@ -132,7 +152,7 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
   cmd->add_option("--slow-rate", c->o.schedule.slow_rate_deg, "Tilt rate of the measured phase, deg/s")->capture_default_str();
   cmd->add_option("--max-angle", c->o.schedule.max_angle_deg, "Largest tilt, deg")->capture_default_str();
   cmd->add_flag("--vtk", c->vtk, "VTK snapshots (at rest, at the end) of the first repeat of each pair");
-  cmd->add_flag("--convergence", c->convergence, "Time-step and tilt-rate convergence study (3 pairs unless fewer are given)");
+  cmd->add_flag("--convergence", c->convergence, "Speed-accuracy study: time step, tilt rate, stiffness, damping, quasi-static against a dt/4, rate/4 reference (3 pairs unless fewer are given)");
   cmd->add_flag("--quiet", c->quiet, "No progress line");
   cmd->footer("Writes tilt_runs.csv, table2_simulated.csv, table2_simulated_std.csv, tilt_series.h5, report.md,\n"
               "heatmaps.png and summary.json (docs/tiltbench.md). Exit code 2 on bad input.");

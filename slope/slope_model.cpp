@@ -78,6 +78,7 @@ std::string ModelOptions::validate() const {
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return fmt::format("dt_fraction must lie in (0, 0.5], got {}", dt_fraction);
   if (!(local_damping >= 0 && local_damping < 1)) return "local_damping must lie in [0, 1)";
   if (!(point_radius > 0)) return "point_radius must be > 0 m";
+  if (!(stiffness_scale > 0)) return "stiffness_scale must be > 0";
   if (!(equilibrium_ratio > 0) || !(equilibrium_max_time > 0)) return "equilibrium_ratio and equilibrium_max_time must be > 0";
   if (threads < 1) return "threads must be >= 1";
   return {};
@@ -105,6 +106,7 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
   Simulation<2> sim;
   Material m = packing_material(po);
   m.restitution = o.restitution;
+  m.normal_stiffness *= o.stiffness_scale;
   m.friction = o.mu_original / f;
   if (o.strength == Strength::bonded) {
     m.rolling_friction = o.rolling_friction / f;

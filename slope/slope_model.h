@@ -62,7 +62,7 @@ struct ModelOptions {
   FrictionModel model = FrictionModel::original;
   double mu_original = 0.58;
   std::string paper_table = "data/table2_sliding_friction.csv";
-  std::string calibrated_table = "reports/calibration/micro_friction.csv";
+  std::string calibrated_table = "reports/replication/calibration/micro_friction.csv";
   SizeLookup lookup = SizeLookup::nearest;
   Strength strength = Strength::bonded;
   double bond_strength = 0;       // Pa, tensile = shear (bonded)
@@ -73,6 +73,7 @@ struct ModelOptions {
   double duration = 5.0;          // s
   double output_every = 0.05;     // s between measuring-point samples
   double dt_fraction = 0.2;
+  double stiffness_scale = 1.0;   // k_n x this (speed-accuracy studies); dt follows it
   double local_damping = 0.7;
   double restitution = 0.5;
   double point_radius = 0.5;      // m

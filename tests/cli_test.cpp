@@ -37,7 +37,7 @@ fs::path fresh_dir(const std::string& name) {
 std::string scene(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/scenes/" + name; }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem", "slope", "shear"}) {
+  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem", "slope", "shear", "stability", "replicate"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << r.output;
@@ -261,6 +261,58 @@ TEST(Cli, CoarseSlopeWritesEveryOutputAndRefusesBadInput) {
   EXPECT_EQ(refused.code, 2) << refused.output;
   EXPECT_NE(refused.output.find("none.csv"), std::string::npos) << refused.output;
   EXPECT_FALSE(fs::exists(bad / "summary.json"));
+}
+
+// The replication pipeline at its quick scale (about 2 minutes): every report section, every
+// figure it links and every table it writes is there and non-empty, the numbers are the
+// stages' own, and a second run recomputes nothing.
+TEST(Cli, QuickReplicationWritesEverySectionAndResumes) {
+  const fs::path out = fresh_dir("replicate");
+  const std::string cmd = "replicate --scale quick --threads 2 --out " + out.string();
+  const auto cd = [](const std::string& args) { return std::string("cd ") + DEMCAL_SOURCE_DIR + " && " + DEMCAL_BINARY + " " + args + " 2>&1"; };
+  auto shell = [](const std::string& line) {
+    FILE* pipe = popen(line.c_str(), "r");
+    std::string text;
+    std::array<char, 4096> buf;
+    while (fgets(buf.data(), buf.size(), pipe)) text += buf.data();
+    return Result{WEXITSTATUS(pclose(pipe)), text};
+  };
+  const auto first = shell(cd(cmd));
+  ASSERT_EQ(first.code, 0) << first.output;
+  std::ifstream md(out / "REPORT.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  for (const char* s : {"## 1. Setup", "## 2. Table 2", "## 3. The slope", "## 4. Speed against accuracy", "## 5. Stability", "## 6. Provenance",
+                        "Pareto front", "Table 4 side by side", "Where the calibration methods fail"})
+    EXPECT_NE(report.find(s), std::string::npos) << s;
+  EXPECT_EQ(report.find("not found in"), std::string::npos) << "a stage section is missing";
+  EXPECT_EQ(report.find("was not produced"), std::string::npos) << "a figure is missing";
+  // Every linked figure exists and is a PNG of some size.
+  int figures = 0;
+  for (size_t a = report.find("]("); a != std::string::npos; a = report.find("](", a + 2)) {
+    const size_t b = report.find(')', a);
+    const std::string link = report.substr(a + 2, b - a - 2);
+    if (link.size() < 4 || link.substr(link.size() - 4) != ".png") continue;
+    ++figures;
+    ASSERT_TRUE(fs::exists(out / link)) << link;
+    EXPECT_GT(fs::file_size(out / link), 5000u) << link;
+  }
+  EXPECT_GE(figures, 14);
+  for (const char* f : {"assumptions.csv", "table2_comparison.csv", "speed_slope_dt_stiffness.csv", "speed_slope_count.csv",
+                        "stability_limits.csv", "calibration_failures.csv", "stages.csv"})
+    EXPECT_GT(fs::file_size(out / f), 30u) << f;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(summary["stages_unchanged"], 0);
+  const auto tilt = nlohmann::json::parse(std::ifstream(out / "tilt_measured" / "summary.json"));
+  EXPECT_DOUBLE_EQ(summary["table2_rmse_mu_measured_mu_p"].get<double>(), tilt["rmse_mu"].get<double>());
+  // Stability limits: velocity Verlet holds to twice the critical estimate on the undamped linear contact.
+  EXPECT_NE(report.find("| velocity_verlet | linear; undamped | 2 |"), std::string::npos);
+
+  const auto second = shell(cd(cmd));
+  ASSERT_EQ(second.code, 0) << second.output;
+  const auto again = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(again["stages_unchanged"].get<int>(), static_cast<int>(again["stages"].size()) -
+                                                      1 /* the stiffness x0.25 setting fails and is retried */)
+      << second.output;
 }
 
 TEST(Cli, VerifyQuickPassesAndSpeaksJson) {

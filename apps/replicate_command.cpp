@@ -1,0 +1,199 @@
+// demcal replicate: the paper end to end — tilt test with mu_p = Table 2, calibration, tilt test
+// with the calibrated mu_p, slope with the three friction models, limit equilibrium — plus the
+// speed-accuracy studies and the stability map, and REPORT.md over all of it.
+//
+// Each stage is a demcal subcommand run as a child process into DIR/<stage>/ (its log in
+// log.txt). A stage is resumable: its key (the demcal revision, its arguments and the contents
+// of its input files) is stored in DIR/<stage>/stage_key.txt, and a stage whose key is unchanged
+// and whose summary.json exists is not run again.
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#include "apps/commands.h"
+#include "apps/progress.h"
+#include "apps/replication_report.h"
+#include "core/provenance.h"
+#include "core/version.h"
+
+namespace demcal::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 1469598103934665603ull) {
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// The stages of one scale. `out` is the replication folder.
+std::vector<ReplicationStage> plan(const std::string& scale, const std::string& out, int threads) {
+  const std::string t = std::to_string(threads);
+  const std::string table2 = "data/table2_sliding_friction.csv";
+  const std::string calibrated = out + "/calibration/micro_friction.csv";
+  const std::string packing = out + "/slope/packing.h5";
+  std::vector<ReplicationStage> s;
+  std::vector<std::string> tilt_pairs, slope_size, slope_runs, speed_tilt, reduction;
+  if (scale == "quick") {
+    tilt_pairs = {"--upper", "S3", "S4.5", "S6", "--lower", "S3", "S4.5", "S6", "--repeats", "2"};
+    slope_size = {"--count", "800"};
+    slope_runs = {"--duration", "2", "--frictional-duration", "2", "--reduction-duration", "3"};
+    speed_tilt = {"--upper", "S4", "--lower", "S5", "--repeats", "1"};
+  } else if (scale == "paper") {
+    slope_size = {"--count", "8000"};
+  }
+  auto add = [&](std::string name, std::string label, std::vector<std::string> args, std::vector<std::string> inputs, double weight) {
+    args.insert(args.end(), {"--out", out + "/" + name});
+    ReplicationStage st;
+    st.name = std::move(name);
+    st.label = std::move(label);
+    st.args = std::move(args);
+    st.inputs = std::move(inputs);
+    st.weight = weight;
+    st.may_fail = st.name.rfind("speed_", 0) == 0;
+    s.push_back(std::move(st));
+  };
+  auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  const bool quick = scale == "quick";
+  add("tilt_measured", "tilt test, mu_p = Table 2", with({"tilt", "--fidelity", "both", "--threads", t}, tilt_pairs), {table2}, quick ? 2 : 30);
+  std::vector<std::string> cal = {"calibrate", "--threads", t};
+  // Quick: the 3-coefficient law (a full table from a few cells) on the 3 x 3 pairs the quick tilt test runs.
+  if (quick)
+    cal = with(cal, {"--fidelity", "quasistatic", "--param", "law", "--repeats", "2", "--fit-cells", "S3:S3", "S3:S4.5", "S3:S6", "S4.5:S3",
+                     "S4.5:S4.5", "S4.5:S6", "S6:S3", "S6:S4.5", "S6:S6"});
+  else cal = with(cal, {"--holdout", "--geometry-study"});
+  add("calibration", "calibration (default method, DEM)", cal, {table2}, quick ? 3 : 210);
+  add("calibration_methods", "calibration, every method (quasi-static)",
+      with({"calibrate", "--method", "all", "--fidelity", "quasistatic", "--threads", t},
+           quick ? std::vector<std::string>{"--fit-cells", "S3:S3", "S4.5:S6", "--repeats", "2"} : std::vector<std::string>{}),
+      {table2}, quick ? 3 : 60);
+  add("tilt_calibrated", "tilt test, calibrated mu_p",
+      with({"tilt", "--fidelity", "dem", "--micro-friction", calibrated, "--threads", t}, tilt_pairs), {table2, calibrated}, quick ? 2 : 25);
+  add("slope", "slope: original, paper, calibrated",
+      with(with({"slope", "--threads", t, "--calibrated-table", calibrated}, slope_size), slope_runs), {calibrated}, quick ? 20 : 90);
+  for (const char* m : {"bishop", "spencer"})
+    add(std::string("lem_") + m, std::string("limit equilibrium, ") + m, {"lem", "--method", m}, {}, 1);
+  add("stability", "stability map", quick ? std::vector<std::string>{"stability", "--periods", "20"} : std::vector<std::string>{"stability"},
+      {}, quick ? 2 : 8);
+  add("speed_tilt", "speed-accuracy: tilt test", with({"tilt", "--convergence", "--threads", t}, speed_tilt), {}, quick ? 8 : 60);
+  // The slope's speed-accuracy settings: time step and stiffness on the study's packing (bonded
+  // original model), particle count on packings of their own. dt / 4 is the reference.
+  const std::vector<std::string> one = {"slope", "--threads", t, "--model", "original", "--strength", "bonded", "--no-strength-reduction"};
+  const std::string dur = quick ? "2" : "5";
+  for (const auto& [name, extra] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"dt_0.05", {"--dt-fraction", "0.05"}}, {"dt_0.1", {"--dt-fraction", "0.1"}}, {"dt_0.2", {"--dt-fraction", "0.2"}},
+           {"dt_0.3", {"--dt-fraction", "0.3"}}, {"stiffness_x0.25", {"--stiffness-scale", "0.25"}},
+           {"stiffness_x0.5", {"--stiffness-scale", "0.5"}}, {"stiffness_x4", {"--stiffness-scale", "4"}}})
+    add("speed_slope/" + name, "speed-accuracy: slope " + name, with(with(one, {"--packing", packing, "--duration", dur}), extra), {packing},
+        quick ? 3 : 8);
+  const std::vector<std::string> counts = quick ? std::vector<std::string>{"400", "800", "1600"} : std::vector<std::string>{"2000", "5000", "8000"};
+  for (const auto& n : counts)
+    add("speed_slope/count_" + n, "speed-accuracy: slope with " + n + " discs", with(one, {"--count", n, "--duration", dur}), {},
+        quick ? 3 : 25);
+  return s;
+}
+
+}  // namespace
+
+void add_replicate_command(CLI::App& app, int& exit_code, const std::string& command_line) {
+  struct ReplicateCli {
+    std::string scale = "default", out = "reports/replication";
+    int threads = 0;
+    bool force = false;
+  };
+  auto c = std::make_shared<ReplicateCli>();
+  CLI::App* cmd = app.add_subcommand("replicate", "The paper end to end: tilt -> calibrate -> tilt -> slope -> LEM, speed-accuracy, stability, REPORT.md");
+  cmd->add_option("--scale", c->scale, "quick (CI, a few minutes), default (make replicate, ~10 min) or paper (the paper's 8000 slope discs)")
+      ->check(CLI::IsMember({"quick", "default", "paper"}))->capture_default_str();
+  cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
+  cmd->add_option("--threads", c->threads, "Threads per stage (0: every hardware thread)")->check(CLI::Range(0, 256))->capture_default_str();
+  cmd->add_flag("--force", c->force, "Run every stage again even if its inputs are unchanged");
+  cmd->footer("Run from the top of the source tree (it reads data/). Stages run as child processes into DIR/<stage>/;\n"
+              "an unchanged stage is not recomputed. Writes DIR/REPORT.md, its CSV tables and figures, DIR/summary.json.");
+  cmd->callback([c, &exit_code, command_line]() {
+    try {
+      if (!fs::exists("data/table2_sliding_friction.csv"))
+        throw std::runtime_error("data/table2_sliding_friction.csv: not found; run demcal replicate from the top of the source tree");
+      const int threads = c->threads > 0 ? c->threads : std::max(1u, std::thread::hardware_concurrency());
+      const std::string self = fs::read_symlink("/proc/self/exe").string();
+      auto stages = plan(c->scale, c->out, threads);
+      double total_weight = 0, done_weight = 0;
+      for (const auto& s : stages) total_weight += s.weight;
+      const bool tty = isatty(fileno(stderr));
+      const auto t0 = std::chrono::steady_clock::now();
+      for (auto& s : stages) {
+        const std::string dir = c->out + "/" + s.name;
+        fs::create_directories(dir);
+        std::uint64_t key = fnv1a(std::string(DEMCAL_VERSION) + DEMCAL_GIT_REVISION);
+        for (const auto& a : s.args) key = fnv1a(a + '\x1f', key);
+        for (const auto& f : s.inputs) key = fnv1a(read_text(f), key);
+        const std::string key_text = fmt::format("{:016x}\n", key);
+        const std::string key_file = dir + "/stage_key.txt";
+        s.cached = !c->force && fs::exists(dir + "/summary.json") && read_text(key_file) == key_text;
+        if (tty) {
+          const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double frac = done_weight / total_weight;
+          fmt::print(stderr, "\rreplicate {:5.1f}%  elapsed {:6.0f} s  remaining ~{:6.0f} s  {:55.55}", 100 * frac, elapsed,
+                     frac > 0.01 ? elapsed * (1 - frac) / frac : 0.0, (s.cached ? "(unchanged) " : "") + s.label);
+        }
+        if (!s.cached) {
+          fs::remove(key_file);
+          std::string cmdline = shell_quote(self);
+          for (const auto& a : s.args) cmdline += " " + shell_quote(a);
+          cmdline += " > " + shell_quote(dir + "/log.txt") + " 2>&1";
+          const auto ts = std::chrono::steady_clock::now();
+          const int rc = std::system(cmdline.c_str());
+          s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+          if (rc != 0) {
+            const std::string log = read_text(dir + "/log.txt");
+            const size_t last = log.find_last_not_of('\n');
+            const size_t from = last == std::string::npos ? 0 : log.rfind('\n', last);
+            s.failure = fmt::format("exit {}: {}", WEXITSTATUS(rc), log.substr(from == std::string::npos ? 0 : from + 1, last == std::string::npos ? 0 : last - from));
+            if (!s.may_fail) throw std::runtime_error(fmt::format("stage {} failed ({}); see {}/log.txt", s.name, s.failure, dir));
+            fs::remove(dir + "/summary.json");
+            done_weight += s.weight;
+            continue;
+          }
+          write_file_atomically(key_file, key_text);
+          write_file_atomically(dir + "/stage_wall_seconds.txt", fmt::format("{:.3f}\n", s.wall_seconds));
+        } else {
+          s.wall_seconds = std::atof(read_text(dir + "/stage_wall_seconds.txt").c_str());
+        }
+        done_weight += s.weight;
+      }
+      if (tty) fmt::print(stderr, "\n");
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto summary = write_replication_report(c->out, c->scale, stages, wall, provenance(command_line));
+      fmt::print("replicate ({} scale): {} stages ({} unchanged), {:.0f} s; REPORT.md in {}\n", c->scale, stages.size(),
+                 summary["stages_unchanged"].get<int>(), wall, c->out);
+      exit_code = kOk;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "\ndemcal replicate: {}\n", e.what());
+      exit_code = kBadInput;
+    }
+  });
+}
+
+}  // namespace demcal::cli
