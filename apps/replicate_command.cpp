@@ -83,7 +83,7 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
   if (quick)
     cal = with(cal, {"--fidelity", "quasistatic", "--param", "law", "--repeats", "2", "--fit-cells", "S3:S3", "S3:S4.5", "S3:S6", "S4.5:S3",
                      "S4.5:S4.5", "S4.5:S6", "S6:S3", "S6:S4.5", "S6:S6"});
-  else cal = with(cal, {"--holdout", "--geometry-study"});
+  else cal.push_back("--holdout");  // the geometry study (three more geometries, > 8 min) is `demcal calibrate --geometry-study`
   add("calibration", "calibration (default method, DEM)", cal, {table2}, quick ? 3 : 210);
   add("calibration_methods", "calibration, every method (quasi-static)",
       with({"calibrate", "--method", "all", "--fidelity", "quasistatic", "--threads", t},

@@ -114,7 +114,8 @@ struct SlopeSetting {
 };
 
 SlopeSetting read_slope_setting(const std::string& dir, const std::string& name, bool with_generation) {
-  SlopeSetting s{name};
+  SlopeSetting s;
+  s.name = name;
   const auto j = read_json(dir + "/speed_slope/" + name + "/summary.json");
   if (!j.contains("runs") || j["runs"].empty()) return s;
   const auto& r = j["runs"][0];
@@ -197,7 +198,9 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
     const auto sim_m = read_matrix(dir + "/tilt_measured/table2_simulated.csv", labels);
     const auto sim_c = read_matrix(dir + "/tilt_calibrated/table2_simulated.csv", labels);
     const auto micro = read_matrix(dir + "/calibration/micro_friction.csv", labels);
-    std::string csv = "upper,lower,measured_mu_app,simulated_mu_app_with_mu_p_measured,simulated_mu_app_with_mu_p_calibrated,calibrated_mu_p\n";
+    std::string csv =
+        "upper,lower,measured_mu_app,simulated_mu_app_with_mu_p_measured,simulated_mu_app_with_mu_p_calibrated,"
+        "difference_with_mu_p_measured,difference_with_mu_p_calibrated,calibrated_mu_p\n";
     double ss1 = 0, ss2 = 0;
     int n1 = 0, n2 = 0;
     auto cell = [](const std::map<std::pair<std::string, std::string>, double>& m, const std::string& a, const std::string& b) {
@@ -207,7 +210,11 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
     for (const auto& a : labels)
       for (const auto& b : labels) {
         if (!sim_m.count({a, b}) && !sim_c.count({a, b})) continue;
-        csv += fmt::format("{},{},{},{},{},{}\n", a, b, cell(measured, a, b), cell(sim_m, a, b), cell(sim_c, a, b), cell(micro, a, b));
+        auto diff = [&](const std::map<std::pair<std::string, std::string>, double>& sim) {
+          return sim.count({a, b}) && measured.count({a, b}) ? fmt::format("{:.4f}", sim.at({a, b}) - measured.at({a, b})) : std::string();
+        };
+        csv += fmt::format("{},{},{},{},{},{},{},{}\n", a, b, cell(measured, a, b), cell(sim_m, a, b), cell(sim_c, a, b), diff(sim_m),
+                           diff(sim_c), cell(micro, a, b));
         if (measured.count({a, b}) && sim_m.count({a, b})) ss1 += std::pow(sim_m.at({a, b}) - measured.at({a, b}), 2), ++n1;
         if (measured.count({a, b}) && sim_c.count({a, b})) ss2 += std::pow(sim_c.at({a, b}) - measured.at({a, b}), 2), ++n2;
       }
@@ -233,6 +240,16 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   md << "### Displacement against time (Figures 10-15)\n\n" << section(sl_md, "Displacement against time (Figures 10-15)", "slope");
   md << "### Displacement field, sliding surface and LEM circles (Figures 8-9)\n\n"
      << section(sl_md, "Displacement field and sliding surface (Figures 8-9)", "slope");
+  {
+    std::string csv = "reference,method,cohesion_kPa,friction_deg,unit_weight_kN_m3,factor_of_safety\n";
+    for (const auto& l : sl["lem"])
+      csv += fmt::format("{},{},{:.2f},{:.2f},{:.3f},{:.4f}\n", str(l["reference"]), str(l["method"]), num(l, "cohesion_kPa"),
+                         num(l, "friction_deg"), num(l, "unit_weight_kN_m3"), num(l, "factor_of_safety"));
+    const auto& sr = sl["strength_reduction"];
+    if (sr.value("found", false))
+      csv += fmt::format("DEM strength reduction ({} model; bonded),mu mu_r s_b / F,,,,{:.4f}\n", str(sr["model"]), num(sr, "factor"));
+    write_file_atomically(dir + "/factors_of_safety.csv", csv);
+  }
   md << "### Factors of safety\n\n" << section(sl_md, "Factor of safety: limit equilibrium and DEM strength reduction", "slope");
   md << "### Where the slope differs from the paper\n\n" << section(sl_md, "Where this model differs from the paper, and why", "slope");
 
@@ -281,6 +298,11 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
     std::sort(counts.begin(), counts.end(), [](const SlopeSetting& a, const SlopeSetting& b) {
       return std::stoi(a.name.substr(6)) < std::stoi(b.name.substr(6));
     });
+    // The count nearest the study's own packing stands for the default.
+    std::string closest;
+    double best = HUGE_VAL;
+    for (const auto& c : counts)
+      if (const double d = std::abs(std::stod(c.name.substr(6)) - num(sl["packing"], "discs")); d < best) best = d, closest = c.name;
     std::string csv2 = "setting,wall_s_with_generation,rms_difference_vs_largest_count_mm\n";
     std::vector<ParetoPoint> pts2;
     if (!counts.empty() && counts.back().ok)
@@ -288,7 +310,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
         if (s.ok) {
           const double e = rms_difference(s.u, counts.back().u);
           csv2 += fmt::format("{},{:.3f},{:.4f}\n", s.name, s.cost, e);
-          pts2.push_back({s.name, s.cost, e, false});
+          pts2.push_back({s.name, s.cost, e, s.name == closest});
         }
     write_file_atomically(dir + "/speed_slope_count.csv", csv2);
     pareto_figure(dir + "/speed_slope_count.png", pts2, "wall time, generation + model run (s)",
@@ -296,7 +318,8 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
     md << "Particle count (count-driven packings, each its own): against the largest count. The packings differ disc by disc, so "
           "this difference mixes resolution with packing randomness; it is the spread a user buys down with more discs.\n\n";
     md << markdown_from_csv(csv2);
-    md << figure(dir, "speed_slope_count.png", "slope: RMS displacement difference (mm) against wall time (s) by particle count");
+    md << figure(dir, "speed_slope_count.png",
+                 "slope: RMS displacement difference (mm) against wall time (s) by particle count; ringed: the count nearest the study's packing");
     slope_speed = {{"dt_stiffness_csv", "speed_slope_dt_stiffness.csv"}, {"count_csv", "speed_slope_count.csv"}};
   }
 
@@ -320,12 +343,18 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   }
   md << "### Where the calibration methods fail\n\n";
   {
-    std::string csv = "stage,method,state,converged,stalled,unreachable,failed,note\n";
+    std::string csv = "stage,method,state,converged,stalled,unreachable,failed,rmse_mu,max_abs_error_mu,simulator_runs,wall_s,note\n";
     for (const auto* j : {&cal, &cm})
-      for (const auto& m : (*j)["methods"])
-        csv += fmt::format("{},{},{},{},{},{},{},{}\n", j == &cal ? "calibration" : "calibration_methods", str(m["method"]), str(m["state"]),
-                           str(m["converged"]), str(m["stalled"]), str(m["unreachable"]), str(m["failed"]), str(m["note"]));
-    write_file_atomically(dir + "/calibration_failures.csv", csv);
+      for (const auto& m : (*j)["methods"]) {
+        std::string note = str(m["note"]);
+        for (char& ch : note)
+          if (ch == ',') ch = ';';
+        csv += fmt::format("{},{},{},{},{},{},{},{:.4f},{:.4f},{},{:.1f},{}\n", j == &cal ? "calibration" : "calibration_methods",
+                           str(m["method"]), str(m["state"]), str(m["converged"]), str(m["stalled"]), str(m["unreachable"]),
+                           str(m["failed"]), num(m, "rmse_mu"), num(m, "max_abs_error_mu"), str(m["simulator_runs"]),
+                           num(m, "wall_seconds"), note);
+      }
+    write_file_atomically(dir + "/calibration_methods.csv", csv);
     md << markdown_from_csv(csv);
     md << "stalled: the method stopped without meeting the tolerance; unreachable: no mu_p in the allowed range reaches the target "
           "(docs/calibration.md).\n\n";
@@ -348,6 +377,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   }
   write_file_atomically(dir + "/stages.csv", csv);
   md << markdown_from_csv(csv);
+  md << "The measured wall times of the three scales on this project's 2-core machine are in docs/replication.md.\n\n";
   md << "Libraries: ";
   for (const auto& [k, v] : prov["libraries"].items()) md << k << " " << str(v) << "; ";
   md << fmt::format("\ncompiler {}, build {}. Seeds: tilt {}, slope packing {}. Each stage's summary.json holds its full settings and "

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "core/parallel_for.h"
 #include "core/restitution.h"
 
 namespace demcal {
@@ -401,20 +402,9 @@ void Simulation<D>::pair_forces() {
     thread_torque_.resize(threads);
   }
 
-#pragma omp parallel num_threads(threads) reduction(max : max_ratio) reduction(+ : clamped, formed, broken)
-  {
-    const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-    Vec<D>* f = p.f.data();
-    Spin<D>* tq = p.torque.data();
-    if (t > 0) {
-      thread_force_[t].assign(n, Vec<D>::Zero());
-      thread_torque_[t].assign(n, S::zero_spin());
-      f = thread_force_[t].data();
-      tq = thread_torque_[t].data();
-    }
-#pragma omp barrier
-    const int begin = static_cast<int>(long(n) * t / nt), end = static_cast<int>(long(n) * (t + 1) / nt);
+  // The contacts of particles [begin, end), forces into f/tq (the particles' own arrays, or a
+  // thread's private copy).
+  auto accumulate = [&](int begin, int end, Vec<D>* f, Spin<D>* tq, double& max_ratio, long& clamped, long& formed, long& broken) {
     for (int i = begin; i < end; ++i) {
       const Vec<D> xi = p.x[i];
       const double ri = p.radius[i];
@@ -460,14 +450,34 @@ void Simulation<D>::pair_forces() {
       f[i] += fi;
       tq[i] += ti;
     }
+  };
+  if (threads <= 1) {  // no OpenMP region for one thread: see parallel_for.h
+    accumulate(0, n, p.f.data(), p.torque.data(), max_ratio, clamped, formed, broken);
+  } else {
+#pragma omp parallel num_threads(threads) reduction(max : max_ratio) reduction(+ : clamped, formed, broken)
+    {
+      const int t = omp_get_thread_num();
+      const int nt = omp_get_num_threads();
+      Vec<D>* f = p.f.data();
+      Spin<D>* tq = p.torque.data();
+      if (t > 0) {
+        thread_force_[t].assign(n, Vec<D>::Zero());
+        thread_torque_[t].assign(n, S::zero_spin());
+        f = thread_force_[t].data();
+        tq = thread_torque_[t].data();
+      }
 #pragma omp barrier
-    if (nt > 1) {
+      const int begin = static_cast<int>(long(n) * t / nt), end = static_cast<int>(long(n) * (t + 1) / nt);
+      accumulate(begin, end, f, tq, max_ratio, clamped, formed, broken);
+#pragma omp barrier
+      if (nt > 1) {
 #pragma omp for schedule(static)
-      for (int i = 0; i < n; ++i)
-        for (int u = 1; u < nt; ++u) {
-          p.f[i] += thread_force_[u][i];
-          p.torque[i] += thread_torque_[u][i];
-        }
+        for (int i = 0; i < n; ++i)
+          for (int u = 1; u < nt; ++u) {
+            p.f[i] += thread_force_[u][i];
+            p.torque[i] += thread_torque_[u][i];
+          }
+      }
     }
   }
   counters_.max_overlap_ratio = max_ratio;
@@ -558,12 +568,11 @@ void Simulation<D>::apply_local_damping() {
   };
   Particles<D>& p = particles;
   const int n = p.size();
-#pragma omp parallel for schedule(static) num_threads(options.threads)
-  for (int i = 0; i < n; ++i) {
-    if (p.body[i] >= 0 || p.motion[i] != Motion::free) continue;
+  parallel_for(n, options.threads, [&](int i) {
+    if (p.body[i] >= 0 || p.motion[i] != Motion::free) return;
     damp_vec(p.f[i], p.v[i]);
     damp_spin(p.torque[i], p.w[i]);
-  }
+  });
   for (auto& c : clumps) {
     if (c.motion != Motion::free) continue;
     damp_vec(c.force, c.v);
@@ -577,11 +586,10 @@ void Simulation<D>::compute_forces() {
   Particles<D>& p = particles;
   const int n = p.size();
   const Vec<D> g = gravity.at(time_);
-#pragma omp parallel for schedule(static) num_threads(options.threads)
-  for (int i = 0; i < n; ++i) {
+  parallel_for(n, options.threads, [&](int i) {
     p.f[i] = p.body[i] < 0 ? Vec<D>(p.mass[i] * g) : Vec<D>::Zero();
     p.torque[i] = S::zero_spin();
-  }
+  });
   pair_forces();
   wall_forces();
   reduce_clumps();
@@ -596,17 +604,20 @@ void Simulation<D>::kick(double h, bool last) {
   Particles<D>& p = particles;
   const int n = p.size();
   double ke = 0;
-#pragma omp parallel for schedule(static) num_threads(options.threads) reduction(+ : ke)
-  for (int i = 0; i < n; ++i) {
-    if (p.body[i] >= 0) continue;
+  auto kick_one = [&](int i) {
+    if (p.body[i] >= 0) return 0.0;
     if (p.motion[i] == Motion::free) {
       p.v[i] += (h * p.inv_mass[i]) * p.f[i];
       p.w[i] += (h * p.inv_inertia[i]) * p.torque[i];
-      if (last)
-        ke += 0.5 * (p.mass[i] * p.v[i].squaredNorm() + p.inertia[i] * Space<D>::dot_spin(p.w[i], p.w[i]));
-    } else if (last) {
-      ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+      return last ? 0.5 * (p.mass[i] * p.v[i].squaredNorm() + p.inertia[i] * Space<D>::dot_spin(p.w[i], p.w[i])) : 0.0;
     }
+    return last ? 0.5 * p.mass[i] * p.v[i].squaredNorm() : 0.0;
+  };
+  if (options.threads <= 1) {  // see parallel_for.h
+    for (int i = 0; i < n; ++i) ke += kick_one(i);
+  } else {
+#pragma omp parallel for schedule(static) num_threads(options.threads) reduction(+ : ke)
+    for (int i = 0; i < n; ++i) ke += kick_one(i);
   }
   for (auto& c : clumps) {
     if (c.motion == Motion::free) {
@@ -626,11 +637,16 @@ void Simulation<D>::drift(double h) {
   Particles<D>& p = particles;
   const int n = p.size();
   double drift2 = max_drift2_;
-#pragma omp parallel for schedule(static) num_threads(options.threads) reduction(max : drift2)
-  for (int i = 0; i < n; ++i) {
-    if (p.body[i] >= 0 || p.motion[i] == Motion::fixed) continue;
+  auto drift_one = [&](int i) {
+    if (p.body[i] >= 0 || p.motion[i] == Motion::fixed) return 0.0;
     p.x[i] += h * p.v[i];
-    drift2 = std::max(drift2, (p.x[i] - x_at_build_[i]).squaredNorm());
+    return (p.x[i] - x_at_build_[i]).squaredNorm();
+  };
+  if (options.threads <= 1) {  // see parallel_for.h
+    for (int i = 0; i < n; ++i) drift2 = std::max(drift2, drift_one(i));
+  } else {
+#pragma omp parallel for schedule(static) num_threads(options.threads) reduction(max : drift2)
+    for (int i = 0; i < n; ++i) drift2 = std::max(drift2, drift_one(i));
   }
   for (auto& c : clumps) {
     if (c.motion == Motion::fixed) continue;

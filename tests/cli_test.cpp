@@ -298,7 +298,7 @@ TEST(Cli, QuickReplicationWritesEverySectionAndResumes) {
   }
   EXPECT_GE(figures, 14);
   for (const char* f : {"assumptions.csv", "table2_comparison.csv", "speed_slope_dt_stiffness.csv", "speed_slope_count.csv",
-                        "stability_limits.csv", "calibration_failures.csv", "stages.csv"})
+                        "stability_limits.csv", "calibration_methods.csv", "factors_of_safety.csv", "stages.csv"})
     EXPECT_GT(fs::file_size(out / f), 30u) << f;
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   EXPECT_EQ(summary["stages_unchanged"], 0);
