@@ -42,6 +42,13 @@ std::string str(const nlohmann::json& v) {
   return v.dump();
 }
 
+// A text as one CSV field: its commas become semicolons (the tables here are plain CSV).
+std::string csv_field(std::string text) {
+  for (char& ch : text)
+    if (ch == ',') ch = ';';
+  return text;
+}
+
 double num(const nlohmann::json& j, const std::string& key) {
   return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
 }
@@ -156,12 +163,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   const auto& ts = tm["settings"];
   const auto& ss = sl["settings"];
   auto row = [&](const std::string& a, const std::string& v, const std::string& w) {
-    auto clean = [](std::string x) {
-      for (char& ch : x)
-        if (ch == ',') ch = ';';
-      return x;
-    };
-    assumptions += clean(a) + "," + clean(v) + "," + clean(w) + "\n";
+    assumptions += csv_field(a) + "," + csv_field(v) + "," + csv_field(w) + "\n";
   };
   row("tilt sample layout", str(ts["layout"]) + fmt::format(" grid of 32 spheres; pitch {} d; protrusion {} d; slab {} d thick",
                                                              str(ts["pitch_over_diameter"]), str(ts["protrusion_over_diameter"]),
@@ -333,10 +335,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   {
     std::string csv = "integrator,law,largest_bounded_ratio\n";
     for (const auto& r : st["largest_bounded"]) {
-      std::string law = str(r["law"]);
-      for (char& ch : law)
-        if (ch == ',') ch = ';';
-      csv += fmt::format("{},{},{}\n", str(r["integrator"]), law, str(r["largest_bounded_ratio"]));
+      csv += fmt::format("{},{},{}\n", str(r["integrator"]), csv_field(str(r["law"])), str(r["largest_bounded_ratio"]));
     }
     write_file_atomically(dir + "/stability_limits.csv", csv);
     md << markdown_from_csv(csv);
@@ -346,13 +345,10 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
     std::string csv = "stage,method,state,converged,stalled,unreachable,failed,rmse_mu,max_abs_error_mu,simulator_runs,wall_s,note\n";
     for (const auto* j : {&cal, &cm})
       for (const auto& m : (*j)["methods"]) {
-        std::string note = str(m["note"]);
-        for (char& ch : note)
-          if (ch == ',') ch = ';';
         csv += fmt::format("{},{},{},{},{},{},{},{:.4f},{:.4f},{},{:.1f},{}\n", j == &cal ? "calibration" : "calibration_methods",
                            str(m["method"]), str(m["state"]), str(m["converged"]), str(m["stalled"]), str(m["unreachable"]),
                            str(m["failed"]), num(m, "rmse_mu"), num(m, "max_abs_error_mu"), str(m["simulator_runs"]),
-                           num(m, "wall_seconds"), note);
+                           num(m, "wall_seconds"), csv_field(str(m["note"])));
       }
     write_file_atomically(dir + "/calibration_methods.csv", csv);
     md << markdown_from_csv(csv);
@@ -368,10 +364,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   for (const auto& s : stages) {
     std::string cmd = "demcal";
     for (const auto& a : s.args) cmd += " " + a;
-    std::string why = s.failure;
-    for (char& ch : why)
-      if (ch == ',') ch = ';';
-    csv += fmt::format("{},{},{:.1f},{},{}\n", s.name, s.cached ? "yes" : "no", s.wall_seconds, why, cmd);
+    csv += fmt::format("{},{},{:.1f},{},{}\n", s.name, s.cached ? "yes" : "no", s.wall_seconds, csv_field(s.failure), cmd);
     unchanged += s.cached;
     js.push_back({{"stage", s.name}, {"unchanged", s.cached}, {"wall_seconds", s.wall_seconds}, {"failure", s.failure}, {"args", s.args}});
   }
