@@ -19,6 +19,7 @@
 #include "apps/progress.h"
 #include "apps/replication_report.h"
 #include "core/provenance.h"
+#include "core/text_input.h"
 #include "core/version.h"
 
 namespace demcal::cli {
@@ -26,13 +27,6 @@ namespace demcal::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 1469598103934665603ull) {
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
@@ -148,10 +142,10 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
         fs::create_directories(dir);
         std::uint64_t key = fnv1a(std::string(DEMCAL_VERSION) + DEMCAL_GIT_REVISION);
         for (const auto& a : s.args) key = fnv1a(a + '\x1f', key);
-        for (const auto& f : s.inputs) key = fnv1a(read_text(f), key);
+        for (const auto& f : s.inputs) key = fnv1a(read_text_file(f), key);
         const std::string key_text = fmt::format("{:016x}\n", key);
         const std::string key_file = dir + "/stage_key.txt";
-        s.cached = !c->force && fs::exists(dir + "/summary.json") && read_text(key_file) == key_text;
+        s.cached = !c->force && fs::exists(dir + "/summary.json") && read_text_file(key_file) == key_text;
         if (tty) {
           const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           const double frac = done_weight / total_weight;
@@ -167,7 +161,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
           const int rc = std::system(cmdline.c_str());
           s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
           if (rc != 0) {
-            const std::string log = read_text(dir + "/log.txt");
+            const std::string log = read_text_file(dir + "/log.txt");
             const size_t last = log.find_last_not_of('\n');
             const size_t from = last == std::string::npos ? 0 : log.rfind('\n', last);
             s.failure = fmt::format("exit {}: {}", WEXITSTATUS(rc), log.substr(from == std::string::npos ? 0 : from + 1, last == std::string::npos ? 0 : last - from));
@@ -179,7 +173,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
           write_file_atomically(key_file, key_text);
           write_file_atomically(dir + "/stage_wall_seconds.txt", fmt::format("{:.3f}\n", s.wall_seconds));
         } else {
-          s.wall_seconds = std::atof(read_text(dir + "/stage_wall_seconds.txt").c_str());
+          s.wall_seconds = std::atof(read_text_file(dir + "/stage_wall_seconds.txt").c_str());
         }
         done_weight += s.weight;
       }

@@ -18,13 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
   if (!in) return nlohmann::json::object();
@@ -84,28 +77,6 @@ std::map<std::pair<std::string, std::string>, double> read_matrix(const std::str
     }
   }
   return m;
-}
-
-std::string markdown_from_csv(const std::string& csv) {
-  std::istringstream in(csv);
-  std::ostringstream md;
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::string cells;
-    int n = 0;
-    std::stringstream ls(line);
-    for (std::string f; std::getline(ls, f, ',');) cells += " " + f + " |", ++n;
-    md << "|" << cells << "\n";
-    if (header) {
-      md << "|";
-      for (int k = 0; k < n; ++k) md << "---|";
-      md << "\n";
-      header = false;
-    }
-  }
-  return md.str() + "\n";
 }
 
 std::string figure(const std::string& dir, const std::string& path, const std::string& caption) {
@@ -189,7 +160,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   row("slope strength (Table 4 comparison)", fmt::format("bonds {} kPa; rolling mu_r {}", str(ss["bond_strength_kPa"]), str(ss["rolling_friction"])),
       "demcal slope --bond-strength-kpa --rolling-friction; demcal shear");
   write_file_atomically(dir + "/assumptions.csv", assumptions);
-  md << markdown_from_csv(assumptions);
+  md << markdown_table_from_csv(assumptions);
   md << "The reasons for each choice: docs/tiltbench.md, docs/calibration.md, docs/slope.md.\n\n";
 
   // 2. Table 2.
@@ -226,10 +197,10 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
                       "the calibrated mu_p by RMSE **{:.4f}** over {} cells.\n\n",
                       n1 ? std::sqrt(ss1 / n1) : NAN, n1, n2 ? std::sqrt(ss2 / n2) : NAN, n2);
   }
-  const std::string tm_md = read_text(dir + "/tilt_measured/report.md"), tc_md = read_text(dir + "/tilt_calibrated/report.md");
+  const std::string tm_md = read_text_file(dir + "/tilt_measured/report.md"), tc_md = read_text_file(dir + "/tilt_calibrated/report.md");
   md << "### Simulated with mu_p = Table 2, minus measured\n\n" << section(tm_md, "Simulated minus measured", "tilt_measured");
   md << "### Simulated with the calibrated mu_p, minus measured\n\n" << section(tc_md, "Simulated minus measured", "tilt_calibrated");
-  const std::string cal_md = read_text(dir + "/calibration/report.md"), cm_md = read_text(dir + "/calibration_methods/report.md");
+  const std::string cal_md = read_text_file(dir + "/calibration/report.md"), cm_md = read_text_file(dir + "/calibration_methods/report.md");
   md << fmt::format("### The calibrated micro-friction table ({} method, with its uncertainty)\n\n", str(cal["best_method"]));
   md << section(cal_md, fmt::format("Calibrated contact friction ({})", str(cal["best_method"])), "calibration");
   md << figure(dir, "calibration/micro_friction.png", "calibrated contact friction mu_p (-) of each size pair");
@@ -237,7 +208,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
 
   // 3. Slope.
   md << "## 3. The slope\n\n";
-  const std::string sl_md = read_text(dir + "/slope/report.md");
+  const std::string sl_md = read_text_file(dir + "/slope/report.md");
   md << "### Table 4 side by side (mm)\n\n" << section(sl_md, "Table 4: final displacements of the measuring points (mm)", "slope");
   md << "### Displacement against time (Figures 10-15)\n\n" << section(sl_md, "Displacement against time (Figures 10-15)", "slope");
   md << "### Displacement field, sliding surface and LEM circles (Figures 8-9)\n\n"
@@ -261,7 +232,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   md << fmt::format("Each setting against a reference with dt / 4 and tilt rate / 4 on the same {} pair(s) and geometry draws; error = "
                     "mean |slip angle - reference|, cost = wall time per run. Pareto front: {}.\n\n",
                     str(sp["pairs"]), str(sp["pareto_front"]));
-  md << markdown_from_csv(read_text(dir + "/speed_tilt/convergence.csv"));
+  md << markdown_table_from_csv(read_text_file(dir + "/speed_tilt/convergence.csv"));
   md << figure(dir, "speed_tilt/convergence.png",
                "tilt test: mean |slip angle - reference| (deg) against wall time per run (s); the reference (zero error) is drawn at a tenth "
                "of the smallest error; the default ringed");
@@ -288,7 +259,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
           "(dt_0.05 = dt / sqrt(m_min/k_n)); stiffness settings scale k_n and the time step with it. The stiffness comes from E and nu: "
           "scaling it changes the model (displacements go as 1/k_n in this soft slope), so their difference is what a softer, "
           "faster or a stiffer, slower contact would cost in fidelity, not a discretisation error.\n\n";
-    md << markdown_from_csv(csv);
+    md << markdown_table_from_csv(csv);
     for (const auto& st : stages)
       if (!st.failure.empty() && st.name.rfind("speed_slope/", 0) == 0)
         md << fmt::format("- **{}** did not finish: {}\n", st.name.substr(12), st.failure);
@@ -319,7 +290,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
                   "RMS of the six displacements vs the largest count (mm)", "slope: particle count", true);
     md << "Particle count (count-driven packings, each its own): against the largest count. The packings differ disc by disc, so "
           "this difference mixes resolution with packing randomness; it is the spread a user buys down with more discs.\n\n";
-    md << markdown_from_csv(csv2);
+    md << markdown_table_from_csv(csv2);
     md << figure(dir, "speed_slope_count.png",
                  "slope: RMS displacement difference (mm) against wall time (s) by particle count; ringed: the count nearest the study's packing");
     slope_speed = {{"dt_stiffness_csv", "speed_slope_dt_stiffness.csv"}, {"count_csv", "speed_slope_count.csv"}};
@@ -338,7 +309,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
       csv += fmt::format("{},{},{}\n", str(r["integrator"]), csv_field(str(r["law"])), str(r["largest_bounded_ratio"]));
     }
     write_file_atomically(dir + "/stability_limits.csv", csv);
-    md << markdown_from_csv(csv);
+    md << markdown_table_from_csv(csv);
   }
   md << "### Where the calibration methods fail\n\n";
   {
@@ -351,7 +322,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
                            num(m, "wall_seconds"), csv_field(str(m["note"])));
       }
     write_file_atomically(dir + "/calibration_methods.csv", csv);
-    md << markdown_from_csv(csv);
+    md << markdown_table_from_csv(csv);
     md << "stalled: the method stopped without meeting the tolerance; unreachable: no mu_p in the allowed range reaches the target "
           "(docs/calibration.md).\n\n";
   }
@@ -369,7 +340,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
     js.push_back({{"stage", s.name}, {"unchanged", s.cached}, {"wall_seconds", s.wall_seconds}, {"failure", s.failure}, {"args", s.args}});
   }
   write_file_atomically(dir + "/stages.csv", csv);
-  md << markdown_from_csv(csv);
+  md << markdown_table_from_csv(csv);
   md << "The measured wall times of the three scales on this project's 2-core machine are in docs/replication.md.\n\n";
   md << "Libraries: ";
   for (const auto& [k, v] : prov["libraries"].items()) md << k << " " << str(v) << "; ";

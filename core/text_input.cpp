@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 namespace demcal {
 
@@ -39,6 +41,31 @@ std::vector<CsvRow> read_csv_rows(std::istream& in) {
     rows.push_back(std::move(row));
   }
   return rows;
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string markdown_table_from_csv(const std::string& csv_text, int first_numeric) {
+  std::istringstream in(csv_text);
+  std::ostringstream md;
+  bool header = true;
+  for (const auto& row : read_csv_rows(in)) {
+    md << "|";
+    for (const auto& f : row.fields) md << " " << f << " |";
+    md << "\n";
+    if (header) {
+      md << "|";
+      for (size_t k = 0; k < row.fields.size(); ++k) md << (static_cast<int>(k) < first_numeric ? "---|" : "---:|");
+      md << "\n";
+      header = false;
+    }
+  }
+  return md.str() + "\n";
 }
 
 }  // namespace demcal

@@ -17,5 +17,10 @@ std::vector<CsvRow> read_csv_rows(std::istream& in);
 // Strict: the whole string (after trimming) must be a finite number.
 bool parse_double(const std::string& s, double& out);
 std::string trim(const std::string& s);
+// The whole file as text (binary-exact); empty when it cannot be read.
+std::string read_text_file(const std::string& path);
+// CSV text (first row the header) as a markdown table; columns from `first_numeric` on are
+// right-aligned.
+std::string markdown_table_from_csv(const std::string& csv_text, int first_numeric = 2);
 
 }  // namespace demcal

@@ -23,26 +23,6 @@ double num(const nlohmann::json& j, const char* key, double fallback = NAN) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
 }
 
-// A CSV file as a markdown table (numbers as written).
-std::string csv_table(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return "(" + path + " is missing)\n";
-  std::ostringstream md;
-  bool header = true;
-  for (const auto& row : read_csv_rows(in)) {
-    md << "|";
-    for (const auto& f : row.fields) md << " " << f << " |";
-    md << "\n";
-    if (header) {
-      md << "|";
-      for (size_t k = 0; k < row.fields.size(); ++k) md << (k < 2 ? "---|" : "---:|");
-      md << "\n";
-      header = false;
-    }
-  }
-  return md.str();
-}
-
 bool has_figure(const nlohmann::json& summary, const std::string& name) {
   for (const auto& f : summary["figures"])
     if (f.get<std::string>() == name) return true;
@@ -118,7 +98,8 @@ std::string slope_report_markdown(const nlohmann::json& s, const std::string& di
   md << "## Table 4: final displacements of the measuring points (mm)\n\n";
   md << "The paper's columns are its Table 4 (original model: mu = 0.58; modified: size-pair). Ours: one\n"
         "column per model and strength. Positive x to the right (into the slope), positive y upwards.\n\n";
-  md << csv_table(directory + "/table4_simulated.csv") << "\n";
+  const std::string table4 = read_text_file(directory + "/table4_simulated.csv");
+  md << (table4.empty() ? "(table4_simulated.csv is missing)\n\n" : markdown_table_from_csv(table4));
   md << "| run | mean contact mu | bonds at start | bonds broken | still moving at the end | wall time (s) |\n"
         "|---|---:|---:|---:|---:|---:|\n";
   for (const auto& r : s["runs"])
