@@ -5,6 +5,7 @@ add_library(demcal_core
   contact_law.cpp
   friction_rule.cpp
   hdf5_file.cpp
+  lammps_export.cpp
   material.cpp
   neighbor_list.cpp
   plot.cpp

@@ -140,7 +140,7 @@ void Simulation<D>::initialize() {
   for (auto& w : walls) w.update(time_);
   place_attached_walls();
   build_neighbors();
-  compute_forces();
+  compute_forces(false);
   initialized_ = true;
 }
 
@@ -196,7 +196,7 @@ void Simulation<D>::refresh_contacts() {
                                               1.0 / (particles.inv_mass[i] + carrier_inv_mass));
     }
   }
-  compute_forces();
+  compute_forces(false);
 }
 
 template <int D>
@@ -248,7 +248,7 @@ long Simulation<D>::bond_contacts(double gap_fraction, double thickness) {
       if (s.history.bonded()) ++bonded;
     }
   counters_.clamped_size_lookups += clamped;
-  compute_forces();  // a bond across a small gap pulls from now on
+  compute_forces(false);  // a bond across a small gap pulls from now on
   return bonded;
 }
 
@@ -271,7 +271,7 @@ long Simulation<D>::restrength_bonds(double thickness) {
       s.history.bond_shear = pp.bond_shear_strength * area;
       bonded += s.history.bonded();
     }
-  compute_forces();
+  compute_forces(false);
   return bonded;
 }
 
@@ -393,7 +393,7 @@ void Simulation<D>::pair_forces() {
   Particles<D>& p = particles;
   const int n = p.size();
   const int nm = materials.size();
-  const double dt = options.dt;
+  const double dt = history_dt_;
   const int threads = options.threads;
   double max_ratio = counters_.max_overlap_ratio;
   long clamped = 0, formed = 0, broken = 0;
@@ -518,7 +518,7 @@ void Simulation<D>::wall_forces() {
       const double arm_len = p.radius[i] - overlap;  // centre to the wall surface
       const Vec<D> cp = p.x[i] - arm_len * nrm;
       const Vec<D> vrel = p.v[i] - arm_len * S::cross(p.w[i], nrm) - wall.surface_velocity(cp);
-      const ContactInput<D> in{overlap, nrm, vrel, p.w[i], options.dt};
+      const ContactInput<D> in{overlap, nrm, vrel, p.w[i], history_dt_};
       const ContactOutput<D> out = law.force(pair_params_[a * nm + b], s.constants, in, s.history);
       p.f[i] += out.force;
       p.torque[i] += -arm_len * S::cross(nrm, out.force) + out.rolling_torque;
@@ -581,8 +581,9 @@ void Simulation<D>::apply_local_damping() {
 }
 
 template <int D>
-void Simulation<D>::compute_forces() {
+void Simulation<D>::compute_forces(bool advance_history) {
   using S = Space<D>;
+  history_dt_ = advance_history ? options.dt : 0.0;
   Particles<D>& p = particles;
   const int n = p.size();
   const Vec<D> g = gravity.at(time_);

@@ -178,7 +178,9 @@ class Simulation {
   void derive_pair_parameters();
 
   void build_neighbors();
-  void compute_forces();
+  // Forces at the current state; a re-evaluation in place (advance_history = false) leaves the
+  // tangential and rolling springs where they are, as no time passes.
+  void compute_forces(bool advance_history = true);
   void pair_forces();
   void wall_forces();
   void reduce_clumps();
@@ -199,6 +201,7 @@ class Simulation {
   std::vector<PairParameters> pair_params_;
   double energy_scale_ = 0;
   double kinetic_ = 0;
+  double history_dt_ = 0;  // time the contact springs integrate over in this force evaluation
 
   CellListBuilder<D> builder_;
   NeighborRows rows_;

@@ -98,13 +98,9 @@ SizePairTable load_model_table(const ModelOptions& o) {
   return SizePairTable::from_values(raw.labels(), raw.diameters(), mu);
 }
 
-ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& points, const ModelOptions& o,
-                         const std::function<void(double)>& progress) {
-  if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("slope model: " + err);
-  const PackingOptions& po = pk.options;
+Material slope_disc_material(const Packing& pk, const ModelOptions& o) {
   const double f = o.strength_reduction;
-  Simulation<2> sim;
-  Material m = packing_material(po);
+  Material m = packing_material(pk.options);
   m.restitution = o.restitution;
   m.normal_stiffness *= o.stiffness_scale;
   m.friction = o.mu_original / f;
@@ -112,8 +108,15 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
     m.rolling_friction = o.rolling_friction / f;
     m.bond_tensile_strength = m.bond_shear_strength = o.bond_strength / f;
   }
-  const bool elastic_stage = o.reference == Reference::equilibrium;
-  const Material model_material = m;
+  return m;
+}
+
+Simulation<2> build_slope_simulation(const Packing& pk, const ModelOptions& o, bool elastic_stage) {
+  if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("slope model: " + err);
+  const PackingOptions& po = pk.options;
+  const double f = o.strength_reduction;
+  Simulation<2> sim;
+  Material m = slope_disc_material(pk, o);
   // Unbreakable: 1e12 Pa over a contact width carries any load this slope can put on it.
   constexpr double kUnbreakable = 1e12;
   if (elastic_stage) m.bond_tensile_strength = m.bond_shear_strength = kUnbreakable;
@@ -159,6 +162,15 @@ ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& p
   sim.options.threads = o.threads;
   const double m_min = particle_mass<2>(pk.radius_lo, pk.density, pk.thickness);
   sim.options.dt = o.dt_fraction * std::sqrt(m_min / m.normal_stiffness);
+  return sim;
+}
+
+ModelRun run_slope_model(const Packing& pk, const std::vector<MeasuringPoint>& points, const ModelOptions& o,
+                         const std::function<void(double)>& progress) {
+  const bool elastic_stage = o.reference == Reference::equilibrium;
+  Simulation<2> sim = build_slope_simulation(pk, o, elastic_stage);
+  const int mat = 0;
+  const Material model_material = slope_disc_material(pk, o);
   sim.initialize();
 
   ModelRun run;

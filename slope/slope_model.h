@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "core/friction_rule.h"
+#include "core/simulation.h"
 #include "slope/packing.h"
 
 namespace demcal::slope {
@@ -111,6 +112,14 @@ struct ModelRun {
 // `progress` (may be empty) gets the fraction of the duration done.
 ModelRun run_slope_model(const Packing& packing, const std::vector<MeasuringPoint>& points, const ModelOptions& options,
                          const std::function<void(double)>& progress = {});
+
+// The disc material of a model (springs from the packing's E, nu; mu, mu_r and s_b of the
+// model divided by F).
+Material slope_disc_material(const Packing& packing, const ModelOptions& options);
+// The model's simulation before it runs: discs (material 0) from the packing at rest, the box
+// walls (material 1, friction mu_wall), gravity, the friction rule and dt; not initialised.
+// With `elastic_stage` every bond is unbreakable (the equilibrium reference's first stage).
+Simulation<2> build_slope_simulation(const Packing& packing, const ModelOptions& options, bool elastic_stage = false);
 
 // The size-pair table a model uses, divided by F (strength reduction); throws naming the file.
 SizePairTable load_model_table(const ModelOptions& options);

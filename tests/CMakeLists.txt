@@ -44,3 +44,6 @@ demcal_test(slope_tests fast
 target_link_libraries(slope_tests PRIVATE demcal_slope)
 demcal_test(slope_long_tests long ${PROJECT_SOURCE_DIR}/slope/direct_shear_long_test.cpp)
 target_link_libraries(slope_long_tests PRIVATE demcal_slope)
+
+# Runs exported decks in LAMMPS (the Debian package; scripts/install-deps --peers).
+demcal_test(lammps_export_tests "fast;peers" ${PROJECT_SOURCE_DIR}/core/lammps_export_test.cpp)
