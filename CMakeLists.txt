@@ -26,6 +26,8 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 # missing one fails at configure time, not half-way through a replication.
 find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
+# OpenMPI: calibration and studies spread their runs over MPI ranks under mpirun (core/mpi_jobs.h).
+find_package(MPI COMPONENTS C)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(DEMCAL_NATIVE)

@@ -36,10 +36,9 @@ test-long: build
 bench: build
 	$(DEMCAL) bench --out $(BUILD)/bench
 
-# LAMMPS side by side on scene A (installs the Debian package lammps when missing).
-bench-peers: build
-	@scripts/install-deps --peers
-	$(DEMCAL) bench --scene A --no-scaling --lammps --out $(BUILD)/bench-peers
+# LAMMPS and LIGGGHTS beside demcal on scenes A, B, C (installs them when missing; docs/peers.md).
+bench-peers:
+	scripts/bench-peers
 
 clean:
 	rm -rf $(BUILD)

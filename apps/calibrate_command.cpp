@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "core/mpi_jobs.h"
 #include "apps/progress.h"
 #include "calibration/calibration_report.h"
 #include "core/provenance.h"
@@ -98,7 +99,7 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
       cal::TiltModel model(classes, c->tilt);
       const bool need_surface = std::any_of(methods.begin(), methods.end(), cal::uses_surface) || c->holdout || c->cal.bootstrap > 0;
       cal::Surfaces surfaces;
-      Progress progress("calibrate", c->quiet);
+      Progress progress("calibrate", c->quiet || mpi::rank() != 0);
       if (need_surface) surfaces = cal::sample_surfaces(model, targets, c->cal);
       std::vector<cal::MethodResult> results;
       for (size_t k = 0; k < methods.size(); ++k) {
@@ -153,10 +154,20 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
                      {"fit_cells", c->fit_cells.empty() ? nlohmann::json("all") : nlohmann::json(c->fit_cells)}};
       in.provenance = provenance(command_line);
       in.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      {
+        std::vector<std::string> mine(mpi::size());
+        mine[mpi::rank()] = std::to_string(model.runs());
+        for (const auto& r : mpi::gather_jobs(mine)) in.runs_per_rank.push_back(std::stol(r));
+      }
+      if (mpi::rank() != 0) {  // under mpirun rank 0 writes the outputs
+        exit_code = kOk;
+        return;
+      }
+      in.settings["mpi_ranks"] = mpi::size();
       const auto summary = cal::write_calibration_outputs(in, model);
       if (!c->quiet)
         fmt::print("calibrated with {} in {:.1f} s ({} simulator runs): RMSE {:.4f}, max |error| {:.4f}; outputs in {}\n",
-                   summary["best_method"].get<std::string>(), in.wall_seconds, model.runs(), summary["rmse_mu"].get<double>(),
+                   summary["best_method"].get<std::string>(), in.wall_seconds, summary["simulator_runs"].get<long>(), summary["rmse_mu"].get<double>(),
                    summary["max_abs_error_mu"].get<double>(), c->out);
       exit_code = kOk;
     } catch (const std::exception& e) {

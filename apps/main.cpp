@@ -3,9 +3,15 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "core/mpi_jobs.h"
 #include "core/version.h"
 
 int main(int argc, char** argv) {
+  // Under mpirun, calibration and studies spread their runs over the ranks (core/mpi_jobs.h).
+  demcal::mpi::start(argc, argv);
+  struct StopMpi {
+    ~StopMpi() { demcal::mpi::stop(); }
+  } stop_mpi;
   std::string command_line;
   for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
   CLI::App app{fmt::format("demcal {} ({}): soft-sphere DEM for calibrating size-dependent contact friction",
@@ -24,6 +30,7 @@ int main(int argc, char** argv) {
   demcal::cli::add_stability_command(app, exit_code, command_line);
   demcal::cli::add_replicate_command(app, exit_code, command_line);
   demcal::cli::add_export_command(app, exit_code, command_line);
+  demcal::cli::add_peers_command(app, exit_code, command_line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -74,6 +74,9 @@ Simulation<3> make_scene_3d(const SceneOptions& o) {
   rock.poisson_ratio = 0.3;
   rock.friction = 0.58;
   rock.restitution = 0.5;
+  // The tangential dashpot in the ratio LIGGGHTS' Hertz-Mindlin model has, sqrt(k_t / k_n) =
+  // sqrt(2 (1 - nu) / (2 - nu)), so that the peers' scene C has the same physics.
+  rock.tangential_damping_fraction = std::sqrt(2 * (1 - rock.poisson_ratio) / (2 - rock.poisson_ratio));
   const int m = sim.materials.add(rock);
   ContactModelChoice law;
   law.normal = NormalModel::hertz;

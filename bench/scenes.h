@@ -6,7 +6,8 @@
 //   B: A with the 7-class size-pair friction table (Table 2), nearest lookup, sizes mapped from
 //      0.1-0.3 m onto 30-60 mm.
 //   C: 3D, N spheres, diameters uniform in 0.1-0.3 m, Hertz-Mindlin (E = 5e7 Pa, nu = 0.3),
-//      mu = 0.58, e = 0.5, in a square box under gravity.
+//      mu = 0.58, e = 0.5, tangential dashpot sqrt(2 (1 - nu) / (2 - nu)) = 0.91 of the normal
+//      one (LIGGGHTS' ratio), in a square box under gravity.
 // Each scene is filled on a loose lattice and settled (`settle`) before it is timed.
 #pragma once
 

@@ -12,6 +12,9 @@
 #include <mutex>
 #include <omp.h>
 #include <random>
+#include <nlohmann/json.hpp>
+
+#include "core/mpi_jobs.h"
 
 namespace demcal::cal {
 
@@ -77,6 +80,41 @@ bool fitted(const CalibrationOptions& o, const std::string& u, const std::string
   return std::find(o.fit_cells.begin(), o.fit_cells.end(), std::make_pair(u, l)) != o.fit_cells.end();
 }
 
+// Text forms of results that travel between MPI ranks (core/mpi_jobs.h); NaN as null.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+double number(const nlohmann::json& j) { return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>(); }
+
+nlohmann::json to_json(const UnknownResult& u) {
+  return {{"a", u.a}, {"b", u.b}, {"mu", number(u.mu)}, {"status", u.status}, {"detail", u.detail},
+          {"sigma_covariance", number(u.sigma_covariance)}, {"sigma_bootstrap", number(u.sigma_bootstrap)},
+          {"reach_lo", number(u.reach_lo)}, {"reach_hi", number(u.reach_hi)}, {"evaluations", u.evaluations}};
+}
+UnknownResult unknown_from_json(const nlohmann::json& j) {
+  UnknownResult u;
+  u.a = j["a"];
+  u.b = j["b"];
+  u.mu = number(j["mu"]);
+  u.status = j["status"];
+  u.detail = j["detail"];
+  u.sigma_covariance = number(j["sigma_covariance"]);
+  u.sigma_bootstrap = number(j["sigma_bootstrap"]);
+  u.reach_lo = number(j["reach_lo"]);
+  u.reach_hi = number(j["reach_hi"]);
+  u.evaluations = j["evaluations"];
+  return u;
+}
+
+nlohmann::json numbers(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(number(x));
+  return a;
+}
+std::vector<double> numbers(const nlohmann::json& a) {
+  std::vector<double> v;
+  for (const auto& x : a) v.push_back(number(x));
+  return v;
+}
+
 std::vector<double> grid(const CalibrationOptions& o) {
   std::vector<double> g;
   for (int k = 0; k < o.surface_points; ++k) g.push_back(o.mu_lo + (o.mu_hi - o.mu_lo) * k / (o.surface_points - 1));
@@ -104,11 +142,19 @@ Surfaces sample_surfaces(TiltModel& model, const TargetData& targets, const Cali
   const int jobs = static_cast<int>(s.cells.size() * g.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, o.threads))
   for (int j = 0; j < jobs; ++j) {
+    if (!mpi::owns(j)) continue;  // another MPI rank's job
     auto& cell = s.cells[j / g.size()];
     cell.repeats[j % g.size()] = model.cell(cell.upper, cell.lower, g[j % g.size()]).repeats;
   }
+  if (mpi::active()) {
+    std::vector<std::string> mine(jobs);
+    for (int j = 0; j < jobs; ++j)
+      if (mpi::owns(j)) mine[j] = numbers(s.cells[j / g.size()].repeats[j % g.size()]).dump();
+    const auto all = mpi::gather_jobs(mine);
+    for (int j = 0; j < jobs; ++j) s.cells[j / g.size()].repeats[j % g.size()] = numbers(nlohmann::json::parse(all[j]));
+  }
   for (auto& c : s.cells) build_mean(c);
-  s.runs = model.runs() - runs0;
+  s.runs = mpi::sum(model.runs() - runs0);
   s.seconds = since(t0);
   return s;
 }
@@ -535,6 +581,7 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
     res.unknowns.resize(problems.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, o.threads))
     for (int k = 0; k < static_cast<int>(problems.size()); ++k) {
+      if (!mpi::owns(k)) continue;  // another MPI rank's pair
       try {
         res.unknowns[k] = solve_pair(model, problems[k], method, o, surfaces, rec);
       } catch (const std::exception& e) {
@@ -542,6 +589,26 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
         res.unknowns[k].b = problems[k].b;
         res.unknowns[k].status = "failed";
         res.unknowns[k].detail = e.what();
+      }
+    }
+    if (mpi::active()) {
+      // Every rank continues with every pair's result and evaluation history.
+      std::vector<std::string> mine(problems.size());
+      for (size_t k = 0; k < problems.size(); ++k) {
+        if (!mpi::owns(static_cast<int>(k))) continue;
+        nlohmann::json history = nlohmann::json::array();
+        for (const auto& row : rec.rows)
+          if (row.problem == problems[k].a + "/" + problems[k].b)
+            history.push_back({{"x", numbers(row.x)}, {"objective", number(row.objective)}, {"seconds", row.seconds}});
+        mine[k] = nlohmann::json{{"unknown", to_json(res.unknowns[k])}, {"history", history}}.dump();
+      }
+      const auto all = mpi::gather_jobs(mine);
+      rec.rows.clear();
+      for (size_t k = 0; k < problems.size(); ++k) {
+        const auto j = nlohmann::json::parse(all[k]);
+        res.unknowns[k] = unknown_from_json(j["unknown"]);
+        for (const auto& row : j["history"])
+          rec.rows.push_back({0, problems[k].a + "/" + problems[k].b, numbers(row["x"]), number(row["objective"]), row["seconds"].get<double>()});
       }
     }
     if (surfaces && o.bootstrap > 0) {
@@ -650,17 +717,33 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
     }
   }
 
-  // Residuals of every target cell at the result, on the simulator.
+  // Residuals of every target cell at the result, on the simulator (cells spread over MPI
+  // ranks; the law's fit above ran on every rank, as its evaluations depend on each other).
+  const int ncells = static_cast<int>(targets.cells.size());
+  std::vector<double> simulated(ncells, kNaN);
+  for (int k = 0; k < ncells; ++k) {
+    if (!mpi::owns(k)) continue;
+    const auto& t = targets.cells[k];
+    const double mu = res.mu_for(t.upper, t.lower, model);
+    simulated[k] = std::isfinite(mu) ? model.cell(t.upper, t.lower, std::clamp(mu, o.mu_lo, o.mu_hi)).mean : kNaN;
+  }
+  if (mpi::active()) {
+    std::vector<std::string> mine(ncells);
+    for (int k = 0; k < ncells; ++k)
+      if (mpi::owns(k)) mine[k] = nlohmann::json(number(simulated[k])).dump();
+    const auto all = mpi::gather_jobs(mine);
+    for (int k = 0; k < ncells; ++k) simulated[k] = number(nlohmann::json::parse(all[k]));
+  }
   double ss = 0, hs = 0;
   int nf = 0, nh = 0;
-  for (const auto& t : targets.cells) {
+  for (int k = 0; k < ncells; ++k) {
+    const auto& t = targets.cells[k];
     CellResidual r;
     r.upper = t.upper;
     r.lower = t.lower;
     r.measured = t.mean;
     r.fitted = fitted(o, t.upper, t.lower);
-    const double mu = res.mu_for(t.upper, t.lower, model);
-    r.simulated = std::isfinite(mu) ? model.cell(t.upper, t.lower, std::clamp(mu, o.mu_lo, o.mu_hi)).mean : kNaN;
+    r.simulated = simulated[k];
     const double d = r.simulated - r.measured;
     if (std::isfinite(d)) {
       if (r.fitted) {
@@ -683,7 +766,8 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
   res.history = std::move(rec.rows);
   std::sort(res.history.begin(), res.history.end(), [](const HistoryRow& a, const HistoryRow& b) { return a.seconds < b.seconds; });
   for (size_t k = 0; k < res.history.size(); ++k) res.history[k].evaluation = static_cast<int>(k + 1);
-  res.runs = model.runs() - runs0;
+  // Runs of every rank (a law fit's runs are repeated on each rank and counted once each).
+  res.runs = mpi::sum(model.runs() - runs0);
   res.seconds = since(t0);
   return res;
 }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <map>
+#include <numeric>
 #include <sstream>
 
 #include "core/plot.h"
@@ -125,7 +126,9 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
                             {"max_abs_error_mu", best.max_abs},
                             {"methods", methods},
                             {"wall_seconds", in.wall_seconds},
-                            {"simulator_runs", model.runs()},
+                            {"simulator_runs", in.runs_per_rank.empty() ? model.runs()
+                                                                        : std::accumulate(in.runs_per_rank.begin(), in.runs_per_rank.end(), 0L)},
+                            {"simulator_runs_per_rank", in.runs_per_rank.empty() ? std::vector<long>{model.runs()} : in.runs_per_rank},
                             {"simulator_seconds", model.seconds()},
                             {"warnings", in.targets.warnings},
                             {"settings", in.settings},

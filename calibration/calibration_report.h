@@ -29,6 +29,8 @@ struct CalibrationReportInput {
   const MethodResult* holdout = nullptr;  // law fitted on a subset (may be null)
   nlohmann::json settings, provenance;
   double wall_seconds = 0;
+  // Simulator runs of every MPI rank (empty: this process's model.runs() alone).
+  std::vector<long> runs_per_rank;
 };
 
 // Index of the method whose result the outputs present as "the" calibration: the one with the

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <unistd.h>
 
 namespace {
 
@@ -211,6 +212,52 @@ TEST(Cli, CalibrateWritesItsTablesFromLongData) {
                        "/data/table1_samples.csv --out " + (dir / "out2").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.output.find("cannot open the target data"), std::string::npos) << bad.output;
+}
+
+// Under mpirun the calibration's independent runs go to two ranks (core/mpi_jobs.h); every
+// calibrated number must equal the one-process result.
+TEST(Cli, CalibrationUnderMpirunMatchesOneProcess) {
+  ASSERT_EQ(std::system("command -v mpirun >/dev/null 2>&1"), 0) << "mpirun is missing (scripts/install-deps installs openmpi-bin)";
+  const fs::path dir = fresh_dir("calibrate_mpi");
+  fs::create_directories(dir);
+  std::ofstream(dir / "tests.csv") << "upper,lower,repeat,mu\nS4,S4,1,0.50\nS4,S4,2,0.52\nS4,S5,1,0.55\nS5,S4,1,0.53\nS5,S5,1,0.56\n";
+  const std::string args = "calibrate --quiet --fidelity dem --repeats 2 --bootstrap 20 --method ceres-surface root --target " +
+                           (dir / "tests.csv").string() + " --classes " + DEMCAL_SOURCE_DIR + "/data/table1_samples.csv --out ";
+  const auto one = run(args + (dir / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  const std::string mpirun = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe ") +
+                             (geteuid() == 0 ? "--allow-run-as-root " : "") + "-np 2 " + DEMCAL_BINARY + " ";
+  FILE* pipe = popen((mpirun + args + (dir / "two").string() + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  ASSERT_EQ(WEXITSTATUS(pclose(pipe)), 0) << out;
+  auto text = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  for (const char* f : {"micro_friction.csv", "residuals.csv"}) {
+    ASSERT_TRUE(fs::exists(dir / "two" / f)) << f;
+    EXPECT_EQ(text(dir / "one" / f), text(dir / "two" / f)) << f << " differs between 1 process and 2 MPI ranks";
+  }
+  const auto s1 = nlohmann::json::parse(std::ifstream(dir / "one/summary.json"));
+  const auto s2 = nlohmann::json::parse(std::ifstream(dir / "two/summary.json"));
+  ASSERT_EQ(s1["methods"].size(), s2["methods"].size());
+  for (size_t m = 0; m < s1["methods"].size(); ++m)  // to the last bit
+    EXPECT_EQ(s1["methods"][m]["rmse_mu"].get<double>(), s2["methods"][m]["rmse_mu"].get<double>()) << s1["methods"][m]["method"];
+  EXPECT_EQ(s2["settings"]["mpi_ranks"].get<int>(), 2);
+  EXPECT_EQ(s1["settings"]["mpi_ranks"].get<int>(), 1);
+  // The runs were shared out, not repeated: each rank ran well under what one process ran.
+  // (Together they run a little more: a rank's cache does not hold the other rank's runs.)
+  const long total = s1["simulator_runs"].get<long>();
+  ASSERT_EQ(s2["simulator_runs_per_rank"].size(), 2u);
+  for (const auto& r : s2["simulator_runs_per_rank"]) {
+    EXPECT_GT(r.get<long>(), 0);
+    EXPECT_LT(r.get<long>(), 0.75 * total) << "a rank ran most of the calibration itself";
+  }
+  EXPECT_GE(s2["simulator_runs"].get<long>(), total);
 }
 
 TEST(Cli, LemPrintsTheFactorOfSafetyAndWritesTheCircle) {
