@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <regex>
+#include <unistd.h>
 
 #include "apps/commands.h"
 #include "apps/progress.h"
@@ -20,7 +21,7 @@ namespace {
 struct BenchOptions {
   std::vector<std::string> scenes = {"A", "B", "C"};
   std::vector<int> threads = {1, 2};
-  std::vector<int> sizes = {2000, 8000, 32000, 128000};
+  std::vector<int> sizes = {2000, 8000, 32000, 128000, 512000};
   long steps = 2000;
   int repeats = 5;
   bool lammps = false;
@@ -65,6 +66,16 @@ double run_lammps(const std::string& deck, int particles, long steps, std::strin
     from = m.suffix().first;
   }
   return last;
+}
+
+// Resident memory of this process, bytes (Linux /proc/self/statm); 0 when unknown.
+double resident_bytes() {
+  FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  long pages = 0, resident = 0;
+  const int got = std::fscanf(f, "%ld %ld", &pages, &resident);
+  std::fclose(f);
+  return got == 2 ? double(resident) * double(sysconf(_SC_PAGESIZE)) : 0.0;
 }
 
 }  // namespace
@@ -148,6 +159,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
       }
       if (scene == "A" && opt->scaling) {
         for (int n : opt->sizes) {
+          const double rss_before = resident_bytes();
           Simulation<2> big;
           if (n % sim.particles.size() == 0) {
             big = bench::tile_2d(sim, n / sim.particles.size());
@@ -163,6 +175,14 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
           big.options.threads = 1;
           record("A-scan", big.particles.size(), 1, time_steps(big, std::max(200L, opt->steps * 8000 / n), opt->repeats),
                  big.contact_count());
+          // Memory of the running simulation (particles, neighbour rows, contact states, cell
+          // list), from the growth of the resident set while it exists.
+          const double per_particle = (resident_bytes() - rss_before) / big.particles.size();
+          const double counted = double(big.memory_bytes()) / big.particles.size();
+          results.back()["resident_bytes_per_particle"] = per_particle;
+          results.back()["counted_bytes_per_particle"] = counted;
+          fmt::print("         {:>7} particles: {:.0f} bytes per particle held by the simulation ({:.0f} resident growth)\n",
+                     big.particles.size(), counted, per_particle);
         }
       }
     }

@@ -159,6 +159,14 @@ std::vector<int> spatial_order(const Particles<D>& p, double cell) {
   return order;
 }
 
+template <int D>
+std::size_t CellListBuilder<D>::memory_bytes() const {
+  std::size_t b = (cell_start_.capacity() + cell_items_.capacity() + cell_of_.capacity()) * sizeof(int);
+  for (const auto& v : thread_partners_) b += v.capacity() * sizeof(int);
+  for (const auto& v : thread_counts_) b += v.capacity() * sizeof(int);
+  return b;
+}
+
 template class CellListBuilder<2>;
 template class CellListBuilder<3>;
 template NeighborRows brute_force_rows<2>(const Particles<2>&, double);

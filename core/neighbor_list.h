@@ -27,6 +27,8 @@ class CellListBuilder {
   // (the result does not depend on the thread count).
   void build(const Particles<D>& p, double skin, int threads, NeighborRows& out);
   double cell_size() const { return cell_size_; }
+  // Bytes held by the builder's work arrays (capacity, not size).
+  std::size_t memory_bytes() const;
 
  private:
   double cell_size_ = 0;

@@ -148,6 +148,9 @@ class Simulation {
   double elastic_energy() const;  // normal and tangential springs of the current contacts
   double gravitational_energy() const;  // -sum m g . x (g at the current time)
   long contact_count() const;
+  // Bytes the simulation holds: particle columns, neighbour rows, contact states and flags,
+  // wall contact lists, per-thread force copies and the cell-list work arrays (capacities).
+  std::size_t memory_bytes() const;
   // Equilibrium measure: sum over free particles of |net force| (with Cundall's damping taken
   // back out) / sum of their weights m |g|. 0 at rest; PFC's "mean unbalanced force ratio"
   // normalises by the mean contact force instead.

@@ -1,5 +1,6 @@
 // Energies, contact lists and look-ups of the simulation: read-only views of its state.
 #include <cmath>
+#include <type_traits>
 
 #include "core/simulation.h"
 
@@ -145,6 +146,21 @@ double Simulation<D>::unbalanced_force_ratio() const {
   return weight > 0 ? unbalanced / weight : 0.0;
 }
 
+template <int D>
+std::size_t Simulation<D>::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  const Particles<D>& p = particles;
+  std::size_t b = bytes(p.x) + bytes(p.v) + bytes(p.f) + bytes(p.w) + bytes(p.torque) + bytes(p.radius) + bytes(p.mass) +
+                  bytes(p.inv_mass) + bytes(p.inertia) + bytes(p.inv_inertia) + bytes(p.material) + bytes(p.body) +
+                  bytes(p.motion) + bytes(p.id);
+  b += bytes(rows_.start) + bytes(rows_.partner) + bytes(pair_state_) + bytes(pair_touching_) + bytes(x_at_build_);
+  for (const auto& w : wall_contacts_) b += bytes(w.particle) + bytes(w.state) + bytes(w.touching);
+  for (const auto& v : thread_force_) b += bytes(v);
+  for (const auto& v : thread_torque_) b += bytes(v);
+  b += index_of_id_.size() * (sizeof(std::int64_t) + sizeof(int) + 2 * sizeof(void*)) + index_of_id_.bucket_count() * sizeof(void*);
+  return b + builder_.memory_bytes();
+}
+
 #define DEMCAL_DIAGNOSTICS(D)                                                     \
   template double Simulation<D>::kinetic_energy() const;                          \
   template double Simulation<D>::elastic_energy() const;                          \
@@ -152,7 +168,8 @@ double Simulation<D>::unbalanced_force_ratio() const {
   template long Simulation<D>::contact_count() const;                             \
   template double Simulation<D>::unbalanced_force_ratio() const;                  \
   template std::vector<ContactRecord<D>> Simulation<D>::contacts() const;        \
-  template int Simulation<D>::index_of(std::int64_t) const;
+  template int Simulation<D>::index_of(std::int64_t) const;                       \
+  template std::size_t Simulation<D>::memory_bytes() const;
 DEMCAL_DIAGNOSTICS(2)
 DEMCAL_DIAGNOSTICS(3)
 #undef DEMCAL_DIAGNOSTICS
