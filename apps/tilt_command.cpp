@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "core/mpi_jobs.h"
 #include "apps/progress.h"
 #include "core/plot.h"
 #include "core/provenance.h"
@@ -102,7 +103,7 @@ int convergence_study(TiltCli& c, const std::vector<tilt::SizeClass>& classes, c
       ++m;
     }
     const double mean = m ? sum / m : 0.0, per_run = wall / all.back().size();
-    if (!c.quiet)
+    if (!c.quiet && mpi::rank() == 0)
       fmt::print("{:17} |angle - reference| mean {:.4f}, max {:.4f} deg over {} runs; {:.4f} s per run\n", s.name, mean, worst, m, per_run);
     csv += fmt::format("{},{},{},{},{},{},{},{:.5f},{:.5f},{:.5f}\n", s.name, tilt::to_string(o.fidelity), s.dt_fraction, s.slow_rate,
                        s.stiffness, s.restitution, m, mean, worst, per_run);
@@ -111,6 +112,7 @@ int convergence_study(TiltCli& c, const std::vector<tilt::SizeClass>& classes, c
                     {"runs", m}, {"mean_abs_diff_deg", mean}, {"max_abs_diff_deg", worst}, {"wall_s_per_run", per_run}});
     points.push_back({s.name, per_run, mean, std::string(s.name) == "default"});
   }
+  if (mpi::rank() != 0) return kOk;  // under mpirun rank 0 writes the outputs
   write_file_atomically(c.out + "/convergence.csv", csv);
   const bool png = pareto_figure(c.out + "/convergence.png", points, "wall time per run (s)",
                                  "mean |slip angle - reference| (deg)", "tilt test: error against cost", true);
@@ -190,7 +192,7 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
           c->fidelity == "both" ? std::vector{tilt::Fidelity::dem, tilt::Fidelity::quasistatic}
                                 : std::vector{tilt::parse_fidelity(c->fidelity)};
       for (auto f : fidelities) {
-        Progress progress(fmt::format("tilt {}", tilt::to_string(f)), c->quiet);
+        Progress progress(fmt::format("tilt {}", tilt::to_string(f)), c->quiet || mpi::rank() != 0);
         c->o.fidelity = f;
         auto part = tilt::run_tilt_table(classes, c->o, [&](int done, int total) { progress.update(double(done) / total); });
         records.insert(records.end(), part.begin(), part.end());
@@ -204,6 +206,11 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
       in.provenance = provenance(command_line);
       in.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       in.vtk = c->vtk;
+      if (mpi::rank() != 0) {  // under mpirun rank 0 writes the outputs
+        exit_code = kOk;
+        return;
+      }
+      in.settings["mpi_ranks"] = mpi::size();
       const auto summary = tilt::write_tilt_outputs(in);
       if (!c->quiet) {
         fmt::print("{} runs in {:.2f} s; outcomes {}", summary["runs"].get<int>(), in.wall_seconds, summary["outcomes"].dump());

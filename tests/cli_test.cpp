@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -214,6 +215,52 @@ TEST(Cli, CalibrateWritesItsTablesFromLongData) {
   EXPECT_NE(bad.output.find("cannot open the target data"), std::string::npos) << bad.output;
 }
 
+// demcal under `mpirun -np ranks` (OpenMPI; root needs --allow-run-as-root).
+Result run_mpi(int ranks, const std::string& args) {
+  const std::string cmd = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe ") +
+                          (geteuid() == 0 ? "--allow-run-as-root " : "") + "-np " + std::to_string(ranks) + " " + DEMCAL_BINARY +
+                          " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+std::string text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The same for the tilt table, a parameter study: its runs go to two ranks and every run's
+// numbers (all but its wall time) equal the one-process ones.
+TEST(Cli, TiltTableUnderMpirunMatchesOneProcess) {
+  ASSERT_EQ(std::system("command -v mpirun >/dev/null 2>&1"), 0) << "mpirun is missing (scripts/install-deps installs openmpi-bin)";
+  const fs::path dir = fresh_dir("tilt_mpi");
+  const std::string args = "tilt --upper S4 S6 --lower S4 S5 --repeats 2 --threads 1 --quiet --classes " + std::string(DEMCAL_SOURCE_DIR) +
+                           "/data/table1_samples.csv --micro-friction 0.5 --out ";
+  const auto one = run(args + (dir / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  const auto two = run_mpi(2, args + (dir / "two").string());
+  ASSERT_EQ(two.code, 0) << two.output;
+  EXPECT_EQ(text(dir / "one/table2_simulated.csv"), text(dir / "two/table2_simulated.csv"));
+  auto without_wall_time = [](const std::string& csv) {  // drop the wall_s and message columns
+    std::stringstream in(csv), out;
+    for (std::string line; std::getline(in, line);) {
+      size_t cut = 0;
+      for (int k = 0; k < 11 && cut != std::string::npos; ++k) cut = line.find(',', cut + (k ? 1 : 0));
+      out << line.substr(0, cut) << "\n";
+    }
+    return out.str();
+  };
+  const std::string a = without_wall_time(text(dir / "one/tilt_runs.csv")), b = without_wall_time(text(dir / "two/tilt_runs.csv"));
+  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 8);
+  EXPECT_EQ(a, b);
+}
+
 // Under mpirun the calibration's independent runs go to two ranks (core/mpi_jobs.h); every
 // calibrated number must equal the one-process result.
 TEST(Cli, CalibrationUnderMpirunMatchesOneProcess) {
@@ -225,19 +272,8 @@ TEST(Cli, CalibrationUnderMpirunMatchesOneProcess) {
                            (dir / "tests.csv").string() + " --classes " + DEMCAL_SOURCE_DIR + "/data/table1_samples.csv --out ";
   const auto one = run(args + (dir / "one").string());
   ASSERT_EQ(one.code, 0) << one.output;
-  const std::string mpirun = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe ") +
-                             (geteuid() == 0 ? "--allow-run-as-root " : "") + "-np 2 " + DEMCAL_BINARY + " ";
-  FILE* pipe = popen((mpirun + args + (dir / "two").string() + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  ASSERT_EQ(WEXITSTATUS(pclose(pipe)), 0) << out;
-  auto text = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
+  const auto two = run_mpi(2, args + (dir / "two").string());
+  ASSERT_EQ(two.code, 0) << two.output;
   for (const char* f : {"micro_friction.csv", "residuals.csv"}) {
     ASSERT_TRUE(fs::exists(dir / "two" / f)) << f;
     EXPECT_EQ(text(dir / "one" / f), text(dir / "two" / f)) << f << " differs between 1 process and 2 MPI ranks";

@@ -4,7 +4,11 @@
 #include <atomic>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <omp.h>
+
+#include "core/mpi_jobs.h"
 
 namespace demcal::tilt {
 
@@ -52,6 +56,71 @@ TiltRecord run_one(const std::vector<SizeClass>& classes, const TiltTableOptions
   return rec;
 }
 
+namespace {
+
+// A run's record as text, for the runs that travel between MPI ranks (core/mpi_jobs.h).
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+double number(const nlohmann::json& j) { return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>(); }
+nlohmann::json numbers(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(number(x));
+  return a;
+}
+std::vector<double> numbers(const nlohmann::json& a) {
+  std::vector<double> v;
+  for (const auto& x : a) v.push_back(number(x));
+  return v;
+}
+nlohmann::json points(const std::vector<Eigen::Vector3d>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : v) a.push_back({number(p.x()), number(p.y()), number(p.z())});
+  return a;
+}
+std::vector<Eigen::Vector3d> points(const nlohmann::json& a) {
+  std::vector<Eigen::Vector3d> v;
+  for (const auto& p : a) v.emplace_back(number(p[0]), number(p[1]), number(p[2]));
+  return v;
+}
+
+nlohmann::json record_to_json(const TiltRecord& r) {
+  const TiltResult& t = r.result;
+  return {{"fidelity", static_cast<int>(r.fidelity)}, {"upper", r.upper}, {"lower", r.lower}, {"repeat", r.repeat},
+          {"seed", r.seed}, {"outcome", static_cast<int>(t.outcome)}, {"angle_deg", number(t.angle_deg)},
+          {"mu_app", number(t.mu_app)}, {"wall_seconds", t.wall_seconds}, {"steps", t.steps},
+          {"contacts_at_rest", t.contacts_at_rest}, {"dt", number(t.dt)}, {"message", t.message},
+          {"time", numbers(t.time)}, {"tilt_deg", numbers(t.tilt_deg)}, {"displacement", numbers(t.displacement)},
+          {"rest_centres", points(t.rest_centres)}, {"end_centres", points(t.end_centres)}, {"radii", numbers(t.radii)},
+          {"upper_member", t.upper_member}};
+}
+
+TiltRecord record_from_json(const nlohmann::json& j) {
+  TiltRecord r;
+  r.fidelity = static_cast<Fidelity>(j["fidelity"].get<int>());
+  r.upper = j["upper"];
+  r.lower = j["lower"];
+  r.repeat = j["repeat"];
+  r.seed = j["seed"];
+  TiltResult& t = r.result;
+  t.outcome = static_cast<Outcome>(j["outcome"].get<int>());
+  t.angle_deg = number(j["angle_deg"]);
+  t.mu_app = number(j["mu_app"]);
+  t.wall_seconds = j["wall_seconds"];
+  t.steps = j["steps"];
+  t.contacts_at_rest = j["contacts_at_rest"];
+  t.dt = number(j["dt"]);
+  t.message = j["message"];
+  t.time = numbers(j["time"]);
+  t.tilt_deg = numbers(j["tilt_deg"]);
+  t.displacement = numbers(j["displacement"]);
+  t.rest_centres = points(j["rest_centres"]);
+  t.end_centres = points(j["end_centres"]);
+  t.radii = numbers(j["radii"]);
+  t.upper_member = j["upper_member"].get<std::vector<int>>();
+  return r;
+}
+
+}  // namespace
+
 std::vector<TiltRecord> run_tilt_table(const std::vector<SizeClass>& classes, const TiltTableOptions& o,
                                        const std::function<void(int, int)>& progress) {
   struct Job {
@@ -73,6 +142,7 @@ std::vector<TiltRecord> run_tilt_table(const std::vector<SizeClass>& classes, co
   {
 #pragma omp for schedule(dynamic, 1)
     for (int k = 0; k < total; ++k) {
+      if (!mpi::owns(k)) continue;  // another MPI rank's run
       const Job& j = jobs[k];
       try {
         out[k] = run_one(classes, o, o.pairs[j.pair].first, o.pairs[j.pair].second, j.repeat);
@@ -87,6 +157,13 @@ std::vector<TiltRecord> run_tilt_table(const std::vector<SizeClass>& classes, co
       ++done;
       if (omp_get_thread_num() == 0 && progress) progress(done.load(), total);
     }
+  }
+  if (mpi::active()) {  // every rank continues with every run, in job order
+    std::vector<std::string> mine(out.size());
+    for (size_t k = 0; k < out.size(); ++k)
+      if (mpi::owns(static_cast<int>(k))) mine[k] = record_to_json(out[k]).dump();
+    const auto all = mpi::gather_jobs(mine);
+    for (size_t k = 0; k < out.size(); ++k) out[k] = record_from_json(nlohmann::json::parse(all[k]));
   }
   if (progress) progress(total, total);
   return out;
@@ -122,4 +199,5 @@ std::vector<CellStats> cell_statistics(const std::vector<TiltRecord>& records, c
   return cells;
 }
 
-}  // namespace demcal::tilt
+}  // namespace demcal::tilt#include "core/mpi_jobs.h"
+
