@@ -1,4 +1,4 @@
-// Export of a demcal model to LAMMPS (the Debian package, version 20220106), so that a model
+// Export of a demcal model to LAMMPS (Debian 12 package 20220106 = stable 29 Sep 2021 update 2), so a model
 // that outgrows one machine runs under `mpirun -np N lmp` with the same physics.
 //
 // What is written (docs/scale-out.md explains how to run it):

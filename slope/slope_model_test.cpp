@@ -4,8 +4,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
+#include <unistd.h>
 
+#include "core/lammps_export.h"
+#include "core/text_input.h"
 #include "slope/sliding_surface.h"
 
 namespace demcal::slope {
@@ -108,6 +112,42 @@ TEST(SlopeModel, FrictionModelsSetTheContactFriction) {
   o.calibrated_table = "/nonexistent/micro_friction.csv";
   o.model = FrictionModel::calibrated;
   EXPECT_THROW(run_slope_model(mini_packing(), mini_points(), o), std::runtime_error);
+}
+
+// The slope after generation exported to LAMMPS (the scale-out path, docs/scale-out.md): the
+// paper model's 7 size classes as atom types, and LAMMPS starts from the same packing with the
+// same forces on every disc at step 0 (gravity, disc contacts and the box walls).
+TEST(SlopeModel, ExportedToLammpsStartsWithTheSameForces) {
+  ASSERT_EQ(std::system("command -v lmp >/dev/null 2>&1"), 0) << "lmp is not installed (scripts/install-deps installs lammps)";
+  ModelOptions o = mini_model(Strength::frictional, 0.05);
+  o.model = FrictionModel::paper;
+  o.paper_table = std::string(DEMCAL_SOURCE_DIR) + "/data/table2_sliding_friction.csv";
+  Simulation<2> sim = build_slope_simulation(mini_packing(), o);
+  sim.initialize();
+  LammpsExportOptions lo;
+  lo.steps = 10;
+  const LammpsExport e = export_to_lammps(sim, lo);
+  EXPECT_EQ(e.atom_types, 7);
+  const std::string dir = (std::filesystem::temp_directory_path() / fmt::format("demcal_slope_lammps_{}", ::getpid())).string();
+  write_lammps_export(e, dir);
+  ASSERT_EQ(std::system(fmt::format("cd '{}' && lmp -in in.lammps -log log.lammps > screen.txt 2>&1", dir).c_str()), 0)
+      << read_text_file(dir + "/screen.txt");
+  const LammpsDump d = read_lammps_dump(dir + "/dump.000000000000.lammps");
+  ASSERT_EQ(static_cast<int>(d.rows.size()), mini_packing().size());
+  const int id = d.column("id"), x = d.column("x"), fx = d.column("fx");
+  double fmax = 0, worst_f = 0, worst_x = 0;
+  for (int i = 0; i < sim.particles.size(); ++i) fmax = std::max(fmax, sim.particles.f[i].norm());
+  for (const auto& row : d.rows) {
+    const int i = sim.index_of(static_cast<long>(row[id]) - 1);
+    ASSERT_GE(i, 0);
+    for (int k = 0; k < 2; ++k) {
+      worst_x = std::max(worst_x, std::abs(row[x + k] - sim.particles.x[i][k]));
+      worst_f = std::max(worst_f, std::abs(row[fx + k] - sim.particles.f[i][k]));
+    }
+  }
+  EXPECT_LT(worst_x, 1e-12);
+  EXPECT_LT(worst_f, 1e-9 * fmax) << worst_f << " N of " << fmax << " N";
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SlopeModel, MeasuringPointFileErrorsNameTheLine) {

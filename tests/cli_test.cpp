@@ -39,7 +39,7 @@ fs::path fresh_dir(const std::string& name) {
 std::string scene(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/scenes/" + name; }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem", "slope", "shear", "stability", "replicate"}) {
+  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem", "slope", "shear", "stability", "replicate", "export-lammps", "peers"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << r.output;
@@ -241,7 +241,7 @@ TEST(Cli, TiltTableUnderMpirunMatchesOneProcess) {
   ASSERT_EQ(std::system("command -v mpirun >/dev/null 2>&1"), 0) << "mpirun is missing (scripts/install-deps installs openmpi-bin)";
   const fs::path dir = fresh_dir("tilt_mpi");
   const std::string args = "tilt --upper S4 S6 --lower S4 S5 --repeats 2 --threads 1 --quiet --classes " + std::string(DEMCAL_SOURCE_DIR) +
-                           "/data/table1_samples.csv --micro-friction 0.5 --out ";
+                           "/data/table1_samples.csv --micro-friction 0.5 --measured " + DEMCAL_SOURCE_DIR + "/data/table2_sliding_friction.csv --out ";
   const auto one = run(args + (dir / "one").string());
   ASSERT_EQ(one.code, 0) << one.output;
   const auto two = run_mpi(2, args + (dir / "two").string());
@@ -259,6 +259,24 @@ TEST(Cli, TiltTableUnderMpirunMatchesOneProcess) {
   const std::string a = without_wall_time(text(dir / "one/tilt_runs.csv")), b = without_wall_time(text(dir / "two/tilt_runs.csv"));
   EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 8);
   EXPECT_EQ(a, b);
+}
+
+TEST(Cli, ExportLammpsWritesTheDeckOrRefusesWithNothingWritten) {
+  const fs::path out = fresh_dir("export");
+  const auto r = run("export-lammps " + scene("size_pair_2d.toml") + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"data.lammps", "in.lammps", "summary.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_GE(summary["atom_types"].get<int>(), 2);  // the bilinear table, binned
+  EXPECT_GT(summary["particles"].get<int>(), 0);
+  EXPECT_NE(text(out / "in.lammps").find("pair_style granular"), std::string::npos);
+  // A clump scene cannot be exported: exit 2, the reason named, nothing written.
+  const fs::path bad = fresh_dir("export_bad");
+  const auto refused = run("export-lammps " + scene("clump_tilt_3d.toml") + " --out " + bad.string());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.output.find("clump"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(bad / "in.lammps"));
+  EXPECT_EQ(run("export-lammps nonsense --out " + bad.string()).code, 2);
 }
 
 // Under mpirun the calibration's independent runs go to two ranks (core/mpi_jobs.h); every
