@@ -177,10 +177,11 @@ void add_peers_command(CLI::App& app, int& exit_code, const std::string& command
           LammpsExportOptions lo;
           lo.steps = o->steps;
           lo.thermo_every = o->steps;
+          lo.dump = false;  // the loop time is the stepping alone
           lo.title = "scene " + scene + " settled, timed";
           write_lammps_export(export_to_lammps(settled, lo), dir + "/speed-LAMMPS");
           if constexpr (std::is_same_v<std::decay_t<decltype(settled)>, Simulation<3>>) {
-            bench::write_liggghts_deck(bench::liggghts_deck(settled, o->steps, o->steps), dir + "/speed-LIGGGHTS");
+            bench::write_liggghts_deck(bench::liggghts_deck(settled, o->steps, o->steps, false), dir + "/speed-LIGGGHTS");
           }
           for (int ranks : o->ranks) {
             std::map<std::string, std::vector<double>> rates, ratios;
@@ -194,13 +195,16 @@ void add_peers_command(CLI::App& app, int& exit_code, const std::string& command
               const double mine = n * double(o->steps) / s;
               rates["demcal"].push_back(mine);
               speed_csv += fmt::format("{},{},{},{},demcal,{:.6g},\n", scene, n, ranks, rep + 1, mine);
+              std::string line = fmt::format("scene {}, {} thread(s)/rank(s), run {}: demcal {:.3g}", scene, ranks, rep + 1, mine);
               for (const auto& code : peers) {
                 const double loop = bench::run_peer(peer_binary(code), dir + "/speed-" + code, code == "LAMMPS" ? "in.lammps" : "in.liggghts", ranks);
                 const double theirs = n * double(o->steps) / loop;
                 rates[code].push_back(theirs);
                 ratios[code].push_back(mine / theirs);
                 speed_csv += fmt::format("{},{},{},{},{},{:.6g},{:.4f}\n", scene, n, ranks, rep + 1, code, theirs, mine / theirs);
+                line += fmt::format(", {} {:.3g} (ratio {:.2f})", code, theirs, mine / theirs);
               }
+              if (!o->quiet) fmt::print("{}\n", line);
               progress.update((done + 0.4 + 0.6 * (rep + 1.0) / o->repeats / o->ranks.size()) / total);
             }
             auto cell = [&](const std::string& code) { return rates.count(code) ? fmt::format("{:.3g}", median(rates[code])) : std::string("-"); };

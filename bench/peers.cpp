@@ -26,7 +26,7 @@ double liggghts_restitution_for_tsuji_alpha(double alpha) {
   return std::exp(-kPi * beta / std::sqrt(1 - beta * beta));
 }
 
-LiggghtsDeck liggghts_deck(const Simulation<3>& sim, long steps, long thermo_every) {
+LiggghtsDeck liggghts_deck(const Simulation<3>& sim, long steps, long thermo_every, bool dump) {
   const auto& c = sim.law.choice();
   if (c.normal != NormalModel::hertz || c.tangential != TangentialModel::mindlin || c.rolling != RollingModel::none ||
       c.cohesion != CohesionModel::none)
@@ -95,9 +95,11 @@ LiggghtsDeck liggghts_deck(const Simulation<3>& sim, long steps, long thermo_eve
   }
   deck += "fix integrate all nve/sphere\n";
   deck += fmt::format("thermo_style custom step atoms ke\nthermo_modify norm no lost error\nthermo {}\n", thermo_every);
-  deck += fmt::format("dump state all custom {} dump.*.liggghts id type radius mass x y z vx vy vz omegax omegay omegaz fx fy fz\n",
-                      std::max(1L, steps));
-  deck += "dump_modify state sort id pad 12 format \"%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"\n";
+  if (dump) {
+    deck += fmt::format("dump state all custom {} dump.*.liggghts id type radius mass x y z vx vy vz omegax omegay omegaz fx fy fz\n",
+                        std::max(1L, steps));
+    deck += "dump_modify state sort id pad 12 format \"%d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"\n";
+  }
   deck += fmt::format("run {}\n", steps);
   d.deck = std::move(deck);
   return d;

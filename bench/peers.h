@@ -21,7 +21,7 @@ namespace demcal::bench {
 struct LiggghtsDeck {
   std::string data, deck;
 };
-LiggghtsDeck liggghts_deck(const Simulation<3>& sim, long steps, long thermo_every);
+LiggghtsDeck liggghts_deck(const Simulation<3>& sim, long steps, long thermo_every, bool dump = true);
 void write_liggghts_deck(const LiggghtsDeck& d, const std::string& dir);  // data.liggghts, in.liggghts
 // e' for LIGGGHTS' Hertz dashpot given demcal's Tsuji alpha.
 double liggghts_restitution_for_tsuji_alpha(double alpha);

@@ -339,9 +339,11 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
   // tsuji restitution to alpha in every init, so a second init would damp the walls with the
   // polynomial applied twice (measured: 1.6% more kinetic energy after 300 steps). The dump
   // writes the first step's forces (step0) and the last state (final).
-  deck += fmt::format("dump state all custom {} dump.*.lammps id type radius mass x y z vx vy vz omegax omegay omegaz fx fy fz\n",
-                      std::max(1L, o.steps));
-  deck += "dump_modify state sort id format float %.17g pad 12\n";
+  if (o.dump) {
+    deck += fmt::format("dump state all custom {} dump.*.lammps id type radius mass x y z vx vy vz omegax omegay omegaz fx fy fz\n",
+                        std::max(1L, o.steps));
+    deck += "dump_modify state sort id format float %.17g pad 12\n";
+  }
   // Dynamic load balance across MPI ranks (a slope's particles fill the box unevenly).
   deck += fmt::format("fix rebalance all balance 1000 1.05 shift {} 20 1.0\n", D == 2 ? "xy" : "xyz");
   deck += fmt::format("run {}\n", o.steps);

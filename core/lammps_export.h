@@ -40,6 +40,7 @@ struct LammpsExportOptions {
   long thermo_every = 100;   // steps between thermo lines
   int size_bins = 16;        // types per material under the bilinear size-pair lookup
   bool drop_bonds = false;   // export a bonded model without its bonds
+  bool dump = true;          // dump the first and last step's state (off for timing runs)
   std::string title = "demcal model";
   std::string validate() const;  // empty when valid
 };
