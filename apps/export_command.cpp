@@ -84,6 +84,8 @@ std::string build_and_export(const ExportOptions& o, const Exporter& exporter) {
   mo.model = slope::parse_friction_model(o.model);
   mo.lookup = o.lookup == "bilinear" ? SizeLookup::bilinear : SizeLookup::nearest;
   mo.strength = slope::parse_strength(o.strength);
+  // demcal slope's default s_b (60 kPa, from demcal shear): only the count of the bonds left out
+  // depends on it, as the bonds are not exported.
   if (mo.strength == slope::Strength::bonded && mo.bond_strength == 0) mo.bond_strength = 60e3;
   auto sim = slope::build_slope_simulation(packing, mo, false);
   sim.initialize();

@@ -12,6 +12,17 @@ int main(int argc, char** argv) {
   struct StopMpi {
     ~StopMpi() { demcal::mpi::stop(); }
   } stop_mpi;
+  // Only the commands that share out their runs may run on several ranks; any other would run
+  // whole on every rank and write the same files at once.
+  if (demcal::mpi::active()) {
+    const std::string sub = argc > 1 ? argv[1] : "";
+    if (sub != "calibrate" && sub != "tilt") {
+      if (demcal::mpi::rank() == 0)
+        fmt::print(stderr, "demcal: '{}' does not run under mpirun with {} ranks; only calibrate and tilt share their runs "
+                           "over MPI ranks (docs/scale-out.md)\n", sub, demcal::mpi::size());
+      return demcal::cli::kBadInput;
+    }
+  }
   std::string command_line;
   for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
   CLI::App app{fmt::format("demcal {} ({}): soft-sphere DEM for calibrating size-dependent contact friction",

@@ -80,40 +80,27 @@ bool fitted(const CalibrationOptions& o, const std::string& u, const std::string
   return std::find(o.fit_cells.begin(), o.fit_cells.end(), std::make_pair(u, l)) != o.fit_cells.end();
 }
 
-// Text forms of results that travel between MPI ranks (core/mpi_jobs.h); NaN as null.
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-double number(const nlohmann::json& j) { return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>(); }
-
+// Text forms of results that travel between MPI ranks (core/mpi_jobs.h).
 nlohmann::json to_json(const UnknownResult& u) {
-  return {{"a", u.a}, {"b", u.b}, {"mu", number(u.mu)}, {"status", u.status}, {"detail", u.detail},
-          {"sigma_covariance", number(u.sigma_covariance)}, {"sigma_bootstrap", number(u.sigma_bootstrap)},
-          {"reach_lo", number(u.reach_lo)}, {"reach_hi", number(u.reach_hi)}, {"evaluations", u.evaluations}};
+  return {{"a", u.a}, {"b", u.b}, {"mu", mpi::json_number(u.mu)}, {"status", u.status}, {"detail", u.detail},
+          {"sigma_covariance", mpi::json_number(u.sigma_covariance)}, {"sigma_bootstrap", mpi::json_number(u.sigma_bootstrap)},
+          {"reach_lo", mpi::json_number(u.reach_lo)}, {"reach_hi", mpi::json_number(u.reach_hi)}, {"evaluations", u.evaluations}};
 }
 UnknownResult unknown_from_json(const nlohmann::json& j) {
   UnknownResult u;
   u.a = j["a"];
   u.b = j["b"];
-  u.mu = number(j["mu"]);
+  u.mu = mpi::json_number(j["mu"]);
   u.status = j["status"];
   u.detail = j["detail"];
-  u.sigma_covariance = number(j["sigma_covariance"]);
-  u.sigma_bootstrap = number(j["sigma_bootstrap"]);
-  u.reach_lo = number(j["reach_lo"]);
-  u.reach_hi = number(j["reach_hi"]);
+  u.sigma_covariance = mpi::json_number(j["sigma_covariance"]);
+  u.sigma_bootstrap = mpi::json_number(j["sigma_bootstrap"]);
+  u.reach_lo = mpi::json_number(j["reach_lo"]);
+  u.reach_hi = mpi::json_number(j["reach_hi"]);
   u.evaluations = j["evaluations"];
   return u;
 }
 
-nlohmann::json numbers(const std::vector<double>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(number(x));
-  return a;
-}
-std::vector<double> numbers(const nlohmann::json& a) {
-  std::vector<double> v;
-  for (const auto& x : a) v.push_back(number(x));
-  return v;
-}
 
 std::vector<double> grid(const CalibrationOptions& o) {
   std::vector<double> g;
@@ -149,9 +136,9 @@ Surfaces sample_surfaces(TiltModel& model, const TargetData& targets, const Cali
   if (mpi::active()) {
     std::vector<std::string> mine(jobs);
     for (int j = 0; j < jobs; ++j)
-      if (mpi::owns(j)) mine[j] = numbers(s.cells[j / g.size()].repeats[j % g.size()]).dump();
+      if (mpi::owns(j)) mine[j] = mpi::json_numbers(s.cells[j / g.size()].repeats[j % g.size()]).dump();
     const auto all = mpi::gather_jobs(mine);
-    for (int j = 0; j < jobs; ++j) s.cells[j / g.size()].repeats[j % g.size()] = numbers(nlohmann::json::parse(all[j]));
+    for (int j = 0; j < jobs; ++j) s.cells[j / g.size()].repeats[j % g.size()] = mpi::json_numbers(nlohmann::json::parse(all[j]));
   }
   for (auto& c : s.cells) build_mean(c);
   s.runs = mpi::sum(model.runs() - runs0);
@@ -599,7 +586,7 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
         nlohmann::json history = nlohmann::json::array();
         for (const auto& row : rec.rows)
           if (row.problem == problems[k].a + "/" + problems[k].b)
-            history.push_back({{"x", numbers(row.x)}, {"objective", number(row.objective)}, {"seconds", row.seconds}});
+            history.push_back({{"x", mpi::json_numbers(row.x)}, {"objective", mpi::json_number(row.objective)}, {"seconds", row.seconds}});
         mine[k] = nlohmann::json{{"unknown", to_json(res.unknowns[k])}, {"history", history}}.dump();
       }
       const auto all = mpi::gather_jobs(mine);
@@ -608,7 +595,7 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
         const auto j = nlohmann::json::parse(all[k]);
         res.unknowns[k] = unknown_from_json(j["unknown"]);
         for (const auto& row : j["history"])
-          rec.rows.push_back({0, problems[k].a + "/" + problems[k].b, numbers(row["x"]), number(row["objective"]), row["seconds"].get<double>()});
+          rec.rows.push_back({0, problems[k].a + "/" + problems[k].b, mpi::json_numbers(row["x"]), mpi::json_number(row["objective"]), row["seconds"].get<double>()});
       }
     }
     if (surfaces && o.bootstrap > 0) {
@@ -730,9 +717,9 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
   if (mpi::active()) {
     std::vector<std::string> mine(ncells);
     for (int k = 0; k < ncells; ++k)
-      if (mpi::owns(k)) mine[k] = nlohmann::json(number(simulated[k])).dump();
+      if (mpi::owns(k)) mine[k] = nlohmann::json(mpi::json_number(simulated[k])).dump();
     const auto all = mpi::gather_jobs(mine);
-    for (int k = 0; k < ncells; ++k) simulated[k] = number(nlohmann::json::parse(all[k]));
+    for (int k = 0; k < ncells; ++k) simulated[k] = mpi::json_number(nlohmann::json::parse(all[k]));
   }
   double ss = 0, hs = 0;
   int nf = 0, nh = 0;

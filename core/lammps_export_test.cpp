@@ -241,10 +241,12 @@ void expect_same_motion(const MotionDifference& d, double fraction, double energ
   EXPECT_NEAR(d.ke_lammps, d.ke_demcal, energy_tolerance * d.ke_demcal);
 }
 
-std::string scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / fmt::format("demcal_lammps_{}_{}", name, ::getpid());
+// Writes the deck into a fresh scratch folder `dir` and runs it; returns LAMMPS' error, or "".
+std::string run_in_lammps(const LammpsExport& e, const std::string& name, std::string& dir) {
+  dir = (std::filesystem::temp_directory_path() / fmt::format("demcal_lammps_{}_{}", name, ::getpid())).string();
   std::filesystem::remove_all(dir);
-  return dir.string();
+  write_lammps_export(e, dir);
+  return run_lammps(dir);
 }
 
 TEST(LammpsExportInLammps, SizePairDiscsStartFromTheSameForcesAndMoveAlike) {
@@ -254,9 +256,8 @@ TEST(LammpsExportInLammps, SizePairDiscsStartFromTheSameForcesAndMoveAlike) {
     LammpsExportOptions o;
     o.steps = 300;
     const auto e = export_to_lammps(sim, o);
-    const std::string dir = scratch(rolling ? "discs_rolling" : "discs");
-    write_lammps_export(e, dir);
-    const std::string err = run_lammps(dir);
+    std::string dir;
+    const std::string err = run_in_lammps(e, rolling ? "discs_rolling" : "discs", dir);
     ASSERT_TRUE(err.empty()) << err;
     expect_same_step0(sim, read_lammps_dump(dir + "/dump.000000000000.lammps"));
     const auto start = sim.particles.x;
@@ -330,9 +331,8 @@ TEST(LammpsExportInLammps, EachClassPairSlidesWithItsOwnMu) {
       const std::regex pair_mu(R"((pair_coeff \d+ \d+ .* linear_history \S+ \S+ )\S+)");
       deck.deck = std::regex_replace(deck.deck, pair_mu, "$010.5");
     }
-    const std::string dir = scratch(single_mu ? "pairs_single_mu" : "pairs");
-    write_lammps_export(deck, dir);
-    const std::string err = run_lammps(dir);
+    std::string dir;
+    const std::string err = run_in_lammps(deck, single_mu ? "pairs_single_mu" : "pairs", dir);
     ASSERT_TRUE(err.empty()) << err;
     auto run = sim;
     run.advance_steps(o.steps);
@@ -361,9 +361,8 @@ TEST(LammpsExportInLammps, HertzMindlinSpheresStartFromTheSameForcesAndMoveAlike
   LammpsExportOptions o;
   o.steps = 300;
   const auto e = export_to_lammps(sim, o);
-  const std::string dir = scratch("spheres");
-  write_lammps_export(e, dir);
-  const std::string err = run_lammps(dir);
+  std::string dir;
+  const std::string err = run_in_lammps(e, "spheres", dir);
   ASSERT_TRUE(err.empty()) << err;
   expect_same_step0(sim, read_lammps_dump(dir + "/dump.000000000000.lammps"));
   const auto start = sim.particles.x;

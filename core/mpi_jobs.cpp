@@ -1,6 +1,8 @@
 #include "core/mpi_jobs.h"
 
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 
 #ifdef DEMCAL_HAVE_MPI
@@ -72,6 +74,21 @@ long sum(long value) {
   }
 #endif
   return value;
+}
+
+nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+double json_number(const nlohmann::json& j) { return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>(); }
+
+nlohmann::json json_numbers(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(json_number(x));
+  return a;
+}
+
+std::vector<double> json_numbers(const nlohmann::json& a) {
+  std::vector<double> v;
+  for (const auto& x : a) v.push_back(json_number(x));
+  return v;
 }
 
 }  // namespace demcal::mpi

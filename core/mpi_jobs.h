@@ -14,6 +14,7 @@
 //   const auto all = mpi::gather_jobs(mine);   // every rank: all n results
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,12 @@ bool owns(int job);  // job % size() == rank()
 std::vector<std::string> gather_jobs(const std::vector<std::string>& mine);
 // The sum over ranks (counters such as simulator runs).
 long sum(long value);
+
+// Doubles in the text that travels between ranks: exact (17 digits), NaN and infinities as null
+// (JSON has no NaN), read back as NaN.
+nlohmann::json json_number(double v);
+double json_number(const nlohmann::json& j);
+nlohmann::json json_numbers(const std::vector<double>& v);
+std::vector<double> json_numbers(const nlohmann::json& a);
 
 }  // namespace demcal::mpi

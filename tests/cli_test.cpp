@@ -20,15 +20,16 @@ struct Result {
   std::string output;
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(DEMCAL_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
+Result run_shell(const std::string& cmd) {
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
   while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
   const int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
 }
+
+Result run(const std::string& args) { return run_shell(std::string(DEMCAL_BINARY) + " " + args); }
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("demcal_cli_" + name);
@@ -217,15 +218,8 @@ TEST(Cli, CalibrateWritesItsTablesFromLongData) {
 
 // demcal under `mpirun -np ranks` (OpenMPI; root needs --allow-run-as-root).
 Result run_mpi(int ranks, const std::string& args) {
-  const std::string cmd = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe ") +
-                          (geteuid() == 0 ? "--allow-run-as-root " : "") + "-np " + std::to_string(ranks) + " " + DEMCAL_BINARY +
-                          " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
+  return run_shell(std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe ") +
+                   (geteuid() == 0 ? "--allow-run-as-root " : "") + "-np " + std::to_string(ranks) + " " + DEMCAL_BINARY + " " + args);
 }
 
 std::string text(const fs::path& p) {
@@ -259,6 +253,11 @@ TEST(Cli, TiltTableUnderMpirunMatchesOneProcess) {
   const std::string a = without_wall_time(text(dir / "one/tilt_runs.csv")), b = without_wall_time(text(dir / "two/tilt_runs.csv"));
   EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 8);
   EXPECT_EQ(a, b);
+  // A command that does not share out its runs refuses several ranks instead of running twice.
+  const auto refused = run_mpi(2, "lem --out " + (dir / "lem").string());
+  EXPECT_NE(refused.code, 0);
+  EXPECT_NE(refused.output.find("does not run under mpirun"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(dir / "lem"));
 }
 
 TEST(Cli, ExportLammpsWritesTheDeckOrRefusesWithNothingWritten) {

@@ -59,37 +59,25 @@ TiltRecord run_one(const std::vector<SizeClass>& classes, const TiltTableOptions
 namespace {
 
 // A run's record as text, for the runs that travel between MPI ranks (core/mpi_jobs.h).
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-double number(const nlohmann::json& j) { return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>(); }
-nlohmann::json numbers(const std::vector<double>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(number(x));
-  return a;
-}
-std::vector<double> numbers(const nlohmann::json& a) {
-  std::vector<double> v;
-  for (const auto& x : a) v.push_back(number(x));
-  return v;
-}
 nlohmann::json points(const std::vector<Eigen::Vector3d>& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (const auto& p : v) a.push_back({number(p.x()), number(p.y()), number(p.z())});
+  for (const auto& p : v) a.push_back({mpi::json_number(p.x()), mpi::json_number(p.y()), mpi::json_number(p.z())});
   return a;
 }
 std::vector<Eigen::Vector3d> points(const nlohmann::json& a) {
   std::vector<Eigen::Vector3d> v;
-  for (const auto& p : a) v.emplace_back(number(p[0]), number(p[1]), number(p[2]));
+  for (const auto& p : a) v.emplace_back(mpi::json_number(p[0]), mpi::json_number(p[1]), mpi::json_number(p[2]));
   return v;
 }
 
 nlohmann::json record_to_json(const TiltRecord& r) {
   const TiltResult& t = r.result;
   return {{"fidelity", static_cast<int>(r.fidelity)}, {"upper", r.upper}, {"lower", r.lower}, {"repeat", r.repeat},
-          {"seed", r.seed}, {"outcome", static_cast<int>(t.outcome)}, {"angle_deg", number(t.angle_deg)},
-          {"mu_app", number(t.mu_app)}, {"wall_seconds", t.wall_seconds}, {"steps", t.steps},
-          {"contacts_at_rest", t.contacts_at_rest}, {"dt", number(t.dt)}, {"message", t.message},
-          {"time", numbers(t.time)}, {"tilt_deg", numbers(t.tilt_deg)}, {"displacement", numbers(t.displacement)},
-          {"rest_centres", points(t.rest_centres)}, {"end_centres", points(t.end_centres)}, {"radii", numbers(t.radii)},
+          {"seed", r.seed}, {"outcome", static_cast<int>(t.outcome)}, {"angle_deg", mpi::json_number(t.angle_deg)},
+          {"mu_app", mpi::json_number(t.mu_app)}, {"wall_seconds", t.wall_seconds}, {"steps", t.steps},
+          {"contacts_at_rest", t.contacts_at_rest}, {"dt", mpi::json_number(t.dt)}, {"message", t.message},
+          {"time", mpi::json_numbers(t.time)}, {"tilt_deg", mpi::json_numbers(t.tilt_deg)}, {"displacement", mpi::json_numbers(t.displacement)},
+          {"rest_centres", points(t.rest_centres)}, {"end_centres", points(t.end_centres)}, {"radii", mpi::json_numbers(t.radii)},
           {"upper_member", t.upper_member}};
 }
 
@@ -102,19 +90,19 @@ TiltRecord record_from_json(const nlohmann::json& j) {
   r.seed = j["seed"];
   TiltResult& t = r.result;
   t.outcome = static_cast<Outcome>(j["outcome"].get<int>());
-  t.angle_deg = number(j["angle_deg"]);
-  t.mu_app = number(j["mu_app"]);
+  t.angle_deg = mpi::json_number(j["angle_deg"]);
+  t.mu_app = mpi::json_number(j["mu_app"]);
   t.wall_seconds = j["wall_seconds"];
   t.steps = j["steps"];
   t.contacts_at_rest = j["contacts_at_rest"];
-  t.dt = number(j["dt"]);
+  t.dt = mpi::json_number(j["dt"]);
   t.message = j["message"];
-  t.time = numbers(j["time"]);
-  t.tilt_deg = numbers(j["tilt_deg"]);
-  t.displacement = numbers(j["displacement"]);
+  t.time = mpi::json_numbers(j["time"]);
+  t.tilt_deg = mpi::json_numbers(j["tilt_deg"]);
+  t.displacement = mpi::json_numbers(j["displacement"]);
   t.rest_centres = points(j["rest_centres"]);
   t.end_centres = points(j["end_centres"]);
-  t.radii = numbers(j["radii"]);
+  t.radii = mpi::json_numbers(j["radii"]);
   t.upper_member = j["upper_member"].get<std::vector<int>>();
   return r;
 }
