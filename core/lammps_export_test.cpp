@@ -249,24 +249,28 @@ std::string run_in_lammps(const LammpsExport& e, const std::string& name, std::s
   return run_lammps(dir);
 }
 
+// Exports the initialised `sim`, runs the deck for 300 steps of 2e-5 s and demcal beside it: the
+// same step-0 forces, then the same motion (the particles move ~2e-3 m from overlaps of up to 1%
+// of a radius; the codes differ only in LAMMPS' lever arms and its friction cap on |F_n|).
+template <int D>
+void expect_lammps_agrees(Simulation<D>& sim, const std::string& name) {
+  LammpsExportOptions o;
+  o.steps = 300;
+  std::string dir;
+  const std::string err = run_in_lammps(export_to_lammps(sim, o), name, dir);
+  ASSERT_TRUE(err.empty()) << err;
+  expect_same_step0(sim, read_lammps_dump(dir + "/dump.000000000000.lammps"));
+  const auto start = sim.particles.x;
+  sim.advance_steps(o.steps);
+  expect_same_motion(compare_motion(sim, start, read_lammps_dump(fmt::format("{}/dump.{:012d}.lammps", dir, o.steps))), 2e-3, 1e-3);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(LammpsExportInLammps, SizePairDiscsStartFromTheSameForcesAndMoveAlike) {
   for (bool rolling : {false, true}) {
     auto sim = squeezed_discs(SizeLookup::nearest, rolling);
     sim.initialize();
-    LammpsExportOptions o;
-    o.steps = 300;
-    const auto e = export_to_lammps(sim, o);
-    std::string dir;
-    const std::string err = run_in_lammps(e, rolling ? "discs_rolling" : "discs", dir);
-    ASSERT_TRUE(err.empty()) << err;
-    expect_same_step0(sim, read_lammps_dump(dir + "/dump.000000000000.lammps"));
-    const auto start = sim.particles.x;
-    sim.advance_steps(o.steps);
-    // 300 steps of 2e-5 s from overlaps of up to 0.02 m: the discs move ~1e-3 m; the codes
-    // differ only in LAMMPS' tangential velocity (full radii rather than contact-point arms)
-    // and its friction cap on |F_n|.
-    expect_same_motion(compare_motion(sim, start, read_lammps_dump(fmt::format("{}/dump.{:012d}.lammps", dir, o.steps))), 2e-3, 1e-3);
-    std::filesystem::remove_all(dir);
+    expect_lammps_agrees(sim, rolling ? "discs_rolling" : "discs");
   }
 }
 
@@ -358,17 +362,7 @@ TEST(LammpsExportInLammps, EachClassPairSlidesWithItsOwnMu) {
 TEST(LammpsExportInLammps, HertzMindlinSpheresStartFromTheSameForcesAndMoveAlike) {
   auto sim = squeezed_spheres();
   sim.initialize();
-  LammpsExportOptions o;
-  o.steps = 300;
-  const auto e = export_to_lammps(sim, o);
-  std::string dir;
-  const std::string err = run_in_lammps(e, "spheres", dir);
-  ASSERT_TRUE(err.empty()) << err;
-  expect_same_step0(sim, read_lammps_dump(dir + "/dump.000000000000.lammps"));
-  const auto start = sim.particles.x;
-  sim.advance_steps(o.steps);
-  expect_same_motion(compare_motion(sim, start, read_lammps_dump(fmt::format("{}/dump.{:012d}.lammps", dir, o.steps))), 2e-3, 1e-3);
-  std::filesystem::remove_all(dir);
+  expect_lammps_agrees(sim, "spheres");
 }
 
 }  // namespace
