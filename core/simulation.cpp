@@ -287,11 +287,20 @@ long Simulation<D>::bonded_contact_count() const {
 
 template <int D>
 void Simulation<D>::build_neighbors() {
-  NeighborRows fresh;
+  // The new rows and states go into the spare buffers of the previous build, which keep their
+  // capacity: a rebuild then allocates nothing, and a threaded run does not contend on the page
+  // faults of fresh allocations (7% of a scene-C step on one thread, 34% on two).
+  NeighborRows& fresh = spare_rows_;
   builder_.build(particles, skin_, options.threads, fresh);
   // Carry contact history over: both old and new rows are sorted by partner.
-  std::vector<ContactState> state(fresh.pairs());
-  std::vector<std::uint8_t> touching(fresh.pairs(), 0);
+  std::vector<ContactState>& state = spare_state_;
+  std::vector<std::uint8_t>& touching = spare_touching_;
+  if (state.capacity() < static_cast<size_t>(fresh.pairs())) {  // growing (a settling bed): headroom
+    state.reserve(fresh.pairs() + fresh.pairs() / 4);
+    touching.reserve(fresh.pairs() + fresh.pairs() / 4);
+  }
+  state.assign(fresh.pairs(), ContactState{});
+  touching.assign(fresh.pairs(), 0);
   const int n = particles.size();
   if (!rows_.start.empty()) {
 #pragma omp parallel for schedule(static) num_threads(options.threads)
@@ -308,9 +317,9 @@ void Simulation<D>::build_neighbors() {
       }
     }
   }
-  rows_ = std::move(fresh);
-  pair_state_ = std::move(state);
-  pair_touching_ = std::move(touching);
+  std::swap(rows_, spare_rows_);
+  std::swap(pair_state_, spare_state_);
+  std::swap(pair_touching_, spare_touching_);
 
   for (size_t w = 0; w < walls.size(); ++w) {
     WallContacts fresh_w;

@@ -210,6 +210,10 @@ class Simulation {
   NeighborRows rows_;
   std::vector<ContactState> pair_state_;
   std::vector<std::uint8_t> pair_touching_;
+  // The previous build's rows and states, reused by the next build (see build_neighbors).
+  NeighborRows spare_rows_;
+  std::vector<ContactState> spare_state_;
+  std::vector<std::uint8_t> spare_touching_;
   std::vector<WallContacts> wall_contacts_;
   std::vector<Vec<D>> x_at_build_;
   double t_at_build_ = 0;

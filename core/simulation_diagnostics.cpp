@@ -154,6 +154,7 @@ std::size_t Simulation<D>::memory_bytes() const {
                   bytes(p.inv_mass) + bytes(p.inertia) + bytes(p.inv_inertia) + bytes(p.material) + bytes(p.body) +
                   bytes(p.motion) + bytes(p.id);
   b += bytes(rows_.start) + bytes(rows_.partner) + bytes(pair_state_) + bytes(pair_touching_) + bytes(x_at_build_);
+  b += bytes(spare_rows_.start) + bytes(spare_rows_.partner) + bytes(spare_state_) + bytes(spare_touching_);
   for (const auto& w : wall_contacts_) b += bytes(w.particle) + bytes(w.state) + bytes(w.touching);
   for (const auto& v : thread_force_) b += bytes(v);
   for (const auto& v : thread_torque_) b += bytes(v);
