@@ -288,8 +288,8 @@ long Simulation<D>::bonded_contact_count() const {
 template <int D>
 void Simulation<D>::build_neighbors() {
   // The new rows and states go into the spare buffers of the previous build, which keep their
-  // capacity: a rebuild then allocates nothing, and a threaded run does not contend on the page
-  // faults of fresh allocations (7% of a scene-C step on one thread, 34% on two).
+  // capacity: a rebuild then allocates nothing and the stepping takes no page faults (they cost
+  // about 10% of a scene-C step on one thread).
   NeighborRows& fresh = spare_rows_;
   builder_.build(particles, skin_, options.threads, fresh);
   // Carry contact history over: both old and new rows are sorted by partner.
