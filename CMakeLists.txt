@@ -26,7 +26,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 # missing one fails at configure time, not half-way through a replication.
 find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
-# OpenMPI: calibration and studies spread their runs over MPI ranks under mpirun (core/mpi_jobs.h).
+# OpenMPI: calibration and studies spread their runs over MPI ranks under mpirun (jobs/run_jobs.h).
 find_package(MPI COMPONENTS C)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
@@ -54,6 +54,7 @@ if(DEMCAL_BUILD_TESTS)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(jobs)
 add_subdirectory(tiltbench)
 add_subdirectory(calibration)
 add_subdirectory(slope)

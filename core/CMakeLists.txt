@@ -15,7 +15,6 @@ add_library(demcal_core
   hdf5_file.cpp
   lammps_export.cpp
   material.cpp
-  mpi_jobs.cpp
   neighbor_list.cpp
   plot.cpp
   provenance.cpp
@@ -36,9 +35,3 @@ target_link_libraries(demcal_core PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_C
   tomlplusplus::tomlplusplus CLI11::CLI11)
 target_include_directories(demcal_core PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(demcal_core PRIVATE ${HDF5_C_LIBRARIES})
-# MPI (OpenMPI from Debian) distributes independent runs over ranks under mpirun; without it
-# the same code runs them in one process.
-if(MPI_CXX_FOUND OR MPI_C_FOUND)
-  target_compile_definitions(demcal_core PRIVATE DEMCAL_HAVE_MPI)
-  target_link_libraries(demcal_core PRIVATE MPI::MPI_C)
-endif()

@@ -165,6 +165,90 @@ bool category_map_figure(const std::string& png, const std::vector<std::string>&
   return run_gnuplot(script.str(), png, files);
 }
 
+bool box_figure(const std::string& png, const std::vector<BoxPanel>& all_panels, const std::string& xl, const std::string& yl,
+                const std::string& reference_label) {
+  // Panels with no distribution to draw are left out (gnuplot refuses a plot of no points).
+  std::vector<BoxPanel> panels;
+  for (const auto& p : all_panels)
+    if (std::any_of(p.items.begin(), p.items.end(), [](const BoxItem& b) { return std::isfinite(b.p25) && std::isfinite(b.p75); }))
+      panels.push_back(p);
+  if (panels.empty()) return false;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const auto& p : panels)
+    for (const auto& b : p.items)
+      for (double v : {b.p5, b.p95, b.reference})
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  const double pad = 0.05 * std::max(hi - lo, 1e-3);
+  const int cols = std::min<int>(static_cast<int>(panels.size()), 4), rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+  std::ostringstream script;
+  script << fmt::format("set terminal pngcairo size {},{} font 'sans,10' noenhanced\nset output '{}.tmp'\nset multiplot layout {},{}\n",
+                        340 * cols, 300 * rows, quote(png), rows, cols);
+  script << fmt::format("set style fill solid 0.35 border -1\nset boxwidth 0.5\nset grid ytics\nset yrange [{}:{}]\nset xlabel '{}'\n"
+                        "set ylabel '{}'\nset key top right font 'sans,8'\n",
+                        lo - pad, hi + pad, quote(xl), quote(yl));
+  std::vector<std::string> files;
+  for (size_t p = 0; p < panels.size(); ++p) {
+    std::ostringstream data;
+    std::string tics;
+    bool reference = false;
+    for (size_t k = 0; k < panels[p].items.size(); ++k) {
+      const BoxItem& b = panels[p].items[k];
+      auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("NaN"); };
+      data << fmt::format("{} {} {} {} {} {} {} {}\n", k, num(b.p5), num(b.p25), num(b.p50), num(b.p75), num(b.p95), num(b.mean),
+                          num(b.reference));
+      reference = reference || std::isfinite(b.reference);
+      tics += fmt::format("{}\"{}\" {}", k ? ", " : "", quote(b.label), k);
+    }
+    files.push_back(fmt::format("{}.{}.dat", png, p));
+    write_file_atomically(files.back(), data.str());
+    const std::string f = quote(files.back());
+    script << fmt::format("set title '{}'\nset xtics ({})\nset xrange [-0.6:{}]\n", quote(panels[p].title), tics,
+                          panels[p].items.size() - 0.4);
+    script << fmt::format("plot '{0}' using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb '#1f77b4' title 'draws (5-25-75-95%)', "
+                          "'{0}' using 1:4:4:4:4 with candlesticks lc rgb 'black' lw 2 notitle, "
+                          "'{0}' using 1:7 with points pt 7 ps 0.6 lc rgb 'black' title 'mean'{1}\n",
+                          f, reference ? fmt::format(", '{}' using 1:8 with points pt 2 ps 1.2 lw 2 lc rgb '#d62728' title '{}'", f,
+                                                     quote(reference_label))
+                                       : "");
+  }
+  script << "unset multiplot\n";
+  return run_gnuplot(script.str(), png, files);
+}
+
+bool band_figure(const std::string& png, const std::vector<BandSeries>& series, const std::string& xl, const std::string& yl,
+                 const std::string& title) {
+  static const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+                                   "#bcbd22", "#17becf"};
+  std::ostringstream script;
+  script << fmt::format("set terminal pngcairo size 1000,600 font 'sans,11' noenhanced\nset output '{}.tmp'\nset title '{}'\n"
+                        "set xlabel '{}'\nset ylabel '{}'\nset key outside right\nset grid\nset style fill transparent solid 0.2 noborder\n",
+                        quote(png), quote(title), quote(xl), quote(yl));
+  std::vector<std::string> files, plots;
+  for (size_t s = 0; s < series.size(); ++s) {
+    std::ostringstream data;
+    int rows = 0;
+    for (size_t k = 0; k < series[s].x.size(); ++k) {
+      if (!std::isfinite(series[s].y[k])) continue;
+      const double a = std::isfinite(series[s].lo[k]) ? series[s].lo[k] : series[s].y[k];
+      const double b = std::isfinite(series[s].hi[k]) ? series[s].hi[k] : series[s].y[k];
+      data << fmt::format("{:.6g} {:.6g} {:.6g} {:.6g}\n", series[s].x[k], series[s].y[k], a, b);
+      ++rows;
+    }
+    if (!rows) continue;
+    files.push_back(fmt::format("{}.{}.dat", png, s));
+    write_file_atomically(files.back(), data.str());
+    const char* c = kColours[s % 10];
+    plots.push_back(fmt::format("'{0}' using 1:3:4 with filledcurves lc rgb '{1}' notitle, '{0}' using 1:2 with linespoints pt 7 ps 0.6 "
+                                "lc rgb '{1}' title '{2}'",
+                                quote(files.back()), c, quote(series[s].title)));
+  }
+  if (plots.empty()) return false;
+  script << "plot ";
+  for (size_t k = 0; k < plots.size(); ++k) script << (k ? ", " : "") << plots[k];
+  script << "\n";
+  return run_gnuplot(script.str(), png, files);
+}
+
 std::vector<int> pareto_front(const std::vector<ParetoPoint>& pts) {
   std::vector<int> front;
   for (size_t i = 0; i < pts.size(); ++i) {

@@ -3,6 +3,7 @@
 // scratch files; it returns false when gnuplot is missing or fails, so callers can say so.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,29 @@ struct ParetoPoint {
 };
 bool pareto_figure(const std::string& png_path, const std::vector<ParetoPoint>& points, const std::string& cost_label,
                    const std::string& error_label, const std::string& title, bool log_axes);
+
+// Distributions as box plots in small multiples: one panel per group, one box per item (box at
+// the quartiles, whiskers at the 5th and 95th percentiles, a line at the median, a dot at the
+// mean) and, where finite, a reference value per item as a cross (e.g. the measured value).
+struct BoxItem {
+  std::string label;
+  double p5 = 0, p25 = 0, p50 = 0, p75 = 0, p95 = 0, mean = 0;
+  double reference = std::numeric_limits<double>::quiet_NaN();
+};
+struct BoxPanel {
+  std::string title;
+  std::vector<BoxItem> items;
+};
+bool box_figure(const std::string& png_path, const std::vector<BoxPanel>& panels, const std::string& x_label,
+                const std::string& y_label, const std::string& reference_label);
+
+// Lines with a shaded band each (e.g. a mean and +-2 standard errors); points drawn.
+struct BandSeries {
+  std::string title;
+  std::vector<double> x, y, lo, hi;
+};
+bool band_figure(const std::string& png_path, const std::vector<BandSeries>& series, const std::string& x_label,
+                 const std::string& y_label, const std::string& title);
 
 // Indices of the Pareto-optimal points (minimise both cost and error), sorted by cost.
 std::vector<int> pareto_front(const std::vector<ParetoPoint>& points);

@@ -10,12 +10,13 @@
 #include <vector>
 
 #include "core/simulation.h"
+#include "core/input_error.h"
 
 namespace demcal {
 
-class SceneError : public std::runtime_error {
+class SceneError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct OutputSettings {

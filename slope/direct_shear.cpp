@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/simulation.h"
+#include "jobs/run_jobs.h"
 
 namespace demcal::slope {
 
@@ -149,28 +150,36 @@ ShearResult run_direct_shear(const PackingOptions& po, double r_lo, double r_hi,
   ShearResult r;
   // The packings, then every (packing, level) as an independent one-thread run, spread over
   // the threads (the same numbers for any thread count).
-  std::vector<SettledBox> boxes(o.packings);
   std::vector<PackingOptions> pks(o.packings, po);
-#pragma omp parallel for schedule(dynamic) num_threads(o.threads)
   for (int k = 0; k < o.packings; ++k) {
     pks[k].seed = po.seed + k;
     pks[k].threads = 1;
-    // Settle a little higher than the box so the flat trim at H leaves it full.
-    boxes[k] = settle_in_box(0, 0, o.width, o.height + 4 * r_hi, r_lo, r_hi, pks[k]);
+  }
+  const jobs::Options jo{o.threads, {}};
+  std::vector<SettledBox> boxes;
+  for (auto& b : jobs::run<SettledBox>(o.packings, [&](int k) {
+         // Settle a little higher than the box so the flat trim at H leaves it full.
+         return settle_in_box(0, 0, o.width, o.height + 4 * r_hi, r_lo, r_hi, pks[k]);
+       }, jo)) {
+    if (!b.ok()) throw std::runtime_error("direct shear: a packing failed: " + b.error);
+    boxes.push_back(std::move(*b.value));
   }
   for (const auto& box : boxes)
     if (box.top_lowest < o.height)
       throw std::runtime_error(fmt::format("direct shear: the settled fill reaches only {:.3f} m of the {:.3f} m box", box.top_lowest, o.height));
   for (size_t i = 0; i < boxes[0].radius.size(); ++i) r.discs += boxes[0].y[i] <= o.height;
   const int nl = static_cast<int>(o.gravity_factors.size());
-  r.levels.resize(static_cast<size_t>(o.packings) * nl);
   ShearOptions one = o;
   one.threads = 1;
-#pragma omp parallel for schedule(dynamic) num_threads(o.threads)
-  for (int job = 0; job < o.packings * nl; ++job) {
+  const auto levels = jobs::run<ShearLevel>(o.packings * nl, [&](int job) {
     const int k = job / nl;
-    r.levels[job] = shear_one_level(boxes[k], pks[k], r_lo, one, o.gravity_factors[job % nl]);
-    r.levels[job].packing = k;
+    ShearLevel lv = shear_one_level(boxes[k], pks[k], r_lo, one, o.gravity_factors[job % nl]);
+    lv.packing = k;
+    return lv;
+  }, jo);
+  for (const auto& lv : levels) {
+    if (!lv.ok()) throw std::runtime_error("direct shear: a shear run failed: " + lv.error);
+    r.levels.push_back(*lv.value);
   }
   std::vector<double> sn, tp, tr;
   for (const auto& lv : r.levels) {

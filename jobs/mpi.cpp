@@ -1,4 +1,4 @@
-#include "core/mpi_jobs.h"
+#include "jobs/mpi.h"
 
 #include <cmath>
 #include <cstdlib>

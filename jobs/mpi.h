@@ -1,6 +1,7 @@
 // Independent jobs (the runs of a calibration or a parameter study) over MPI ranks, when the
 // process was started by mpirun; everything here is a no-op for a plain process, and for a
-// build without MPI (DEMCAL_HAVE_MPI undefined).
+// build without MPI (DEMCAL_HAVE_MPI undefined). Callers spread their jobs with jobs::run
+// (run_jobs.h), which uses what is here; only main() calls start() and stop() directly.
 //
 // The model: every rank runs the same program; a loop over N independent jobs gives job k to
 // rank k mod size (within a rank, jobs still spread over its OpenMP threads), and the results,
