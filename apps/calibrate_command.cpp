@@ -5,8 +5,10 @@
 #include <optional>
 #include <fmt/format.h>
 
+#include "apps/apparatus_options.h"
 #include "apps/commands.h"
-#include "core/mpi_jobs.h"
+#include "core/input_error.h"
+#include "jobs/mpi.h"
 #include "apps/progress.h"
 #include "calibration/calibration_report.h"
 #include "core/provenance.h"
@@ -20,12 +22,12 @@ struct CalibrateCli {
   std::string classes = "data/table1_samples.csv";
   std::string param = "per-pair";
   std::vector<std::string> methods = {"ceres-surface", "root"};
-  std::string fidelity = "dem";
+  std::string fidelity = "two-body";
   std::string study_fidelity = "quasistatic";
-  std::string layout = "square";
   std::string out = "out/calibration";
   std::vector<double> mu_range = {0.1, 1.2};
   tilt::TiltTableOptions tilt;
+  ApparatusOptions apparatus;
   cal::CalibrationOptions cal;
   std::vector<std::string> fit_cells;  // "upper:lower"
   bool holdout = false, geometry = false, quiet = false;
@@ -42,22 +44,21 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
       ->check(CLI::IsMember({"per-pair", "law"}))->capture_default_str();
   cmd->add_option("--method", c->methods, "Methods, run in order: root, nlopt-bobyqa, nlopt-sbplx, nlopt-cobyla, ceres-surface, ceres-direct, or all")
       ->capture_default_str();
-  cmd->add_option("--fidelity", c->fidelity, "Forward model: dem or quasistatic")->check(CLI::IsMember({"dem", "quasistatic"}))->capture_default_str();
-  cmd->add_option("--repeats", c->tilt.repeats, "Repeats per cell (frozen geometry draws)")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--fidelity", c->fidelity, "Forward model: two-body, dem or quasistatic (demcal tilt --help)")
+      ->check(CLI::IsMember({"two-body", "dem", "quasistatic"}))->capture_default_str();
+  cmd->add_option("--draws,--repeats", c->tilt.draws.draws, "Draws per cell (frozen geometry draws)")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--seed", c->tilt.seed, "Base seed of the geometry draws")->capture_default_str();
   cmd->add_option("--threads", c->cal.threads, "Threads")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->add_option("--mu-range", c->mu_range, "Allowed mu_p: lo hi")->expected(2)->capture_default_str();
   cmd->add_option("--max-evals", c->cal.max_evals, "Simulator evaluations per problem")->check(CLI::Range(3, 100000))->capture_default_str();
   cmd->add_option("--surface-points", c->cal.surface_points, "mu_p samples per cell for the response surface")->check(CLI::Range(3, 100))->capture_default_str();
   cmd->add_option("--bootstrap", c->cal.bootstrap, "Bootstrap resamples of the repeats (0: none)")->check(CLI::Range(0, 100000))->capture_default_str();
-  cmd->add_option("--layout", c->layout, "Sample layout (as demcal tilt)")->check(CLI::IsMember({"square", "hexagonal", "random"}))->capture_default_str();
-  cmd->add_option("--pitch", c->tilt.geometry.pitch_factor, "Sphere spacing / diameter")->capture_default_str();
-  cmd->add_option("--protrusion", c->tilt.geometry.protrusion_factor, "Protrusion / diameter")->capture_default_str();
-  cmd->add_option("--mortar-friction", c->tilt.contact.mortar_friction, "Sphere-mortar friction")->capture_default_str();
+  add_apparatus_options(cmd, c->apparatus);
   cmd->add_option("--fit-cells", c->fit_cells, "Fit only these cells, as upper:lower (default: every measured cell)");
   cmd->add_flag("--holdout", c->holdout, "Also fit the law on the diagonal and the first row only and report its prediction of the rest");
   cmd->add_flag("--geometry-study", c->geometry, "Also calibrate under three other sample geometries");
-  cmd->add_option("--study-fidelity", c->study_fidelity, "Fidelity of the geometry study")->check(CLI::IsMember({"dem", "quasistatic"}))->capture_default_str();
+  cmd->add_option("--study-fidelity", c->study_fidelity, "Fidelity of the geometry study")
+      ->check(CLI::IsMember({"two-body", "dem", "quasistatic"}))->capture_default_str();
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->add_flag("--quiet", c->quiet, "No progress line");
   cmd->footer("Writes micro_friction.csv, residuals.csv, history.csv, residuals.png, convergence.png, report.md and\n"
@@ -94,8 +95,30 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
         methods.erase(std::remove(methods.begin(), methods.end(), cal::Method::root), methods.end());
       if (methods.empty()) throw std::runtime_error("no method left to run (root finding applies to --param per-pair only)");
       c->tilt.fidelity = tilt::parse_fidelity(c->fidelity);
-      c->tilt.geometry.layout = tilt::parse_layout(c->layout);
+      std::vector<std::pair<std::string, std::string>> cells;  // the apparatus is checked for the classes the targets use
+      for (const auto& t : targets.cells) cells.emplace_back(t.upper, t.lower);
+      const auto used = tilt::used_classes(classes, cells);
+      c->tilt.apparatus = resolve_apparatus(c->apparatus, used);
       c->tilt.threads = 1;
+      // The geometry study's three apparatuses, checked now rather than after the main fit.
+      struct Alt {
+        const char* name;
+        std::function<void(tilt::SampleGeometry&)> change;
+      };
+      const std::vector<Alt> alts = {
+          {"hexagonal layout", [](tilt::SampleGeometry& g) { g.layout = tilt::Layout::hexagonal; }},
+          {"protrusion 0.35 d", [](tilt::SampleGeometry& g) { g.setting = {tilt::SetBy::protrusion, tilt::ClassLength::diameters(0.35)}; }},
+          {"pitch 1.1 d", [](tilt::SampleGeometry& g) { g.pitch = tilt::ClassLength::diameters(1.1); }}};
+      std::vector<tilt::TiltTableOptions> alt_options;
+      for (const auto& alt : c->geometry ? alts : std::vector<Alt>{}) {
+        tilt::TiltTableOptions to = c->tilt;
+        to.fidelity = tilt::parse_fidelity(c->study_fidelity);
+        alt.change(to.apparatus.upper);
+        alt.change(to.apparatus.lower);
+        if (const auto err = to.apparatus.validate(used); !err.empty())
+          throw InputError(fmt::format("--geometry-study: {} does not fit this apparatus: {}", alt.name, err));
+        alt_options.push_back(to);
+      }
       cal::TiltModel model(classes, c->tilt);
       const bool need_surface = std::any_of(methods.begin(), methods.end(), cal::uses_surface) || c->holdout || c->cal.bootstrap > 0;
       cal::Surfaces surfaces;
@@ -115,25 +138,13 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
         holdout = cal::calibrate(model, targets, cal::Method::ceres_surface, ho, &surfaces);
       }
       std::vector<cal::GeometryCase> geometry;
-      if (c->geometry) {
-        struct Alt {
-          const char* name;
-          std::function<void(tilt::SampleGeometry&)> change;
-        };
-        const std::vector<Alt> alts = {{"hexagonal layout", [](tilt::SampleGeometry& g) { g.layout = tilt::Layout::hexagonal; }},
-                                       {"protrusion 0.35 d", [](tilt::SampleGeometry& g) { g.protrusion_factor = 0.35; }},
-                                       {"pitch 1.1 d", [](tilt::SampleGeometry& g) { g.pitch_factor = 1.1; }}};
-        for (const auto& alt : alts) {
-          tilt::TiltTableOptions to = c->tilt;
-          to.fidelity = tilt::parse_fidelity(c->study_fidelity);
-          alt.change(to.geometry);
-          cal::TiltModel alt_model(classes, to);
-          cal::CalibrationOptions co = c->cal;
-          co.param = cal::Parametrisation::per_pair;
-          co.bootstrap = 0;
-          const auto s = cal::sample_surfaces(alt_model, targets, co);
-          geometry.push_back({fmt::format("{} ({})", alt.name, c->study_fidelity), cal::calibrate(alt_model, targets, cal::Method::root, co, &s)});
-        }
+      for (size_t g = 0; g < alt_options.size(); ++g) {
+        cal::TiltModel alt_model(classes, alt_options[g]);
+        cal::CalibrationOptions co = c->cal;
+        co.param = cal::Parametrisation::per_pair;
+        co.bootstrap = 0;
+        const auto s = cal::sample_surfaces(alt_model, targets, co);
+        geometry.push_back({fmt::format("{} ({})", alts[g].name, c->study_fidelity), cal::calibrate(alt_model, targets, cal::Method::root, co, &s)});
       }
       progress.update(1.0);
       progress.done();
@@ -146,11 +157,10 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
       in.geometry = geometry;
       in.holdout = holdout ? &*holdout : nullptr;
       in.settings = {{"target", c->target},       {"classes", c->classes},          {"parametrisation", c->param},
-                     {"methods", c->methods},      {"fidelity", c->fidelity},        {"repeats", c->tilt.repeats},
+                     {"methods", c->methods},      {"fidelity", c->fidelity},        {"draws_per_cell", c->tilt.draws.draws},
                      {"seed", c->tilt.seed},       {"mu_range", c->mu_range},        {"max_evals", c->cal.max_evals},
-                     {"surface_points", c->cal.surface_points}, {"bootstrap", c->cal.bootstrap}, {"layout", c->layout},
-                     {"pitch_over_diameter", c->tilt.geometry.pitch_factor}, {"protrusion_over_diameter", c->tilt.geometry.protrusion_factor},
-                     {"mortar_friction", c->tilt.contact.mortar_friction}, {"match_tolerance_mu", c->cal.match_tol},
+                     {"surface_points", c->cal.surface_points}, {"bootstrap", c->cal.bootstrap},
+                     {"apparatus", c->tilt.apparatus.to_json()}, {"match_tolerance_mu", c->cal.match_tol},
                      {"fit_cells", c->fit_cells.empty() ? nlohmann::json("all") : nlohmann::json(c->fit_cells)}};
       in.provenance = provenance(command_line);
       in.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -3,11 +3,11 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
-#include "core/mpi_jobs.h"
+#include "jobs/mpi.h"
 #include "core/version.h"
 
 int main(int argc, char** argv) {
-  // Under mpirun, calibration and studies spread their runs over the ranks (core/mpi_jobs.h).
+  // Under mpirun, calibration and studies spread their runs over the ranks (jobs/run_jobs.h).
   demcal::mpi::start(argc, argv);
   struct StopMpi {
     ~StopMpi() { demcal::mpi::stop(); }

@@ -48,10 +48,10 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
   std::vector<ReplicationStage> s;
   std::vector<std::string> tilt_pairs, slope_size, slope_runs, speed_tilt, reduction;
   if (scale == "quick") {
-    tilt_pairs = {"--upper", "S3", "S4.5", "S6", "--lower", "S3", "S4.5", "S6", "--repeats", "2"};
+    tilt_pairs = {"--upper", "S3", "S4.5", "S6", "--lower", "S3", "S4.5", "S6", "--draws", "2"};
     slope_size = {"--count", "800"};
     slope_runs = {"--duration", "2", "--frictional-duration", "2", "--reduction-duration", "3"};
-    speed_tilt = {"--upper", "S4", "--lower", "S5", "--repeats", "1"};
+    speed_tilt = {"--upper", "S4", "--lower", "S5", "--draws", "1"};
   } else if (scale == "paper") {
     slope_size = {"--count", "8000"};
   }
@@ -75,16 +75,16 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
   std::vector<std::string> cal = {"calibrate", "--threads", t};
   // Quick: the 3-coefficient law (a full table from a few cells) on the 3 x 3 pairs the quick tilt test runs.
   if (quick)
-    cal = with(cal, {"--fidelity", "quasistatic", "--param", "law", "--repeats", "2", "--fit-cells", "S3:S3", "S3:S4.5", "S3:S6", "S4.5:S3",
+    cal = with(cal, {"--fidelity", "quasistatic", "--param", "law", "--draws", "2", "--fit-cells", "S3:S3", "S3:S4.5", "S3:S6", "S4.5:S3",
                      "S4.5:S4.5", "S4.5:S6", "S6:S3", "S6:S4.5", "S6:S6"});
   else cal.push_back("--holdout");  // the geometry study (three more geometries, > 8 min) is `demcal calibrate --geometry-study`
-  add("calibration", "calibration (default method, DEM)", cal, {table2}, quick ? 3 : 210);
+  add("calibration", "calibration (default method, two-body DEM)", cal, {table2}, quick ? 3 : 60);
   add("calibration_methods", "calibration, every method (quasi-static)",
       with({"calibrate", "--method", "all", "--fidelity", "quasistatic", "--threads", t},
-           quick ? std::vector<std::string>{"--fit-cells", "S3:S3", "S4.5:S6", "--repeats", "2"} : std::vector<std::string>{}),
+           quick ? std::vector<std::string>{"--fit-cells", "S3:S3", "S4.5:S6", "--draws", "2"} : std::vector<std::string>{}),
       {table2}, quick ? 3 : 60);
   add("tilt_calibrated", "tilt test, calibrated mu_p",
-      with({"tilt", "--fidelity", "dem", "--micro-friction", calibrated, "--threads", t}, tilt_pairs), {table2, calibrated}, quick ? 2 : 25);
+      with({"tilt", "--fidelity", "two-body", "--micro-friction", calibrated, "--threads", t}, tilt_pairs), {table2, calibrated}, quick ? 2 : 25);
   add("slope", "slope: original, paper, calibrated",
       with(with({"slope", "--threads", t, "--calibrated-table", calibrated}, slope_size), slope_runs), {calibrated}, quick ? 20 : 90);
   for (const char* m : {"bishop", "spencer"})

@@ -136,17 +136,22 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   auto row = [&](const std::string& a, const std::string& v, const std::string& w) {
     assumptions += csv_field(a) + "," + csv_field(v) + "," + csv_field(w) + "\n";
   };
-  row("tilt sample layout", str(ts["layout"]) + fmt::format(" grid of 32 spheres; pitch {} d; protrusion {} d; slab {} d thick",
-                                                             str(ts["pitch_over_diameter"]), str(ts["protrusion_over_diameter"]),
-                                                             str(ts["slab_thickness_over_diameter"])),
-      "demcal tilt --layout --pitch --protrusion --thickness (docs/tiltbench.md)");
-  row("tilt contact", fmt::format("linear k_n {} N/m; restitution {}; mortar mu {}", str(ts["normal_stiffness_N_m"]), str(ts["restitution"]),
-                                  str(ts["mortar_friction"])),
+  const auto& ta = ts["apparatus"];
+  const std::string upper = str(ta["upper"]["summary"]), lower = str(ta["lower"]["summary"]);
+  row("tilt samples", upper == lower ? "both: " + upper : "upper: " + upper + "; lower: " + lower,
+      "demcal tilt --layout --pitch --protrusion --embedment --thickness --slab, or --apparatus FILE (docs/tiltbench.md)");
+  row("tilt placement", str(ta["placement"]["summary"]), "demcal tilt --offset --rotation");
+  row("tilt contact", fmt::format("linear k_n {} N/m; restitution {}; mortar mu {}", str(ta["contact"]["normal_stiffness_N_m"]),
+                                  str(ta["contact"]["restitution"]), str(ta["contact"]["mortar_friction"])),
       "demcal tilt --stiffness --mortar-friction");
-  row("tilt schedule", fmt::format("{} deg/s to {} deg below the expected slip, then {} deg/s; slip = {} m of sliding", str(ts["fast_rate_deg_s"]),
-                                   str(ts["slow_margin_deg"]), str(ts["slow_rate_deg_s"]), str(ts["slip_distance_m"])),
-      "demcal tilt --fast-rate --slow-rate");
-  row("tilt repeats and seed", fmt::format("{} repeats; seed {}", str(ts["repeats"]), str(ts["seed"])), "demcal tilt --repeats --seed");
+  row("tilt schedule", fmt::format("{} deg/s to the first slip, then from {} deg below it {} deg/s while the sample moves and {} deg/s while it "
+                                   "is still; slip = {} m of sliding",
+                                   str(ta["tilt"]["fast_rate_deg_s"]), str(ta["tilt"]["slow_margin_deg"]), str(ta["tilt"]["slow_rate_deg_s"]),
+                                   str(ta["tilt"]["quiet_rate_deg_s"]), str(ta["tilt"]["slip_distance_m"])),
+      "demcal tilt --fast-rate --slow-rate --quiet-rate");
+  row("tilt draws and seed", fmt::format("{} draws per cell (samples and placement drawn afresh); fidelity {}; seed {}", str(ts["draws_per_cell"]),
+                                         str(ts["fidelity"]), str(ts["seed"])),
+      "demcal tilt --draws --target-se --fidelity --seed");
   row("slope particle-size reading", fmt::format("{} {:.3f}-{:.3f} m ({}); {} discs", str(ss["size_reading"]), num(sl["packing"], "radius_lo_m"),
                                                   num(sl["packing"], "radius_hi_m"),
                                                   num(ss, "target_count") > 0 ? "count-driven: the radius range scaled" : "as stated",

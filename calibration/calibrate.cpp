@@ -10,11 +10,10 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <mutex>
-#include <omp.h>
 #include <random>
 #include <nlohmann/json.hpp>
 
-#include "core/mpi_jobs.h"
+#include "jobs/run_jobs.h"
 
 namespace demcal::cal {
 
@@ -80,7 +79,7 @@ bool fitted(const CalibrationOptions& o, const std::string& u, const std::string
   return std::find(o.fit_cells.begin(), o.fit_cells.end(), std::make_pair(u, l)) != o.fit_cells.end();
 }
 
-// Text forms of results that travel between MPI ranks (core/mpi_jobs.h).
+// Text forms of results that travel between MPI ranks (jobs/run_jobs.h).
 nlohmann::json to_json(const UnknownResult& u) {
   return {{"a", u.a}, {"b", u.b}, {"mu", mpi::json_number(u.mu)}, {"status", u.status}, {"detail", u.detail},
           {"sigma_covariance", mpi::json_number(u.sigma_covariance)}, {"sigma_bootstrap", mpi::json_number(u.sigma_bootstrap)},
@@ -126,19 +125,16 @@ Surfaces sample_surfaces(TiltModel& model, const TargetData& targets, const Cali
   Surfaces s;
   const auto g = grid(o);
   for (const auto& c : targets.cells) s.cells.push_back({c.upper, c.lower, g, std::vector<std::vector<double>>(g.size()), {}});
-  const int jobs = static_cast<int>(s.cells.size() * g.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, o.threads))
-  for (int j = 0; j < jobs; ++j) {
-    if (!mpi::owns(j)) continue;  // another MPI rank's job
-    auto& cell = s.cells[j / g.size()];
-    cell.repeats[j % g.size()] = model.cell(cell.upper, cell.lower, g[j % g.size()]).repeats;
-  }
-  if (mpi::active()) {
-    std::vector<std::string> mine(jobs);
-    for (int j = 0; j < jobs; ++j)
-      if (mpi::owns(j)) mine[j] = mpi::json_numbers(s.cells[j / g.size()].repeats[j % g.size()]).dump();
-    const auto all = mpi::gather_jobs(mine);
-    for (int j = 0; j < jobs; ++j) s.cells[j / g.size()].repeats[j % g.size()] = mpi::json_numbers(nlohmann::json::parse(all[j]));
+  const int n = static_cast<int>(s.cells.size() * g.size());
+  const jobs::Codec<std::vector<double>> codec{[](const std::vector<double>& v) { return mpi::json_numbers(v); },
+                                               [](const nlohmann::json& j) { return mpi::json_numbers(j); }};
+  const auto results = jobs::run<std::vector<double>>(
+      n, [&](int j) { return model.cell(s.cells[j / g.size()].upper, s.cells[j / g.size()].lower, g[j % g.size()]).repeats; },
+      jobs::Options{o.threads, {}}, &codec);
+  for (int j = 0; j < n; ++j) {
+    if (!results[j].ok()) throw std::runtime_error(fmt::format("response surface of {} / {}: {}", s.cells[j / g.size()].upper,
+                                                               s.cells[j / g.size()].lower, results[j].error));
+    s.cells[j / g.size()].repeats[j % g.size()] = *results[j].value;
   }
   for (auto& c : s.cells) build_mean(c);
   s.runs = mpi::sum(model.runs() - runs0);
@@ -220,9 +216,10 @@ double bisect(const std::function<double(double)>& f, double lo, double hi) {
 }
 
 struct Recorder {
+  explicit Recorder(Clock::time_point start = Clock::now()) : t0(start) {}
   std::mutex mutex;
   std::vector<HistoryRow> rows;
-  Clock::time_point t0 = Clock::now();
+  Clock::time_point t0;
   int count = 0;
   void add(const std::string& problem, std::vector<double> x, double obj) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -566,36 +563,43 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
   if (o.param == Parametrisation::per_pair) {
     const auto problems = pair_problems(targets, o, model);
     res.unknowns.resize(problems.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, o.threads))
-    for (int k = 0; k < static_cast<int>(problems.size()); ++k) {
-      if (!mpi::owns(k)) continue;  // another MPI rank's pair
-      try {
-        res.unknowns[k] = solve_pair(model, problems[k], method, o, surfaces, rec);
-      } catch (const std::exception& e) {
+    // One job per pair (the pairs decouple), each with its own evaluation history.
+    struct PairOutcome {
+      UnknownResult unknown;
+      std::vector<HistoryRow> history;
+    };
+    const jobs::Codec<PairOutcome> codec{
+        [](const PairOutcome& p) {
+          nlohmann::json h = nlohmann::json::array();
+          for (const auto& row : p.history)
+            h.push_back({{"problem", row.problem}, {"x", mpi::json_numbers(row.x)}, {"objective", mpi::json_number(row.objective)},
+                         {"seconds", row.seconds}});
+          return nlohmann::json{{"unknown", to_json(p.unknown)}, {"history", h}};
+        },
+        [](const nlohmann::json& j) {
+          PairOutcome p{unknown_from_json(j["unknown"]), {}};
+          for (const auto& row : j["history"])
+            p.history.push_back({0, row["problem"], mpi::json_numbers(row["x"]), mpi::json_number(row["objective"]), row["seconds"].get<double>()});
+          return p;
+        }};
+    const auto outcomes = jobs::run<PairOutcome>(
+        static_cast<int>(problems.size()),
+        [&](int k) {
+          Recorder own(rec.t0);
+          PairOutcome out{solve_pair(model, problems[k], method, o, surfaces, own), {}};
+          out.history = std::move(own.rows);
+          return out;
+        },
+        jobs::Options{o.threads, {}}, &codec);
+    for (size_t k = 0; k < problems.size(); ++k) {
+      if (outcomes[k].ok()) {
+        res.unknowns[k] = outcomes[k].value->unknown;
+        rec.rows.insert(rec.rows.end(), outcomes[k].value->history.begin(), outcomes[k].value->history.end());
+      } else {
         res.unknowns[k].a = problems[k].a;
         res.unknowns[k].b = problems[k].b;
         res.unknowns[k].status = "failed";
-        res.unknowns[k].detail = e.what();
-      }
-    }
-    if (mpi::active()) {
-      // Every rank continues with every pair's result and evaluation history.
-      std::vector<std::string> mine(problems.size());
-      for (size_t k = 0; k < problems.size(); ++k) {
-        if (!mpi::owns(static_cast<int>(k))) continue;
-        nlohmann::json history = nlohmann::json::array();
-        for (const auto& row : rec.rows)
-          if (row.problem == problems[k].a + "/" + problems[k].b)
-            history.push_back({{"x", mpi::json_numbers(row.x)}, {"objective", mpi::json_number(row.objective)}, {"seconds", row.seconds}});
-        mine[k] = nlohmann::json{{"unknown", to_json(res.unknowns[k])}, {"history", history}}.dump();
-      }
-      const auto all = mpi::gather_jobs(mine);
-      rec.rows.clear();
-      for (size_t k = 0; k < problems.size(); ++k) {
-        const auto j = nlohmann::json::parse(all[k]);
-        res.unknowns[k] = unknown_from_json(j["unknown"]);
-        for (const auto& row : j["history"])
-          rec.rows.push_back({0, problems[k].a + "/" + problems[k].b, mpi::json_numbers(row["x"]), mpi::json_number(row["objective"]), row["seconds"].get<double>()});
+        res.unknowns[k].detail = outcomes[k].error;
       }
     }
     if (surfaces && o.bootstrap > 0) {
@@ -707,19 +711,21 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
   // Residuals of every target cell at the result, on the simulator (cells spread over MPI
   // ranks; the law's fit above ran on every rank, as its evaluations depend on each other).
   const int ncells = static_cast<int>(targets.cells.size());
+  const jobs::Codec<double> number_codec{[](const double& v) { return mpi::json_number(v); },
+                                         [](const nlohmann::json& j) { return mpi::json_number(j); }};
+  const auto sims = jobs::run<double>(
+      ncells,
+      [&](int k) {
+        const auto& t = targets.cells[k];
+        const double mu = res.mu_for(t.upper, t.lower, model);
+        return std::isfinite(mu) ? model.cell(t.upper, t.lower, std::clamp(mu, o.mu_lo, o.mu_hi)).mean : kNaN;
+      },
+      jobs::Options{o.threads, {}}, &number_codec);
   std::vector<double> simulated(ncells, kNaN);
   for (int k = 0; k < ncells; ++k) {
-    if (!mpi::owns(k)) continue;
-    const auto& t = targets.cells[k];
-    const double mu = res.mu_for(t.upper, t.lower, model);
-    simulated[k] = std::isfinite(mu) ? model.cell(t.upper, t.lower, std::clamp(mu, o.mu_lo, o.mu_hi)).mean : kNaN;
-  }
-  if (mpi::active()) {
-    std::vector<std::string> mine(ncells);
-    for (int k = 0; k < ncells; ++k)
-      if (mpi::owns(k)) mine[k] = nlohmann::json(mpi::json_number(simulated[k])).dump();
-    const auto all = mpi::gather_jobs(mine);
-    for (int k = 0; k < ncells; ++k) simulated[k] = mpi::json_number(nlohmann::json::parse(all[k]));
+    if (!sims[k].ok())
+      throw std::runtime_error(fmt::format("simulating {} / {} at the result: {}", targets.cells[k].upper, targets.cells[k].lower, sims[k].error));
+    simulated[k] = *sims[k].value;
   }
   double ss = 0, hs = 0;
   int nf = 0, nh = 0;

@@ -9,7 +9,7 @@ namespace {
 TEST(RecoveryDem, ConvergedMethodsRecoverAKnownLaw) {
   const auto classes = tilt::read_size_classes(std::string(DEMCAL_SOURCE_DIR) + "/data/table1_samples.csv");
   tilt::TiltTableOptions o;
-  o.repeats = 2;
+  o.draws.draws = 2;
   TiltModel model(classes, o);
   auto truth = [&](const std::string& u, const std::string& l) {
     return law_mu({0.45, 0.1, 0.05}, model.nominal_diameter(u), model.nominal_diameter(l));

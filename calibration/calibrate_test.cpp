@@ -29,16 +29,28 @@ TEST(MonotoneSurface, PoolsViolatorsAndInterpolatesThroughTheNodes) {
 }
 
 // Synthetic targets from the forward model with a known law of mu_p; every method that calls
-// itself converged must give back the law's mu_p within 0.005. Quasi-static fidelity and three
-// classes keep it fast.
+// itself converged must give back the law's mu_p within 0.005. The forward model is the groove
+// apparatus (rows of upper spheres in the grooves of lower rows, every contact inclined 30 deg,
+// set down without offset): mu_app = tan(atan mu_p + 30 deg) for every cell, smooth and
+// monotone by construction, so that what is tested is the calibration and not the geometry
+// draws (whose single-draw response jumps where a seat changes: docs/tiltbench.md).
+// Quasi-static fidelity and three classes keep it fast.
 class Recovery : public ::testing::Test {
  protected:
   void SetUp() override {
     classes = tilt::read_size_classes(data("table1_samples.csv"));
     tilt::TiltTableOptions o;
     o.fidelity = tilt::Fidelity::quasistatic;
-    o.repeats = 2;
+    o.draws.draws = 2;
     o.threads = 1;
+    tilt::SampleGeometry g;  // every class the same samples: the lengths in m
+    g.layout = tilt::Layout::file;
+    g.setting = {tilt::SetBy::protrusion, tilt::ClassLength::metres(0.02)};
+    g.thickness = tilt::ClassLength::metres(0.02);
+    o.apparatus.upper = o.apparatus.lower = g;
+    o.apparatus.upper.layout_spheres = tilt::read_layout_file(data("tilt/groove_upper.csv"));
+    o.apparatus.lower.layout_spheres = tilt::read_layout_file(data("tilt/groove_lower.csv"));
+    o.apparatus.placement = tilt::PlacementSpec::aligned(0, 0);
     model = std::make_unique<TiltModel>(classes, o);
     targets.source = "synthetic";
     for (const char* u : {"S3", "S4.5", "S6"})
@@ -79,6 +91,10 @@ TEST_F(Recovery, EveryConvergedMethodRecoversThePerPairFriction) {
 TEST_F(Recovery, LawFittedOnTheDiagonalAndFirstRowPredictsTheRest) {
   CalibrationOptions o;
   o.param = Parametrisation::law;
+  // tan(atan mu_p + 30 deg) is steep and reaches the 60 deg cap at mu_p = 0.58: the surface's six
+  // samples go where the law's mu_p lie (0.35 to 0.47).
+  o.mu_lo = 0.25;
+  o.mu_hi = 0.55;
   o.threads = 2;
   for (const auto& t : targets.cells)
     if (t.upper == t.lower || t.upper == "S3") o.fit_cells.emplace_back(t.upper, t.lower);
@@ -88,14 +104,17 @@ TEST_F(Recovery, LawFittedOnTheDiagonalAndFirstRowPredictsTheRest) {
   std::printf("law: c = %.4f %.4f %.4f, fit RMSE %.4f, hold-out RMSE %.4f (max %.4f)\n", r.unknowns[0].mu, r.unknowns[1].mu,
               r.unknowns[2].mu, r.rmse, r.holdout_rmse, r.holdout_max);
   EXPECT_LT(r.holdout_rmse, 0.03);
-  EXPECT_GT(r.holdout_rmse, 0.0);  // it is a prediction, measured on cells the fit did not see
+  // It is a prediction, measured on the cells the fit did not see.
+  int held_out = 0;
+  for (const auto& c : r.residuals) held_out += !c.fitted;
+  EXPECT_EQ(held_out, 4);
 }
 
 TEST(Calibration, UnreachableTargetsAreReportedWithTheInterval) {
   auto classes = tilt::read_size_classes(data("table1_samples.csv"));
   tilt::TiltTableOptions o;
   o.fidelity = tilt::Fidelity::quasistatic;
-  o.repeats = 2;
+  o.draws.draws = 2;
   TiltModel model(classes, o);
   TargetData t;
   t.cells.push_back({"S4", "S4", 1.9, 0, 0});  // far above anything mu_p <= 1.2 reaches
@@ -112,7 +131,7 @@ TEST(Calibration, ReportNamesEveryCellItCannotMatch) {
   auto classes = tilt::read_size_classes(data("table1_samples.csv"));
   tilt::TiltTableOptions o;
   o.fidelity = tilt::Fidelity::quasistatic;
-  o.repeats = 2;
+  o.draws.draws = 2;
   TiltModel model(classes, o);
   std::vector<std::string> labels;
   for (const auto& c : classes) labels.push_back(c.label);

@@ -140,9 +140,9 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
   // report.md
   std::ostringstream md;
   md << "# Calibration of the contact friction mu_p\n\n";
-  md << fmt::format("Target: `{}` ({} cells). Parametrisation {}, fidelity {}, {} repeats per cell with frozen geometry draws.\n",
+  md << fmt::format("Target: `{}` ({} cells). Parametrisation {}, fidelity {}, {} draws per cell with frozen geometry draws.\n",
                     in.targets.source, in.targets.cells.size(), settings.value("parametrisation", std::string("?")),
-                    settings.value("fidelity", std::string("?")), settings.value("repeats", 0));
+                    settings.value("fidelity", std::string("?")), settings.value("draws_per_cell", 0));
   md << fmt::format("Wall time {:.1f} s; {} simulator runs in all ({:.1f} s of simulation).\n\n", in.wall_seconds, model.runs(), model.seconds());
   if (best.param == Parametrisation::law)
     md << "The law: mu_p = c0 + c1 (dbar - d0)/d0 + c2 |du - dl|/d0, d0 = 45 mm, dbar and du - dl the mean and the difference "

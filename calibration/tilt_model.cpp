@@ -22,11 +22,17 @@ CellEvaluation TiltModel::cell(const std::string& u, const std::string& l, doubl
   o.micro.table.reset();
   o.micro.value = mu;
   CellEvaluation ev;
-  for (int r = 0; r < o.repeats; ++r) {
-    const tilt::TiltRecord rec = tilt::run_one(classes_, o, u, l, r);
+  for (int r = 0; r < o.draws.draws; ++r) {
+    tilt::TiltRecord rec;
+    try {
+      rec = tilt::run_one(classes_, o, u, l, r);
+    } catch (const std::exception& e) {  // a draw that cannot be made counts as failed, as in the tilt table
+      rec.result.outcome = tilt::Outcome::failed;
+      rec.result.message = e.what();
+    }
     ++runs_;
     micros_ += std::llround(rec.result.wall_seconds * 1e6);
-    const double angle = rec.result.outcome == tilt::Outcome::failed ? o.schedule.max_angle_deg : rec.result.angle_deg;
+    const double angle = rec.result.outcome == tilt::Outcome::failed ? o.apparatus.schedule.max_angle_deg : rec.result.angle_deg;
     ev.repeats.push_back(std::tan(angle * std::numbers::pi / 180));
     ev.not_slid += rec.result.outcome != tilt::Outcome::slid;
   }

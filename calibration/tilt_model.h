@@ -1,8 +1,10 @@
 // The forward model a calibration inverts: the simulated mean mu_app of one (upper, lower)
-// cell of the tilt test as a function of the contact friction mu_p, with the geometry draws
-// frozen (common random numbers: run seeds depend on the pair and the repeat only, never on
-// mu_p), so it is a deterministic function. Results are cached; runs and seconds are counted.
-// Safe to call from several threads.
+// cell of the tilt test as a function of the contact friction mu_p, over the options' fixed
+// number of draws with the geometry draws frozen (common random numbers: run seeds depend on
+// the pair and the draw only, never on mu_p), so it is a deterministic function. A draw that
+// does not slip by the largest tilt (or fails) counts as tan(max angle), the censored value, so
+// that the mean stays defined; a toppled draw counts at the angle where it toppled. Results are cached; runs and seconds are counted. Safe to call from several
+// threads; the draws of one call run one after the other (callers spread cells over threads).
 #pragma once
 
 #include <atomic>
@@ -17,9 +19,9 @@
 namespace demcal::cal {
 
 struct CellEvaluation {
-  double mean = 0;                 // mu_app over the repeats
-  std::vector<double> repeats;     // per repeat: tan(slip angle); tan(max angle) if it did not slip
-  int not_slid = 0;                // repeats that toppled, did not slip or failed
+  double mean = 0;                 // mu_app over the draws
+  std::vector<double> repeats;     // per draw: tan(slip angle); tan(max angle) if it did not slip
+  int not_slid = 0;                // draws that toppled, did not slip or failed
 };
 
 class TiltModel {

@@ -26,8 +26,16 @@ target_include_directories(cli_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(cli_tests PRIVATE ${HDF5_C_LIBRARIES})
 
 demcal_test(tiltbench_tests fast
+  ${PROJECT_SOURCE_DIR}/tiltbench/apparatus_test.cpp
+  ${PROJECT_SOURCE_DIR}/tiltbench/cell_stats_test.cpp
   ${PROJECT_SOURCE_DIR}/tiltbench/sample_test.cpp
-  ${PROJECT_SOURCE_DIR}/tiltbench/tilt_run_test.cpp)
+  ${PROJECT_SOURCE_DIR}/tiltbench/tilt_run_test.cpp
+  ${PROJECT_SOURCE_DIR}/tiltbench/tilt_table_test.cpp
+  ${PROJECT_SOURCE_DIR}/tiltbench/two_body_dem_test.cpp)
+demcal_test(tiltbench_long_tests long ${PROJECT_SOURCE_DIR}/tiltbench/tilt_long_test.cpp)
+target_link_libraries(tiltbench_long_tests PRIVATE demcal_tiltbench)
+demcal_test(jobs_tests fast ${PROJECT_SOURCE_DIR}/jobs/run_jobs_test.cpp)
+target_link_libraries(jobs_tests PRIVATE demcal_jobs)
 target_link_libraries(tiltbench_tests PRIVATE demcal_tiltbench)
 
 demcal_test(calibration_tests fast

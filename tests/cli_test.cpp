@@ -173,8 +173,8 @@ TEST(Cli, TiltOnePairWritesTheTablesAndDoesNotDependOnThreads) {
   ASSERT_EQ(run(common + " --threads 1 --out " + a.string()).code, 0);
   ASSERT_EQ(run(common + " --threads 2 --out " + b.string()).code, 0);
   const auto runs_a = lines_of(a / "tilt_runs.csv"), runs_b = lines_of(b / "tilt_runs.csv");
-  ASSERT_EQ(runs_a.size(), 5u);  // header + 2 pairs x 2 repeats
-  EXPECT_EQ(runs_a[0].substr(0, 40), "fidelity,upper,lower,repeat,seed,outcome");
+  ASSERT_EQ(runs_a.size(), 5u);  // header + 2 pairs x 2 draws
+  EXPECT_EQ(runs_a[0].substr(0, 48), "fidelity,upper,lower,draw,seed,mu_p,outcome,slip");
   for (size_t k = 1; k < runs_a.size(); ++k) {
     // Everything but the wall time agrees.
     EXPECT_EQ(runs_a[k].substr(0, runs_a[k].rfind(',', runs_a[k].rfind(',') - 1)),
@@ -185,10 +185,51 @@ TEST(Cli, TiltOnePairWritesTheTablesAndDoesNotDependOnThreads) {
   ASSERT_EQ(table.size(), 8u);
   EXPECT_EQ(table[0], "label,S3,S3.5,S4,S4.5,S5,S5.5,S6");
   EXPECT_EQ(table[3].substr(0, 7), "S4,,,0.");  // only the S4 row's S4 and S5 cells are filled
-  for (const char* f : {"table2_simulated_std.csv", "tilt_series.h5", "report.md", "summary.json"}) EXPECT_TRUE(fs::exists(a / f)) << f;
+  for (const char* f : {"table2_simulated_std.csv", "table2_simulated_se.csv", "table2_draws.csv", "cells.csv", "role_symmetry.csv",
+                        "tilt_series.h5", "report.md", "summary.json", "distributions.png"})
+    EXPECT_TRUE(fs::exists(a / f)) << f;
   const auto summary = nlohmann::json::parse(std::ifstream(a / "summary.json"));
   EXPECT_EQ(summary["runs"], 4);
   EXPECT_EQ(summary["compared_cells"], 2);
+  EXPECT_EQ(summary["fidelities"]["two-body"]["runs"], 4);
+  const auto cells = lines_of(a / "cells.csv");
+  ASSERT_EQ(cells.size(), 3u);  // header + the two cells that ran
+  EXPECT_EQ(cells[1].substr(0, 22), "two-body,S4,S4,2,2,0,0");
+}
+
+// Bad layout and apparatus files are refused with file:line before any run, in every command
+// that reads them (tilt and calibrate share the reader), and nothing is written.
+TEST(Cli, BadLayoutAndApparatusFilesAreRefusedWithFileLineAndNothingWritten) {
+  const fs::path dir = fresh_dir("badlayout");
+  fs::create_directories(dir);
+  std::ofstream(dir / "overlap.csv") << "x_m,y_m,diameter_m\n0,0,0.04\n0.01,0,0.04\n";
+  std::ofstream(dir / "zero.csv") << "x_m,y_m,diameter_m\n0,0,0\n";
+  std::ofstream(dir / "empty.csv") << "";
+  std::ofstream(dir / "app.toml") << "[sample]\npitch_mm = 70\nheight_mm = 3\n";
+  std::ofstream(dir / "deep.toml") << "[sample]\nembedment_mm = 45\n";
+  const std::string classes = " --classes " + std::string(DEMCAL_SOURCE_DIR) + "/data/table1_samples.csv";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--layout file --layout-file " + (dir / "overlap.csv").string(), "overlap.csv:3: x_m,y_m: this sphere overlaps the one of line 2"},
+      {"--upper-layout-file " + (dir / "zero.csv").string(), "zero.csv:2: diameter_m = 0"},
+      {"--lower-layout-file " + (dir / "empty.csv").string(), "empty.csv:1: empty layout file"},
+      {"--apparatus " + (dir / "app.toml").string(), "app.toml:3: [sample] unknown key 'height_mm'"},
+      {"--apparatus " + (dir / "deep.toml").string(), "embedment 45 mm gives S3 spheres"},
+      {"--apparatus " + (dir / "deep.toml").string() + " --pitch 1.1d", "describes the whole apparatus: give --pitch there"},
+      {"--offset sideways", "--offset 'sideways'"},
+      {"--protrusion 15inch", "--protrusion '15inch'"},
+      {"--stiffness nan", "--stiffness: expected a finite number"},
+      {"--pitch 0", "--pitch 0: expected a length > 0"},
+      {"--apparatus " + dir.string(), "not a regular file"}};
+  const std::string target = " --target " + std::string(DEMCAL_SOURCE_DIR) + "/data/table2_sliding_friction.csv";
+  for (const std::string command : {std::string("tilt --upper S3 --lower S4 --micro-friction 0.5"), "calibrate --fit-cells S3:S4 --max-evals 3" + target}) {
+    for (const auto& [args, expected] : cases) {
+      const fs::path out = dir / "out";
+      const auto r = run(command + classes + " " + args + " --quiet --out " + out.string());
+      EXPECT_EQ(r.code, 2) << command << " " << args << ": " << r.output;
+      EXPECT_NE(r.output.find(expected), std::string::npos) << command << " " << args << ": " << r.output;
+      EXPECT_FALSE(fs::exists(out)) << command << " " << args << " wrote its output folder";
+    }
+  }
 }
 
 TEST(Cli, TiltRefusesAnUnknownClass) {
@@ -278,7 +319,7 @@ TEST(Cli, ExportLammpsWritesTheDeckOrRefusesWithNothingWritten) {
   EXPECT_EQ(run("export-lammps nonsense --out " + bad.string()).code, 2);
 }
 
-// Under mpirun the calibration's independent runs go to two ranks (core/mpi_jobs.h); every
+// Under mpirun the calibration's independent runs go to two ranks (jobs/run_jobs.h); every
 // calibrated number must equal the one-process result.
 TEST(Cli, CalibrationUnderMpirunMatchesOneProcess) {
   ASSERT_EQ(std::system("command -v mpirun >/dev/null 2>&1"), 0) << "mpirun is missing (scripts/install-deps installs openmpi-bin)";

@@ -5,8 +5,10 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
+#include "core/input_error.h"
 #include "core/text_input.h"
 
 namespace demcal::tilt {
@@ -53,6 +55,34 @@ const SizeClass& find_class(const std::vector<SizeClass>& classes, const std::st
   throw std::runtime_error(fmt::format("unknown size class '{}' (known: {})", label, known));
 }
 
+ClassLength ClassLength::parse(const std::string& text) {
+  const std::string t = trim(text);
+  auto number = [&](size_t suffix, double scale, bool per_d) {
+    double v;
+    if (t.size() <= suffix || !parse_double(t.substr(0, t.size() - suffix), v) || v < 0)
+      throw std::invalid_argument(fmt::format("'{}': expected a length >= 0 such as 1.25d (nominal diameters), 75mm or 0.075m", text));
+    return ClassLength{v * scale, per_d};
+  };
+  auto ends = [&](const char* suffix) {
+    const std::string sfx(suffix);
+    return t.size() > sfx.size() && t.compare(t.size() - sfx.size(), sfx.size(), sfx) == 0;
+  };
+  if (ends("mm")) return number(2, 1e-3, false);
+  if (ends("d")) return number(1, 1.0, true);
+  if (ends("m")) return number(1, 1.0, false);
+  double v;
+  if (parse_double(t, v)) return number(0, 1.0, true);  // a bare number: diameters (as before)
+  return number(t.size(), 1.0, true);                      // throws with the expected forms
+}
+
+std::string ClassLength::describe() const {
+  return per_diameter ? fmt::format("{:g} d", value) : fmt::format("{:g} mm", value * 1e3);
+}
+
+std::string SphereSetting::describe() const {
+  return fmt::format("{} {}", by == SetBy::protrusion ? "protrusion" : "embedment", length.describe());
+}
+
 Layout parse_layout(const std::string& name) {
   if (name == "square") return Layout::square;
   if (name == "hexagonal") return Layout::hexagonal;
@@ -71,15 +101,50 @@ const char* to_string(Layout l) {
   return "?";
 }
 
-std::string SampleGeometry::validate() const {
-  if (!(pitch_factor >= 1.0)) return fmt::format("pitch_factor {} < 1: neighbouring spheres would overlap", pitch_factor);
-  if (!(min_spacing_factor >= 1.0)) return "min_spacing_factor must be >= 1";
-  if (!(protrusion_factor > 0 && protrusion_factor <= 1.0)) return fmt::format("protrusion_factor {} must lie in (0, 1]", protrusion_factor);
-  if (!(thickness_factor > 0)) return "thickness_factor must be > 0";
-  if (!(margin_factor >= 0)) return "margin_factor must be >= 0";
-  if (!(mortar_density > 0 && sphere_density > 0)) return "densities must be > 0";
-  if (layout == Layout::file && layout_file.empty()) return "layout 'file' needs a layout file";
-  return {};
+std::vector<LayoutSphere> read_layout_file(const std::string& path) {
+  std::istringstream in(read_input_file(path, "layout file (CSV x_m,y_m,diameter_m)"));
+  const auto rows = read_csv_rows(in);
+  const std::vector<std::string> header = {"x_m", "y_m", "diameter_m"};
+  if (rows.empty()) throw InputError(fmt::format("{}:1: empty layout file: expected the header 'x_m,y_m,diameter_m' and one row per sphere", path));
+  if (rows[0].fields != header)
+    throw InputError(fmt::format("{}:{}: header must be 'x_m,y_m,diameter_m' (comma-separated), got '{}'", path, rows[0].line,
+                                 fmt::join(rows[0].fields, ",")));
+  std::vector<LayoutSphere> out;
+  std::vector<int> lines;
+  for (size_t r = 1; r < rows.size(); ++r) {
+    const auto& f = rows[r].fields;
+    if (f.size() != 3) throw InputError(fmt::format("{}:{}: expected 3 fields (x_m,y_m,diameter_m), got {}", path, rows[r].line, f.size()));
+    double v[3];
+    for (int k = 0; k < 3; ++k)
+      if (!parse_double(f[k], v[k]) || std::abs(v[k]) > kMaxLayoutExtent)
+        throw InputError(fmt::format("{}:{}: {} = '{}': expected a number in m within +-{} m of the sample's centre", path, rows[r].line,
+                                     header[k], f[k], kMaxLayoutExtent));
+    if (!(v[2] >= 1e-3 && v[2] <= 1))
+      throw InputError(fmt::format("{}:{}: diameter_m = {}: expected a diameter in [0.001, 1] m", path, rows[r].line, v[2]));
+    for (size_t j = 0; j < out.size(); ++j) {
+      const double dist = std::hypot(v[0] - out[j].x, v[1] - out[j].y), touch = 0.5 * (v[2] + out[j].diameter);
+      if (dist < touch - 0.01 * std::min(v[2], out[j].diameter))
+        throw InputError(fmt::format("{}:{}: x_m,y_m: this sphere overlaps the one of line {} (centres {:.4g} m apart, "
+                                     "radii sum {:.4g} m): spheres cast in one sample cannot overlap",
+                                     path, rows[r].line, lines[j], dist, touch));
+    }
+    out.push_back({v[0], v[1], v[2]});
+    lines.push_back(rows[r].line);
+    if (out.size() > kMaxLayoutSpheres)
+      throw InputError(fmt::format("{}:{}: more than {} spheres in one sample", path, rows[r].line, kMaxLayoutSpheres));
+  }
+  if (out.size() < 3)
+    throw InputError(fmt::format("{}:{}: {} sphere(s): a sample needs at least 3 to rest on, or to be rested on", path,
+                                 rows.back().line, out.size()));
+  // Centres in the sample frame: the layout's centre on the slab's, within half its span.
+  double cx = 0, cy = 0, span = 0;
+  for (const auto& p : out) cx += p.x / out.size(), cy += p.y / out.size();
+  for (const auto& p : out) span = std::max(span, std::hypot(p.x - cx, p.y - cy) + 0.5 * p.diameter);
+  if (std::hypot(cx, cy) > 0.5 * span)
+    throw InputError(fmt::format("{}: the centres' mean lies at ({:.4g}, {:.4g}) m, more than half the layout's span ({:.4g} m) from the "
+                                 "origin: give the centres in the sample frame, centred on the slab",
+                                 path, cx, cy, span));
+  return out;
 }
 
 namespace {
@@ -120,16 +185,104 @@ double cap_volume(double r, double h) {  // spherical cap of height h in [0, 2r]
   return std::numbers::pi * h * h * (3 * r - h) / 3;
 }
 
+double median_neighbour_distance(const std::vector<Eigen::Vector2d>& xy) {
+  std::vector<double> nearest;
+  for (size_t i = 0; i < xy.size(); ++i) {
+    double best = HUGE_VAL;
+    for (size_t j = 0; j < xy.size(); ++j)
+      if (j != i) best = std::min(best, (xy[i] - xy[j]).norm());
+    if (std::isfinite(best)) nearest.push_back(best);
+  }
+  if (nearest.empty()) return 0;
+  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+  return nearest[nearest.size() / 2];
+}
+
+// Half extents (x, y) of the sphere centres a class's layout places (random: its patch).
+Eigen::Vector2d layout_extent(const SampleGeometry& g, const SizeClass& c) {
+  Eigen::Vector2d e = Eigen::Vector2d::Zero();
+  const double pitch = g.pitch.of(c.nominal_diameter);
+  if (g.layout == Layout::square || g.layout == Layout::hexagonal) {
+    for (const auto& p : nearest_lattice_points(c.count, pitch, g.layout == Layout::hexagonal)) e = e.cwiseMax(p.cwiseAbs());
+  } else if (g.layout == Layout::random) {
+    e.setConstant(0.5 * std::sqrt(g.random_area_factor * c.count) * pitch);
+  } else {
+    for (const auto& s : g.layout_spheres) e = e.cwiseMax(Eigen::Vector2d(std::abs(s.x), std::abs(s.y)));
+  }
+  return e;
+}
+
 }  // namespace
+
+std::string SampleGeometry::validate(const std::vector<SizeClass>& classes) const {
+  auto finite_pos = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!finite_pos(pitch.value)) return "pitch must be > 0";
+  // Lengths a sample of 30-60 mm spheres can have: beyond these a run is a different test (a
+  // sample of a few spheres metres apart, a slab thicker than it is wide) or none at all.
+  auto too_long = [](const ClassLength& l, double max_d, double max_m) {
+    return l.per_diameter ? l.value > max_d : l.value > max_m;
+  };
+  if (too_long(pitch, 5, 1)) return fmt::format("pitch {} is more than 5 d or 1 m", pitch.describe());
+  if (too_long(thickness, 10, 1)) return fmt::format("slab thickness {} is more than 10 d or 1 m", thickness.describe());
+  if (too_long(margin, 10, 1)) return fmt::format("slab margin {} is more than 10 d or 1 m", margin.describe());
+  if (slab_length > 5 || slab_width > 5) return fmt::format("a slab of {:g} x {:g} m is more than 5 m", slab_length, slab_width);
+  if (!(min_spacing_factor >= 1.0 && std::isfinite(min_spacing_factor))) return "min_spacing_factor must be >= 1";
+  if (!(random_area_factor >= 1.0 && std::isfinite(random_area_factor))) return "random_area_factor must be >= 1";
+  if (!(setting.length.value >= 0 && std::isfinite(setting.length.value))) return "protrusion/embedment must be >= 0";
+  if (!finite_pos(thickness.value)) return "slab thickness must be > 0";
+  if (!(margin.value >= 0 && std::isfinite(margin.value))) return "slab margin must be >= 0";
+  if (!(slab_length >= 0 && slab_width >= 0 && std::isfinite(slab_length) && std::isfinite(slab_width)) || ((slab_length > 0) != (slab_width > 0)))
+    return "slab length and width must both be > 0 (a fixed slab) or both 0 (the margin rule)";
+  if (layout == Layout::file && layout_spheres.empty()) return "layout 'file' needs a layout file";
+  // A message about a file layout names the file.
+  const std::string of_file = layout == Layout::file ? fmt::format(" (layout file {})", layout_file) : "";
+  for (const auto& c : classes) {
+    const double d = c.nominal_diameter;
+    if ((layout == Layout::square || layout == Layout::hexagonal) && pitch.of(d) < d * (1 - 1e-9))
+      return fmt::format("pitch {} is below the diameter of {} ({} mm): neighbouring spheres would overlap", pitch.describe(), c.label, d * 1e3);
+    // Every sphere a draw can give (mean +- 3 std; a file's own diameters) must stand out of the
+    // face and stay inside the slab.
+    std::vector<double> extremes = {c.mean_diameter - 3 * c.std_diameter, c.mean_diameter + 3 * c.std_diameter};
+    if (layout == Layout::file) {
+      extremes.clear();
+      for (const auto& s : layout_spheres) extremes.push_back(s.diameter);
+    }
+    for (double di : extremes) {
+      const double p = setting.protrusion(d, di);
+      if (!(p > 0 && p <= di))
+        return fmt::format("{} gives {} spheres of {:.2f} mm{} a protrusion of {:.2f} mm: it must lie in (0, diameter]",
+                           setting.describe(), c.label, di * 1e3, of_file, p * 1e3);
+      if (di - p > thickness.of(d) + 1e-12)
+        return fmt::format("{} spheres of {:.2f} mm{} are embedded {:.2f} mm deep, more than the slab thickness {:.2f} mm",
+                           c.label, di * 1e3, of_file, (di - p) * 1e3, thickness.of(d) * 1e3);
+    }
+    if (slab_length > 0) {
+      const Eigen::Vector2d e = layout_extent(*this, c);
+      if (e.x() > 0.5 * slab_length || e.y() > 0.5 * slab_width)
+        return fmt::format("the {} layout of {} spans +-{:.1f} x +-{:.1f} mm, beyond the fixed slab of {:.1f} x {:.1f} mm", to_string(layout),
+                           c.label, e.x() * 1e3, e.y() * 1e3, slab_length * 1e3, slab_width * 1e3);
+    }
+  }
+  return {};
+}
+
+std::string SampleGeometry::describe() const {
+  std::string slab = slab_length > 0 ? fmt::format("slab {:g} x {:g} mm", slab_length * 1e3, slab_width * 1e3)
+                                     : fmt::format("slab margin {}", margin.describe());
+  return fmt::format("{} layout{}, {}, thickness {}, {}", to_string(layout),
+                     layout == Layout::square || layout == Layout::hexagonal ? fmt::format(" pitch {}", pitch.describe()) : "",
+                     setting.describe(), thickness.describe(), slab);
+}
 
 Sample make_sample(const SizeClass& cls, const SampleGeometry& g, std::mt19937_64& rng) {
   if (const auto err = g.validate(); !err.empty()) throw std::runtime_error("sample geometry: " + err);
   Sample s;
   s.label = cls.label;
+  s.layout = g.layout;
   const double d_nom = cls.nominal_diameter;
-  const double pitch = g.pitch_factor * d_nom;
-  s.protrusion = g.protrusion_factor * d_nom;
-  s.thickness = g.thickness_factor * d_nom;
+  const double pitch = g.pitch.of(d_nom);
+  s.protrusion = g.setting.protrusion(d_nom, d_nom);
+  s.thickness = g.thickness.of(d_nom);
   std::vector<Eigen::Vector2d> xy;
   std::vector<double> diam;
   if (g.layout == Layout::square || g.layout == Layout::hexagonal) {
@@ -150,35 +303,36 @@ Sample make_sample(const SizeClass& cls, const SampleGeometry& g, std::mt19937_6
       if (ok) xy.push_back(p);
     }
   } else {
-    std::ifstream in(g.layout_file);
-    if (!in) throw std::runtime_error(fmt::format("{}: cannot open the layout file", g.layout_file));
-    const auto rows = read_csv_rows(in);
-    if (rows.empty() || rows[0].fields != std::vector<std::string>{"x_m", "y_m", "diameter_m"})
-      throw std::runtime_error(fmt::format("{}:1: header must be 'x_m,y_m,diameter_m'", g.layout_file));
-    for (size_t r = 1; r < rows.size(); ++r) {
-      const auto& f = rows[r].fields;
-      double x, y, dd;
-      if (f.size() != 3 || !parse_double(f[0], x) || !parse_double(f[1], y) || !parse_double(f[2], dd) || dd <= 0)
-        throw std::runtime_error(fmt::format("{}:{}: expected x_m,y_m,diameter_m with diameter > 0", g.layout_file, rows[r].line));
-      xy.emplace_back(x, y);
-      diam.push_back(dd);
+    for (const auto& sp : g.layout_spheres) {
+      xy.emplace_back(sp.x, sp.y);
+      diam.push_back(sp.diameter);
     }
   }
+  s.pitch = g.layout == Layout::square || g.layout == Layout::hexagonal ? pitch : median_neighbour_distance(xy);
   if (diam.empty())
     for (size_t k = 0; k < xy.size(); ++k) diam.push_back(draw_diameter(cls, rng));
-  double max_x = 0, max_y = 0;
+  double max_x = 0, max_y = 0, max_cx = 0, max_cy = 0;
   for (size_t k = 0; k < xy.size(); ++k) {
     const double r = 0.5 * diam[k];
-    // Every sphere stands out of the face by the same protrusion: its centre lies r - p below
-    // the face (at the face for p = r).
-    s.centres.emplace_back(xy[k].x(), xy[k].y(), -(s.protrusion - r));
+    // The sphere's centre lies r - p_k below the face (at the face for p_k = r).
+    const double p_k = g.setting.protrusion(d_nom, diam[k]);
+    s.centres.emplace_back(xy[k].x(), xy[k].y(), -(p_k - r));
     s.radii.push_back(r);
     max_x = std::max(max_x, std::abs(xy[k].x()) + r);
     max_y = std::max(max_y, std::abs(xy[k].y()) + r);
+    max_cx = std::max(max_cx, std::abs(xy[k].x()));
+    max_cy = std::max(max_cy, std::abs(xy[k].y()));
   }
-  const double margin = g.margin_factor * pitch;
-  s.half_x = std::max(max_x, (max_x - 0.5 * d_nom) + margin);
-  s.half_y = std::max(max_y, (max_y - 0.5 * d_nom) + margin);
+  if (g.slab_length > 0) {
+    s.half_x = 0.5 * g.slab_length;
+    s.half_y = 0.5 * g.slab_width;
+    if (max_cx > s.half_x || max_cy > s.half_y)
+      throw std::runtime_error(fmt::format("sample geometry: sphere centres reach +-{:.1f} x +-{:.1f} mm, beyond the slab", max_cx * 1e3, max_cy * 1e3));
+  } else {
+    const double margin = g.margin.of(d_nom);
+    s.half_x = std::max(max_x, max_cx + margin);
+    s.half_y = std::max(max_y, max_cy + margin);
+  }
   compute_mass_properties(s, g.mortar_density, g.sphere_density);
   return s;
 }

@@ -53,6 +53,51 @@ TEST_P(Layouts, ThirtyTwoSpheresWithoutOverlapInsideTheSlab) {
 
 INSTANTIATE_TEST_SUITE_P(All, Layouts, ::testing::Values(Layout::square, Layout::hexagonal, Layout::random));
 
+TEST(Sample, LengthsInDiametersOrMillimetres) {
+  EXPECT_DOUBLE_EQ(ClassLength::parse("1.25d").of(0.04), 0.05);
+  EXPECT_DOUBLE_EQ(ClassLength::parse("1.25").of(0.04), 0.05);  // a bare number: diameters
+  EXPECT_DOUBLE_EQ(ClassLength::parse("75mm").of(0.04), 0.075);
+  EXPECT_DOUBLE_EQ(ClassLength::parse(" 0.075m ").of(0.03), 0.075);
+  for (const char* bad : {"", "d", "mm", "-1d", "1.5 inch", "nan", "2e400mm"}) EXPECT_THROW(ClassLength::parse(bad), std::invalid_argument) << bad;
+  EXPECT_EQ(ClassLength::metres(0.015).describe(), "15 mm");
+  EXPECT_EQ(ClassLength::diameters(0.5).describe(), "0.5 d");
+}
+
+// One mortar level: every sphere embedded to the same depth, so each stands out by its own
+// drawn diameter minus that depth; one silicone sheet: every tip in one plane.
+TEST(Sample, EmbedmentAndProtrusionInMillimetres) {
+  const auto cls = find_class(read_size_classes(data("table1_samples.csv")), "S6");
+  SampleGeometry g;
+  g.setting = {SetBy::embedment, ClassLength::metres(0.02)};
+  std::mt19937_64 rng(4);
+  const Sample s = make_sample(cls, g, rng);
+  for (size_t i = 0; i < s.centres.size(); ++i) {
+    const double tip = s.centres[i].z() - s.radii[i], top = s.centres[i].z() + s.radii[i];
+    EXPECT_NEAR(top, 0.02, 1e-12);                       // the sphere's far side 20 mm into the slab
+    EXPECT_NEAR(-tip, 2 * s.radii[i] - 0.02, 1e-12);     // it stands out by d_i - 20 mm
+  }
+  g.setting = {SetBy::protrusion, ClassLength::metres(0.015)};
+  const Sample p = make_sample(cls, g, rng);
+  for (size_t i = 0; i < p.centres.size(); ++i) EXPECT_NEAR(p.centres[i].z() - p.radii[i], -0.015, 1e-12);
+  EXPECT_DOUBLE_EQ(p.protrusion, 0.015);
+}
+
+TEST(Sample, AFixedSlabIsTheSameForEveryClass) {
+  const auto classes = read_size_classes(data("table1_samples.csv"));
+  SampleGeometry g;
+  g.pitch = ClassLength::metres(0.07);
+  g.slab_length = 0.5;
+  g.slab_width = 0.45;
+  EXPECT_EQ(g.validate(classes), "");
+  std::mt19937_64 rng(2);
+  for (const char* l : {"S3", "S6"}) {
+    const Sample s = make_sample(find_class(classes, l), g, rng);
+    EXPECT_DOUBLE_EQ(s.half_x, 0.25);
+    EXPECT_DOUBLE_EQ(s.half_y, 0.225);
+    EXPECT_DOUBLE_EQ(s.pitch, 0.07);
+  }
+}
+
 TEST(Sample, MassOfAPlainSlabAndOfHemispheres) {
   const Sample flat = flat_sample(0.1, 0.2, 0.05, 2000);
   EXPECT_NEAR(flat.mass, 2000 * 0.2 * 0.4 * 0.05, 1e-12);

@@ -2,16 +2,47 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <numbers>
 
 namespace demcal::tilt {
 
-Placement random_placement(std::mt19937_64& rng, double offset_range, double rotation_range_deg) {
+std::string PlacementSpec::validate() const {
+  if (!whole_period && !(offset_factor >= 0 && offset_factor <= 1)) return "placement offset must lie in [0, 1] x the lower pitch";
+  if (whole_period && pocket) return "a placement over a whole period has no pocket to aim at";
+  if (pocket && any_turn) return "a placement about the pockets needs a near-aligned turn (a rotation range in deg), not any turn";
+  if (!any_turn && !(rotation_deg >= 0 && rotation_deg <= 180)) return "placement rotation must lie in [0, 180] deg";
+  return {};
+}
+
+std::string PlacementSpec::describe() const {
+  return fmt::format("offset {}{}, turn {}", whole_period ? "over one lattice period" : fmt::format("+-{:g} pitch", offset_factor),
+                     pocket ? " about the lower sample's pockets" : "",
+                     any_turn ? "any" : fmt::format("+-{:g} deg", rotation_deg));
+}
+
+Placement draw_placement(const PlacementSpec& spec, const Sample& lower, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1, 1);
   Placement p;
-  p.offset_x = offset_range * u(rng);
-  p.offset_y = offset_range * u(rng);
-  p.rotation_deg = rotation_range_deg * u(rng);
+  // Three draws in a fixed order whatever the spec, so the other parameters keep their draws.
+  const double a = u(rng), b = u(rng), c = u(rng);
+  if (spec.whole_period) {
+    if (lower.layout == Layout::hexagonal) {  // a1 = (p, 0), a2 = (p/2, p sqrt(3)/2)
+      p.offset_x = 0.5 * lower.pitch * (a + 0.5 * b);
+      p.offset_y = 0.5 * lower.pitch * (std::sqrt(3.0) / 2 * b);
+    } else {
+      p.offset_x = 0.5 * lower.pitch * a;
+      p.offset_y = 0.5 * lower.pitch * b;
+    }
+  } else {
+    p.offset_x = spec.offset_factor * lower.pitch * a;
+    p.offset_y = spec.offset_factor * lower.pitch * b;
+    if (spec.pocket) {
+      p.offset_x += 0.5 * lower.pitch;
+      p.offset_y += lower.layout == Layout::hexagonal ? lower.pitch * std::sqrt(3.0) / 6 : 0.5 * lower.pitch;
+    }
+  }
+  p.rotation_deg = spec.any_turn ? 180.0 * c : spec.rotation_deg * c;
   return p;
 }
 

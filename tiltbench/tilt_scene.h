@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "core/simulation.h"
 #include "tiltbench/sample.h"
@@ -30,8 +31,33 @@ struct Placement {
   double gap = 1e-4;                  // initial clearance above the first contact, m
 };
 
-// Draws the per-repeat placement: offsets uniform in +-offset_range, rotation in +-rotation_range.
-Placement random_placement(std::mt19937_64& rng, double offset_range_m, double rotation_range_deg);
+// How a test's upper sample is set down on the lower one, drawn afresh for every run:
+//   offset  near-aligned: uniform in +-offset_factor x the lower sample's pitch in x and y
+//           (a sample set down onto a matching grid); whole_period: uniform over one period of
+//           the lower lattice (square: the pitch cell; hexagonal: its rhombic cell; random and
+//           file layouts: +-0.5 x their median neighbour distance), i.e. not aligned at all
+//           pocket: near-aligned about the lower lattice's pockets instead of its points (the
+//           upper sample shifted by half a cell, square, or to a triangle's centroid,
+//           hexagonal): a sample that drops into the other's grid, with equal pitches
+//   turn    near-aligned: uniform in +-rotation_deg; any_turn: uniform over the full circle
+// The default is free (a whole period, any turn): a sample set down by hand is not aligned to
+// the other's grid, and only then is the test the same either way up (docs/tiltbench.md).
+struct PlacementSpec {
+  bool whole_period = true;
+  bool pocket = false;
+  double offset_factor = 0.1;
+  bool any_turn = true;
+  double rotation_deg = 2.0;
+  static PlacementSpec aligned(double offset_factor = 0.1, double rotation_deg = 2.0) {
+    return {false, false, offset_factor, false, rotation_deg};
+  }
+  static PlacementSpec in_pockets(double offset_factor = 0.05, double rotation_deg = 1.0) {
+    return {false, true, offset_factor, false, rotation_deg};
+  }
+  std::string validate() const;
+  std::string describe() const;
+};
+Placement draw_placement(const PlacementSpec& spec, const Sample& lower, std::mt19937_64& rng);
 
 struct TiltScene {
   Simulation<3> sim;
