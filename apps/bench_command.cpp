@@ -10,8 +10,10 @@
 #include <unistd.h>
 
 #include "apps/commands.h"
+#include "apps/thread_option.h"
 #include "apps/progress.h"
 #include "bench/scenes.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 
 namespace demcal::cli {
@@ -86,7 +88,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--scene", opt->scenes, "Scenes to time: A (2D linear), B (A + size-pair table), C (3D Hertz-Mindlin)")
       ->check(CLI::IsMember({"A", "B", "C"}))
       ->capture_default_str();
-  cmd->add_option("--threads", opt->threads, "Thread counts")->capture_default_str();
+  cmd->add_option("--threads", opt->threads, "Thread counts")->capture_default_str()->transform(cap_to_hardware_threads("bench"));
   cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread)")->capture_default_str();
   cmd->add_flag("!--no-scaling", opt->scaling, "Skip the particle-count scan");
   cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
@@ -113,6 +115,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
       progress.update(std::min(1.0, ++finished / planned));
     };
     nlohmann::json lammps_json;
+    OutputFolder folder(opt->out, command_line);
     for (const auto& scene : opt->scenes) {
       bench::SceneOptions so;
       so.size_pair = scene == "B";
@@ -135,7 +138,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
       }
       if (scene == "A" && opt->lammps) {
         sim.options.threads = 1;
-        const std::string deck = bench::export_lammps_scene_a(sim, std::filesystem::absolute(opt->out + "/lammps").string(), opt->steps);
+        const std::string deck = bench::export_lammps_scene_a(sim, std::filesystem::absolute(folder.path() + "/lammps").string(), opt->steps);
         std::vector<double> ours, theirs;
         for (int r = 0; r < 3; ++r) {  // alternate, so both see the same machine load
           std::string log;
@@ -154,7 +157,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
           fmt::print("scene A, 1 core: demcal {:.3g}, LAMMPS {:.3g} particle-steps/s (medians of {} alternating runs): ratio {:.2f}\n",
                      o, l, theirs.size(), o / l);
           lammps_json = {{"demcal_particle_steps_per_s", o}, {"lammps_particle_steps_per_s", l}, {"ratio", o / l},
-                         {"runs", theirs.size()}, {"deck", deck}};
+                         {"runs", theirs.size()}, {"deck", std::filesystem::relative(deck, folder.path()).string()}};
         }
       }
       if (scene == "A" && opt->scaling) {
@@ -189,8 +192,9 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
     progress.done();
     nlohmann::json summary = {{"command", "bench"}, {"results", results}, {"provenance", provenance(command_line)}};
     if (!lammps_json.is_null()) summary["lammps_scene_a"] = lammps_json;
-    write_file_atomically(opt->out + "/bench.csv", csv);
-    write_file_atomically(opt->out + "/summary.json", summary.dump(2) + "\n");
+    write_file_atomically(folder.path() + "/bench.csv", csv);
+    write_file_atomically(folder.path() + "/summary.json", summary.dump(2) + "\n");
+    folder.commit();
     exit_code = kOk;
   });
 }

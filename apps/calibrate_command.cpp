@@ -7,10 +7,12 @@
 
 #include "apps/apparatus_options.h"
 #include "apps/commands.h"
+#include "apps/thread_option.h"
 #include "core/input_error.h"
 #include "jobs/mpi.h"
 #include "apps/progress.h"
 #include "calibration/calibration_report.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 
 namespace demcal::cli {
@@ -48,7 +50,7 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
       ->check(CLI::IsMember({"two-body", "dem", "quasistatic"}))->capture_default_str();
   cmd->add_option("--draws,--repeats", c->tilt.draws.draws, "Draws per cell (frozen geometry draws)")->check(CLI::Range(1, 100000))->capture_default_str();
   cmd->add_option("--seed", c->tilt.seed, "Base seed of the geometry draws")->capture_default_str();
-  cmd->add_option("--threads", c->cal.threads, "Threads")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--threads", c->cal.threads, "Threads")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("calibrate"));
   cmd->add_option("--mu-range", c->mu_range, "Allowed mu_p: lo hi")->expected(2)->capture_default_str();
   cmd->add_option("--max-evals", c->cal.max_evals, "Simulator evaluations per problem")->check(CLI::Range(3, 100000))->capture_default_str();
   cmd->add_option("--surface-points", c->cal.surface_points, "mu_p samples per cell for the response surface")->check(CLI::Range(3, 100))->capture_default_str();
@@ -119,6 +121,9 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
           throw InputError(fmt::format("--geometry-study: {} does not fit this apparatus: {}", alt.name, err));
         alt_options.push_back(to);
       }
+      // Taken before the fit, so a second run into the same folder is refused at once.
+      std::optional<OutputFolder> out;
+      if (mpi::rank() == 0) out.emplace(c->out, command_line);
       cal::TiltModel model(classes, c->tilt);
       const bool need_surface = std::any_of(methods.begin(), methods.end(), cal::uses_surface) || c->holdout || c->cal.bootstrap > 0;
       cal::Surfaces surfaces;
@@ -149,7 +154,7 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
       progress.update(1.0);
       progress.done();
       cal::CalibrationReportInput in;
-      in.directory = c->out;
+      in.directory = out ? out->path() : c->out;
       in.labels = labels;
       in.targets = targets;
       in.methods = results;
@@ -175,6 +180,7 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
       }
       in.settings["mpi_ranks"] = mpi::size();
       const auto summary = cal::write_calibration_outputs(in, model);
+      out->commit();
       if (!c->quiet)
         fmt::print("calibrated with {} in {:.1f} s ({} simulator runs): RMSE {:.4f}, max |error| {:.4f}; outputs in {}\n",
                    summary["best_method"].get<std::string>(), in.wall_seconds, summary["simulator_runs"].get<long>(), summary["rmse_mu"].get<double>(),

@@ -6,6 +6,7 @@
 #include "apps/commands.h"
 #include "bench/scenes.h"
 #include "core/lammps_export.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 #include "core/scene_file.h"
 #include "slope/packing.h"
@@ -120,6 +121,7 @@ void add_export_command(CLI::App& app, int& exit_code, const std::string& comman
               "What differs from the demcal model is listed in in.lammps and summary.json (notes). docs/scale-out.md.");
   cmd->callback([o, &exit_code, command_line]() {
     try {
+      OutputFolder out(o->out, command_line);  // aborted (nothing left) if the source is refused
       const bool steps_given = o->lammps.steps != LammpsExportOptions{}.steps;
       nlohmann::json info;
       std::string title;
@@ -128,7 +130,7 @@ void add_export_command(CLI::App& app, int& exit_code, const std::string& comman
         if (!steps_given) lo.steps = own_steps;
         lo.title = title;
         const LammpsExport e = export_to_lammps(sim, lo);
-        write_lammps_export(e, o->out);
+        write_lammps_export(e, out.path());
         info = {{"particles", sim.particles.size()},
                 {"dimension", sim.particles.x.empty() ? 0 : static_cast<int>(sim.particles.x[0].size())},
                 {"atom_types", e.atom_types},
@@ -149,7 +151,8 @@ void add_export_command(CLI::App& app, int& exit_code, const std::string& comman
       info["run"] = "cd " + o->out + " && mpirun -np N lmp -in in.lammps";
       info["lammps_version"] = "20220106 (Debian 12 package lammps)";
       info["provenance"] = provenance(command_line);
-      write_file_atomically(o->out + "/summary.json", info.dump(2) + "\n");
+      write_file_atomically(out.path() + "/summary.json", info.dump(2) + "\n");
+      out.commit();
       fmt::print("{}: {} particles, {} atom types, {} steps -> {}/in.lammps\n", what, info["particles"].get<int>(),
                  info["atom_types"].get<int>(), info["steps"].get<long>(), o->out);
       for (const auto& note : info["notes"]) fmt::print("  note: {}\n", note.get<std::string>());

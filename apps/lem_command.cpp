@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 #include "slope/lem.h"
 
@@ -32,6 +33,7 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
   cmd->callback([c, &exit_code, command_line]() {
     try {
       const auto slope = slope::SlopeOutline::from_csv(c->outline);
+      OutputFolder out(c->out, command_line);
       const slope::Soil soil{c->cohesion_kpa * 1e3, c->friction_deg, c->unit_weight * 1e3};
       slope::SearchOptions o;
       o.method = slope::parse_lem_method(c->method);
@@ -48,7 +50,7 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
         const double y = crit.circle.yc - std::sqrt(std::max(0.0, crit.circle.radius * crit.circle.radius - (x - crit.circle.xc) * (x - crit.circle.xc)));
         csv += fmt::format("{:.5f},{:.5f}\n", x, y);
       }
-      write_file_atomically(c->out + "/critical_circle.csv", csv);
+      write_file_atomically(out.path() + "/critical_circle.csv", csv);
       const nlohmann::json summary = {
           {"command", "lem"}, {"outline", c->outline}, {"method", c->method},
           {"cohesion_kPa", c->cohesion_kpa}, {"friction_deg", c->friction_deg}, {"unit_weight_kN_m3", c->unit_weight},
@@ -56,7 +58,8 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
           {"circle", {{"xc_m", crit.circle.xc}, {"yc_m", crit.circle.yc}, {"radius_m", crit.circle.radius}}},
           {"x_entry_m", r.x_entry}, {"x_exit_m", r.x_exit}, {"sliding_area_m2", r.sliding_area},
           {"circles_tried", crit.circles_tried}, {"slices", c->slices}, {"provenance", provenance(command_line)}};
-      write_file_atomically(c->out + "/summary.json", summary.dump(2) + "\n");
+      write_file_atomically(out.path() + "/summary.json", summary.dump(2) + "\n");
+      out.commit();
       exit_code = kOk;
     } catch (const std::exception& e) {
       fmt::print(stderr, "demcal lem: {}\n", e.what());

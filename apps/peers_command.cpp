@@ -13,6 +13,7 @@
 #include "apps/progress.h"
 #include "bench/peers.h"
 #include "bench/scenes.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 
 namespace demcal::cli {
@@ -71,8 +72,8 @@ void add_peers_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->callback([o, &exit_code, command_line]() {
     namespace fs = std::filesystem;
     try {
-      const std::string out = fs::absolute(o->out).string();
-      fs::create_directories(out);
+      OutputFolder folder(fs::absolute(o->out).string(), command_line);
+      const std::string out = folder.path();  // decks run inside it by relative names
       Progress progress("peers", o->quiet);
       std::string speed_csv = "scene,particles,ranks,repeat,code,particle_steps_per_s,ratio_demcal_over_code\n";
       std::string physics_csv = "scene,code,front_m,packing_fraction,coordination,kinetic_energy_J,floor_force_over_weight,contacts\n";
@@ -253,6 +254,7 @@ void add_peers_command(CLI::App& app, int& exit_code, const std::string& command
                                         {"kinetic_energy_factor", o->energy_factor}}},
                                       {"provenance", provenance(command_line)}};
       write_file_atomically(out + "/summary.json", summary.dump(2) + "\n");
+      folder.commit();
       exit_code = all_pass ? kOk : kCheckFailed;
     } catch (const std::exception& e) {
       fmt::print(stderr, "demcal peers: {}\n", e.what());

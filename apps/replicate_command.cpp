@@ -16,8 +16,10 @@
 #include <unistd.h>
 
 #include "apps/commands.h"
+#include "apps/thread_option.h"
 #include "apps/progress.h"
 #include "apps/replication_report.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 #include "core/text_input.h"
 #include "core/version.h"
@@ -122,7 +124,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
   cmd->add_option("--scale", c->scale, "quick (CI, a few minutes), default (make replicate, ~10 min) or paper (the paper's 8000 slope discs)")
       ->check(CLI::IsMember({"quick", "default", "paper"}))->capture_default_str();
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
-  cmd->add_option("--threads", c->threads, "Threads per stage (0: every hardware thread)")->check(CLI::Range(0, 256))->capture_default_str();
+  cmd->add_option("--threads", c->threads, "Threads per stage (0: every hardware thread)")->check(CLI::Range(0, 256))->capture_default_str()->transform(cap_to_hardware_threads("replicate"));
   cmd->add_flag("--force", c->force, "Run every stage again even if its inputs are unchanged");
   cmd->footer("Run from the top of the source tree (it reads data/). Stages run as child processes into DIR/<stage>/;\n"
               "an unchanged stage is not recomputed. Writes DIR/REPORT.md, its CSV tables and figures, DIR/summary.json.");
@@ -133,13 +135,16 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
       const int threads = c->threads > 0 ? c->threads : std::max(1u, std::thread::hardware_concurrency());
       const std::string self = fs::read_symlink("/proc/self/exe").string();
       auto stages = plan(c->scale, c->out, threads);
+      // One replication per folder at a time; each stage is its own output transaction.
+      fs::create_directories(c->out);
+      FolderLock lock(fs::absolute(c->out).lexically_normal());
       double total_weight = 0, done_weight = 0;
       for (const auto& s : stages) total_weight += s.weight;
       const bool tty = isatty(fileno(stderr));
       const auto t0 = std::chrono::steady_clock::now();
       for (auto& s : stages) {
         const std::string dir = c->out + "/" + s.name;
-        fs::create_directories(dir);
+        fs::create_directories(fs::path(dir).parent_path());
         std::uint64_t key = fnv1a(std::string(DEMCAL_VERSION) + DEMCAL_GIT_REVISION);
         for (const auto& a : s.args) key = fnv1a(a + '\x1f', key);
         for (const auto& f : s.inputs) key = fnv1a(read_text_file(f), key);
@@ -156,10 +161,16 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
           fs::remove(key_file);
           std::string cmdline = shell_quote(self);
           for (const auto& a : s.args) cmdline += " " + shell_quote(a);
-          cmdline += " > " + shell_quote(dir + "/log.txt") + " 2>&1";
+          // The log is kept beside the stage folder while the stage runs, because the stage
+          // replaces its folder whole when it finishes (core/output_folder.h).
+          const std::string log_tmp = fmt::format("{}.log.tmp-{}", dir, getpid());
+          cmdline += " > " + shell_quote(log_tmp) + " 2>&1";
           const auto ts = std::chrono::steady_clock::now();
           const int rc = std::system(cmdline.c_str());
           s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+          if (rc != 0) fs::remove_all(dir);  // a failed stage shows its log only, not an older result
+          fs::create_directories(dir);
+          fs::rename(log_tmp, dir + "/log.txt");
           if (rc != 0) {
             const std::string log = read_text_file(dir + "/log.txt");
             const size_t last = log.find_last_not_of('\n');

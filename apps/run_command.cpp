@@ -2,10 +2,13 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/thread_option.h"
 #include "apps/progress.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 #include "core/run_recorder.h"
 #include "core/scene_file.h"
@@ -66,6 +69,12 @@ int run_scene(Simulation<D>& sim, Scene& scene, const RunOptions& opt, const std
     fmt::print(stderr, "demcal run: {}: {}\n", scene.path, e.what());
     return kBadInput;
   }
+  // A duration is a number of steps: refuse one that a long cannot count (1e300 s made 0 steps).
+  if (!(duration / sim.options.dt <= 1e12)) {
+    fmt::print(stderr, "demcal run: {}: duration {} s is {:.3g} steps of dt = {} s; at most 1e12 steps\n", scene.path, duration,
+               duration / sim.options.dt, sim.options.dt);
+    return kBadInput;
+  }
   const auto& est = sim.time_step_estimate();
   summary["time_step"] = {{"dt_s", sim.options.dt},
                           {"critical_s", est.critical},
@@ -74,6 +83,13 @@ int run_scene(Simulation<D>& sim, Scene& scene, const RunOptions& opt, const std
                           {"dt_over_critical", sim.options.dt / est.critical}};
   for (const auto& w : sim.warnings()) fmt::print(stderr, "demcal run: warning: {}\n", w);
 
+  std::optional<OutputFolder> out;
+  try {
+    out.emplace(dir, command_line);
+  } catch (const OutputFolderError& e) {
+    fmt::print(stderr, "demcal run: {}\n", e.what());
+    return kBadInput;
+  }
   RunRecorder<D> rec(sim, scene.output);
   const long steps = std::lround(duration / sim.options.dt);
   const double every = scene.output.every > 0 ? scene.output.every : std::max(duration / 100, sim.options.dt);
@@ -102,7 +118,8 @@ int run_scene(Simulation<D>& sim, Scene& scene, const RunOptions& opt, const std
     summary["suggested_dt_s"] = e.suggested_dt;
     summary["failed_at_step"] = e.step;
     summary["counters"] = counters_json(sim);
-    write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+    write_file_atomically(out->path() + "/summary.json", summary.dump(2) + "\n");
+    out->commit();  // the record of the failure replaces the previous result whole
     return kUnstable;
   }
   progress.update(1.0);
@@ -128,11 +145,12 @@ int run_scene(Simulation<D>& sim, Scene& scene, const RunOptions& opt, const std
                sim.counters().clamped_size_lookups);
   summary["outputs"] = {"series.csv", "run.h5", "vtk/particles.pvd", "vtk/walls.vtp", "summary.json"};
   try {
-    rec.write(dir, summary, scene.text);
+    rec.write(out->path(), summary, scene.text);
     double extent = 1;
     for (int i = 0; i < sim.particles.size(); ++i) extent = std::max(extent, sim.particles.x[i].cwiseAbs().maxCoeff());
-    if (scene.output.vtk) write_file_atomically(dir + "/vtk/walls.vtp", walls_vtp<D>(sim.walls, 1.5 * extent));
-    write_file_atomically(dir + "/summary.json", summary.dump(2) + "\n");
+    if (scene.output.vtk) write_file_atomically(out->path() + "/vtk/walls.vtp", walls_vtp<D>(sim.walls, 1.5 * extent));
+    write_file_atomically(out->path() + "/summary.json", summary.dump(2) + "\n");
+    out->commit();
   } catch (const std::exception& e) {
     fmt::print(stderr, "demcal run: writing outputs to {}: {}\n", dir, e.what());
     return kBadInput;
@@ -150,7 +168,7 @@ void add_run_command(CLI::App& app, int& exit_code, const std::string& command_l
   CLI::App* cmd = app.add_subcommand("run", "Run a scene file (TOML; see data/scenes/ and docs/scene-files.md)");
   cmd->add_option("scene", opt->scene, "Scene file")->required();
   cmd->add_option("--out", opt->out, "Output folder (default: the scene's [output] directory, else out/<scene name>)");
-  cmd->add_option("--threads", opt->threads, "OpenMP threads (default: the scene's)")->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", opt->threads, "OpenMP threads (default: the scene's)")->check(CLI::Range(1, 256))->transform(cap_to_hardware_threads("run"));
   cmd->add_option("--duration", opt->duration, "Simulated time in s (default: the scene's)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", opt->quiet, "No progress line or closing message");
   cmd->footer(

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/thread_option.h"
 #include "core/plot.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 #include "slope/direct_shear.h"
 
@@ -54,7 +56,7 @@ void add_shear_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--radius-hi", c->r_hi, "Largest disc radius, m")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--packings", c->shear.packings, "Independent packings averaged")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--seed", c->packing.seed, "Seed of the first packing")->capture_default_str();
-  cmd->add_option("--threads", c->shear.threads, "Threads (runs spread over them)")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--threads", c->shear.threads, "Threads (runs spread over them)")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("shear"));
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->footer("Box 8 m x 8 m of the slope's discs; normal stress = weight of the upper half at 0.25-1.5 g (docs/slope.md).");
   cmd->callback([c, &exit_code, command_line]() {
@@ -67,6 +69,7 @@ void add_shear_command(CLI::App& app, int& exit_code, const std::string& command
                                 {"shear_rate_m_s", c->shear.shear_rate}, {"settle_friction", c->packing.settle_friction},
                                 {"seed", c->packing.seed}, {"provenance", provenance(command_line)}};
       std::string csv = "run,packing,gravity_factor,normal_stress_kPa,peak_shear_stress_kPa,residual_shear_stress_kPa,peak_displacement_m,bonds_at_start,bonds_broken\n";
+      OutputFolder out(c->out, command_line);
       const slope::ShearResult* shown = nullptr;
       slope::BondCalibration cal;
       slope::ShearResult single;
@@ -97,7 +100,7 @@ void add_shear_command(CLI::App& app, int& exit_code, const std::string& command
                    single.cohesion / 1e3, single.cohesion_std_error / 1e3, single.friction_deg, single.residual_cohesion / 1e3,
                    single.residual_friction_deg, single.discs, single.wall_seconds);
       }
-      write_file_atomically(c->out + "/shear_levels.csv", csv);
+      write_file_atomically(out.path() + "/shear_levels.csv", csv);
       std::string curves = "packing,gravity_factor,shear_displacement_m,shear_stress_kPa\n";
       std::vector<LineSeries> series;
       for (const auto& l : shown->levels) {
@@ -110,10 +113,11 @@ void add_shear_command(CLI::App& app, int& exit_code, const std::string& command
         }
         if (l.packing == 0) series.push_back(std::move(s));
       }
-      write_file_atomically(c->out + "/shear_curves.csv", curves);
-      summary["figure"] = line_figure(c->out + "/shear_curves.png", series, "shear displacement (m)", "shear stress (kPa)", false)
+      write_file_atomically(out.path() + "/shear_curves.csv", curves);
+      summary["figure"] = line_figure(out.path() + "/shear_curves.png", series, "shear displacement (m)", "shear stress (kPa)", false)
                               ? nlohmann::json("shear_curves.png") : nlohmann::json();
-      write_file_atomically(c->out + "/summary.json", summary.dump(2) + "\n");
+      write_file_atomically(out.path() + "/summary.json", summary.dump(2) + "\n");
+      out.commit();
       exit_code = kOk;
     } catch (const std::exception& e) {
       fmt::print(stderr, "demcal shear: {}\n", e.what());

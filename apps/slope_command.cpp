@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/thread_option.h"
 #include "apps/progress.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 #include "core/simulation.h"
 #include "slope/slope_report.h"
@@ -71,7 +73,7 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--count", o.packing.target_count, "Count-driven: scale the size range so about this many discs fill the outline (0: size-driven)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--seed", o.packing.seed, "Packing seed")->capture_default_str();
-  cmd->add_option("--threads", o.model.threads, "Threads")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--threads", o.model.threads, "Threads")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("slope"));
   cmd->add_option("--duration", o.model.duration, "Bonded runs: simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--frictional-duration", o.frictional_duration, "Frictional runs (they ravel): simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--dt-fraction", o.model.dt_fraction, "Time step / sqrt(m_min / k_n)")->check(CLI::Range(1e-4, 0.5))->capture_default_str();
@@ -113,10 +115,12 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
         mo.model = m;
         if (m != slope::FrictionModel::original) (void)slope::load_model_table(mo);
       }
+      OutputFolder out(c->out, command_line);
       Progress progress("slope", c->quiet);
       const auto res = slope::run_slope_study(o, [&](const std::string&, double f) { progress.update(std::min(1.0, f)); });
       progress.done();
-      const auto summary = slope::write_slope_outputs(c->out, o, res, c->table4, provenance(command_line), settings_json(*c));
+      const auto summary = slope::write_slope_outputs(out.path(), o, res, c->table4, provenance(command_line), settings_json(*c));
+      out.commit();
       fmt::print("slope: {} discs ({} reading, radii {:.3f}-{:.3f} m); {} runs; strength reduction F = {}; {:.1f} s in all -> {}\n",
                  res.packing.size(), to_string(res.packing.options.reading), res.packing.radius_lo, res.packing.radius_hi,
                  res.runs.size(), res.reduction.found ? fmt::format("{:.3f}", res.reduction.factor) : std::string("not bracketed"),

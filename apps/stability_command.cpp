@@ -4,6 +4,7 @@
 
 #include "apps/commands.h"
 #include "core/plot.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 #include "core/stability_map.h"
 
@@ -30,6 +31,7 @@ void add_stability_command(CLI::App& app, int& exit_code, const std::string& com
   cmd->callback([o, out, &exit_code, command_line]() {
     try {
       if (const auto e = o->validate(); !e.empty()) throw std::invalid_argument(e);
+      OutputFolder folder(*out, command_line);
       const auto map = stability_map(*o);
       std::string csv = "integrator,normal_law,damping,dt_over_critical,dt_s,energy_growth,left_floor,verdict,steps\n";
       std::vector<std::string> rows;
@@ -48,8 +50,8 @@ void add_stability_command(CLI::App& app, int& exit_code, const std::string& com
         }
         cells.push_back(static_cast<int>(std::find(categories.begin(), categories.end(), p.verdict) - categories.begin()));
       }
-      write_file_atomically(*out + "/stability_map.csv", csv);
-      const bool png = category_map_figure(*out + "/stability_map.png", rows, o->ratios, cells, categories,
+      write_file_atomically(folder.path() + "/stability_map.csv", csv);
+      const bool png = category_map_figure(folder.path() + "/stability_map.png", rows, o->ratios, cells, categories,
                                            "time step / critical estimate (-)", "energy growth over the run, by integrator and contact law");
       const nlohmann::json summary = {{"command", "stability"},
                                       {"periods", o->periods},
@@ -58,7 +60,8 @@ void add_stability_command(CLI::App& app, int& exit_code, const std::string& com
                                       {"largest_bounded", limits},
                                       {"figure", png ? "stability_map.png" : ""},
                                       {"provenance", provenance(command_line)}};
-      write_file_atomically(*out + "/summary.json", summary.dump(2) + "\n");
+      write_file_atomically(folder.path() + "/summary.json", summary.dump(2) + "\n");
+      folder.commit();
       exit_code = kOk;
     } catch (const std::exception& e) {
       fmt::print(stderr, "demcal stability: {}\n", e.what());

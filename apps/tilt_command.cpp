@@ -7,9 +7,11 @@
 
 #include "apps/apparatus_options.h"
 #include "apps/commands.h"
+#include "apps/thread_option.h"
 #include "apps/progress.h"
 #include "apps/tilt_studies.h"
 #include "core/input_error.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 #include "core/text_input.h"
 #include "jobs/mpi.h"
@@ -80,7 +82,7 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
   cmd->add_option("--classes", c->classes, "Size classes in the layout of Table 1")->capture_default_str();
   cmd->add_option("--measured", c->measured, "Measured table to compare with (empty: none)")->capture_default_str();
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
-  cmd->add_option("--threads", c->o.threads, "Runs in parallel")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--threads", c->o.threads, "Runs in parallel")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("tilt"));
   add_apparatus_options(cmd, c->apparatus);
   cmd->add_flag("--vtk", c->vtk, "VTK snapshots (at rest, at the end) of the first draw of each pair");
   cmd->add_option("--series-draws", c->o.detail_draws, "Draws of each cell whose time series (tilt_series.h5) and positions (VTK) are kept")
@@ -132,12 +134,19 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
         resolve_scan(c->scan, c->o.apparatus, used);  // refuses a bad grid before any run
       }
 
-      TiltStudyInput study{classes, c->o, c->out, c->quiet, settings_json(*c, fidelities), provenance(command_line), measured};
-      std::filesystem::create_directories(c->out);
-      if (c->convergence) return void(exit_code = convergence_study(study));
-      if (!c->agreement_mu.empty()) return void(exit_code = agreement_study(study, c->agreement_mu, fidelities));
-      if (!c->response_mu.empty()) return void(exit_code = response_study(study, c->response_mu, !c->upper.empty() || !c->lower.empty()));
-      if (c->geometry_scan) return void(exit_code = geometry_scan(study, c->scan));
+      // Rank 0 writes (the studies and the table alike); the folder appears whole at the end.
+      std::optional<OutputFolder> out;
+      if (mpi::rank() == 0) out.emplace(c->out, command_line);
+      const std::string dir = out ? out->path() : c->out;
+      TiltStudyInput study{classes, c->o, dir, c->quiet, settings_json(*c, fidelities), provenance(command_line), measured};
+      const auto finish = [&](int rc) {
+        if (out && rc != kBadInput) out->commit();
+        exit_code = rc;
+      };
+      if (c->convergence) return finish(convergence_study(study));
+      if (!c->agreement_mu.empty()) return finish(agreement_study(study, c->agreement_mu, fidelities));
+      if (!c->response_mu.empty()) return finish(response_study(study, c->response_mu, !c->upper.empty() || !c->lower.empty()));
+      if (c->geometry_scan) return finish(geometry_scan(study, c->scan));
 
       const auto t0 = std::chrono::steady_clock::now();
       tilt::TiltReportInput in;
@@ -149,7 +158,7 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
         in.records.insert(in.records.end(), part.records.begin(), part.records.end());
       }
       if (mpi::rank() != 0) return void(exit_code = kOk);  // under mpirun rank 0 writes the outputs
-      in.directory = c->out;
+      in.directory = dir;
       in.labels = labels;
       in.diameters = diameters;
       in.fidelities = fidelities;
@@ -162,6 +171,7 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
       in.vtk = c->vtk;
       in.series_draws = c->o.detail_draws;
       const auto summary = tilt::write_tilt_outputs(in);
+      out->commit();
       const auto failed = std::count_if(in.records.begin(), in.records.end(), [](const tilt::TiltRecord& r) {
         return r.result.outcome == tilt::Outcome::failed;
       });

@@ -1,9 +1,11 @@
 // demcal verify: the closed-form verification cases, computed against expected values.
 #include <chrono>
+#include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
+#include "core/input_error.h"
 #include "core/provenance.h"
 #include "core/verification.h"
 
@@ -14,8 +16,12 @@ struct VerifyOptions {
   bool json = false;
   bool quick = false;
   std::vector<std::string> cases;
+  std::string inputs;
   std::string out;
 };
+
+// NaN (a measured row's expected value, error and tolerance) is null in JSON, not a number.
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 }  // namespace
 
 void add_verify_command(CLI::App& app, int& exit_code, const std::string& command_line) {
@@ -24,34 +30,59 @@ void add_verify_command(CLI::App& app, int& exit_code, const std::string& comman
   cmd->add_flag("--json", opt->json, "Print the rows as JSON instead of a table");
   cmd->add_flag("--quick", opt->quick, "Skip the slow cases (clump sliding, integrator energy)");
   cmd->add_option("--case", opt->cases, "Run only these cases (repeatable)");
+  cmd->add_option("--inputs", opt->inputs,
+                  "The published benchmark inputs (TOML; default data/verification/chung_ooi_2011.toml, "
+                  "from the working folder or the source tree)");
   cmd->add_option("--out", opt->out, "Also write summary.json into this folder");
   std::string names;
   for (const auto& c : verification_cases()) names += fmt::format("  {:16} {}\n", c.name, c.summary);
-  cmd->footer("Cases:\n" + names + "Exit code 1 when any row is outside its tolerance.");
+  cmd->footer("Cases:\n" + names +
+              "Rows marked 'info' are measured values shown without a pass/fail. Exit code 1 when any row is\n"
+              "outside its tolerance, 2 when a case name or the inputs file is refused.");
   cmd->callback([opt, &exit_code, command_line]() {
+    // Everything the run depends on is checked before any case runs or any file is written.
+    std::shared_ptr<const VerificationInputs> inputs;
+    try {
+      check_case_names(opt->cases);
+      const std::string path = opt->inputs.empty() ? default_verification_inputs_path() : opt->inputs;
+      inputs = std::make_shared<const VerificationInputs>(read_verification_inputs(path));
+    } catch (const InputError& e) {
+      fmt::print(stderr, "demcal verify: {}\n", e.what());
+      exit_code = kBadInput;
+      return;
+    }
     nlohmann::json rows = nlohmann::json::array();
-    int failed = 0, total = 0;
+    int failed = 0, passed = 0, measured = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    for (const auto& c : verification_cases()) {
+    for (const auto& c : verification_cases(inputs)) {
       if (!opt->cases.empty() && std::find(opt->cases.begin(), opt->cases.end(), c.name) == opt->cases.end()) continue;
       if (opt->quick && c.slow && opt->cases.empty()) continue;
       for (const auto& r : c.run()) {
-        ++total;
-        failed += !r.pass;
-        rows.push_back({{"case", r.case_name}, {"quantity", r.quantity}, {"unit", r.unit}, {"computed", r.computed},
-                        {"expected", r.expected}, {"error", r.error}, {"error_kind", r.absolute ? "absolute" : "relative"},
-                        {"tolerance", r.tolerance}, {"pass", r.pass}});
-        if (!opt->json)
+        const bool is_measured = r.kind == RowKind::measured;
+        if (is_measured) ++measured;
+        else if (r.pass) ++passed;
+        else ++failed;
+        rows.push_back({{"case", r.case_name}, {"quantity", r.quantity}, {"unit", r.unit}, {"kind", is_measured ? "measured" : "check"},
+                        {"computed", number_or_null(r.computed)}, {"expected", number_or_null(r.expected)},
+                        {"error", number_or_null(r.error)}, {"error_kind", r.absolute ? "absolute" : "relative"},
+                        {"tolerance", number_or_null(r.tolerance)},
+                        {"pass", is_measured ? nlohmann::json(nullptr) : nlohmann::json(r.pass)}});
+        if (opt->json) continue;
+        const std::string quantity = r.quantity + (r.unit == "-" ? "" : " [" + r.unit + "]");
+        if (is_measured)
+          fmt::print("{:4}  {:18} {:72} {:>14.7g} {:>14}  {:>9} (measured, no pass/fail)\n", "info", r.case_name, quantity,
+                     r.computed, "-", "-");
+        else
           fmt::print("{:4}  {:18} {:72} {:>14.7g} {:>14.7g}  {:9.2e} {} (tol {:.1e})\n", r.pass ? "ok" : "FAIL", r.case_name,
-                     r.quantity + (r.unit == "-" ? "" : " [" + r.unit + "]"), r.computed, r.expected, r.error,
-                     r.absolute ? "abs" : "rel", r.tolerance);
+                     quantity, r.computed, r.expected, r.error, r.absolute ? "abs" : "rel", r.tolerance);
       }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    nlohmann::json summary = {{"command", "verify"}, {"rows", rows}, {"passed", total - failed}, {"failed", failed},
-                              {"wall_seconds", wall}, {"provenance", provenance(command_line)}};
+    nlohmann::json summary = {{"command", "verify"},   {"inputs", inputs->path},  {"rows", rows},
+                              {"passed", passed},      {"failed", failed},        {"measured", measured},
+                              {"wall_seconds", wall},  {"provenance", provenance(command_line)}};
     if (opt->json) fmt::print("{}\n", summary.dump(2));
-    else fmt::print("{} passed, {} failed\n", total - failed, failed);
+    else fmt::print("{} passed, {} failed, {} measured (no pass/fail)\n", passed, failed, measured);
     if (!opt->out.empty()) write_file_atomically(opt->out + "/summary.json", summary.dump(2) + "\n");
     exit_code = failed ? kCheckFailed : kOk;
   });

@@ -16,6 +16,7 @@ add_library(demcal_core
   lammps_export.cpp
   material.cpp
   neighbor_list.cpp
+  output_folder.cpp
   plot.cpp
   provenance.cpp
   restitution.cpp
@@ -23,6 +24,7 @@ add_library(demcal_core
   scene_file.cpp
   simulation.cpp
   stability_map.cpp
+  start_state.cpp
   simulation_diagnostics.cpp
   text_input.cpp
   timestep.cpp

@@ -60,7 +60,13 @@ void Hdf5File::write(const std::string& name, const std::vector<std::int64_t>& d
   write_any(file_, name, data, dims, H5T_NATIVE_INT64);
 }
 
+// Below HDF5's 64 KiB object-header limit with room for the attribute's own header.
+constexpr size_t kMaxAttributeBytes = 60000;
+
 void Hdf5File::attribute(const std::string& object, const std::string& key, const std::string& value) {
+  if (value.size() > kMaxAttributeBytes)
+    throw std::runtime_error(fmt::format("HDF5: attribute {} on {} is {} bytes, over the {} an attribute holds; write it with text()",
+                                         key, object, value.size(), kMaxAttributeBytes));
   const hid_t obj = H5Oopen(file_, object.c_str(), H5P_DEFAULT);
   check(obj, "cannot open " + object);
   const hid_t type = H5Tcopy(H5T_C_S1);
@@ -73,6 +79,18 @@ void Hdf5File::attribute(const std::string& object, const std::string& key, cons
   H5Tclose(type);
   H5Oclose(obj);
   check(st, "cannot write attribute " + key);
+}
+
+void Hdf5File::text(const std::string& name, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.empty() ? 1 : value.size());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t set = H5Dcreate2(file_, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t st = set >= 0 ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value.empty() ? "" : value.c_str()) : -1;
+  if (set >= 0) H5Dclose(set);
+  H5Sclose(space);
+  H5Tclose(type);
+  check(st, "cannot write text " + name);
 }
 
 void Hdf5File::attribute(const std::string& object, const std::string& key, double value) {
@@ -132,6 +150,23 @@ std::vector<double> read_hdf5_doubles(const std::string& path, const std::string
 
 std::vector<std::int64_t> read_hdf5_int64s(const std::string& path, const std::string& dataset) {
   return read_any<std::int64_t>(path, dataset, H5T_NATIVE_INT64, H5T_INTEGER);
+}
+
+std::string read_hdf5_text(const std::string& path, const std::string& dataset) {
+  ReadHandle f(path);
+  const hid_t set = H5Dopen2(f.id, dataset.c_str(), H5P_DEFAULT);
+  if (set < 0) throw std::runtime_error(fmt::format("{}: no dataset {}", path, dataset));
+  const hid_t type = H5Dget_type(set);
+  const hid_t space = H5Dget_space(set);
+  const bool ok = H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type) && H5Sget_simple_extent_npoints(space) == 1;
+  std::string value(ok ? H5Tget_size(type) : 0, '\0');
+  const herr_t st = ok ? H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value.data()) : -1;
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Dclose(set);
+  if (st < 0) throw std::runtime_error(fmt::format("{}: dataset {} is not a fixed-length text", path, dataset));
+  while (!value.empty() && value.back() == '\0') value.pop_back();
+  return value;
 }
 
 std::string read_hdf5_string_attribute(const std::string& path, const std::string& object, const std::string& key) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <sstream>
+#include <unistd.h>
 
 #include "core/provenance.h"
 
@@ -14,12 +15,15 @@ namespace demcal {
 namespace {
 // Writes the script beside the figure, runs it, moves the PNG into place and removes the
 // script and the data files it read.
+// Scratch names carry the process id, so two runs that share a folder never write one file.
+std::string scratch_png(const std::string& png) { return fmt::format("{}.tmp-{}", png, getpid()); }
+
 bool run_gnuplot(const std::string& script, const std::string& png, const std::vector<std::string>& data_files) {
-  const std::string script_path = png + ".gp";
+  const std::string script_path = scratch_png(png) + ".gp";
   write_file_atomically(script_path, script);
-  const int rc = std::system(fmt::format("command -v gnuplot >/dev/null 2>&1 && gnuplot '{}' 2>/dev/null && mv '{}.tmp' '{}'",
-                                         script_path, png, png).c_str());
-  std::filesystem::remove(png + ".tmp");
+  const int rc = std::system(fmt::format("command -v gnuplot >/dev/null 2>&1 && gnuplot '{}' 2>/dev/null && mv '{}' '{}'",
+                                         script_path, scratch_png(png), png).c_str());
+  std::filesystem::remove(scratch_png(png));
   std::filesystem::remove(script_path);
   for (const auto& f : data_files) std::filesystem::remove(f);
   return rc == 0 && std::filesystem::exists(png);
@@ -50,8 +54,8 @@ bool heatmap_figure(const std::string& png, const std::vector<std::string>& labe
   std::string tics;
   for (size_t k = 0; k < n; ++k) tics += fmt::format("{}\"{}\" {}", k ? ", " : "", labels[k], k);
   std::ostringstream script;
-  script << fmt::format("set terminal pngcairo size {},520 font 'sans,11' noenhanced\nset output '{}.tmp'\nset multiplot layout 1,{}\n",
-                        600 * panels.size(), quote(png), panels.size());
+  script << fmt::format("set terminal pngcairo size {},520 font 'sans,11' noenhanced\nset output '{}'\nset multiplot layout 1,{}\n",
+                        600 * panels.size(), quote(scratch_png(png)), panels.size());
   script << fmt::format("set xtics ({})\nset ytics ({})\nset xlabel '{}'\nset ylabel '{}'\nset cbrange [{}:{}]\nset cblabel '{}'\n",
                         tics, tics, quote(xl), quote(yl), lo, hi, quote(cl));
   script << (symmetric ? "set palette defined (0 'blue', 1 'white', 2 'red')\n" : "set palette rgb 33,13,10\n");
@@ -66,7 +70,7 @@ bool heatmap_figure(const std::string& png, const std::vector<std::string>& labe
       }
       data << "\n";
     }
-    files.push_back(fmt::format("{}.{}.dat", png, p));
+    files.push_back(fmt::format("{}.{}.dat", scratch_png(png), p));
     write_file_atomically(files.back(), data.str());
     script << fmt::format("set title '{}'\nplot '{}' matrix with image notitle, '{}' matrix using 1:2:(sprintf('%.3f',$3)) with labels notitle\n",
                           quote(panels[p].title), quote(files.back()), quote(files.back()));
@@ -78,8 +82,8 @@ bool heatmap_figure(const std::string& png, const std::vector<std::string>& labe
 bool line_figure(const std::string& png, const std::vector<LineSeries>& series, const std::string& xl, const std::string& yl,
                  bool log_y) {
   std::ostringstream script;
-  script << fmt::format("set terminal pngcairo size 900,520 font 'sans,11' noenhanced\nset output '{}.tmp'\nset xlabel '{}'\nset ylabel '{}'\nset key outside right\nset grid\n",
-                        quote(png), quote(xl), quote(yl));
+  script << fmt::format("set terminal pngcairo size 900,520 font 'sans,11' noenhanced\nset output '{}'\nset xlabel '{}'\nset ylabel '{}'\nset key outside right\nset grid\n",
+                        quote(scratch_png(png)), quote(xl), quote(yl));
   if (log_y) script << "set logscale y\n";
   std::vector<std::string> files, plots;
   for (size_t s = 0; s < series.size(); ++s) {
@@ -91,7 +95,7 @@ bool line_figure(const std::string& png, const std::vector<LineSeries>& series, 
       ++rows;
     }
     if (!rows) continue;
-    files.push_back(fmt::format("{}.{}.dat", png, s));
+    files.push_back(fmt::format("{}.{}.dat", scratch_png(png), s));
     write_file_atomically(files.back(), data.str());
     plots.push_back(fmt::format("'{}' with linespoints pt 7 ps 0.5 title '{}'", quote(files.back()), quote(series[s].title)));
   }
@@ -114,13 +118,13 @@ bool field_figure(const std::string& png, const std::vector<double>& x, const st
   std::vector<std::string> files;
   std::ostringstream data;
   for (size_t i = 0; i < x.size(); ++i) data << fmt::format("{:.4f} {:.4f} {:.4f} {:.6g}\n", x[i], y[i], r[i], value[i]);
-  files.push_back(png + ".discs.dat");
+  files.push_back(scratch_png(png) + ".discs.dat");
   write_file_atomically(files.back(), data.str());
   std::ostringstream script;
-  script << fmt::format("set terminal pngcairo size 1400,720 font 'sans,11' noenhanced\nset output '{}.tmp'\nset title '{}'\n"
+  script << fmt::format("set terminal pngcairo size 1400,720 font 'sans,11' noenhanced\nset output '{}'\nset title '{}'\n"
                         "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset size ratio -1\nset cblabel '{}'\nset cbrange [{}:{}]\n"
                         "set palette rgb 33,13,10\nset format cb '%g'\nset key outside bottom horizontal\nset style fill solid noborder\n",
-                        quote(png), quote(title), quote(cl), lo, hi);
+                        quote(scratch_png(png)), quote(title), quote(cl), lo, hi);
   for (const auto& l : labels)
     script << fmt::format("set label '{}' at {},{} front point pt 7 ps 1.2 lc rgb 'black' offset 0.6,0.6\n", quote(l.text), l.x, l.y);
   script << fmt::format("plot '{}' using 1:2:3:4 with circles lc palette notitle", quote(files.back()));
@@ -129,7 +133,7 @@ bool field_figure(const std::string& png, const std::vector<double>& x, const st
     if (lines[k].x.empty()) continue;
     std::ostringstream d;
     for (size_t j = 0; j < lines[k].x.size(); ++j) d << lines[k].x[j] << " " << lines[k].y[j] << "\n";
-    files.push_back(fmt::format("{}.{}.dat", png, k));
+    files.push_back(fmt::format("{}.{}.dat", scratch_png(png), k));
     write_file_atomically(files.back(), d.str());
     script << fmt::format(", '{}' with lines lw 2.5 lc rgb '{}' title '{}'", quote(files.back()), colours[k % 5], quote(lines[k].title));
   }
@@ -146,14 +150,14 @@ bool category_map_figure(const std::string& png, const std::vector<std::string>&
   std::ostringstream data;
   for (size_t a = 0; a < nr; ++a)
     for (size_t b = 0; b < nc; ++b) data << b << " " << a << " " << cells[a * nc + b] << "\n";
-  std::vector<std::string> files{png + ".cells.dat"};
+  std::vector<std::string> files{scratch_png(png) + ".cells.dat"};
   write_file_atomically(files[0], data.str());
   std::string xt, yt;
   for (size_t b = 0; b < nc; ++b) xt += fmt::format("{}\"{:g}\" {}", b ? ", " : "", columns[b], b);
   for (size_t a = 0; a < nr; ++a) yt += fmt::format("{}\"{}\" {}", a ? ", " : "", quote(rows[a]), a);
   std::ostringstream script;
-  script << fmt::format("set terminal pngcairo size 1000,{} font 'sans,11' noenhanced\nset output '{}.tmp'\nset title '{}'\n",
-                        160 + 32 * nr, quote(png), quote(title));
+  script << fmt::format("set terminal pngcairo size 1000,{} font 'sans,11' noenhanced\nset output '{}'\nset title '{}'\n",
+                        160 + 32 * nr, quote(scratch_png(png)), quote(title));
   script << fmt::format("set xtics ({})\nset ytics ({})\nset xlabel '{}'\nset xrange [-0.5:{}]\nset yrange [{}:-0.5]\n", xt, yt,
                         quote(xl), nc - 0.5, nr - 0.5);
   script << "set key outside right\nplot ";
@@ -181,8 +185,8 @@ bool box_figure(const std::string& png, const std::vector<BoxPanel>& all_panels,
   const double pad = 0.05 * std::max(hi - lo, 1e-3);
   const int cols = std::min<int>(static_cast<int>(panels.size()), 4), rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
   std::ostringstream script;
-  script << fmt::format("set terminal pngcairo size {},{} font 'sans,10' noenhanced\nset output '{}.tmp'\nset multiplot layout {},{}\n",
-                        340 * cols, 300 * rows, quote(png), rows, cols);
+  script << fmt::format("set terminal pngcairo size {},{} font 'sans,10' noenhanced\nset output '{}'\nset multiplot layout {},{}\n",
+                        340 * cols, 300 * rows, quote(scratch_png(png)), rows, cols);
   script << fmt::format("set style fill solid 0.35 border -1\nset boxwidth 0.5\nset grid ytics\nset yrange [{}:{}]\nset xlabel '{}'\n"
                         "set ylabel '{}'\nset key top right font 'sans,8'\n",
                         lo - pad, hi + pad, quote(xl), quote(yl));
@@ -199,7 +203,7 @@ bool box_figure(const std::string& png, const std::vector<BoxPanel>& all_panels,
       reference = reference || std::isfinite(b.reference);
       tics += fmt::format("{}\"{}\" {}", k ? ", " : "", quote(b.label), k);
     }
-    files.push_back(fmt::format("{}.{}.dat", png, p));
+    files.push_back(fmt::format("{}.{}.dat", scratch_png(png), p));
     write_file_atomically(files.back(), data.str());
     const std::string f = quote(files.back());
     script << fmt::format("set title '{}'\nset xtics ({})\nset xrange [-0.6:{}]\n", quote(panels[p].title), tics,
@@ -220,9 +224,9 @@ bool band_figure(const std::string& png, const std::vector<BandSeries>& series, 
   static const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
                                    "#bcbd22", "#17becf"};
   std::ostringstream script;
-  script << fmt::format("set terminal pngcairo size 1000,600 font 'sans,11' noenhanced\nset output '{}.tmp'\nset title '{}'\n"
+  script << fmt::format("set terminal pngcairo size 1000,600 font 'sans,11' noenhanced\nset output '{}'\nset title '{}'\n"
                         "set xlabel '{}'\nset ylabel '{}'\nset key outside right\nset grid\nset style fill transparent solid 0.2 noborder\n",
-                        quote(png), quote(title), quote(xl), quote(yl));
+                        quote(scratch_png(png)), quote(title), quote(xl), quote(yl));
   std::vector<std::string> files, plots;
   for (size_t s = 0; s < series.size(); ++s) {
     std::ostringstream data;
@@ -235,7 +239,7 @@ bool band_figure(const std::string& png, const std::vector<BandSeries>& series, 
       ++rows;
     }
     if (!rows) continue;
-    files.push_back(fmt::format("{}.{}.dat", png, s));
+    files.push_back(fmt::format("{}.{}.dat", scratch_png(png), s));
     write_file_atomically(files.back(), data.str());
     const char* c = kColours[s % 10];
     plots.push_back(fmt::format("'{0}' using 1:3:4 with filledcurves lc rgb '{1}' notitle, '{0}' using 1:2 with linespoints pt 7 ps 0.6 "
@@ -277,14 +281,14 @@ bool pareto_figure(const std::string& png, const std::vector<ParetoPoint>& pts, 
     if (p.marked) marked << fmt::format("{:.6g} {:.6g}\n", p.cost, err(p.error));
   }
   for (int i : pareto_front(pts)) front << fmt::format("{:.6g} {:.6g}\n", pts[i].cost, err(pts[i].error));
-  std::vector<std::string> files{png + ".all.dat", png + ".front.dat", png + ".marked.dat"};
+  std::vector<std::string> files{scratch_png(png) + ".all.dat", scratch_png(png) + ".front.dat", scratch_png(png) + ".marked.dat"};
   write_file_atomically(files[0], all.str());
   write_file_atomically(files[1], front.str());
   write_file_atomically(files[2], marked.str().empty() ? std::string("NaN NaN\n") : marked.str());
   std::ostringstream script;
-  script << fmt::format("set terminal pngcairo size 900,560 font 'sans,11' noenhanced\nset output '{}.tmp'\nset title '{}'\n"
+  script << fmt::format("set terminal pngcairo size 900,560 font 'sans,11' noenhanced\nset output '{}'\nset title '{}'\n"
                         "set xlabel '{}'\nset ylabel '{}'\nset grid\nset key outside bottom center horizontal\n",
-                        quote(png), quote(title), quote(xl), quote(yl));
+                        quote(scratch_png(png)), quote(title), quote(xl), quote(yl));
   if (log_axes) script << "set logscale xy\n";
   script << fmt::format("plot '{}' using 1:2 with points pt 7 ps 1.2 lc rgb '#1f77b4' title 'setting', "
                         "'' using 1:2:3 with labels offset 1,0.6 left font 'sans,9' notitle, "

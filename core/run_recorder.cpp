@@ -190,8 +190,9 @@ void RunRecorder<D>::write(const std::string& dir, const nlohmann::json& metadat
   if (settings_.hdf5) {
     Hdf5File h5(dir + "/run.h5");
     h5.group("/metadata");
-    h5.attribute("/metadata", "scene", scene_text);
-    h5.attribute("/metadata", "summary_json", metadata.dump(2));
+    // Datasets, not attributes: a scene file of any size fits (an attribute holds 64 KiB).
+    h5.text("/metadata/scene", scene_text);
+    h5.text("/metadata/summary_json", metadata.dump(2));
     h5.attribute("/metadata", "git_revision", git_revision());
     h5.group("/series");
     const unsigned long long n = rows_.size();

@@ -316,6 +316,7 @@ std::unique_ptr<Simulation<D>> build(Section& root, Section& simsec, Common& c, 
   const std::string check = simsec.text("dt_check", "refuse", {"refuse", "warn", "off"});
   o.dt_check = check == "refuse" ? TimeStepCheck::refuse : check == "warn" ? TimeStepCheck::warn : TimeStepCheck::off;
   o.sort_spatially = simsec.boolean("sort_spatially", true);
+  o.check_start = simsec.boolean("check_start", true);
 
   auto mats = tables_of(root, "material");
   if (mats.empty()) root.fail_here("at least one [[material]] is required");

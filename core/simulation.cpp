@@ -1,12 +1,15 @@
 #include "core/simulation.h"
 
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <omp.h>
+#include <thread>
 
 #include "core/parallel_for.h"
 #include "core/restitution.h"
+#include "core/start_state.h"
 
 namespace demcal {
 
@@ -61,6 +64,11 @@ Vec<D> Gravity<D>::at(double t) const {
 template <int D>
 void Simulation<D>::initialize() {
   if (const auto err = options.validate(); !err.empty()) throw std::runtime_error("options: " + err);
+  // Threads beyond the cores only wait on each other at every barrier.
+  if (const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency())); options.threads > hw) {
+    warnings_.push_back(fmt::format("threads = {} is above the {} hardware threads; using {}", options.threads, hw, hw));
+    options.threads = hw;
+  }
   if (particles.size() == 0) throw std::runtime_error("the scene has no particles");
   if (materials.size() == 0) throw std::runtime_error("the scene has no materials");
   for (int m = 0; m < materials.size(); ++m)
@@ -92,6 +100,8 @@ void Simulation<D>::initialize() {
   index_of_id_.clear();
   for (int i = 0; i < particles.size(); ++i) index_of_id_[particles.id[i]] = i;
   for (auto& c : clumps) place_members(c, particles);
+  if (options.check_start)
+    for (auto& w : check_start_state(particles, walls, options.overlap_limit)) warnings_.push_back(std::move(w));
 
   // Energy scale of the scene for the runaway guard: initial kinetic energy, the work gravity
   // can do across the scene's extent, and what moving walls can give.

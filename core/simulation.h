@@ -64,6 +64,9 @@ struct SimulationOptions {
   TimeStepCheck dt_check = TimeStepCheck::refuse;
   double characteristic_speed = -1;       // m/s for the Hertz estimate; < 0: from the scene
   bool sort_spatially = true;
+  // Refuse a start the first step cannot integrate (overlaps beyond overlap_limit, particles
+  // behind walls, non-finite state; core/start_state.h). Off only for tests of the guards.
+  bool check_start = true;
   // Returns an empty string when valid, otherwise what is wrong.
   std::string validate() const;
 };

@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
+#include <limits>
 #include <numbers>
 #include <random>
 
+#include "core/input_error.h"
 #include "core/restitution.h"
 #include "core/simulation.h"
+#include "core/text_input.h"
+#include "core/toml_section.h"
 
 namespace demcal {
 
@@ -24,6 +29,89 @@ VerificationRow make_row(const std::string& case_name, const std::string& quanti
   r.tolerance = tolerance;
   r.pass = std::isfinite(computed) && r.error <= tolerance;
   return r;
+}
+
+VerificationRow make_measured_row(const std::string& case_name, const std::string& quantity, const std::string& unit,
+                                  double value) {
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  VerificationRow r = make_row(case_name, quantity, unit, value, none, none, true);
+  r.error = none, r.kind = RowKind::measured, r.pass = false;
+  return r;
+}
+
+// --- The published inputs (data/verification/chung_ooi_2011.toml) ------------------------------
+
+VerificationInputs parse_verification_inputs(const std::string& text, const std::string& origin) {
+  toml::table root_table;
+  try {
+    root_table = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax: {}", origin, e.source().begin.line, e.source().begin.column, e.description()));
+  }
+  using Section = TomlSection<InputError>;
+  VerificationInputs in;
+  in.path = origin;
+  Section root(root_table, "top level", origin);
+  const toml::array* list = root.array("benchmark");
+  root.finish();
+  if (!list || list->empty()) root.fail_here("expected [[benchmark]] tables (tests 1-4 of Chung & Ooi 2011)");
+  int k = 0;
+  for (const auto& node : *list) {
+    ++k;
+    const toml::table* t = node.as_table();
+    if (!t) root.fail("benchmark", "expected an array of tables ([[benchmark]])");
+    Section s(*t, fmt::format("benchmark {}", k), origin);
+    BenchmarkInput b;
+    b.line = static_cast<int>(t->source().begin.line);
+    if (!s.has("test")) s.fail_here("missing key 'test' (an integer 1-4)");
+    b.test = static_cast<int>(s.integer("test", 0, 1, 4));
+    b.material = s.text_required("material");
+    // Ranges: what a solid can have, so a unit slip (GPa for Pa, mm for m) is refused.
+    b.youngs_modulus = s.number_required("youngs_modulus_Pa", 1e6, 1e13);
+    b.poisson_ratio = s.number_required("poisson_ratio", 0, 0.4999);
+    b.density = s.number_required("density_kg_m3", 100, 30000);
+    b.radius = s.number_required("radius_m", 1e-6, 10);
+    b.speed = s.number_required("speed_m_s", 1e-6, 1000);
+    if (b.test == 3) {
+      const char* what = "expected an array of coefficients in (0, 1], e.g. [0.2, 0.6, 1.0]";
+      if (s.has("restitution") && !t->get("restitution")->is_array()) s.fail("restitution", what);
+      b.restitution = s.numbers("restitution", 0);
+      if (b.restitution.empty()) s.fail("restitution", what);
+      for (double e : b.restitution)
+        if (!(e > 0 && e <= 1)) s.fail("restitution", fmt::format("{} is outside (0, 1]", e));
+    } else if (b.test == 4) {
+      b.restitution = {s.number_required("restitution", 1e-3, 1)};
+      b.friction = s.number_required("friction", 0, 10);
+    }
+    b.source = s.text_required("source");
+    if (trim(b.source).empty()) s.fail("source", "expected the citation (paper, test, material)");
+    s.finish();  // refuses, e.g., a friction given to a test that has none
+    for (const auto& o : in.benchmarks)
+      if (o.test == b.test && o.material == b.material)
+        s.fail("material", fmt::format("test {} '{}' appears twice (line {})", b.test, b.material, o.line));
+    in.benchmarks.push_back(b);
+  }
+  for (int test = 1; test <= 4; ++test)
+    if (std::none_of(in.benchmarks.begin(), in.benchmarks.end(), [&](const BenchmarkInput& b) { return b.test == test; }))
+      throw InputError(fmt::format("{}: no [[benchmark]] with test = {} (tests 1-4 are each needed)", origin, test));
+  return in;
+}
+
+VerificationInputs read_verification_inputs(const std::string& path) {
+  return parse_verification_inputs(read_input_file(path, "verification inputs (TOML)"), path);
+}
+
+std::string default_verification_inputs_path() {
+  namespace fs = std::filesystem;
+  const std::string rel = "data/verification/chung_ooi_2011.toml";
+  if (fs::is_regular_file(rel)) return rel;
+  // The tests run from build/tests and the library has no source-folder definition: the path of
+  // this file, absolute in a CMake build, names the source tree.
+  const fs::path in_source = fs::path(__FILE__).parent_path().parent_path() / rel;
+  if (in_source.is_absolute() && fs::is_regular_file(in_source)) return in_source.string();
+  throw InputError(fmt::format("{}: cannot open the verification inputs (looked in the working folder and in {}); "
+                               "run from the top of the source tree or give --inputs FILE",
+                               rel, in_source.parent_path().parent_path().parent_path().string()));
 }
 
 namespace {
@@ -104,74 +192,68 @@ Simulation<3> impact_scene(const Material& sphere, const Material& target, doubl
 
 // --- Hertz normal impact (Chung & Ooi tests 1 and 2) ----------------------------------------
 
-std::vector<VerificationRow> hertz_impacts() {
+std::vector<VerificationRow> hertz_impacts(const VerificationInputs& in) {
   std::vector<VerificationRow> rows;
   ContactModelChoice law;
   law.normal = NormalModel::hertz;
   law.damping = DampingModel::none;
   law.tangential = TangentialModel::none;
-  struct Case {
-    const char* label;
-    Material mat;
-    double radius, speed;
-    bool wall;
-  };
-  const std::vector<Case> cases = {
-      {"sphere-sphere glass (test 1)", elastic_material("glass", 4.8e10, 0.20, 2800), 0.010, 10.0, false},
-      {"sphere-sphere limestone (test 1)", elastic_material("limestone", 2.0e10, 0.25, 2500), 0.010, 10.0, false},
-      {"sphere-wall Al alloy (test 2)", elastic_material("al_alloy", 7.0e10, 0.33, 2699), 0.10, 0.2, true},
-      {"sphere-wall Mg alloy (test 2)", elastic_material("mg_alloy", 4.5e10, 0.35, 1800), 0.10, 0.2, true},
-  };
-  for (const auto& c : cases) {
-    const Material target = c.wall ? elastic_material("rigid", kRigidModulus, 0.3, c.mat.density) : c.mat;
-    Simulation<3> sim = impact_scene(c.mat, target, c.radius, c.wall, law, c.speed);
-    const double m = particle_mass<3>(c.radius, c.mat.density, 1.0);
-    const double m_eff = c.wall ? m : 0.5 * m;
-    const double r_eff = c.wall ? c.radius : 0.5 * c.radius;
-    const double v_rel = c.wall ? c.speed : 2 * c.speed;
-    const double e_eff = 1.0 / ((1 - c.mat.poisson_ratio * c.mat.poisson_ratio) / c.mat.youngs_modulus +
+  for (const auto& b : in.benchmarks) {
+    if (b.test != 1 && b.test != 2) continue;
+    const bool wall = b.test == 2;
+    const Material mat = elastic_material(b.material, b.youngs_modulus, b.poisson_ratio, b.density);
+    const Material target = wall ? elastic_material("rigid", kRigidModulus, 0.3, b.density) : mat;
+    Simulation<3> sim = impact_scene(mat, target, b.radius, wall, law, b.speed);
+    const double m = particle_mass<3>(b.radius, b.density, 1.0);
+    const double m_eff = wall ? m : 0.5 * m;
+    const double r_eff = wall ? b.radius : 0.5 * b.radius;
+    const double v_rel = wall ? b.speed : 2 * b.speed;
+    const double e_eff = 1.0 / ((1 - mat.poisson_ratio * mat.poisson_ratio) / mat.youngs_modulus +
                                 (1 - target.poisson_ratio * target.poisson_ratio) / target.youngs_modulus);
     const double tc = hertz_contact_duration(m_eff, r_eff, e_eff, v_rel);
     const double dmax = hertz_max_overlap(m_eff, r_eff, e_eff, v_rel);
     const double fmax = 4.0 / 3.0 * e_eff * std::sqrt(r_eff) * std::pow(dmax, 1.5);
     sim.options.dt = tc / 2000;
     sim.initialize();
-    const ImpactRecord rec = run_impact(sim, c.wall, tc);
-    const std::string name = c.wall ? "hertz_sphere_wall" : "hertz_sphere_sphere";
-    rows.push_back(make_row(name, fmt::format("max force, {}", c.label), "N", rec.max_force, fmax, 0.01));
-    rows.push_back(make_row(name, fmt::format("max overlap, {}", c.label), "m", rec.max_overlap, dmax, 0.01));
-    rows.push_back(make_row(name, fmt::format("contact duration, {}", c.label), "s", rec.duration, tc, 0.01));
+    const ImpactRecord rec = run_impact(sim, wall, tc);
+    const std::string name = wall ? "hertz_sphere_wall" : "hertz_sphere_sphere";
+    const std::string label = fmt::format("{} {} (test {})", wall ? "sphere-wall" : "sphere-sphere", b.material, b.test);
+    rows.push_back(make_row(name, fmt::format("max force, {}", label), "N", rec.max_force, fmax, 0.01));
+    rows.push_back(make_row(name, fmt::format("max overlap, {}", label), "m", rec.max_overlap, dmax, 0.01));
+    rows.push_back(make_row(name, fmt::format("contact duration, {}", label), "s", rec.duration, tc, 0.01));
   }
   return rows;
 }
 
 // --- Restitution (Chung & Ooi test 3) ---------------------------------------------------------
 
-std::vector<VerificationRow> restitution_cases() {
+std::vector<VerificationRow> restitution_cases(const VerificationInputs& in) {
   std::vector<VerificationRow> rows;
-  for (NormalModel normal : {NormalModel::linear, NormalModel::hertz}) {
-    for (double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
-      ContactModelChoice law;
-      law.normal = normal;
-      law.damping = DampingModel::restitution;
-      law.tangential = TangentialModel::none;
-      // Test 3's aluminium oxide sphere (R = 2.5 mm, 3.9 m/s); the linear law gets k_n = 1e6 N/m.
-      Material alumina = elastic_material("alumina", 3.8e11, 0.23, 4000);
-      alumina.restitution = e;
-      alumina.normal_stiffness = 1.0e6;
-      Material wall = elastic_material("rigid", kRigidModulus, 0.23, 4000);
-      wall.normal_stiffness = 1.0e6;
-      const double radius = 0.0025, speed = 3.9;
-      Simulation<3> sim = impact_scene(alumina, wall, radius, true, law, speed);
-      const double m = particle_mass<3>(radius, alumina.density, 1.0);
-      const double tc = normal == NormalModel::linear
-                            ? std::numbers::pi * std::sqrt(m / alumina.normal_stiffness)
-                            : hertz_contact_duration(m, radius, alumina.youngs_modulus / (1 - 0.23 * 0.23), speed);
-      sim.options.dt = tc / 2000;
-      sim.initialize();
-      const ImpactRecord rec = run_impact(sim, true, tc);
-      rows.push_back(make_row("restitution", fmt::format("{} e = {:.1f}", normal == NormalModel::linear ? "linear" : "hertz", e),
-                              "-", rec.normal_speed_after / speed, e, 0.01));
+  for (const auto& b : in.benchmarks) {
+    if (b.test != 3) continue;
+    for (NormalModel normal : {NormalModel::linear, NormalModel::hertz}) {
+      for (double e : b.restitution) {
+        ContactModelChoice law;
+        law.normal = normal;
+        law.damping = DampingModel::restitution;
+        law.tangential = TangentialModel::none;
+        // The paper's test is law-neutral; the linear law gets k_n = 1e6 N/m (assumed, not published).
+        Material sphere = elastic_material(b.material, b.youngs_modulus, b.poisson_ratio, b.density);
+        sphere.restitution = e;
+        sphere.normal_stiffness = 1.0e6;
+        Material wall = elastic_material("rigid", kRigidModulus, b.poisson_ratio, b.density);
+        wall.normal_stiffness = 1.0e6;
+        Simulation<3> sim = impact_scene(sphere, wall, b.radius, true, law, b.speed);
+        const double m = particle_mass<3>(b.radius, b.density, 1.0);
+        const double tc = normal == NormalModel::linear
+                              ? std::numbers::pi * std::sqrt(m / sphere.normal_stiffness)
+                              : hertz_contact_duration(m, b.radius, b.youngs_modulus / (1 - b.poisson_ratio * b.poisson_ratio), b.speed);
+        sim.options.dt = tc / 2000;
+        sim.initialize();
+        const ImpactRecord rec = run_impact(sim, true, tc);
+        rows.push_back(make_row("restitution", fmt::format("{} {} e = {:.1f}", b.material, normal == NormalModel::linear ? "linear" : "hertz", e),
+                                "-", rec.normal_speed_after / b.speed, e, 0.01));
+      }
     }
   }
   return rows;
@@ -179,38 +261,40 @@ std::vector<VerificationRow> restitution_cases() {
 
 // --- Oblique impact, gross sliding (Chung & Ooi test 4) --------------------------------------
 
-std::vector<VerificationRow> oblique_impacts() {
+std::vector<VerificationRow> oblique_impacts(const VerificationInputs& in) {
   std::vector<VerificationRow> rows;
   ContactModelChoice law;
   law.normal = NormalModel::hertz;
   law.damping = DampingModel::restitution;
   law.tangential = TangentialModel::mindlin;
-  const double mu = 0.092, e = 0.98, radius = 0.0025, speed = 3.9;
-  Material alumina = elastic_material("alumina", 3.8e11, 0.23, 4000);
-  alumina.friction = mu;
-  alumina.restitution = e;
-  alumina.tangential_damping_fraction = 0.0;
-  Material wall = elastic_material("rigid", kRigidModulus, 0.23, 4000);
-  wall.friction = mu;
-  wall.restitution = e;
-  wall.tangential_damping_fraction = 0.0;
-  // Sliding throughout the contact needs tan(angle) >= 7/2 mu (1 + e): about 32.5 degrees here.
-  for (double deg : {40.0, 50.0, 60.0, 70.0, 80.0}) {
-    const double a = deg * std::numbers::pi / 180;
-    Simulation<3> sim = impact_scene(alumina, wall, radius, true, law, speed, a);
-    const double m = particle_mass<3>(radius, alumina.density, 1.0);
-    const double e_eff = 1.0 / ((1 - 0.23 * 0.23) / alumina.youngs_modulus);
-    const double tc = hertz_contact_duration(m, radius, e_eff, speed * std::cos(a));
-    sim.options.dt = tc / 4000;
-    sim.initialize();
-    const ImpactRecord rec = run_impact(sim, true, tc);
-    const double vn = speed * std::cos(a), vt = speed * std::sin(a);
-    const double vt_after = vt - mu * (1 + e) * vn;
-    const double spin_after = 5.0 * mu * (1 + e) * vn / (2.0 * radius);
-    rows.push_back(make_row("oblique_impact", fmt::format("tangential restitution at {:.0f} deg", deg), "-",
-                            rec.tangential_speed_after / vt, vt_after / vt, 0.01));
-    rows.push_back(make_row("oblique_impact", fmt::format("rebound spin at {:.0f} deg", deg), "rad/s",
-                            rec.spin_after, spin_after, 0.01));
+  for (const auto& b : in.benchmarks) {
+    if (b.test != 4) continue;
+    const double mu = b.friction, e = b.restitution.at(0), radius = b.radius, speed = b.speed;
+    auto frictional = [&](Material m) {
+      m.friction = mu, m.restitution = e, m.tangential_damping_fraction = 0.0;
+      return m;
+    };
+    const Material sphere = frictional(elastic_material(b.material, b.youngs_modulus, b.poisson_ratio, b.density));
+    const Material wall = frictional(elastic_material("rigid", kRigidModulus, b.poisson_ratio, b.density));
+    for (double deg : {40.0, 50.0, 60.0, 70.0, 80.0}) {
+      const double a = deg * std::numbers::pi / 180;
+      // The closed form holds only in gross sliding throughout the contact: tan(a) >= 7/2 mu (1 + e).
+      if (std::tan(a) < 3.5 * mu * (1 + e)) continue;
+      Simulation<3> sim = impact_scene(sphere, wall, radius, true, law, speed, a);
+      const double m = particle_mass<3>(radius, b.density, 1.0);
+      const double e_eff = b.youngs_modulus / (1 - b.poisson_ratio * b.poisson_ratio);
+      const double tc = hertz_contact_duration(m, radius, e_eff, speed * std::cos(a));
+      sim.options.dt = tc / 4000;
+      sim.initialize();
+      const ImpactRecord rec = run_impact(sim, true, tc);
+      const double vn = speed * std::cos(a), vt = speed * std::sin(a);
+      const double vt_after = vt - mu * (1 + e) * vn;
+      const double spin_after = 5.0 * mu * (1 + e) * vn / (2.0 * radius);
+      rows.push_back(make_row("oblique_impact", fmt::format("{}: tangential restitution at {:.0f} deg", b.material, deg), "-",
+                              rec.tangential_speed_after / vt, vt_after / vt, 0.01));
+      rows.push_back(make_row("oblique_impact", fmt::format("{}: rebound spin at {:.0f} deg", b.material, deg), "rad/s",
+                              rec.spin_after, spin_after, 0.01));
+    }
   }
   return rows;
 }
@@ -401,7 +485,9 @@ std::vector<VerificationRow> integrator_energy() {
   energy_error(Integrator::explicit_euler, dt0 / 2, duration, d_ee2);
   // Explicit Euler multiplies the energy by (1 + (w dt)^2) each contact step: the logarithmic
   // gain over a fixed time is proportional to dt, so it halves with dt.
-  rows.push_back(make_row("energy", "explicit Euler: energy gain dE/E0 at dt = 2e-5 s over 1 s (> 0, measured)", "-", d_ee1, d_ee1, 0.0, true));
+  // The gain itself has no expected value to fail against: shown, not judged (its sign and
+  // first order are the check below).
+  rows.push_back(make_measured_row("energy", "explicit Euler: energy gain dE/E0 at dt = 2e-5 s over 1 s", "-", d_ee1));
   rows.push_back(make_row("energy", "explicit Euler: ln(1 + gain) ratio dt -> dt/2 (first order: 2)", "-",
                           std::log1p(d_ee1) / std::log1p(d_ee2), 2.0, 0.3, true));
   rows.back().pass = rows.back().pass && d_ee1 > 0 && d_ee2 > 0;
@@ -476,6 +562,24 @@ std::vector<VerificationRow> size_pair_rule() {
   return rows;
 }
 
+using InputsSource = std::function<const VerificationInputs&()>;
+
+std::vector<VerificationCase> make_cases(const InputsSource& inputs) {
+  return {
+      {"hertz_impact", "Hertz normal impact, sphere-sphere and sphere-wall (Chung & Ooi tests 1, 2)", false,
+       [inputs] { return hertz_impacts(inputs()); }},
+      {"restitution", "rebound / impact speed = e, linear and Hertz (Chung & Ooi test 3)", false,
+       [inputs] { return restitution_cases(inputs()); }},
+      {"oblique_impact", "oblique impact in gross sliding: tangential restitution and spin (test 4)", false,
+       [inputs] { return oblique_impacts(inputs()); }},
+      {"static_overlap", "sphere resting on a plane: m g / k and the Hertz overlap", false, static_overlaps},
+      {"clump_sliding", "rigid clump on a plane under rotating gravity slides at tan(theta) = mu", true, clump_sliding},
+      {"energy", "elastic collisions: energy error of the integrators against dt", true, integrator_energy},
+      {"neighbors", "cell-list neighbours equal brute force (2D, 3D)", false, neighbor_search},
+      {"size_pair", "size-pair friction lookups against hand-computed Table 2 values", false, size_pair_rule},
+  };
+}
+
 }  // namespace
 
 double clump_slip_angle(int dimension, double mu, double rate_rad_per_s, double threshold_m) {
@@ -488,17 +592,25 @@ double integrator_energy_error(Integrator integrator, double dt, double duration
 }
 
 const std::vector<VerificationCase>& verification_cases() {
-  static const std::vector<VerificationCase> cases = {
-      {"hertz_impact", "Hertz normal impact, sphere-sphere and sphere-wall (Chung & Ooi tests 1, 2)", false, hertz_impacts},
-      {"restitution", "rebound / impact speed = e, linear and Hertz (Chung & Ooi test 3)", false, restitution_cases},
-      {"oblique_impact", "oblique impact in gross sliding: tangential restitution and spin (test 4)", false, oblique_impacts},
-      {"static_overlap", "sphere resting on a plane: m g / k and the Hertz overlap", false, static_overlaps},
-      {"clump_sliding", "rigid clump on a plane under rotating gravity slides at tan(theta) = mu", true, clump_sliding},
-      {"energy", "elastic collisions: energy error of the integrators against dt", true, integrator_energy},
-      {"neighbors", "cell-list neighbours equal brute force (2D, 3D)", false, neighbor_search},
-      {"size_pair", "size-pair friction lookups against hand-computed Table 2 values", false, size_pair_rule},
-  };
+  static const std::vector<VerificationCase> cases = make_cases([]() -> const VerificationInputs& {
+    static const VerificationInputs in = read_verification_inputs(default_verification_inputs_path());
+    return in;
+  });
   return cases;
+}
+
+std::vector<VerificationCase> verification_cases(std::shared_ptr<const VerificationInputs> inputs) {
+  return make_cases([inputs]() -> const VerificationInputs& { return *inputs; });
+}
+
+void check_case_names(const std::vector<std::string>& names) {
+  const auto& cases = verification_cases();
+  for (const auto& n : names) {
+    if (std::any_of(cases.begin(), cases.end(), [&](const VerificationCase& c) { return c.name == n; })) continue;
+    std::string known;
+    for (const auto& c : cases) known += (known.empty() ? "" : ", ") + c.name;
+    throw InputError(fmt::format("unknown case '{}' (the cases are: {})", n, known));
+  }
 }
 
 }  // namespace demcal

@@ -34,17 +34,70 @@ SlopeOutline SlopeOutline::from_csv(const std::string& path) {
   if (rows.empty() || rows[0].fields.size() < 2 || rows[0].fields[0] != "x_m" || rows[0].fields[1] != "y_m")
     throw std::runtime_error(fmt::format("{}: the header must start with x_m,y_m", path));
   std::vector<Eigen::Vector2d> v;
+  std::vector<int> lines;
   for (size_t r = 1; r < rows.size(); ++r) {
     double x, y;
     if (rows[r].fields.size() < 2 || !parse_double(rows[r].fields[0], x) || !parse_double(rows[r].fields[1], y))
       throw std::runtime_error(fmt::format("{}:{}: expected numbers x_m,y_m", path, rows[r].line));
     v.emplace_back(x, y);
+    lines.push_back(rows[r].line);
   }
-  if (v.size() < 3) throw std::runtime_error(fmt::format("{}: an outline needs at least 3 vertices", path));
+  size_t bad = 0;
+  if (const auto err = check(v, &bad); !err.empty())
+    throw std::runtime_error(v.empty() ? fmt::format("{}: {}", path, err) : fmt::format("{}:{}: {}", path, lines[std::min(bad, lines.size() - 1)], err));
   return SlopeOutline(std::move(v));
 }
 
+namespace {
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+// Whether segments pq and rs share a point (touching counts).
+bool segments_meet(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r, const Eigen::Vector2d& s, double eps) {
+  const double d1 = cross(q - p, r - p), d2 = cross(q - p, s - p), d3 = cross(s - r, p - r), d4 = cross(s - r, q - r);
+  auto on = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, double d) {
+    return std::abs(d) <= eps && std::min(a.x(), b.x()) - eps <= c.x() && c.x() <= std::max(a.x(), b.x()) + eps &&
+           std::min(a.y(), b.y()) - eps <= c.y() && c.y() <= std::max(a.y(), b.y()) + eps;
+  };
+  if (((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) && ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps))) return true;
+  return on(p, q, r, d1) || on(p, q, s, d2) || on(r, s, p, d3) || on(r, s, q, d4);
+}
+}  // namespace
+
+std::string SlopeOutline::check(const std::vector<Eigen::Vector2d>& vertices, size_t* vertex) {
+  auto fail = [&](size_t k, std::string msg) {
+    if (vertex) *vertex = k;
+    return msg;
+  };
+  std::vector<Eigen::Vector2d> v = vertices;
+  if (v.size() > 1 && v.front() == v.back()) v.pop_back();  // a closing vertex
+  if (v.size() < 3) return fail(0, fmt::format("an outline needs at least 3 distinct vertices, got {}", v.size()));
+  if (v.size() > 10000) return fail(10000, fmt::format("an outline has at most 10000 vertices, got {}", v.size()));
+  double span = 0;
+  for (size_t k = 0; k < v.size(); ++k) {
+    if (!v[k].allFinite() || v[k].cwiseAbs().maxCoeff() > 1e6)
+      return fail(k, fmt::format("vertex ({}, {}): coordinates must be finite and within 1e6 m", v[k].x(), v[k].y()));
+    span = std::max(span, (v[k] - v[0]).cwiseAbs().maxCoeff());
+  }
+  const size_t n = v.size();
+  double area2 = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (v[k] == v[(k + 1) % n]) return fail(k, fmt::format("vertex ({}, {}) repeats the one before it: zero-length edge", v[k].x(), v[k].y()));
+    area2 += cross(v[k], v[(k + 1) % n]);
+  }
+  const double eps = 1e-12 * span * span;
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = a + 1; b < n; ++b) {
+      if (b == a + 1 || (a == 0 && b == n - 1)) continue;  // neighbouring edges share a vertex
+      if (segments_meet(v[a], v[(a + 1) % n], v[b], v[(b + 1) % n], eps))
+        return fail(b, fmt::format("the outline is not a simple polygon: edge ({}, {})-({}, {}) meets edge ({}, {})-({}, {})", v[a].x(),
+                                   v[a].y(), v[(a + 1) % n].x(), v[(a + 1) % n].y(), v[b].x(), v[b].y(), v[(b + 1) % n].x(),
+                                   v[(b + 1) % n].y()));
+    }
+  if (!(std::abs(area2) > eps)) return fail(0, "the outline encloses no area (its vertices lie on one line)");
+  return {};
+}
+
 SlopeOutline::SlopeOutline(std::vector<Eigen::Vector2d> vertices) : v_(std::move(vertices)) {
+  if (const auto err = check(v_); !err.empty()) throw std::invalid_argument("slope outline: " + err);
   x_min_ = y_min_ = HUGE_VAL;
   x_max_ = y_max_ = -HUGE_VAL;
   for (const auto& p : v_) {

@@ -40,7 +40,13 @@ class SlopeOutline {
  public:
   // CSV with header x_m,y_m[,note]; errors name file and line.
   static SlopeOutline from_csv(const std::string& path);
+  // Refuses (std::invalid_argument) what is not one simple polygon of positive area: fewer than
+  // 3 vertices, non-finite or huge (> 1e6 m) coordinates, zero-length or crossing edges. A last
+  // vertex equal to the first closes the polygon and is allowed.
   explicit SlopeOutline(std::vector<Eigen::Vector2d> vertices);
+  // The same checks: an empty string when the polygon is usable, else what is wrong and, in
+  // `vertex`, the 0-based index of the first vertex concerned.
+  static std::string check(const std::vector<Eigen::Vector2d>& vertices, size_t* vertex = nullptr);
   // Height of the ground surface above x (the polygon's upper envelope).
   double ground(double x) const;
   double x_min() const { return x_min_; }

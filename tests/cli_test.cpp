@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include "core/hdf5_file.h"
 #include <sstream>
 #include <unistd.h>
 
@@ -119,15 +120,7 @@ TEST(Cli, Hdf5HoldsTheSeriesSnapshotsAndTheSceneText) {
     EXPECT_GT(x[2 * i], 0.0);
     EXPECT_LT(x[2 * i], 10.0);
   }
-  const hid_t f = H5Fopen((out / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  const hid_t a = H5Aopen_by_name(f, "/metadata", "scene", H5P_DEFAULT, H5P_DEFAULT);
-  ASSERT_GE(a, 0);
-  const hid_t type = H5Aget_type(a);
-  std::string text(H5Tget_size(type), '\0');
-  H5Aread(a, type, text.data());
-  H5Tclose(type);
-  H5Aclose(a);
-  H5Fclose(f);
+  const std::string text = demcal::read_hdf5_text((out / "run.h5").string(), "/metadata/scene");
   EXPECT_NE(text.find("[[generator]]"), std::string::npos);
 }
 

@@ -20,6 +20,7 @@ TwoBodyDem::TwoBodyDem(const TiltScene& scene) {
   Simulation<3> engine = src;
   engine.options.dt = 1e-12;
   engine.options.dt_check = TimeStepCheck::off;
+  engine.options.check_start = false;  // the copy only derives parameters; the checks below say what is wrong
   engine.initialize();
   law_ = engine.law;
   gravity = engine.gravity;
