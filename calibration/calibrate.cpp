@@ -57,10 +57,14 @@ Parametrisation parse_parametrisation(const std::string& n) {
 const char* to_string(Parametrisation p) { return p == Parametrisation::per_pair ? "per-pair" : "law"; }
 
 std::string CalibrationOptions::validate() const {
-  if (!(mu_lo >= 0 && mu_hi > mu_lo)) return "need 0 <= mu_lo < mu_hi";
-  if (!(mu_tol > 0 && match_tol > 0)) return "tolerances must be > 0";
-  if (max_evals < 3) return "max_evals must be >= 3";
-  if (surface_points < 3) return "surface_points must be >= 3";
+  // Ranges as well as order: Ceres and NLopt take these as bounds and steps unchecked.
+  if (!(mu_lo >= 0 && mu_hi > mu_lo && mu_hi <= 10)) return fmt::format("need 0 <= mu_lo < mu_hi <= 10, got [{}, {}]", mu_lo, mu_hi);
+  if (!(mu_tol > 0 && mu_tol <= 0.1 && match_tol > 0 && match_tol <= 1))
+    return fmt::format("tolerances: need mu_tol in (0, 0.1] and match_tol in (0, 1], got {} and {}", mu_tol, match_tol);
+  if (max_evals < 3 || max_evals > 100000) return fmt::format("max_evals must lie in [3, 100000], got {}", max_evals);
+  if (surface_points < 3 || surface_points > 1000) return fmt::format("surface_points must lie in [3, 1000], got {}", surface_points);
+  if (bootstrap < 0 || bootstrap > 100000) return fmt::format("bootstrap must lie in [0, 100000], got {}", bootstrap);
+  if (threads < 1) return fmt::format("threads must be >= 1, got {}", threads);
   return {};
 }
 
@@ -120,6 +124,7 @@ void build_mean(CellSurface& s) {
 }  // namespace
 
 Surfaces sample_surfaces(TiltModel& model, const TargetData& targets, const CalibrationOptions& o) {
+  if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("calibration options: " + err);
   const auto t0 = Clock::now();
   const long runs0 = model.runs();
   Surfaces s;
@@ -551,6 +556,7 @@ double MethodResult::mu_for(const std::string& u, const std::string& l, const Ti
 
 MethodResult calibrate(TiltModel& model, const TargetData& targets, Method method, const CalibrationOptions& o,
                        const Surfaces* surfaces) {
+  if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("calibration options: " + err);
   FLAGS_minloglevel = 2;  // Ceres' rank-deficiency warnings are reported in the results instead
   MethodResult res;
   res.method = method;

@@ -74,7 +74,11 @@ void random_fill(double w, double total_area, double fill_fraction, double r_lo,
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<double> radii;
   double area = 0;
+  if (!(r_lo > 0 && r_hi >= r_lo && w > 2 * r_hi && total_area > 0))
+    throw std::invalid_argument(fmt::format("packing: need 0 < r_lo <= r_hi < width / 2 and an area > 0, got r {}-{} m, width {} m", r_lo, r_hi, w));
   while (area < total_area) {
+    if (radii.size() >= 20000000)
+      throw std::invalid_argument(fmt::format("packing: {:.3g} m^2 needs over 2e7 discs of radius {}-{} m", total_area, r_lo, r_hi));
     radii.push_back(r_lo + (r_hi - r_lo) * u(rng));
     area += M_PI * radii.back() * radii.back();
   }
@@ -107,7 +111,8 @@ void random_fill(double w, double total_area, double fill_fraction, double r_lo,
       const double py = pr + (height - 2 * pr) * u(rng);
       if (fits(px, py, pr)) placed = true, x.push_back(px), y.push_back(py), r.push_back(pr);
     }
-    while (!placed) {  // the band is full: open one above
+    for (int band = 0; !placed; ++band) {  // the band is full: open one above
+      if (band > 100000) throw std::runtime_error(fmt::format("packing: no place found for a disc of radius {} m", pr));
       height += cell;
       if (static_cast<int>(height / cell) + 2 >= ny) {
         grid.resize(static_cast<size_t>(nx) * (ny + 8));

@@ -118,21 +118,22 @@ StudyResult run_slope_study(const StudyOptions& o, const std::function<void(cons
     if (trial(f, &failed)) {
       // Fails as it is: search below.
       hi = f;
-      while (f > 1.0 / r.max_factor) {
+      // Bounded whatever the options: a step of 1 + 1e-12 would otherwise bracket for ever.
+      for (int it = 0; it < 200 && f > 1.0 / r.max_factor; ++it) {
         f /= r.step;
         if (!trial(f, &failed)) { lo = f; break; }
         hi = f;
       }
     } else {
       lo = f;
-      while (f < r.max_factor) {
+      for (int it = 0; it < 200 && f < r.max_factor; ++it) {
         f *= r.step;
         if (trial(f, &failed)) { hi = f; break; }
         lo = f;
       }
     }
     if (lo > 0 && hi > 0) {
-      while (hi - lo > r.tolerance) {
+      for (int it = 0; it < 60 && hi - lo > r.tolerance; ++it) {  // 60 halvings reach round-off
         const double mid = 0.5 * (lo + hi);
         if (trial(mid, &failed)) hi = mid;
         else lo = mid;

@@ -14,9 +14,11 @@ demcal_test(core_unit_tests fast
   ${PROJECT_SOURCE_DIR}/core/contact_law_test.cpp
   ${PROJECT_SOURCE_DIR}/core/friction_rule_test.cpp
   ${PROJECT_SOURCE_DIR}/core/integrator_stability_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/output_folder_test.cpp
   ${PROJECT_SOURCE_DIR}/core/restitution_test.cpp
   ${PROJECT_SOURCE_DIR}/core/scene_file_test.cpp
   ${PROJECT_SOURCE_DIR}/core/simulation_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/start_state_test.cpp
   ${PROJECT_SOURCE_DIR}/core/wall_test.cpp)
 demcal_test(verification_tests fast verification_test.cpp)
 demcal_test(verification_long_tests long verification_long_test.cpp)
@@ -55,3 +57,8 @@ target_link_libraries(slope_long_tests PRIVATE demcal_slope)
 
 # Runs exported decks in LAMMPS (the Debian package; scripts/install-deps --peers).
 demcal_test(lammps_export_tests "fast;peers" ${PROJECT_SOURCE_DIR}/core/lammps_export_test.cpp)
+
+# Kills, races and a large scene: what --out holds afterwards (core/output_folder.h).
+demcal_test(cli_reliability_tests fast cli_reliability_test.cpp)
+add_dependencies(cli_reliability_tests demcal)
+target_link_libraries(cli_reliability_tests PRIVATE demcal_core)

@@ -15,6 +15,21 @@ LimitEquilibrium limit_tilt(const std::vector<PointContact>& contacts, const Eig
     out.message = "no contacts";
     return out;
   }
+  // GLPK aborts the process on coefficients it cannot scale (a friction of 1e300 did), so
+  // nothing reaches it that is not finite and of a size a tilt test can have.
+  if (!(std::isfinite(lambda_max) && lambda_max > 0 && lambda_max <= 1e6) || generators < 3 || generators > 1024) {
+    out.message = fmt::format("limit equilibrium: lambda_max {} must lie in (0, 1e6] and generators {} in [3, 1024]", lambda_max, generators);
+    return out;
+  }
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    const auto& c = contacts[k];
+    const double arm = (c.point - com).norm();
+    if (!(c.friction >= 0 && c.friction <= 1e3) || !c.normal.allFinite() || !(c.normal.norm() > 0) || !(arm <= 1e6)) {
+      out.message = fmt::format("limit equilibrium: contact {} has friction {} (expected [0, 1e3]), a normal of length {} or an arm of {} m "
+                                "(expected finite, <= 1e6 m)", k, c.friction, c.normal.norm(), arm);
+      return out;
+    }
+  }
   glp_prob* lp = glp_create_prob();
   glp_set_obj_dir(lp, GLP_MAX);
   glp_add_rows(lp, 6);

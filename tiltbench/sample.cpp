@@ -174,10 +174,13 @@ std::vector<Eigen::Vector2d> nearest_lattice_points(int count, double pitch, boo
 double draw_diameter(const SizeClass& c, std::mt19937_64& rng) {
   if (c.std_diameter <= 0) return c.mean_diameter;
   std::normal_distribution<double> nd(c.mean_diameter, c.std_diameter);
-  for (;;) {
+  // Truncated at 3 SD and at 0; at least half the draws are kept, so the cap is never reached
+  // by a valid class and only bounds a broken one.
+  for (int attempt = 0; attempt < 100000; ++attempt) {
     const double d = nd(rng);
     if (std::abs(d - c.mean_diameter) <= 3 * c.std_diameter && d > 0) return d;
   }
+  throw std::invalid_argument(fmt::format("class {}: no positive diameter drawn from mean {} m, SD {} m", c.label, c.mean_diameter, c.std_diameter));
 }
 
 double cap_volume(double r, double h) {  // spherical cap of height h in [0, 2r]
