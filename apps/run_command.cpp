@@ -118,6 +118,7 @@ int run_scene(Simulation<D>& sim, Scene& scene, const RunOptions& opt, const std
     summary["suggested_dt_s"] = e.suggested_dt;
     summary["failed_at_step"] = e.step;
     summary["counters"] = counters_json(sim);
+    summary["warnings"] = sim.warnings();
     write_file_atomically(out->path() + "/summary.json", summary.dump(2) + "\n");
     out->commit();  // the record of the failure replaces the previous result whole
     return kUnstable;

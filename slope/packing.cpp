@@ -292,12 +292,26 @@ Packing load_packing(const std::string& path) {
   p.radius = read_hdf5_doubles(path, "/packing/radius");
   if (p.x.size() != p.radius.size() || p.y.size() != p.radius.size() || p.radius.empty())
     throw std::runtime_error(fmt::format("{}: /packing/x, y and radius must be non-empty and of one length", path));
-  auto num = [&](const char* k) { return read_hdf5_double_attribute(path, "/packing", k); };
+  if (p.radius.size() > 20000000) throw std::runtime_error(fmt::format("{}: {} discs; at most 2e7", path, p.radius.size()));
+  auto num = [&](const char* k) {
+    const double v = read_hdf5_double_attribute(path, "/packing", k);
+    if (!std::isfinite(v) || std::abs(v) > 1e15)
+      throw std::runtime_error(fmt::format("{}: attribute /packing/{} is {}; expected a finite number", path, k, v));
+    return v;
+  };
+  auto count = [&](const char* k, double lo, double hi) {  // checked before the cast: a cast of 1e300 to int is undefined
+    const double v = num(k);
+    if (!(v >= lo && v <= hi)) throw std::runtime_error(fmt::format("{}: attribute /packing/{} is {}; expected [{}, {}]", path, k, v, lo, hi));
+    return v;
+  };
+  for (size_t i = 0; i < p.x.size(); ++i)
+    if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || std::abs(p.x[i]) > 1e6 || std::abs(p.y[i]) > 1e6)
+      throw std::runtime_error(fmt::format("{}: disc {} at ({}, {}) m: positions must be finite and within 1e6 m", path, i, p.x[i], p.y[i]));
   p.density = num("density_kg_m3");
   p.thickness = num("thickness_m");
   p.radius_lo = num("radius_lo_m");
   p.radius_hi = num("radius_hi_m");
-  p.generated = static_cast<int>(num("generated"));
+  p.generated = static_cast<int>(count("generated", 0, 2e9));
   p.settle_time = num("settle_time_s");
   p.final_unbalanced_ratio = num("final_unbalanced_ratio");
   p.settled = num("settled") != 0;
@@ -306,7 +320,7 @@ Packing load_packing(const std::string& path) {
   auto& o = p.options;
   o.size_lo = num("size_lo_m");
   o.size_hi = num("size_hi_m");
-  o.target_count = static_cast<int>(num("target_count"));
+  o.target_count = static_cast<int>(count("target_count", 0, 2e9));
   o.youngs_modulus = num("youngs_modulus_Pa");
   o.poisson_ratio = num("poisson_ratio");
   o.settle_friction = num("settle_friction");
@@ -318,13 +332,15 @@ Packing load_packing(const std::string& path) {
   o.min_settle_time = num("min_settle_time_s");
   o.max_settle_time = num("max_settle_time_s");
   o.dt_fraction = num("dt_fraction");
-  o.seed = static_cast<unsigned long>(num("seed"));
-  o.threads = static_cast<int>(num("threads"));
+  o.seed = static_cast<unsigned long>(count("seed", 0, 1.8e19));
+  o.threads = static_cast<int>(count("threads", 1, 256));
   o.reading = parse_size_reading(read_hdf5_string_attribute(path, "/packing", "size_reading"));
   o.density = p.density;
   o.thickness = p.thickness;
   for (double r : p.radius)
-    if (!(r > 0) || !std::isfinite(r)) throw std::runtime_error(fmt::format("{}: /packing/radius holds a radius <= 0", path));
+    if (!(r > 0) || !std::isfinite(r) || r > 1e3) throw std::runtime_error(fmt::format("{}: /packing/radius holds a radius of {} m; expected (0, 1e3]", path, r));
+  if (!(p.density > 0) || !(p.thickness > 0))
+    throw std::runtime_error(fmt::format("{}: density {} kg/m^3 and thickness {} m must be > 0", path, p.density, p.thickness));
   return p;
 }
 
