@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
+#include <optional>
 #include <regex>
 #include <unistd.h>
 
@@ -88,8 +89,8 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--scene", opt->scenes, "Scenes to time: A (2D linear), B (A + size-pair table), C (3D Hertz-Mindlin)")
       ->check(CLI::IsMember({"A", "B", "C"}))
       ->capture_default_str();
-  cmd->add_option("--threads", opt->threads, "Thread counts")->capture_default_str()->transform(cap_to_hardware_threads("bench"));
-  cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread)")->capture_default_str();
+  cmd->add_option("--threads", opt->threads, "Thread counts")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("bench"));
+  cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread)")->check(CLI::Range(100, 10000000))->capture_default_str();
   cmd->add_flag("!--no-scaling", opt->scaling, "Skip the particle-count scan");
   cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
   cmd->add_option("--repeats", opt->repeats, "Timed blocks per measurement (the median is reported)")->check(CLI::Range(1, 100))->capture_default_str();
@@ -98,6 +99,15 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->footer("Scenes are settled first (not timed). Figures depend on the machine: docs/benchmarks.md states ours.");
   cmd->callback([opt, &exit_code, command_line]() {
+    std::optional<OutputFolder> held;  // refused before any scene is built
+    try {
+      held.emplace(opt->out, command_line);
+    } catch (const OutputFolderError& e) {
+      fmt::print(stderr, "demcal bench: {}\n", e.what());
+      exit_code = kBadInput;
+      return;
+    }
+    OutputFolder& folder = *held;
     nlohmann::json results = nlohmann::json::array();
     std::string csv = "scene,particles,threads,median_particle_steps_per_s,best_particle_steps_per_s,contacts,ns_per_particle_step\n";
     Progress progress("bench", opt->quiet);
@@ -115,7 +125,6 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
       progress.update(std::min(1.0, ++finished / planned));
     };
     nlohmann::json lammps_json;
-    OutputFolder folder(opt->out, command_line);
     for (const auto& scene : opt->scenes) {
       bench::SceneOptions so;
       so.size_pair = scene == "B";

@@ -49,7 +49,7 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
   cmd->add_option("--fidelity", c->fidelity, "Forward model: two-body, dem or quasistatic (demcal tilt --help)")
       ->check(CLI::IsMember({"two-body", "dem", "quasistatic"}))->capture_default_str();
   cmd->add_option("--draws,--repeats", c->tilt.draws.draws, "Draws per cell (frozen geometry draws)")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--seed", c->tilt.seed, "Base seed of the geometry draws")->capture_default_str();
+  cmd->add_option("--seed", c->tilt.seed, "Base seed of the geometry draws")->check(CLI::Range(0.0, 9.2e18))->capture_default_str();
   cmd->add_option("--threads", c->cal.threads, "Threads")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("calibrate"));
   cmd->add_option("--mu-range", c->mu_range, "Allowed mu_p: lo hi")->expected(2)->capture_default_str();
   cmd->add_option("--max-evals", c->cal.max_evals, "Simulator evaluations per problem")->check(CLI::Range(3, 100000))->capture_default_str();

@@ -1,5 +1,7 @@
 // demcal: the DEM friction-calibration workbench's command line.
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <fmt/format.h>
 
 #include "apps/commands.h"
@@ -23,6 +25,18 @@ int main(int argc, char** argv) {
       return demcal::cli::kBadInput;
     }
   }
+  // One check for every numeric option of every command: CLI11's range checks let NaN through
+  // (every comparison with NaN is false), and 1e400 reads as infinity.
+  for (int k = 2; k < argc; ++k) {
+    const std::string a = argv[k];
+    char* end = nullptr;
+    const double v = std::strtod(a.c_str(), &end);
+    if (!a.empty() && end && *end == '\0' && !std::isfinite(v)) {
+      const std::string opt = k > 1 && argv[k - 1][0] == '-' ? std::string(argv[k - 1]) + ": " : "";
+      fmt::print(stderr, "demcal: {}expected a finite number, got '{}'\n", opt, a);
+      return demcal::cli::kBadInput;
+    }
+  }
   std::string command_line;
   for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
   CLI::App app{fmt::format("demcal {} ({}): soft-sphere DEM for calibrating size-dependent contact friction",
@@ -42,6 +56,18 @@ int main(int argc, char** argv) {
   demcal::cli::add_replicate_command(app, exit_code, command_line);
   demcal::cli::add_export_command(app, exit_code, command_line);
   demcal::cli::add_peers_command(app, exit_code, command_line);
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const auto* sub : app.get_subcommands({})) {
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+      found = found || sub->get_name() == argv[1];
+    }
+    if (!found) {
+      fmt::print(stderr, "demcal: unknown command '{}' (the commands are: {}; demcal --help)\n", argv[1], known);
+      return demcal::cli::kBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -136,6 +136,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
       const std::string self = fs::read_symlink("/proc/self/exe").string();
       auto stages = plan(c->scale, c->out, threads);
       // One replication per folder at a time; each stage is its own output transaction.
+      check_output_target(c->out);
       fs::create_directories(c->out);
       FolderLock lock(fs::absolute(c->out).lexically_normal());
       double total_weight = 0, done_weight = 0;

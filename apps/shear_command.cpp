@@ -55,7 +55,7 @@ void add_shear_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--radius-lo", c->r_lo, "Smallest disc radius, m")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--radius-hi", c->r_hi, "Largest disc radius, m")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--packings", c->shear.packings, "Independent packings averaged")->check(CLI::Range(1, 100))->capture_default_str();
-  cmd->add_option("--seed", c->packing.seed, "Seed of the first packing")->capture_default_str();
+  cmd->add_option("--seed", c->packing.seed, "Seed of the first packing")->check(CLI::Range(0.0, 9.2e18))->capture_default_str();
   cmd->add_option("--threads", c->shear.threads, "Threads (runs spread over them)")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("shear"));
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->footer("Box 8 m x 8 m of the slope's discs; normal stress = weight of the upper half at 0.25-1.5 g (docs/slope.md).");

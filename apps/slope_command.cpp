@@ -9,6 +9,9 @@
 #include "core/output_folder.h"
 #include "core/provenance.h"
 #include "core/simulation.h"
+#include "slope/lem.h"
+#include "slope/packing.h"
+#include "slope/slope_model.h"
 #include "slope/slope_report.h"
 
 namespace demcal::cli {
@@ -72,7 +75,7 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--size-hi", o.packing.size_hi, "Upper end of the size range, m")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--count", o.packing.target_count, "Count-driven: scale the size range so about this many discs fill the outline (0: size-driven)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--seed", o.packing.seed, "Packing seed")->capture_default_str();
+  cmd->add_option("--seed", o.packing.seed, "Packing seed")->check(CLI::Range(0.0, 9.2e18))->capture_default_str();
   cmd->add_option("--threads", o.model.threads, "Threads")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("slope"));
   cmd->add_option("--duration", o.model.duration, "Bonded runs: simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--frictional-duration", o.frictional_duration, "Frictional runs (they ravel): simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
@@ -108,8 +111,11 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       if (c->strength == "frictional") o.reduction.enabled = false;
       if (o.reduction.enabled && c->model != "all") o.reduction.model = o.models.front();
       // Refuse missing inputs before any simulation.
-      for (const auto& f : {o.outline, o.measuring_points, c->table4})
-        if (!std::filesystem::exists(f)) throw std::runtime_error(fmt::format("{}: no such file", f));
+      // Every input file is read and checked here, before the packing or any run.
+      const auto outline = slope::SlopeOutline::from_csv(o.outline);
+      (void)slope::read_measuring_points(o.measuring_points, &outline);
+      (void)slope::read_paper_table4(c->table4);
+      if (!o.packing_file.empty()) (void)slope::load_packing(o.packing_file);
       for (auto m : o.models) {
         slope::ModelOptions mo = o.model;
         mo.model = m;

@@ -74,7 +74,7 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
   cmd->add_option("--target-se", c->o.draws.target_se, "Add draws until the standard error of each cell's mean mu_app is at most this")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd->add_option("--max-draws", c->o.draws.max_draws, "Cap on draws per cell with --target-se")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--seed", c->o.seed, "Base seed")->capture_default_str();
+  cmd->add_option("--seed", c->o.seed, "Base seed")->check(CLI::Range(0.0, 9.2e18))->capture_default_str();
   cmd->add_option("--fidelity", c->fidelities, "two-body (DEM on the small-body path), dem (the general engine), quasistatic; "
                                                "several: the first makes the table, the others are compared with it")
       ->check(CLI::IsMember({"dem", "two-body", "quasistatic", "both"}))->capture_default_str();

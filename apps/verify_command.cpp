@@ -3,9 +3,11 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "apps/commands.h"
 #include "core/input_error.h"
+#include "core/output_folder.h"
 #include "core/provenance.h"
 #include "core/verification.h"
 
@@ -33,7 +35,7 @@ void add_verify_command(CLI::App& app, int& exit_code, const std::string& comman
   cmd->add_option("--inputs", opt->inputs,
                   "The published benchmark inputs (TOML; default data/verification/chung_ooi_2011.toml, "
                   "from the working folder or the source tree)");
-  cmd->add_option("--out", opt->out, "Also write summary.json into this folder");
+  cmd->add_option("--out", opt->out, "Also write summary.json and verify.txt (the table) into this folder");
   std::string names;
   for (const auto& c : verification_cases()) names += fmt::format("  {:16} {}\n", c.name, c.summary);
   cmd->footer("Cases:\n" + names +
@@ -51,6 +53,19 @@ void add_verify_command(CLI::App& app, int& exit_code, const std::string& comman
       exit_code = kBadInput;
       return;
     }
+    std::optional<OutputFolder> out;  // taken before the cases run, so a refusal costs nothing
+    try {
+      if (!opt->out.empty()) out.emplace(opt->out, command_line);
+    } catch (const OutputFolderError& e) {
+      fmt::print(stderr, "demcal verify: {}\n", e.what());
+      exit_code = kBadInput;
+      return;
+    }
+    std::string table;  // what is printed, kept as verify.txt
+    auto say = [&](const std::string& line) {
+      fmt::print("{}", line);
+      table += line;
+    };
     nlohmann::json rows = nlohmann::json::array();
     int failed = 0, passed = 0, measured = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -70,11 +85,11 @@ void add_verify_command(CLI::App& app, int& exit_code, const std::string& comman
         if (opt->json) continue;
         const std::string quantity = r.quantity + (r.unit == "-" ? "" : " [" + r.unit + "]");
         if (is_measured)
-          fmt::print("{:4}  {:18} {:72} {:>14.7g} {:>14}  {:>9} (measured, no pass/fail)\n", "info", r.case_name, quantity,
-                     r.computed, "-", "-");
+          say(fmt::format("{:4}  {:18} {:72} {:>14.7g} {:>14}  {:>9} (measured, no pass/fail)\n", "info", r.case_name, quantity,
+                          r.computed, "-", "-"));
         else
-          fmt::print("{:4}  {:18} {:72} {:>14.7g} {:>14.7g}  {:9.2e} {} (tol {:.1e})\n", r.pass ? "ok" : "FAIL", r.case_name,
-                     quantity, r.computed, r.expected, r.error, r.absolute ? "abs" : "rel", r.tolerance);
+          say(fmt::format("{:4}  {:18} {:72} {:>14.7g} {:>14.7g}  {:9.2e} {} (tol {:.1e})\n", r.pass ? "ok" : "FAIL", r.case_name,
+                          quantity, r.computed, r.expected, r.error, r.absolute ? "abs" : "rel", r.tolerance));
       }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -82,8 +97,12 @@ void add_verify_command(CLI::App& app, int& exit_code, const std::string& comman
                               {"passed", passed},      {"failed", failed},        {"measured", measured},
                               {"wall_seconds", wall},  {"provenance", provenance(command_line)}};
     if (opt->json) fmt::print("{}\n", summary.dump(2));
-    else fmt::print("{} passed, {} failed, {} measured (no pass/fail)\n", passed, failed, measured);
-    if (!opt->out.empty()) write_file_atomically(opt->out + "/summary.json", summary.dump(2) + "\n");
+    else say(fmt::format("{} passed, {} failed, {} measured (no pass/fail)\n", passed, failed, measured));
+    if (out) {
+      write_file_atomically(out->path() + "/summary.json", summary.dump(2) + "\n");
+      if (!opt->json) write_file_atomically(out->path() + "/verify.txt", table);
+      out->commit();
+    }
     exit_code = failed ? kCheckFailed : kOk;
   });
 }

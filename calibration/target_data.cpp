@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <sstream>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -33,8 +34,7 @@ void check_mu(double mu, const std::string& where) {
 }  // namespace
 
 TargetData read_targets(const std::string& path, const std::vector<std::string>& known, double asym) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the target data", path));
+  std::istringstream in(read_input_file(path, "target data"));
   const auto rows = read_csv_rows(in);
   if (rows.empty()) throw std::runtime_error(fmt::format("{}: empty file", path));
   TargetData t;
@@ -42,7 +42,11 @@ TargetData read_targets(const std::string& path, const std::vector<std::string>&
   const auto& h = rows[0].fields;
   if (!h.empty() && h[0] == "label") {
     const std::vector<std::string> labels(h.begin() + 1, h.end());
-    for (const auto& l : labels) check_label(l, known, fmt::format("{}:{}", path, rows[0].line));
+    for (size_t k = 0; k < labels.size(); ++k) {
+      check_label(labels[k], known, fmt::format("{}:{}", path, rows[0].line));
+      if (std::find(labels.begin(), labels.begin() + k, labels[k]) != labels.begin() + k)
+        throw std::runtime_error(fmt::format("{}:{}: class {} appears twice in the header", path, rows[0].line, labels[k]));
+    }
     if (rows.size() - 1 != labels.size())
       throw std::runtime_error(fmt::format("{}: {} columns but {} rows: the matrix must be square", path, labels.size(), rows.size() - 1));
     for (size_t r = 1; r < rows.size(); ++r) {

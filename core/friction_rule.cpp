@@ -53,8 +53,7 @@ SizePairTable SizePairTable::from_values(std::vector<std::string> labels, std::v
 }
 
 SizePairTable SizePairTable::from_csv(const std::string& path, const std::vector<double>& class_diameters, double tol) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the size-pair friction table", path));
+  std::istringstream in(read_input_file(path, "size-pair table"));
   auto rows = read_csv_rows(in);
   if (rows.empty()) throw std::runtime_error(fmt::format("{}: empty file, expected a header 'label,S1,...'", path));
   const auto& header = rows[0];
@@ -74,8 +73,10 @@ SizePairTable SizePairTable::from_csv(const std::string& path, const std::vector
       double v;
       if (!parse_double(row.fields[c + 1], v))
         throw std::runtime_error(fmt::format("{}:{}: field {} ('{}', column {}): expected a number", path, row.line, c + 2, row.fields[c + 1], labels[c]));
-      if (v < 0)
-        throw std::runtime_error(fmt::format("{}:{}: column {}: friction {} is negative", path, row.line, labels[c], v));
+      // A friction coefficient (or the tan of a slip angle) above 10 is a typo, not a material.
+      if (v < 0 || v > 10)
+        throw std::runtime_error(fmt::format("{}:{}: column {}: friction {} is {} (expected a friction coefficient in [0, 10])", path,
+                                             row.line, labels[c], v, v < 0 ? "negative" : "above 10"));
       mu[r * n + c] = v;
     }
   }

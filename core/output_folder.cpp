@@ -38,6 +38,12 @@ fs::path normal_target(const std::string& target) {
   const std::string name = p.filename().string();
   if (name.empty() || name == "." || name == ".." || p == p.root_path())
     throw OutputFolderError(fmt::format("{}: not usable as an output folder; name a folder to create or replace", target));
+  // Replacing the working folder (--out .) or a parent of it would pull the ground from under
+  // the user's shell and every relative path.
+  const fs::path cwd = fs::current_path().lexically_normal();
+  const auto rel = cwd.lexically_relative(p);
+  if (!rel.empty() && *rel.begin() != "..")
+    throw OutputFolderError(fmt::format("{}: not usable as an output folder: it is the working folder or holds it; name a folder inside it, e.g. out/run", target));
   return p;
 }
 
@@ -96,12 +102,21 @@ FolderLock::~FolderLock() {
   ::close(fd_);
 }
 
-OutputFolder::OutputFolder(const std::string& target, const std::string& command) : command_(command) {
+void check_output_target(const std::string& target) {
   const fs::path t = normal_target(target);
-  target_ = target;
   std::error_code ec;
   if (fs::exists(t, ec) && !fs::is_directory(t, ec))
     throw OutputFolderError(fmt::format("{}: exists and is not a folder; choose another --out", target));
+  if (fs::exists(t, ec) && !replaceable_output_folder(t))
+    throw OutputFolderError(fmt::format(
+        "{}: holds files that demcal did not write (no .demcal-output or demcal summary.json); empty it or choose another --out", target));
+}
+
+OutputFolder::OutputFolder(const std::string& target, const std::string& command) : command_(command) {
+  check_output_target(target);
+  const fs::path t = normal_target(target);
+  target_ = target;
+  std::error_code ec;
   // Parents that did not exist are created, and removed again if nothing is committed.
   std::vector<fs::path> missing;
   for (fs::path p = t.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {

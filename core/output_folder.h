@@ -69,4 +69,9 @@ class OutputFolder {
 // True when `dir` is empty or was written by demcal (see above).
 bool replaceable_output_folder(const std::filesystem::path& dir);
 
+// Refuses (OutputFolderError) a --out that no run may replace: empty, the root, the working
+// folder or one of its parents, an existing file, or a folder demcal did not write. Used by
+// OutputFolder and by commands that fill a folder stage by stage (replicate).
+void check_output_target(const std::string& target);
+
 }  // namespace demcal

@@ -9,6 +9,9 @@
 #include <random>
 #include <set>
 #include <sstream>
+
+#include "core/input_error.h"
+#include "core/text_input.h"
 #include <toml++/toml.h>
 
 #include "core/toml_section.h"
@@ -107,7 +110,7 @@ void parse_generators(Section& root, Simulation<D>& sim, Common& c) {
     const double dmin = s.number_required("diameter_min", 1e-12);
     const double dmax = s.number("diameter_max", dmin, dmin);
     const std::string dist = s.text("distribution", "uniform_diameter", {"uniform_diameter", "uniform_radius"});
-    const long count = s.integer("count", -1, 1, 100000000);
+    const long count = s.integer("count", -1, 1, 20000000);
     const double gap = s.number("gap", 0.02 * dmax, 0);
     const int mat = material_id(s, sim.materials);
     const long seed = s.integer("seed", -1, 0, std::numeric_limits<long>::max());
@@ -117,6 +120,11 @@ void parse_generators(Section& root, Simulation<D>& sim, Common& c) {
     // Rows (2D) or layers of rows (3D) of particles side by side along x with `gap` between them,
     // rows one largest diameter plus gap apart: a loose, non-overlapping start for settling.
     const double pitch = dmax + gap;
+    // Counted before any particle is made: a box of 10 um discs would otherwise fill memory.
+    double fits = 1;
+    for (int a = 0; a < D; ++a) fits *= std::max(1.0, (hi[a] - lo[a]) / pitch);
+    if (count < 0 && fits > 2e7)
+      s.fail_here(fmt::format("filling the region makes about {:.3g} particles; at most 2e7 per generator (give count or larger diameters)", fits));
     Vec<D> cursor = lo + Vec<D>::Constant(0.5 * pitch);
     cursor[0] = lo[0] + gap;
     long made = 0;
@@ -152,6 +160,8 @@ void parse_clumps(Section& root, Simulation<D>& sim, Common& c) {
     Section s(*t, "clump", c.origin);
     Clump<D> clump;
     clump.name = s.text("name", fmt::format("clump{}", sim.clumps.size()));
+    for (const auto& other : sim.clumps)
+      if (other.name == clump.name) s.fail("name", fmt::format("clump '{}' is defined twice", clump.name));
     const int mat = material_id(s, sim.materials);
     clump.motion = parse_motion(s);
     clump.v = s.vec<D>("velocity", Vec<D>::Zero());
@@ -186,6 +196,20 @@ void parse_clumps(Section& root, Simulation<D>& sim, Common& c) {
       ClumpMassMethod m = method == "sum" ? ClumpMassMethod::sum_of_members
                           : method == "union_grid" ? ClumpMassMethod::union_grid
                           : (members_overlap<D>(centres, radii) ? ClumpMassMethod::union_grid : ClumpMassMethod::sum_of_members);
+      if (m == ClumpMassMethod::union_grid) {
+        // The grid's cells are 2 r_min / grid_resolution wide over the members' bounding box
+        // (core/bodies.cpp): members far apart or of very different sizes make it endless.
+        const double h = 2 * *std::min_element(radii.begin(), radii.end()) / static_cast<double>(resolution);
+        double cells = 1;
+        for (int a = 0; a < D; ++a) {
+          double lo = HUGE_VAL, hi = -HUGE_VAL;
+          for (size_t k = 0; k < centres.size(); ++k) lo = std::min(lo, centres[k][a] - radii[k]), hi = std::max(hi, centres[k][a] + radii[k]);
+          cells *= std::max(1.0, std::ceil((hi - lo) / h));
+        }
+        if (!(cells <= 1e8))
+          s.fail("members", fmt::format("the union grid of these members would have {:.3g} cells (at most 1e8): give mass_method = "
+                                        "\"sum\" or \"given\", or a lower grid_resolution", cells));
+      }
       props = member_mass_properties<D>(centres, radii, sim.materials[mat].density, c.thickness, m, static_cast<int>(resolution));
     }
     s.finish();
@@ -209,6 +233,8 @@ void parse_walls(Section& root, Simulation<D>& sim, Common& c) {
     const std::string type = s.text("type", "plane", {"plane", "segment", "rectangle"});
     const int mat = material_id(s, sim.materials);
     const std::string name = s.text("name", fmt::format("wall{}", sim.walls.size()));
+    for (const auto& other : sim.walls)
+      if (other.name == name) s.fail("name", fmt::format("wall '{}' is defined twice (names label the wall force columns)", name));
     Wall<D> w;
     try {
       if (type == "plane") {
@@ -378,6 +404,8 @@ std::unique_ptr<Simulation<D>> build(Section& root, Section& simsec, Common& c, 
       for (const auto& e : *a) {
         auto id = e.value<int64_t>();
         if (!id || !e.is_integer()) s.fail("track_particles", "expected particle ids (integers)");
+        if (std::count(scene.output.track_particles.begin(), scene.output.track_particles.end(), *id))
+          s.fail("track_particles", fmt::format("particle {} is listed twice", *id));
         scene.output.track_particles.push_back(*id);
       }
     if (const toml::array* a = s.array("track_clumps"))
@@ -386,6 +414,8 @@ std::unique_ptr<Simulation<D>> build(Section& root, Section& simsec, Common& c, 
         if (!n) s.fail("track_clumps", "expected clump names (strings)");
         if (std::none_of(sim->clumps.begin(), sim->clumps.end(), [&](const Clump<D>& cl) { return cl.name == *n; }))
           s.fail("track_clumps", fmt::format("no clump named '{}'", *n));
+        if (std::count(scene.output.track_clumps.begin(), scene.output.track_clumps.end(), *n))
+          s.fail("track_clumps", fmt::format("clump '{}' is listed twice", *n));
         scene.output.track_clumps.push_back(*n);
       }
     s.finish();
@@ -438,12 +468,14 @@ Scene parse_scene(const std::string& text, const std::string& origin, const std:
 }
 
 Scene load_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(fmt::format("{}: cannot open the scene file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  try {
+    text = read_input_file(path, "scene file", std::size_t(256) << 20);
+  } catch (const InputError& e) {
+    throw SceneError(e.what());
+  }
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return parse_scene(ss.str(), path, dir.empty() ? "." : dir);
+  return parse_scene(text, path, dir.empty() ? "." : dir);
 }
 
 }  // namespace demcal

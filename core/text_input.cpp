@@ -50,13 +50,13 @@ std::vector<CsvRow> read_csv_rows(std::istream& in) {
 std::string read_input_file(const std::string& path, const std::string& what, std::size_t max_bytes) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: cannot open the {}", path, what));
+  if (ec || !std::filesystem::exists(status)) throw InputError(fmt::format("{}: cannot open the {}: no such file", path, what));
   if (!std::filesystem::is_regular_file(status)) throw InputError(fmt::format("{}: not a regular file (the {} must be a file)", path, what));
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(fmt::format("{}: cannot read the {}", path, what));
   if (size > max_bytes) throw InputError(fmt::format("{}: {} bytes, more than the {} bytes a {} may have", path, size, max_bytes, what));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the {}", path, what));
+  if (!in) throw InputError(fmt::format("{}: cannot open the {}: no such file", path, what));
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();

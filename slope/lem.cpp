@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <sstream>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -28,8 +29,7 @@ LemMethod parse_lem_method(const std::string& n) {
 const char* to_string(LemMethod m) { return m == LemMethod::bishop ? "bishop" : "spencer"; }
 
 SlopeOutline SlopeOutline::from_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the slope outline", path));
+  std::istringstream in(read_input_file(path, "slope outline"));
   const auto rows = read_csv_rows(in);
   if (rows.empty() || rows[0].fields.size() < 2 || rows[0].fields[0] != "x_m" || rows[0].fields[1] != "y_m")
     throw std::runtime_error(fmt::format("{}: the header must start with x_m,y_m", path));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <random>
 
@@ -286,6 +287,8 @@ void save_packing(const std::string& path, const Packing& p, const std::string& 
 }
 
 Packing load_packing(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw std::runtime_error(fmt::format("{}: not a regular file (the packing must be an HDF5 file written by demcal slope)", path));
   Packing p;
   p.x = read_hdf5_doubles(path, "/packing/x");
   p.y = read_hdf5_doubles(path, "/packing/y");

@@ -2,11 +2,15 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
+#include <sstream>
 #include <fstream>
 
 #include "core/simulation.h"
 #include "core/text_input.h"
+#include "slope/lem.h"
+#include "slope/packing.h"
 
 namespace demcal::slope {
 
@@ -42,9 +46,8 @@ Reference parse_reference(const std::string& name) {
 
 const char* to_string(Reference r) { return r == Reference::trimmed ? "trimmed" : "equilibrium"; }
 
-std::vector<MeasuringPoint> read_measuring_points(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the measuring-point file", path));
+std::vector<MeasuringPoint> read_measuring_points(const std::string& path, const SlopeOutline* outline) {
+  std::istringstream in(read_input_file(path, "measuring-point file"));
   std::vector<MeasuringPoint> pts;
   bool header = true;
   for (const auto& row : read_csv_rows(in)) {
@@ -61,8 +64,14 @@ std::vector<MeasuringPoint> read_measuring_points(const std::string& path) {
       throw std::runtime_error(fmt::format("{}:{}: point: expected a whole number, got '{}'", path, row.line, row.fields[0]));
     if (!parse_double(row.fields[1], p.x) || !parse_double(row.fields[2], p.y))
       throw std::runtime_error(fmt::format("{}:{}: x_m, y_m: expected numbers in metres", path, row.line));
+    if (!(std::abs(number) < 1e9))
+      throw std::runtime_error(fmt::format("{}:{}: point: {} is not a point number", path, row.line, row.fields[0]));
     p.number = static_cast<int>(number);
     if (row.fields.size() > 3) p.note = row.fields[3];
+    for (const auto& q : pts)
+      if (q.number == p.number) throw std::runtime_error(fmt::format("{}:{}: point {} is listed twice", path, row.line, p.number));
+    if (outline && !inside_polygon(outline->vertices(), {p.x, p.y}))
+      throw std::runtime_error(fmt::format("{}:{}: point {} at ({}, {}) m lies outside the slope outline", path, row.line, p.number, p.x, p.y));
     pts.push_back(p);
   }
   if (pts.empty()) throw std::runtime_error(fmt::format("{}: no measuring points", path));
@@ -86,8 +95,8 @@ std::string ModelOptions::validate() const {
 
 SizePairTable load_model_table(const ModelOptions& o) {
   const std::string& path = o.model == FrictionModel::paper ? o.paper_table : o.calibrated_table;
-  if (!std::ifstream(path))
-    throw std::runtime_error(fmt::format("{}: cannot open the {} friction table{}", path, to_string(o.model),
+  if (!std::filesystem::is_regular_file(path))
+    throw std::runtime_error(fmt::format("{}: cannot open the {} friction table{} (not a regular file)", path, to_string(o.model),
                                          o.model == FrictionModel::calibrated ? " (made by `demcal calibrate`)" : ""));
   // A fitted table can be slightly asymmetric; a contact has no order, so use the mean.
   const SizePairTable raw = SizePairTable::from_csv(path, {}, 0.05);

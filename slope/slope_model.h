@@ -56,8 +56,10 @@ struct MeasuringPoint {
   double x = 0, y = 0;  // m
   std::string note;
 };
-// CSV point,x_m,y_m[,note]; errors name file and line.
-std::vector<MeasuringPoint> read_measuring_points(const std::string& path);
+class SlopeOutline;
+// CSV point,x_m,y_m[,note]; errors name file and line. Point numbers are unique; with an
+// outline, every point must lie inside it (a point outside would find no disc to follow).
+std::vector<MeasuringPoint> read_measuring_points(const std::string& path, const SlopeOutline* outline = nullptr);
 
 struct ModelOptions {
   FrictionModel model = FrictionModel::original;

@@ -19,8 +19,7 @@ std::string run_name(const ModelRun& r) {
 }
 
 std::vector<PaperTable4Row> read_paper_table4(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the paper's Table 4", path));
+  std::istringstream in(read_input_file(path, "paper's Table 4"));
   std::vector<PaperTable4Row> rows;
   bool header = true;
   for (const auto& row : read_csv_rows(in)) {

@@ -51,7 +51,7 @@ StudyResult run_slope_study(const StudyOptions& o, const std::function<void(cons
   };
   StudyResult res;
   const SlopeOutline outline = SlopeOutline::from_csv(o.outline);
-  res.points = read_measuring_points(o.measuring_points);
+  res.points = read_measuring_points(o.measuring_points, &outline);
   auto t0 = std::chrono::steady_clock::now();
   if (!o.packing_file.empty()) {
     res.packing = load_packing(o.packing_file);

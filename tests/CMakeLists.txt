@@ -62,3 +62,7 @@ demcal_test(lammps_export_tests "fast;peers" ${PROJECT_SOURCE_DIR}/core/lammps_e
 demcal_test(cli_reliability_tests fast cli_reliability_test.cpp)
 add_dependencies(cli_reliability_tests demcal)
 target_link_libraries(cli_reliability_tests PRIVATE demcal_core)
+
+# Bad input of every kind, one case per file in tests/bad_inputs/ (issue 14).
+demcal_test(bad_inputs_tests fast bad_inputs_test.cpp)
+add_dependencies(bad_inputs_tests demcal)

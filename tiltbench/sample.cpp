@@ -14,8 +14,7 @@
 namespace demcal::tilt {
 
 std::vector<SizeClass> read_size_classes(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the size-class table", path));
+  std::istringstream in(read_input_file(path, "size-class table"));
   const auto rows = read_csv_rows(in);
   if (rows.empty()) throw std::runtime_error(fmt::format("{}: empty file", path));
   const std::vector<std::string> expected = {"label", "nominal_diameter_mm", "mean_diameter_mm", "std_diameter_mm",
