@@ -12,6 +12,7 @@
 #include "core/provenance.h"
 #include "core/run_recorder.h"
 #include "core/scene_file.h"
+#include "core/start_state.h"
 
 namespace demcal::cli {
 
@@ -65,6 +66,16 @@ int run_scene(Simulation<D>& sim, Scene& scene, const RunOptions& opt, const std
     sim.initialize();
     if (sim.law.choice().cohesion == CohesionModel::bond)
       summary["bonded_contacts_at_start"] = sim.bond_contacts(scene.bond_gap_fraction, scene.thickness);
+  } catch (const StartStateError& e) {
+    // Point at the particle's table when the file has one (generated particles have none).
+    std::string where;
+    for (auto id : e.particles)
+      if (const auto it = scene.particle_lines.find(id); it != scene.particle_lines.end() && where.empty())
+        where = fmt::format(":{}: [particle] id {}", it->second, id);
+    if (where.empty() && !e.wall.empty())
+      if (const auto it = scene.wall_lines.find(e.wall); it != scene.wall_lines.end()) where = fmt::format(":{}: [wall] {}", it->second, e.wall);
+    fmt::print(stderr, "demcal run: {}{}: {}\n", scene.path, where, e.what());
+    return kBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "demcal run: {}: {}\n", scene.path, e.what());
     return kBadInput;

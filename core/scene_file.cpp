@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <random>
 #include <set>
@@ -55,6 +56,8 @@ struct Common {
   std::string origin, base_dir;
   double thickness = 1.0;
   std::mt19937_64 rng;
+  std::map<std::int64_t, int> particle_lines;  // explicit [[particle]] tables, for errors found later
+  std::map<std::string, int> wall_lines;
 };
 
 int material_id(Section& s, const MaterialTable& mats, const std::string& key = "material") {
@@ -97,6 +100,8 @@ void parse_particles(Section& root, Simulation<D>& sim, Common& c) {
     s.finish();
     const double m = particle_mass<D>(r, sim.materials[mat].density, c.thickness);
     sim.particles.add(x, r, m, particle_inertia<D>(r, m), mat, motion, v, w, id);
+    if (!c.particle_lines.emplace(sim.particles.id.back(), t->source().begin.line).second)
+      s.fail(s.has("id") ? "id" : "position", fmt::format("particle id {} is used twice", sim.particles.id.back()));
   }
 }
 
@@ -270,6 +275,7 @@ void parse_walls(Section& root, Simulation<D>& sim, Common& c) {
     s.finish();
     w.set_motion(motion);
     w.name = name;
+    c.wall_lines[name] = t->source().begin.line;
     sim.walls.push_back(std::move(w));
   }
 }
@@ -406,6 +412,8 @@ std::unique_ptr<Simulation<D>> build(Section& root, Section& simsec, Common& c, 
         if (!id || !e.is_integer()) s.fail("track_particles", "expected particle ids (integers)");
         if (std::count(scene.output.track_particles.begin(), scene.output.track_particles.end(), *id))
           s.fail("track_particles", fmt::format("particle {} is listed twice", *id));
+        if (std::find(sim->particles.id.begin(), sim->particles.id.end(), *id) == sim->particles.id.end())
+          s.fail("track_particles", fmt::format("no particle has id {}", *id));
         scene.output.track_particles.push_back(*id);
       }
     if (const toml::array* a = s.array("track_clumps"))
@@ -424,6 +432,8 @@ std::unique_ptr<Simulation<D>> build(Section& root, Section& simsec, Common& c, 
   std::set<std::int64_t> ids;
   for (auto id : sim->particles.id)
     if (!ids.insert(id).second) throw SceneError(fmt::format("{}: particle id {} is used twice", c.origin, id));
+  scene.particle_lines = std::move(c.particle_lines);
+  scene.wall_lines = std::move(c.wall_lines);
   for (auto id : scene.output.track_particles)
     if (!ids.count(id)) throw SceneError(fmt::format("{}: [output] track_particles: no particle has id {}", c.origin, id));
   return sim;

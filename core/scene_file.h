@@ -4,6 +4,7 @@
 // was expected.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,10 @@ struct Scene {
   double bond_gap_fraction = 0;
   double thickness = 1.0;   // m, 2D disc thickness (bond widths)
   OutputSettings output;
+  // Lines of the explicit [[particle]] and [[wall]] tables, so a refusal of the start state
+  // (core/start_state.h), found when the simulation initialises, can name file:line.
+  std::map<std::int64_t, int> particle_lines;
+  std::map<std::string, int> wall_lines;
   std::unique_ptr<Simulation<2>> sim2;
   std::unique_ptr<Simulation<3>> sim3;
 };

@@ -23,7 +23,7 @@ std::vector<std::string> check_start_state(const Particles<D>& p, const std::vec
   double rmax = 0;
   for (int i = 0; i < n; ++i) {
     if (!p.x[i].allFinite() || !p.v[i].allFinite() || !std::isfinite(p.radius[i]))
-      throw std::runtime_error(fmt::format("particle {}: position, velocity and radius must be finite", p.id[i]));
+      throw StartStateError(fmt::format("particle {}: position, velocity and radius must be finite", p.id[i]), {p.id[i]});
     rmax = std::max(rmax, p.radius[i]);
   }
   std::vector<std::string> warnings;
@@ -62,10 +62,11 @@ std::vector<std::string> check_start_state(const Particles<D>& p, const std::vec
         const double overlap = p.radius[i] + p.radius[j] - (p.x[i] - p.x[j]).norm();
         const double ratio = overlap / std::min(p.radius[i], p.radius[j]);
         if (ratio > overlap_limit)
-          throw std::runtime_error(fmt::format(
+          throw StartStateError(fmt::format(
               "particles {} and {} overlap by {:.4g} m ({:.0f}% of the smaller radius) at the start, beyond overlap_limit {}: "
               "the first step would stop as unstable at any time step; place them apart (at {} and {})",
-              p.id[i], p.id[j], overlap, 100 * ratio, overlap_limit, where<D>(p.x[i]), where<D>(p.x[j])));
+              p.id[i], p.id[j], overlap, 100 * ratio, overlap_limit, where<D>(p.x[i]), where<D>(p.x[j])),
+              {p.id[i], p.id[j]});
         if (ratio > 0.05) {
           ++notable;
           if (ratio > worst) {
@@ -90,19 +91,21 @@ std::vector<std::string> check_start_state(const Particles<D>& p, const std::vec
       if (w.shape() == WallShape::plane) {
         const double d = w.distance(p.x[i]);
         if (d < -r)
-          throw std::runtime_error(fmt::format(
+          throw StartStateError(fmt::format(
               "particle {} at {} lies {:.4g} m behind wall '{}': a wall pushes only on its inner side (the side its normal "
               "points to), so the particle would pass through it; move the particle or turn the wall's normal",
-              p.id[i], where<D>(p.x[i]), -d - r, w.name));
+              p.id[i], where<D>(p.x[i]), -d - r, w.name),
+              {p.id[i]}, w.name);
         overlap = r - d;
       } else {
         overlap = r - w.distance(p.x[i]);
       }
       if (overlap / r > overlap_limit)
-        throw std::runtime_error(fmt::format(
+        throw StartStateError(fmt::format(
             "particle {} at {} overlaps wall '{}' by {:.4g} m ({:.0f}% of its radius) at the start, beyond overlap_limit {}: "
             "the first step would stop as unstable at any time step",
-            p.id[i], where<D>(p.x[i]), w.name, overlap, 100 * overlap / r, overlap_limit));
+            p.id[i], where<D>(p.x[i]), w.name, overlap, 100 * overlap / r, overlap_limit),
+            {p.id[i]}, w.name);
     }
   }
   return warnings;

@@ -3,6 +3,8 @@
 // "unstable time step" whose advice no time step can follow.
 #pragma once
 
+#include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,13 @@ namespace demcal {
 //   fall through without a word), or overlapping any free-standing wall beyond the limit.
 // Returned as warnings: overlaps between 5% of the smaller radius and the limit.
 // Faces carried by clumps are placed by the clump and are not checked here.
+struct StartStateError : std::runtime_error {
+  StartStateError(const std::string& what, std::vector<std::int64_t> ids, std::string wall_name = "")
+      : std::runtime_error(what), particles(std::move(ids)), wall(std::move(wall_name)) {}
+  std::vector<std::int64_t> particles;  // the ids concerned
+  std::string wall;                     // the wall concerned, if any
+};
+
 template <int D>
 std::vector<std::string> check_start_state(const Particles<D>& p, const std::vector<Wall<D>>& walls, double overlap_limit);
 
