@@ -90,8 +90,8 @@ Simulation<3> make_scene_3d(const SceneOptions& o) {
   for (int k = 0; k < o.particles; ++k) {
     const double r = 0.5 * diameter(rng);
     const int layer = k / (per_side * per_side), in = k % (per_side * per_side);
-    const Vec<3> x((in % per_side + 0.5) * pitch + jitter(rng), (in / per_side + 0.5) * pitch + jitter(rng),
-                   (layer + 0.5) * pitch);
+    const double jy = jitter(rng), jx = jitter(rng);  // sequenced: one order with every compiler (gcc's)
+    const Vec<3> x((in % per_side + 0.5) * pitch + jx, (in / per_side + 0.5) * pitch + jy, (layer + 0.5) * pitch);
     const double mass = particle_mass<3>(r, rock.density, 1.0);
     sim.particles.add(x, r, mass, particle_inertia<3>(r, mass), m);
   }

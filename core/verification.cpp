@@ -442,8 +442,10 @@ double energy_error(Integrator integ, double dt, double duration, double& final_
     for (int b = 0; b < 6; ++b) {
       const double r = 0.04 + 0.02 * (u(rng) + 1) / 2;
       const double m = particle_mass<2>(r, mat.density, 1.0);
-      sim.particles.add(Vec<2>(0.1 + 0.16 * a, 0.1 + 0.16 * b), r, m, particle_inertia<2>(r, m), m_id, Motion::free,
-                        Vec<2>(u(rng), u(rng)));
+      // Drawn in sequence: the order of two draws inside one argument list is unspecified, and
+      // gcc and clang differ (this order is gcc's, so its results stay as they were).
+      const double vy = u(rng), vx = u(rng);
+      sim.particles.add(Vec<2>(0.1 + 0.16 * a, 0.1 + 0.16 * b), r, m, particle_inertia<2>(r, m), m_id, Motion::free, Vec<2>(vx, vy));
     }
   sim.walls.push_back(Wall<2>::plane({0, 0}, {0, 1}, m_id));
   sim.walls.push_back(Wall<2>::plane({0, box}, {0, -1}, m_id));

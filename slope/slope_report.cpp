@@ -31,9 +31,10 @@ std::vector<PaperTable4Row> read_paper_table4(const std::string& path) {
     }
     PaperTable4Row r;
     double p = 0;
-    if (row.fields.size() != 4 || !parse_double(row.fields[0], p) || !parse_double(row.fields[2], r.original_mm) ||
-        !parse_double(row.fields[3], r.modified_mm) || (row.fields[1] != "horizontal" && row.fields[1] != "vertical"))
-      throw std::runtime_error(fmt::format("{}:{}: expected point, horizontal|vertical, two numbers in mm", path, row.line));
+    if (row.fields.size() != 4 || !parse_double(row.fields[0], p) || p != std::floor(p) || !(std::abs(p) < 1e9) ||
+        !parse_double(row.fields[2], r.original_mm) || !parse_double(row.fields[3], r.modified_mm) ||
+        (row.fields[1] != "horizontal" && row.fields[1] != "vertical"))
+      throw std::runtime_error(fmt::format("{}:{}: expected point (a whole number), horizontal|vertical, two numbers in mm", path, row.line));
     r.point = static_cast<int>(p);
     r.component = row.fields[1];
     rows.push_back(r);

@@ -33,7 +33,8 @@ std::vector<SizeClass> read_size_classes(const std::string& path) {
       if (!parse_double(row.fields[k + 1], v[k]) || v[k] < 0)
         throw std::runtime_error(fmt::format("{}:{}: {} = '{}': expected a number >= 0", path, row.line, expected[k + 1], row.fields[k + 1]));
     if (!(v[0] > 0 && v[1] > 0)) throw std::runtime_error(fmt::format("{}:{}: diameters must be > 0", path, row.line));
-    if (v[3] != std::floor(v[3])) throw std::runtime_error(fmt::format("{}:{}: particles_per_sample must be an integer", path, row.line));
+    if (v[3] != std::floor(v[3]) || !(v[3] <= 2147483647.0))
+      throw std::runtime_error(fmt::format("{}:{}: particles_per_sample must be an integer (at most 2147483647)", path, row.line));
     c.nominal_diameter = v[0] * 1e-3;
     c.mean_diameter = v[1] * 1e-3;
     c.std_diameter = v[2] * 1e-3;
@@ -299,7 +300,8 @@ Sample make_sample(const SizeClass& cls, const SampleGeometry& g, std::mt19937_6
         xy.clear();
         side *= 1.1;
       }
-      const Eigen::Vector2d p(u(rng) * side, u(rng) * side);
+      const double py = u(rng) * side, px = u(rng) * side;  // sequenced: one order with every compiler (gcc's)
+      const Eigen::Vector2d p(px, py);
       bool ok = true;
       for (const auto& q : xy) ok = ok && (p - q).norm() >= min_d;
       if (ok) xy.push_back(p);
