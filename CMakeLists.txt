@@ -34,6 +34,64 @@ if(DEMCAL_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# Reliability builds (docs/reliability.md). DEMCAL_SANITIZE: ASan + UBSan at -O1 with frame
+# pointers, stopping at the first report. DEMCAL_FUZZ: the same sanitizers plus libFuzzer
+# coverage (clang only) and the fuzz targets of fuzz/, one per input reader. `make
+# test-sanitize` and `make fuzz` configure build-asan/ with both. fuzz/ is added to every build
+# with tests: without DEMCAL_FUZZ it builds the replay driver that feeds the seed corpus and the
+# regression inputs to the same targets in ctest.
+option(DEMCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1)" OFF)
+option(DEMCAL_FUZZ "Build the libFuzzer targets of fuzz/ (clang; implies the sanitizers)" OFF)
+if(DEMCAL_SANITIZE OR DEMCAL_FUZZ)
+  if(DEMCAL_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DEMCAL_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+  endif()
+  # UBSan without object-size (ASan finds the same out-of-bounds accesses) and not inside the
+  # system headers (scripts/sanitizers/ubsan-ignorelist.txt says why).
+  set(DEMCAL_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize=object-size -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+  add_compile_options(-O1 -gline-tables-only ${DEMCAL_SANITIZER_FLAGS}
+      -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/scripts/sanitizers/ubsan-ignorelist.txt)
+  add_link_options(${DEMCAL_SANITIZER_FLAGS})
+  # Once every target exists: the command line (apps/) and the test executables at -O0, which
+  # compiles in a third of the time (CLI11, GoogleTest) code that only drives the libraries,
+  # whose engine stays at -O1; the long tier's executables are not built (the sanitized tier is
+  # the fast one). With DEMCAL_FUZZ, libFuzzer's coverage goes into the readers' sources only,
+  # so that the engine's loops run in the sanitized tests without it.
+  function(demcal_sanitize_targets)
+    set(dirs apps)
+    if(DEMCAL_BUILD_TESTS)
+      list(APPEND dirs tests)
+    endif()
+    foreach(dir IN LISTS dirs)
+      get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+      foreach(t IN LISTS targets)
+        get_target_property(type ${t} TYPE)
+        if(type MATCHES "EXECUTABLE|LIBRARY")
+          target_compile_options(${t} PRIVATE -O0)
+        endif()
+        if(t MATCHES "_long_tests$")
+          set_target_properties(${t} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+        endif()
+      endforeach()
+    endforeach()
+    if(DEMCAL_FUZZ)
+      foreach(reader core/scene_file core/text_input core/friction_rule core/hdf5_file core/lammps_export
+                     tiltbench/sample tiltbench/apparatus calibration/target_data
+                     slope/lem slope/slope_model slope/slope_report slope/packing)
+        get_filename_component(dir ${reader} DIRECTORY)
+        set_property(SOURCE ${PROJECT_SOURCE_DIR}/${reader}.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}
+                     APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+      endforeach()
+    endif()
+  endfunction()
+  cmake_language(DEFER CALL demcal_sanitize_targets)
+endif()
+if(DEMCAL_BUILD_TESTS OR DEMCAL_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
+
 # The git revision is recorded in every run's outputs (reproducibility).
 execute_process(COMMAND git rev-parse --short=12 HEAD
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE DEMCAL_GIT_REVISION
