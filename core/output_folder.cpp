@@ -161,7 +161,7 @@ void OutputFolder::commit() {
     // One atomic swap: at every instant the target is either the old complete folder or the new.
     if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, t.c_str(), RENAME_EXCHANGE) != 0) {
       // File systems without RENAME_EXCHANGE: two renames; a kill between them leaves nothing
-      // at the target and the old result in .NAME.old-PID, never a mix.
+      // at the target and the old result in .NAME.staging-PID-old, never a mix.
       const std::string old = (t.parent_path() / fmt::format(".{}.staging-{}-old", t.filename().string(), ::getpid())).string();
       if (std::rename(t.c_str(), old.c_str()) != 0 || std::rename(staging_.c_str(), t.c_str()) != 0)
         throw OutputFolderError(fmt::format("{}: cannot move the finished run into place: {}", target_, std::strerror(errno)));
