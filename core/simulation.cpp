@@ -119,6 +119,7 @@ void Simulation<D>::initialize() {
   for (const auto& w : walls)
     wall_speed = std::max(wall_speed, w.motion().velocity.norm() + std::abs(w.motion().angular_rate) * extent);
   kinetic_ = kinetic_energy();
+  moving_mass_ = total_mass;
   energy_scale_ = std::max({kinetic_, total_mass * gravity.g0.norm() * extent,
                             0.5 * total_mass * wall_speed * wall_speed, 1e-300});
 
@@ -366,6 +367,7 @@ void Simulation<D>::build_neighbors() {
   }
   x_at_build_ = particles.x;
   t_at_build_ = time_;
+  wall_travel_banked_.assign(walls.size(), 0.0);
   max_drift2_ = 0;
   ++counters_.neighbor_builds;
 }
@@ -383,7 +385,8 @@ template <int D>
 double Simulation<D>::wall_travel(size_t w) const {
   const Wall<D>& wall = walls[w];
   const WallContacts& list = wall_contacts_[w];
-  if (wall.attached_clump() < 0) return wall.travel_since(t_at_build_, time_, list.reach);
+  if (wall.attached_clump() < 0)
+    return (w < wall_travel_banked_.size() ? wall_travel_banked_[w] : 0.0) + wall.travel_since(t_at_build_, time_, list.reach);
   const Clump<D>& c = clumps[wall.attached_clump()];
   double angle;
   if constexpr (D == 2) {
@@ -392,6 +395,17 @@ double Simulation<D>::wall_travel(size_t w) const {
     angle = 2 * std::acos(std::min(1.0, std::abs(c.q.dot(list.carrier_q))));
   }
   return (c.x - list.carrier_x).norm() + angle * list.reach;
+}
+
+template <int D>
+void Simulation<D>::set_wall_velocity(size_t w, const Vec<D>& velocity) {
+  if (w >= walls.size()) throw std::out_of_range("set_wall_velocity: no wall " + std::to_string(w));
+  if (wall_travel_banked_.size() < walls.size()) wall_travel_banked_.resize(walls.size(), 0.0);
+  const double reach = w < wall_contacts_.size() ? wall_contacts_[w].reach : 0.0;
+  wall_travel_banked_[w] += walls[w].travel_since(t_at_build_, time_, reach);
+  walls[w].restart_translation(time_, velocity);
+  // A servo wall may move faster than it did at initialize(): its kinetic scale counts.
+  energy_scale_ = std::max(energy_scale_, 0.5 * moving_mass_ * velocity.squaredNorm());
 }
 
 template <int D>

@@ -140,6 +140,11 @@ class Simulation {
   void update_materials();
   void refresh_contacts();
 
+  // A servo: wall w translates at `velocity` from now on, from where it stands (see
+  // Wall::restart_translation). The travel since the last neighbour build is kept, so the
+  // skin check stays safe however often the velocity changes.
+  void set_wall_velocity(size_t w, const Vec<D>& velocity);
+
   double time() const { return time_; }
   const RunCounters& counters() const { return counters_; }
   const TimeStepEstimate& time_step_estimate() const { return estimate_; }
@@ -206,6 +211,7 @@ class Simulation {
   std::vector<std::string> warnings_;
   std::vector<PairParameters> pair_params_;
   double energy_scale_ = 0;
+  double moving_mass_ = 0;  // kg: free particles and clumps, at initialize()
   double kinetic_ = 0;
   double history_dt_ = 0;  // time the contact springs integrate over in this force evaluation
 
@@ -220,6 +226,8 @@ class Simulation {
   std::vector<WallContacts> wall_contacts_;
   std::vector<Vec<D>> x_at_build_;
   double t_at_build_ = 0;
+  // Per wall: travel before its last restart_translation since the last build, m.
+  std::vector<double> wall_travel_banked_;
   double max_drift2_ = 0;  // largest squared displacement since the build
   std::vector<std::vector<Vec<D>>> thread_force_;
   std::vector<std::vector<Spin<D>>> thread_torque_;

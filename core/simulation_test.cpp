@@ -176,6 +176,30 @@ TEST(Simulation, WallRecordsForceAndTorqueAboutItsPivot) {
 namespace demcal {
 namespace {
 
+// A servo wall changes its velocity every step; the neighbour search must still see the wall
+// come: the travel before each restart counts toward the skin. Without that account the wall
+// would pass a disc that was beyond the skin at the last build.
+TEST(Simulation, ServoWallChangingVelocityEveryStepStillPushesTheDisc) {
+  Simulation<2> sim;
+  Material m;
+  m.normal_stiffness = 1e6;
+  m.friction = 0;
+  const int id = sim.materials.add(m);
+  const double r = 0.05, mass = particle_mass<2>(r, m.density, 1.0);
+  sim.particles.add(Vec<2>(1.0, 0.0), r, mass, particle_inertia<2>(r, mass), id);
+  sim.walls.push_back(Wall<2>::plane({0, 0}, {1, 0}, id));
+  sim.options.dt = 1e-4;
+  sim.initialize();
+  const double v = 2.0;  // m/s: 0.2 mm a step
+  for (int s = 0; s < 6000 && sim.walls[0].origin().x() < 1.2; ++s) {
+    sim.set_wall_velocity(0, Vec<2>(v * (1 + 0.01 * (s % 3)), 0));
+    sim.step();
+  }
+  EXPECT_GT(sim.walls[0].origin().x(), 1.2);
+  // The disc was met and is ahead of the wall, not behind it.
+  EXPECT_GT(sim.particles.x[0].x(), sim.walls[0].origin().x());
+}
+
 TEST(Simulation, PrescribedBodyKeepsItsVelocityAndPushesAFreeOne) {
   Simulation<2> sim;
   Material m;

@@ -148,6 +148,18 @@ Vec<D> Wall<D>::surface_velocity(const Vec<D>& at) const {
 }
 
 template <int D>
+void Wall<D>::restart_translation(double t, const Vec<D>& velocity) {
+  if (clump_ >= 0 || motion_.angular_rate != 0)
+    throw std::logic_error("wall '" + name + "': only a wall that translates alone can change its velocity");
+  update(t);
+  origin0_ = origin_;
+  motion_.velocity = velocity;
+  motion_.translate_from = t;
+  motion_.translate_until = std::numeric_limits<double>::infinity();
+  update(t);
+}
+
+template <int D>
 double Wall<D>::travel_since(double t0, double t1, double reach) const {
   auto translated = [&](double t) {
     return std::max(0.0, std::clamp(t, motion_.translate_from, motion_.translate_until) - motion_.translate_from);

@@ -36,6 +36,12 @@ class Wall {
                         int material);
 
   void set_motion(const WallMotion<D>& m) { motion_ = m; update(0.0); }
+  // From time t on, translates at `velocity` from where the wall is now (a servo-controlled
+  // wall changes its velocity every few steps): the current geometry becomes the reference
+  // and the translation window restarts at t. Refused (std::logic_error) for a wall that
+  // rotates or is carried by a clump. Simulation::set_wall_velocity keeps the neighbour
+  // search's account of the travel; call that one on a wall of a running simulation.
+  void restart_translation(double t, const Vec<D>& velocity);
 
   // A face carried by a rigid clump (a sample's mortar face): its current geometry is the
   // reference geometry given at construction, taken as the clump's body frame, placed by the

@@ -54,5 +54,22 @@ TEST(Wall, TranslationStopsAtItsWindow) {
   EXPECT_NEAR(w.travel_since(0, 10, 5.0), 1.0, 1e-15);
 }
 
+TEST(Wall, RestartedTranslationContinuesFromWhereTheWallIs) {
+  auto w = Wall<2>::plane({0, 0}, {1, 0}, 0);
+  w.set_motion(WallMotion<2>{});
+  w.restart_translation(1.0, Vec<2>(0.5, 0));
+  w.update(3.0);
+  EXPECT_NEAR(w.origin().x(), 1.0, 1e-15);
+  w.restart_translation(3.0, Vec<2>(-0.25, 0));  // back, from x = 1
+  w.update(5.0);
+  EXPECT_NEAR(w.origin().x(), 0.5, 1e-15);
+  EXPECT_NEAR(w.surface_velocity(Vec<2>(0, 0)).x(), -0.25, 1e-15);
+  auto turning = Wall<2>::plane({0, 0}, {0, 1}, 0);
+  WallMotion<2> m;
+  m.angular_rate = 0.1;
+  turning.set_motion(m);
+  EXPECT_THROW(turning.restart_translation(1.0, Vec<2>(1, 0)), std::logic_error);
+}
+
 }  // namespace
 }  // namespace demcal
