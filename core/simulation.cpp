@@ -121,7 +121,8 @@ void Simulation<D>::initialize() {
   kinetic_ = kinetic_energy();
   moving_mass_ = total_mass;
   energy_scale_ = std::max({kinetic_, total_mass * gravity.g0.norm() * extent,
-                            0.5 * total_mass * wall_speed * wall_speed, 1e-300});
+                            0.5 * total_mass * wall_speed * wall_speed,
+                            0.5 * total_mass * options.characteristic_speed * options.characteristic_speed, 1e-300});
 
   const double speed = options.characteristic_speed > 0
                            ? options.characteristic_speed

@@ -34,6 +34,8 @@ std::string PackingOptions::validate() const {
   if (!(size_lo > 0 && size_hi >= size_lo)) return fmt::format("size range must satisfy 0 < lo <= hi, got {} to {} m", size_lo, size_hi);
   if (target_count < 0) return "target_count must be >= 0";
   if (!(density > 0) || !(thickness > 0) || !(youngs_modulus > 0)) return "density, thickness and Young's modulus must be > 0";
+  if (!(normal_stiffness >= 0 && normal_stiffness < 1e12)) return "normal_stiffness must lie in [0, 1e12) N/m (0: the lattice rule)";
+  if (!(tangential_ratio < 0 || tangential_ratio <= 1)) return "tangential_ratio must be <= 1 (< 0: the lattice rule)";
   if (!(settle_friction >= 0)) return "settle_friction must be >= 0";
   if (!(fill_fraction > 0.05 && fill_fraction < 0.6)) return fmt::format("fill_fraction must lie in (0.05, 0.6), got {}", fill_fraction);
   if (!(unbalanced_ratio > 0)) return "unbalanced_ratio must be > 0";
@@ -133,14 +135,16 @@ void random_fill(double w, double total_area, double fill_fraction, double r_lo,
 }  // namespace
 
 Material packing_material(const PackingOptions& o) {
-  const LatticeSprings springs = lattice_springs_2d(o.youngs_modulus, o.poisson_ratio, o.thickness);
+  const bool set = o.normal_stiffness > 0 && o.tangential_ratio >= 0;
+  const LatticeSprings springs = set ? LatticeSprings{o.normal_stiffness, o.tangential_ratio}
+                                     : lattice_springs_2d(o.youngs_modulus, o.poisson_ratio, o.thickness);
   Material m;
   m.name = "slope";
   m.density = o.density;
   m.youngs_modulus = o.youngs_modulus;
   m.poisson_ratio = o.poisson_ratio;
-  m.normal_stiffness = springs.normal_stiffness;
-  m.tangential_stiffness_ratio = springs.tangential_ratio;
+  m.normal_stiffness = o.normal_stiffness > 0 ? o.normal_stiffness : springs.normal_stiffness;
+  m.tangential_stiffness_ratio = o.tangential_ratio >= 0 ? o.tangential_ratio : springs.tangential_ratio;
   m.restitution = o.restitution;
   m.friction = o.settle_friction;
   return m;

@@ -41,6 +41,10 @@ struct PackingOptions {
   double thickness = 1.0;                // m
   double youngs_modulus = 14e6;          // Pa (Table 3)
   double poisson_ratio = 0.3;            // (Table 3)
+  // Contact springs. By default (0 and < 0) the lattice rule from E and nu above; a material
+  // calibration (material_calibration.h) sets them from biaxial tests instead.
+  double normal_stiffness = 0;           // N/m (disc of thickness `thickness`)
+  double tangential_ratio = -1;          // k_s / k_n
   double settle_friction = 0.1;          // mu while settling: low, for a dense packing
   double restitution = 0.5;
   double gravity = 9.8;                  // m/s^2 (Table 3)
@@ -69,8 +73,8 @@ struct Packing {
   int size() const { return static_cast<int>(radius.size()); }
 };
 
-// The disc material of PackingOptions (springs from E, nu; density; restitution; mu = the
-// settling friction).
+// The disc material of PackingOptions (springs from E, nu by the lattice rule, or the set
+// springs; density; restitution; mu = the settling friction).
 Material packing_material(const PackingOptions& options);
 
 // Discs settled under gravity in the box [x0, x0 + width] x [y0, ...) between fixed walls

@@ -1,0 +1,108 @@
+// A 2D biaxial (plane-stress) compression test of the slope material: the element test that
+// gives its Young's modulus E, Poisson's ratio nu and peak deviator at a confining stress.
+//
+// The specimen is a W x H rectangle of discs between four frictionless plane walls, gravity
+// off. It is consolidated isotropically to sigma_3 (the left, right and top walls servo-
+// controlled, the bottom fixed), bonded there as the slope is at its reference state (pairs
+// closer than `bond_gap_fraction` x r_min, when the bond strength is > 0), then loaded by the
+// top wall at a constant strain rate while the side walls hold sigma_3.
+//
+// Stresses from the walls (compression positive): sigma_1 = top force / (W t), sigma_3 = the
+// side forces / (H t); strains from the wall positions (axial eps_a = (H0 - H) / H0, lateral
+// eps_l = (W - W0) / W0, expansion positive) or, with `strain_from_discs`, from a least-squares
+// affine fit of the displacements of the discs at least 2 r_max inside the walls (free of the
+// walls' own boundary layer). E and nu are fitted over the initial loading, eps_a <=
+// `modulus_strain`, to plane-stress elasticity: E eps_a = ds1 - nu ds3, -E eps_l = ds3 - nu ds1
+// (least squares; with sigma_3 held, E = ds1 / eps_a and nu = eps_l / eps_a).
+// The peak deviator q = sigma_1 - sigma_3 is the largest of the curve smoothed over 5 samples.
+// Over the confining levels the peaks give a Mohr-Coulomb envelope:
+// (sigma_1 - sigma_3) / 2 = c cos(phi) + (sigma_1 + sigma_3) / 2 sin(phi).
+//
+// Servo: every 10 steps a wall moves at v = D (sigma - sigma_target) / (E_s tau) on the stress
+// averaged over those steps: D the specimen's size across the wall, E_s = k_n / t the scale
+// of a disc packing's modulus, tau = `servo_time` (longer than a stress wave's transit, so the
+// loop does not ring), capped at `servo_max_speed`. (A rule on the wall contacts' stiffness,
+// PFC's, settles the wall's own contacts fast but the specimen 20x slower, and the dashpots
+// answer each change of wall velocity at once.)
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "core/friction_rule.h"
+#include "slope/packing.h"
+
+namespace demcal::slope {
+
+struct BiaxialOptions {
+  double width = 4, height = 8;                                 // m, the specimen
+  std::vector<double> confining_stresses = {25e3, 50e3, 100e3};  // Pa
+  double axial_strain = 0.04;       // end of the loading
+  double strain_rate = 0.005;       // 1/s (inertial number ~ 5e-4 at 50 kPa: quasi-static)
+  double modulus_strain = 0.002;    // E and nu are fitted over eps_a in [0, this]
+  double modulus_slowdown = 10;     // ... loaded this many times slower than strain_rate
+  bool strain_from_discs = true;    // false: from the wall positions
+  double consolidation_time = 3.0;  // s, the most the isotropic stage runs
+  double consolidation_tolerance = 0.01;  // |sigma / sigma_3 - 1| on every servo wall ends it
+  int packings = 3;                 // independent specimens (seeds seed, seed+1, ...)
+  int samples = 200;                // points on each curve
+  // The material (as the slope's bonded material; the springs come from PackingOptions).
+  double friction = 0.58;
+  double rolling_friction = 0.5;
+  double bond_strength = 0;         // Pa, tensile = shear (0: unbonded)
+  double bond_gap_fraction = 0.1;
+  std::optional<FrictionRule> friction_rule;  // a size-pair rule (else mu = friction)
+  double dt_fraction = 0.2;
+  double local_damping = 0.7;
+  double servo_time = 0.25;         // s, the servo's time constant
+  double servo_max_speed = 0.2;     // m/s
+  int threads = 1;
+  std::string validate() const;     // empty when valid
+};
+
+// A specimen: discs and the box they fill, [0, width] x [0, height].
+struct BiaxialSpecimen {
+  std::vector<double> x, y, radius;
+  double width = 0, height = 0;
+};
+
+struct BiaxialTest {
+  double confining_stress = 0;   // Pa, target
+  int packing = 0;
+  double youngs_modulus = 0;     // Pa
+  double poisson_ratio = 0;
+  double peak_deviator = 0;      // Pa
+  double peak_axial_strain = 0;
+  double residual_deviator = 0;  // Pa, mean over the last fifth of the strain
+  double consolidation_error = 0;  // largest |sigma / sigma_3 - 1| at the end of consolidation
+  long bonds_at_start = 0, bonds_broken = 0;
+  int discs = 0;
+  // The curve: axial strain, lateral strain, sigma_1 and sigma_3 (Pa).
+  std::vector<double> axial_strain, lateral_strain, sigma1, sigma3;
+};
+
+struct Estimate {
+  double mean = 0, std_error = 0;
+  int n = 0;
+};
+Estimate estimate_of(const std::vector<double>& values);
+
+struct BiaxialResult {
+  std::vector<BiaxialTest> tests;
+  Estimate youngs_modulus, poisson_ratio;   // over every test
+  std::vector<Estimate> peak_deviator;      // per confining level
+  double cohesion = 0, friction_deg = 0;    // Mohr-Coulomb envelope of the peaks
+  double wall_seconds = 0;
+};
+
+// One test on a given specimen; `po` gives the disc material (density, springs, thickness).
+BiaxialTest run_biaxial_test(const BiaxialSpecimen& specimen, const PackingOptions& po, const BiaxialOptions& o,
+                             double confining_stress);
+
+// The specimens: settled in a box as the slope packing is (seeds po.seed + k), trimmed at H.
+std::vector<BiaxialSpecimen> settle_biaxial_specimens(const PackingOptions& po, double r_lo, double r_hi,
+                                                      const BiaxialOptions& o);
+// Every (specimen, level), spread over the threads (the same numbers for any thread count).
+BiaxialResult run_biaxial(const std::vector<BiaxialSpecimen>& specimens, const PackingOptions& po, const BiaxialOptions& o);
+
+}  // namespace demcal::slope

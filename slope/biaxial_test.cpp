@@ -1,0 +1,56 @@
+#include "slope/biaxial.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace demcal::slope {
+namespace {
+
+// A regular hexagonal lattice of equal discs, rows along x, touching: the lattice whose
+// plane-stress moduli have the closed form of lattice_springs_2d.
+BiaxialSpecimen hexagonal_lattice(int columns, int rows, double r) {
+  BiaxialSpecimen sp;
+  for (int k = 0; k < rows; ++k)
+    for (int j = 0; j < columns - (k % 2); ++j) {
+      sp.x.push_back(r + 2 * r * j + (k % 2) * r);
+      sp.y.push_back(r + k * std::sqrt(3.0) * r);
+      sp.radius.push_back(r);
+    }
+  sp.width = 2 * r * columns;
+  sp.height = 2 * r + (rows - 1) * std::sqrt(3.0) * r;
+  return sp;
+}
+
+// E and nu of a bonded regular hexagonal packing agree with the lattice closed form.
+TEST(Biaxial, HexagonalLatticeGivesTheLatticeClosedFormModuli) {
+  PackingOptions po;
+  po.youngs_modulus = 14e6;
+  po.poisson_ratio = 0.2;
+  const LatticeSprings springs = lattice_springs_2d(po.youngs_modulus, po.poisson_ratio, po.thickness);
+  ASSERT_GT(springs.tangential_ratio, 0.1);
+  BiaxialOptions o;
+  o.friction = 10;
+  o.rolling_friction = 0;
+  o.bond_strength = 1e12;        // unbreakable: the lattice stays a lattice
+  o.bond_gap_fraction = 0.01;
+  o.confining_stresses = {50e3};
+  o.axial_strain = 0.004;
+  o.modulus_strain = 0.002;
+  o.samples = 100;
+  o.consolidation_time = 2.0;
+  const BiaxialSpecimen sp = hexagonal_lattice(30, 60, 0.2);
+  const BiaxialTest t = run_biaxial_test(sp, po, o, 50e3);
+  EXPECT_LT(t.consolidation_error, 0.01);
+  EXPECT_NEAR(t.youngs_modulus / po.youngs_modulus, 1.0, 0.05) << t.youngs_modulus;
+  EXPECT_NEAR(t.poisson_ratio / po.poisson_ratio, 1.0, 0.05) << t.poisson_ratio;
+  EXPECT_EQ(t.bonds_broken, 0);
+  // The confinement holds: sigma_3 stays at its target while sigma_1 rises (within 0.5% in the
+  // slow initial loading; the servo lags by ~3% at the tenfold rate after it).
+  EXPECT_NEAR(t.sigma3[t.sigma3.size() / 4] / 50e3, 1.0, 0.005);
+  EXPECT_NEAR(t.sigma3.back() / 50e3, 1.0, 0.05);
+  EXPECT_GT(t.sigma1.back(), 50e3 + 0.5 * po.youngs_modulus * 0.004);
+}
+
+}  // namespace
+}  // namespace demcal::slope
