@@ -25,5 +25,6 @@ void add_stability_command(CLI::App& app, int& exit_code, const std::string& com
 void add_replicate_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_export_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_peers_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_material_command(CLI::App& app, int& exit_code, const std::string& command_line);
 
 }  // namespace demcal::cli

@@ -42,7 +42,7 @@ std::string shell_quote(const std::string& s) {
 }
 
 // The stages of one scale. `out` is the replication folder.
-std::vector<ReplicationStage> plan(const std::string& scale, const std::string& out, int threads) {
+std::vector<ReplicationStage> plan(const std::string& scale, const std::string& out, int threads, const std::string& slope_material) {
   const std::string t = std::to_string(threads);
   const std::string table2 = "data/table2_sliding_friction.csv";
   const std::string calibrated = out + "/calibration/micro_friction.csv";
@@ -87,8 +87,21 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
       {table2}, quick ? 3 : 60);
   add("tilt_calibrated", "tilt test, calibrated mu_p",
       with({"tilt", "--fidelity", "two-body", "--micro-friction", calibrated, "--threads", t}, tilt_pairs), {table2, calibrated}, quick ? 2 : 25);
-  add("slope", "slope: original, paper, calibrated",
-      with(with({"slope", "--threads", t, "--calibrated-table", calibrated}, slope_size), slope_runs), {calibrated}, quick ? 20 : 90);
+  // The slope's material: calibrated to Table 3 by element tests (default), or the bond rule.
+  std::vector<std::string> slope_args = {"slope", "--threads", t, "--calibrated-table", calibrated};
+  std::vector<std::string> slope_inputs = {calibrated};
+  if (slope_material == "calibrated") {
+    const std::string material = out + "/material/material.toml";
+    // Quick: coarse discs and fewer packings (a smoke test of the stage, not a calibration).
+    add("material", "slope material: element tests and calibration to Table 3",
+        with({"material-calibrate", "--threads", t},
+             quick ? std::vector<std::string>{"--radius-lo", "0.3", "--radius-hi", "0.6", "--packings", "1", "--check-packings", "2"}
+                   : std::vector<std::string>{}),
+        {}, quick ? 4 : 60);
+    slope_args = with(slope_args, {"--material", material});
+    slope_inputs.push_back(material);
+  }
+  add("slope", "slope: original, paper, calibrated", with(with(slope_args, slope_size), slope_runs), slope_inputs, quick ? 20 : 90);
   for (const char* m : {"bishop", "spencer"})
     add(std::string("lem_") + m, std::string("limit equilibrium, ") + m, {"lem", "--method", m}, {}, 1);
   add("stability", "stability map", quick ? std::vector<std::string>{"stability", "--periods", "20"} : std::vector<std::string>{"stability"},
@@ -118,6 +131,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
     std::string scale = "default", out = "reports/replication";
     int threads = 0;
     bool force = false;
+    std::string slope_material = "calibrated";
   };
   auto c = std::make_shared<ReplicateCli>();
   CLI::App* cmd = app.add_subcommand("replicate", "The paper end to end: tilt -> calibrate -> tilt -> slope -> LEM, speed-accuracy, stability, REPORT.md");
@@ -126,6 +140,9 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->add_option("--threads", c->threads, "Threads per stage (0: every hardware thread)")->check(CLI::Range(0, 256))->capture_default_str()->transform(cap_to_hardware_threads("replicate"));
   cmd->add_flag("--force", c->force, "Run every stage again even if its inputs are unchanged");
+  cmd->add_option("--slope-material", c->slope_material,
+                  "The slope's disc material: calibrated (material-calibrate to Table 3's c, phi, E, nu) or bond-rule (lattice springs, s_b = 60 kPa, mu_r = 0.5)")
+      ->check(CLI::IsMember({"calibrated", "bond-rule"}))->capture_default_str();
   cmd->footer("Run from the top of the source tree (it reads data/). Stages run as child processes into DIR/<stage>/;\n"
               "an unchanged stage is not recomputed. Writes DIR/REPORT.md, its CSV tables and figures, DIR/summary.json.");
   cmd->callback([c, &exit_code, command_line]() {
@@ -134,7 +151,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
         throw std::runtime_error("data/table2_sliding_friction.csv: not found; run demcal replicate from the top of the source tree");
       const int threads = c->threads > 0 ? c->threads : std::max(1u, std::thread::hardware_concurrency());
       const std::string self = fs::read_symlink("/proc/self/exe").string();
-      auto stages = plan(c->scale, c->out, threads);
+      auto stages = plan(c->scale, c->out, threads, c->slope_material);
       // One replication per folder at a time; each stage is its own output transaction.
       check_output_target(c->out);
       fs::create_directories(c->out);

@@ -214,6 +214,15 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   // 3. Slope.
   md << "## 3. The slope\n\n";
   const std::string sl_md = read_text_file(dir + "/slope/report.md");
+  if (fs::exists(dir + "/material/report.md")) {
+    const std::string mat_md = read_text_file(dir + "/material/report.md");
+    md << "### The slope material, calibrated to Table 3 by element tests (material/)\n\n"
+       << section(mat_md, "Targets against the reached values (check on fresh packings)", "material")
+       << section(mat_md, "Micro-parameters", "material");
+    md << figure(dir, "material/stress_strain.png", "biaxial tests of the calibrated material: deviator (kPa) against axial strain (%)");
+  } else {
+    md << "The slope material is the bond rule's (lattice springs, s_b and mu_r as set; `demcal replicate --slope-material bond-rule`).\n\n";
+  }
   md << "### Table 4 side by side (mm)\n\n" << section(sl_md, "Table 4: final displacements of the measuring points (mm)", "slope");
   md << "### Displacement against time (Figures 10-15)\n\n" << section(sl_md, "Displacement against time (Figures 10-15)", "slope");
   md << "### Displacement field, sliding surface and LEM circles (Figures 8-9)\n\n"

@@ -26,6 +26,7 @@ struct SlopeCli {
   double bond_kpa = 60;
   double dem_cohesion_kpa = 20.7;
   bool no_reduction = false, quiet = false;
+  std::string material, reduction_mode;
 };
 
 nlohmann::json settings_json(const SlopeCli& c) {
@@ -44,6 +45,7 @@ nlohmann::json settings_json(const SlopeCli& c) {
           {"reference", c.reference}, {"equilibrium_ratio", m.equilibrium_ratio}, {"equilibrium_max_time_s", m.equilibrium_max_time},
           {"output_every_s", m.output_every}, {"dt_fraction", m.dt_fraction}, {"stiffness_scale", m.stiffness_scale}, {"local_damping", m.local_damping},
           {"restitution", m.restitution}, {"point_radius_m", m.point_radius},
+          {"material_file", c.material}, {"reduction_mode", to_string(o.reduction.mode)},
           {"strength_reduction", !c.no_reduction}, {"reduction_duration_s", o.reduction.duration},
           {"reduction_movement_m", o.reduction.movement}, {"reduction_moving_fraction", o.reduction.moving_fraction},
           {"surface_column_width_m", o.surface.column_width}, {"surface_fraction", o.surface.fraction},
@@ -91,6 +93,9 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--dem-cohesion-kpa", c->dem_cohesion_kpa, "LEM reference for the bonded DEM material: its cohesion from `demcal shear`, kPa (0: skip)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--dem-friction-deg", o.dem_friction_deg, "... and its friction angle from `demcal shear`, deg")->check(CLI::Range(0.0, 89.0))->capture_default_str();
+  cmd->add_option("--material", c->material, "A calibrated material (material.toml from `demcal material-calibrate`): its springs, mu, mu_r and s_b replace the bond rule's");
+  cmd->add_option("--reduction-mode", c->reduction_mode, "Strength reduction: strength (c and tan(phi) / F through the material's reduction surface; default with --material) or micro (mu, mu_r, s_b / F)")
+      ->check(CLI::IsMember({"strength", "micro"}));
   cmd->add_flag("--no-strength-reduction", c->no_reduction, "Skip the DEM strength reduction search");
   cmd->add_option("--reduction-duration", o.reduction.duration, "Strength reduction: simulated time per trial, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--quiet", c->quiet, "No progress line");
@@ -105,6 +110,12 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       o.model.bond_strength = c->bond_kpa * 1e3;
       o.dem_cohesion = c->dem_cohesion_kpa * 1e3;
       o.reduction.enabled = !c->no_reduction;
+      if (!c->material.empty()) {
+        o.material = slope::read_material_file(c->material);
+        o.reduction.mode = o.material->reduction ? slope::ReductionMode::strength : slope::ReductionMode::micro;
+      }
+      if (!c->reduction_mode.empty()) o.reduction.mode = slope::parse_reduction_mode(c->reduction_mode);
+      if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument(err);
       if (c->model != "all") o.models = {slope::parse_friction_model(c->model)};
       if (c->strength == "bonded") o.strengths = {slope::Strength::bonded};
       if (c->strength == "frictional") o.strengths = {slope::Strength::frictional};

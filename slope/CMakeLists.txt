@@ -1,2 +1,2 @@
-add_library(demcal_slope lem.cpp packing.cpp slope_model.cpp sliding_surface.cpp direct_shear.cpp biaxial.cpp slope_study.cpp slope_report.cpp slope_markdown.cpp)
-target_link_libraries(demcal_slope PUBLIC demcal_core PRIVATE demcal_jobs NLopt::nlopt)
+add_library(demcal_slope lem.cpp packing.cpp slope_model.cpp sliding_surface.cpp direct_shear.cpp biaxial.cpp material_calibration.cpp material_file.cpp slope_study.cpp slope_report.cpp slope_markdown.cpp)
+target_link_libraries(demcal_slope PUBLIC demcal_core PRIVATE demcal_jobs NLopt::nlopt Ceres::ceres)

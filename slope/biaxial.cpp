@@ -155,6 +155,7 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
   // answer a change of wall velocity at once, which a per-step rule would feed back).
   constexpr int kServoEvery = 10;
   double mean_stress[4] = {0, 0, 0, 0};
+  double integral[4] = {0, 0, 0, 0};  // the integral term's velocity, m/s
   int averaged = 0;
   auto servo = [&](std::initializer_list<int> servoed, double target) {
     for (int w = 0; w < 4; ++w) mean_stress[w] += stress(w);
@@ -162,8 +163,11 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
     for (int w : servoed) {
       const double across = (w == left || w == right) ? width() : height();
       const double sigma = mean_stress[w] / averaged;
-      double v = across * (sigma - target) / (modulus_scale * o.servo_time);
-      v = std::clamp(v, -o.servo_max_speed, o.servo_max_speed);
+      // Proportional and integral: the integral takes up the steady wall speed a dilating
+      // specimen needs, so sigma_3 does not lag behind its target while the specimen shears.
+      const double p = across * (sigma - target) / (modulus_scale * o.servo_time);
+      integral[w] = std::clamp(integral[w] + p * kServoEvery * dt / (4 * o.servo_time), -o.servo_max_speed, o.servo_max_speed);
+      const double v = std::clamp(p + integral[w], -o.servo_max_speed, o.servo_max_speed);
       sim.set_wall_velocity(w, v * outward[w]);
     }
     for (double& x : mean_stress) x = 0;
@@ -173,20 +177,28 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
   BiaxialTest test;
   test.confining_stress = sigma3;
   test.discs = sim.particles.size();
-  // Isotropic consolidation.
-  const long max_steps = std::lround(o.consolidation_time / dt);
-  double error = HUGE_VAL;
-  for (long s = 0; s < max_steps; ++s) {
-    servo({left, right, upper}, sigma3);
-    sim.step();
-    if (s % 50 == 49) {
-      error = 0;
-      for (int w : {left, right, upper}) error = std::max(error, std::abs(stress(w) / sigma3 - 1));
-      if (error < o.consolidation_tolerance && sim.time() > 0.2 * o.consolidation_time) break;
+  // Isotropic consolidation; after bonding once more, since a bond pulls a pair that had a
+  // small gap into contact and the specimen contracts.
+  auto consolidate = [&] {
+    const long max_steps = std::lround(o.consolidation_time / dt), min_steps = max_steps / 5;
+    double error = HUGE_VAL;
+    for (long s = 0; s < max_steps; ++s) {
+      servo({left, right, upper}, sigma3);
+      sim.step();
+      if (s % 50 == 49) {
+        error = 0;
+        for (int w : {left, right, upper}) error = std::max(error, std::abs(stress(w) / sigma3 - 1));
+        if (error < o.consolidation_tolerance && s >= min_steps) break;
+      }
     }
+    return error;
+  };
+  test.consolidation_error = consolidate();
+  if (o.bond_strength > 0) {
+    test.bonds_at_start = sim.bond_contacts(o.bond_gap_fraction, t);
+    test.consolidation_error = consolidate();
   }
-  test.consolidation_error = error;
-  if (o.bond_strength > 0) test.bonds_at_start = sim.bond_contacts(o.bond_gap_fraction, t);
+  for (double& v : integral) v = 0;
   const long broken0 = sim.counters().bonds_broken;
 
   // Axial loading.

@@ -35,13 +35,13 @@
 namespace demcal::slope {
 
 struct BiaxialOptions {
-  double width = 4, height = 8;                                 // m, the specimen
+  double width = 6, height = 12;                                // m, the specimen (~560 slope discs)
   std::vector<double> confining_stresses = {25e3, 50e3, 100e3};  // Pa
-  double axial_strain = 0.04;       // end of the loading
+  double axial_strain = 0.08;       // end of the loading (past the peak)
   double strain_rate = 0.005;       // 1/s (inertial number ~ 5e-4 at 50 kPa: quasi-static)
-  double modulus_strain = 0.002;    // E and nu are fitted over eps_a in [0, this]
-  double modulus_slowdown = 10;     // ... loaded this many times slower than strain_rate
-  bool strain_from_discs = true;    // false: from the wall positions
+  double modulus_strain = 0.001;    // E and nu are fitted over eps_a in [0, this] (initial loading)
+  double modulus_slowdown = 20;     // ... loaded this many times slower than strain_rate
+  bool strain_from_discs = false;   // true: from the interior discs (noisier on random packings)
   double consolidation_time = 3.0;  // s, the most the isotropic stage runs
   double consolidation_tolerance = 0.01;  // |sigma / sigma_3 - 1| on every servo wall ends it
   int packings = 3;                 // independent specimens (seeds seed, seed+1, ...)
@@ -52,7 +52,7 @@ struct BiaxialOptions {
   double bond_strength = 0;         // Pa, tensile = shear (0: unbonded)
   double bond_gap_fraction = 0.1;
   std::optional<FrictionRule> friction_rule;  // a size-pair rule (else mu = friction)
-  double dt_fraction = 0.2;
+  double dt_fraction = 0.1;         // of sqrt(m_min / k_n): E moved by 14% between 0.2 and 0.1
   double local_damping = 0.7;
   double servo_time = 0.25;         // s, the servo's time constant
   double servo_max_speed = 0.2;     // m/s

@@ -37,12 +37,22 @@ TEST(Biaxial, HexagonalLatticeGivesTheLatticeClosedFormModuli) {
   o.confining_stresses = {50e3};
   o.axial_strain = 0.004;
   o.modulus_strain = 0.002;
+  o.dt_fraction = 0.2;
   o.samples = 100;
   o.consolidation_time = 2.0;
   const BiaxialSpecimen sp = hexagonal_lattice(30, 60, 0.2);
+  // Strains from the interior discs (free of the walls' boundary layer: +1.4%, +0.6% here).
+  o.strain_from_discs = true;
+  const BiaxialTest d = run_biaxial_test(sp, po, o, 50e3);
+  EXPECT_NEAR(d.youngs_modulus / po.youngs_modulus, 1.0, 0.03) << d.youngs_modulus;
+  EXPECT_NEAR(d.poisson_ratio / po.poisson_ratio, 1.0, 0.03) << d.poisson_ratio;
+  // From the walls (the default on random packings, where the interior fit is noisy): the
+  // wall contacts and the half-supported edge rows add compliance, -5.5% and -2% on this
+  // lattice of 30 x 60 discs (-12% on 16 x 36).
+  o.strain_from_discs = false;
   const BiaxialTest t = run_biaxial_test(sp, po, o, 50e3);
   EXPECT_LT(t.consolidation_error, 0.01);
-  EXPECT_NEAR(t.youngs_modulus / po.youngs_modulus, 1.0, 0.05) << t.youngs_modulus;
+  EXPECT_NEAR(t.youngs_modulus / po.youngs_modulus, 0.945, 0.03) << t.youngs_modulus;
   EXPECT_NEAR(t.poisson_ratio / po.poisson_ratio, 1.0, 0.05) << t.poisson_ratio;
   EXPECT_EQ(t.bonds_broken, 0);
   // The confinement holds: sigma_3 stays at its target while sigma_1 rises (within 0.5% in the

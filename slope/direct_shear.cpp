@@ -27,7 +27,7 @@ std::string ShearOptions::validate() const {
 namespace {
 
 struct Line {
-  double intercept = 0, slope = 0, rms = 0, intercept_se = 0;
+  double intercept = 0, slope = 0, rms = 0, intercept_se = 0, slope_se = 0;
 };
 
 Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
@@ -41,7 +41,10 @@ Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   for (size_t k = 0; k < n; ++k) ss += std::pow(y[k] - l.intercept - l.slope * x[k], 2);
   l.rms = std::sqrt(ss / n);
   const double mean_x = sx / n, sxx_c = sxx - n * mean_x * mean_x;
-  if (n > 2 && sxx_c > 0) l.intercept_se = std::sqrt(ss / (n - 2) * (1.0 / n + mean_x * mean_x / sxx_c));
+  if (n > 2 && sxx_c > 0) {
+    l.intercept_se = std::sqrt(ss / (n - 2) * (1.0 / n + mean_x * mean_x / sxx_c));
+    l.slope_se = std::sqrt(ss / (n - 2) / sxx_c);
+  }
   return l;
 }
 
@@ -65,7 +68,7 @@ ShearLevel shear_one_level(const SettledBox& box, const PackingOptions& po, doub
   if (o.bond_strength > 0) choice.cohesion = CohesionModel::bond;
   if (o.rolling_friction > 0) choice.rolling = RollingModel::epsd;
   sim.law = ContactLaw(choice);
-  sim.friction = FrictionRule::material_pair();
+  sim.friction = o.friction_rule ? *o.friction_rule : FrictionRule::material_pair();
   for (size_t i = 0; i < box.radius.size(); ++i) {
     if (box.y[i] > o.height) continue;  // trimmed flat at H
     const double mass = particle_mass<2>(box.radius[i], po.density, po.thickness);
@@ -144,34 +147,46 @@ ShearLevel shear_one_level(const SettledBox& box, const PackingOptions& po, doub
 
 }  // namespace
 
-ShearResult run_direct_shear(const PackingOptions& po, double r_lo, double r_hi, const ShearOptions& o) {
+std::vector<SettledBox> settle_shear_boxes(const PackingOptions& po, double r_lo, double r_hi, const ShearOptions& o) {
   if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("direct shear: " + err);
-  const auto t0 = std::chrono::steady_clock::now();
-  ShearResult r;
-  // The packings, then every (packing, level) as an independent one-thread run, spread over
-  // the threads (the same numbers for any thread count).
-  std::vector<PackingOptions> pks(o.packings, po);
-  for (int k = 0; k < o.packings; ++k) {
-    pks[k].seed = po.seed + k;
-    pks[k].threads = 1;
-  }
-  const jobs::Options jo{o.threads, {}};
   std::vector<SettledBox> boxes;
   for (auto& b : jobs::run<SettledBox>(o.packings, [&](int k) {
+         PackingOptions pk = po;
+         pk.seed = po.seed + k;
+         pk.threads = 1;
          // Settle a little higher than the box so the flat trim at H leaves it full.
-         return settle_in_box(0, 0, o.width, o.height + 4 * r_hi, r_lo, r_hi, pks[k]);
-       }, jo)) {
+         return settle_in_box(0, 0, o.width, o.height + 4 * r_hi, r_lo, r_hi, pk);
+       }, jobs::Options{o.threads, {}})) {
     if (!b.ok()) throw std::runtime_error("direct shear: a packing failed: " + b.error);
     boxes.push_back(std::move(*b.value));
   }
   for (const auto& box : boxes)
     if (box.top_lowest < o.height)
       throw std::runtime_error(fmt::format("direct shear: the settled fill reaches only {:.3f} m of the {:.3f} m box", box.top_lowest, o.height));
+  return boxes;
+}
+
+ShearResult run_direct_shear(const PackingOptions& po, double r_lo, double r_hi, const ShearOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ShearResult r = run_direct_shear(settle_shear_boxes(po, r_lo, r_hi, o), po, r_lo, o);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+ShearResult run_direct_shear(const std::vector<SettledBox>& boxes, const PackingOptions& po, double r_lo, const ShearOptions& o) {
+  if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("direct shear: " + err);
+  if (boxes.empty()) throw std::invalid_argument("direct shear: no packings");
+  const auto t0 = std::chrono::steady_clock::now();
+  ShearResult r;
+  std::vector<PackingOptions> pks(boxes.size(), po);
+  for (size_t k = 0; k < boxes.size(); ++k) pks[k].seed = po.seed + k, pks[k].threads = 1;
+  const jobs::Options jo{o.threads, {}};
   for (size_t i = 0; i < boxes[0].radius.size(); ++i) r.discs += boxes[0].y[i] <= o.height;
   const int nl = static_cast<int>(o.gravity_factors.size());
   ShearOptions one = o;
   one.threads = 1;
-  const auto levels = jobs::run<ShearLevel>(o.packings * nl, [&](int job) {
+  const int np = static_cast<int>(boxes.size());
+  const auto levels = jobs::run<ShearLevel>(np * nl, [&](int job) {
     const int k = job / nl;
     ShearLevel lv = shear_one_level(boxes[k], pks[k], r_lo, one, o.gravity_factors[job % nl]);
     lv.packing = k;
@@ -192,6 +207,7 @@ ShearResult run_direct_shear(const PackingOptions& po, double r_lo, double r_hi,
   r.friction_deg = std::atan(peak.slope) * 180 / M_PI;
   r.fit_rms = peak.rms;
   r.cohesion_std_error = peak.intercept_se;
+  r.friction_std_error_deg = peak.slope_se / (1 + peak.slope * peak.slope) * 180 / M_PI;
   r.residual_cohesion = residual.intercept;
   r.residual_friction_deg = std::atan(residual.slope) * 180 / M_PI;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -15,7 +15,10 @@
 // of the frame's motion).
 #pragma once
 
+#include <optional>
 #include <vector>
+
+#include "core/friction_rule.h"
 
 #include "slope/packing.h"
 #include "slope/slope_model.h"
@@ -34,6 +37,7 @@ struct ShearOptions {
   double bond_gap_fraction = 0.1;       // pairs closer than this x r_min are bonded
   double friction = 0.58;
   double rolling_friction = 0.5;        // as the slope's bonded material
+  std::optional<FrictionRule> friction_rule;  // a size-pair rule between discs (else mu = friction)
   double dt_fraction = 0.2;
   double local_damping = 0.7;
   int threads = 1;
@@ -58,12 +62,18 @@ struct ShearResult {
   double residual_cohesion = 0, residual_friction_deg = 0;
   double fit_rms = 0;              // Pa
   double cohesion_std_error = 0;   // Pa, standard error of the intercept
+  double friction_std_error_deg = 0;  // deg, of the slope angle
   int discs = 0;                   // in the first packing
   double wall_seconds = 0;
 };
 
 // `packing_options` gives the disc material, sizes (radius range in `r_lo`, `r_hi`) and seed.
 ShearResult run_direct_shear(const PackingOptions& packing_options, double r_lo, double r_hi, const ShearOptions& options);
+// The same in two parts, so that many materials can be sheared on the same packings (common
+// random numbers): the settled boxes (seeds seed, seed + 1, ...), then the shear of each.
+std::vector<SettledBox> settle_shear_boxes(const PackingOptions& packing_options, double r_lo, double r_hi, const ShearOptions& options);
+ShearResult run_direct_shear(const std::vector<SettledBox>& boxes, const PackingOptions& packing_options, double r_lo,
+                             const ShearOptions& options);
 
 // The bond strength s_b for a target cohesion c (Pa), by the stated rule: bonds supply the
 // cohesion, friction and rolling resistance the friction angle. The bonds' contribution is the

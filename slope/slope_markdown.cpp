@@ -140,18 +140,36 @@ std::string slope_report_markdown(const nlohmann::json& s, const std::string& di
     md << fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.2f} | {:.3f} | ({:.2f}, {:.2f}, {:.2f}) |\n", text(l["reference"]),
                       text(l["method"]), num(l, "cohesion_kPa"), num(l, "friction_deg"), num(l, "unit_weight_kN_m3"),
                       num(l, "factor_of_safety"), num(l["circle"], "xc_m"), num(l["circle"], "yc_m"), num(l["circle"], "radius_m"));
+  const bool by_strength = sr.contains("mode") && text(sr["mode"]) == "strength";
   if (sr["enabled"].get<bool>()) {
-    md << fmt::format("| DEM strength reduction ({} model, bonded) | mu, mu_r, s_b / F | | | | {} | |\n", text(sr["model"]),
+    md << fmt::format("| DEM strength reduction ({} model, bonded) | {} | | | | {} | |\n", text(sr["model"]),
+                      by_strength ? "c / F, tan(phi) / F (reduction surface)" : "mu, mu_r, s_b / F",
                       sr["found"].get<bool>() ? fmt::format("{:.3f} (stands at {:.3f})", num(sr, "factor"), num(sr, "largest_standing_factor"))
                                               : std::string("not bracketed"));
     md << fmt::format("\nStrength-reduction criterion: {}. Trials in strength_reduction.csv.\n", text(sr["criterion"]));
+    if (by_strength && sr["check"].is_object()) {
+      const auto& c = sr["check"];
+      md << fmt::format("\nCheck by direct shear at the failing F = {:.3f}: c = {:.2f} +- {:.2f} kPa against c / F = {:.2f} kPa, "
+                        "phi = {:.2f} +- {:.2f} deg against atan(tan(phi) / F) = {:.2f} deg.\n",
+                        num(c, "factor"), num(c, "cohesion_kPa"), num(c, "cohesion_std_error_kPa"), num(c, "target_cohesion_kPa"),
+                        num(c, "friction_deg"), num(c, "friction_std_error_deg"), num(c, "target_friction_deg"));
+    }
   }
+  if (s.contains("model_strengths") && !s["model_strengths"].empty()) {
+    md << "\n### Each friction model's own strength (direct shear of the slope material)\n\n"
+          "| model | c (kPa) | SE | phi (deg) | SE |\n|---|---:|---:|---:|---:|\n";
+    for (const auto& m : s["model_strengths"])
+      md << fmt::format("| {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", text(m["model"]), num(m, "cohesion_kPa"), num(m, "cohesion_std_error_kPa"),
+                        num(m, "friction_deg"), num(m, "friction_std_error_deg"));
+  }
+  if (s.contains("material")) md << fmt::format("\nMaterial: {}.\n", text(s["material"]["source"]));
   md << "\nCheng et al. (2007) publish F = 1.38 (Bishop) for this slope with c = 10 kPa, phi = 30 deg,\n"
         "gamma = 20 kN/m^3. The DEM's own strength differs from Cheng's soil: with contact friction alone\n"
         "(c = 0) the slope has F ~ 0.6 and cannot stand; the bonded material's strength measured in direct\n"
-        "shear is the fair LEM comparison for the DEM strength-reduction factor. The strength reduction\n"
+        "shear is the fair LEM comparison for the DEM strength-reduction factor. The micro reduction\n"
         "divides mu, mu_r and s_b by F together, while the macroscopic c and tan(phi) of a bonded packing\n"
-        "do not scale exactly with them, so the two factors need not agree closely.\n\n";
+        "do not scale exactly with them; the strength reduction (mode strength) gives each trial the\n"
+        "micro-parameters whose direct-shear c and tan(phi) are the material's divided by F.\n\n";
 
   md << "## Where this model differs from the paper, and why\n\n";
   md << "- The paper reports a few millimetres at every point. Its exact geometry placement, particle-size\n"

@@ -88,6 +88,7 @@ std::string ModelOptions::validate() const {
   if (!(local_damping >= 0 && local_damping < 1)) return "local_damping must lie in [0, 1)";
   if (!(point_radius > 0)) return "point_radius must be > 0 m";
   if (!(stiffness_scale > 0)) return "stiffness_scale must be > 0";
+  if (!(normal_stiffness >= 0 && normal_stiffness < 1e12) || !(tangential_ratio <= 1)) return "normal_stiffness in [0, 1e12) N/m, tangential_ratio <= 1";
   if (!(equilibrium_ratio > 0) || !(equilibrium_max_time > 0)) return "equilibrium_ratio and equilibrium_max_time must be > 0";
   if (threads < 1) return "threads must be >= 1";
   return {};
@@ -109,7 +110,10 @@ SizePairTable load_model_table(const ModelOptions& o) {
 
 Material slope_disc_material(const Packing& pk, const ModelOptions& o) {
   const double f = o.strength_reduction;
-  Material m = packing_material(pk.options);
+  PackingOptions springs = pk.options;
+  if (o.normal_stiffness > 0) springs.normal_stiffness = o.normal_stiffness;
+  if (o.tangential_ratio >= 0) springs.tangential_ratio = o.tangential_ratio;
+  Material m = packing_material(springs);
   m.restitution = o.restitution;
   m.normal_stiffness *= o.stiffness_scale;
   m.friction = o.mu_original / f;

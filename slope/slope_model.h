@@ -77,6 +77,9 @@ struct ModelOptions {
   double output_every = 0.05;     // s between measuring-point samples
   double dt_fraction = 0.2;
   double stiffness_scale = 1.0;   // k_n x this (speed-accuracy studies); dt follows it
+  // The material's springs (a calibrated material); 0 and < 0: the packing's lattice rule.
+  double normal_stiffness = 0;    // N/m
+  double tangential_ratio = -1;   // k_s / k_n
   double local_damping = 0.7;
   double restitution = 0.5;
   double point_radius = 0.5;      // m

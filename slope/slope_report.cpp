@@ -219,8 +219,10 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   }
   {
     std::ostringstream csv;
-    csv << "factor,moving_fraction,failed\n";
-    for (const auto& t : res.reduction.trials) csv << fmt::format("{:.4f},{:.5f},{}\n", t.factor, t.moving_fraction, t.failed ? 1 : 0);
+    csv << "factor,moving_fraction,failed,bond_strength_kPa,friction_scale,surface_cohesion_kPa,surface_friction_deg\n";
+    for (const auto& t : res.reduction.trials)
+      csv << fmt::format("{:.4f},{:.5f},{},{:.3f},{:.4f},{:.3f},{:.3f}\n", t.factor, t.moving_fraction, t.failed ? 1 : 0, t.bond_strength / 1e3,
+                         t.friction_scale, t.cohesion / 1e3, std::atan(t.tan_phi) * 180 / M_PI);
     write_file_atomically(dir + "/strength_reduction.csv", csv.str());
   }
   // VTK and HDF5.
@@ -279,7 +281,26 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
                    {"x_entry_m", c.result.x_entry}, {"x_exit_m", c.result.x_exit}});
   }
   nlohmann::json trials = nlohmann::json::array();
-  for (const auto& t : res.reduction.trials) trials.push_back({{"factor", t.factor}, {"moving_fraction", t.moving_fraction}, {"failed", t.failed}});
+  for (const auto& t : res.reduction.trials) {
+    nlohmann::json j = {{"factor", t.factor}, {"moving_fraction", t.moving_fraction}, {"failed", t.failed}};
+    if (res.reduction.mode == ReductionMode::strength)
+      j.update({{"bond_strength_kPa", t.bond_strength / 1e3}, {"friction_scale", t.friction_scale}, {"surface_cohesion_kPa", t.cohesion / 1e3},
+                {"surface_friction_deg", std::atan(t.tan_phi) * 180 / M_PI}, {"reached", t.reached}});
+    trials.push_back(j);
+  }
+  nlohmann::json check = nullptr;
+  if (res.reduction.check) {
+    const auto& c = *res.reduction.check;
+    const double f = res.reduction.factor;
+    check = {{"factor", f}, {"target_cohesion_kPa", res.reduction.cohesion0 / f / 1e3},
+             {"target_friction_deg", std::atan(res.reduction.tan_phi0 / f) * 180 / M_PI},
+             {"cohesion_kPa", c.cohesion / 1e3}, {"cohesion_std_error_kPa", c.cohesion_std_error / 1e3},
+             {"friction_deg", c.friction_deg}, {"friction_std_error_deg", c.friction_std_error_deg}};
+  }
+  nlohmann::json strengths = nlohmann::json::array();
+  for (const auto& m : res.model_strengths)
+    strengths.push_back({{"model", to_string(m.model)}, {"cohesion_kPa", m.cohesion / 1e3}, {"cohesion_std_error_kPa", m.cohesion_std_error / 1e3},
+                         {"friction_deg", m.friction_deg}, {"friction_std_error_deg", m.friction_std_error_deg}});
   const double total_seconds = res.packing_seconds + res.models_seconds + res.reduction_seconds;
   long model_steps = 0;
   double model_wall = 0;
@@ -294,7 +315,20 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
                    {"unit_weight_kN_m3", pk.unit_weight / 1e3}, {"seed", pk.options.seed}, {"seconds", res.packing_seconds}}},
       {"runs", runs},
       {"lem", lem},
+      {"material", o.material ? nlohmann::json{{"source", "calibrated (demcal material-calibrate)"},
+                                               {"normal_stiffness_N_per_m", o.material->micro.normal_stiffness},
+                                               {"tangential_ratio", o.material->micro.tangential_ratio},
+                                               {"friction", o.material->micro.friction},
+                                               {"rolling_friction", o.material->micro.rolling_friction},
+                                               {"bond_strength_kPa", o.material->micro.bond_strength / 1e3},
+                                               {"measured_cohesion_kPa", o.material->cohesion / 1e3},
+                                               {"measured_friction_deg", o.material->friction_deg},
+                                               {"measured_youngs_modulus_MPa", o.material->youngs_modulus / 1e6},
+                                               {"measured_poisson_ratio", o.material->poisson_ratio}}
+                              : nlohmann::json{{"source", "bond rule (demcal shear): lattice springs, s_b and mu_r as set"}}},
+      {"model_strengths", strengths},
       {"strength_reduction", {{"enabled", o.reduction.enabled}, {"model", to_string(o.reduction.model)},
+                              {"mode", to_string(res.reduction.mode)}, {"check", check},
                               {"found", res.reduction.found}, {"factor", res.reduction.factor},
                               {"largest_standing_factor", res.reduction.standing}, {"trials", trials},
                               {"criterion", fmt::format("more than {:.0f}% of the discs move more than {} mm in the second half of a {} s run",

@@ -6,6 +6,13 @@
 
 namespace demcal::slope {
 
+ReductionMode parse_reduction_mode(const std::string& name) {
+  if (name == "micro") return ReductionMode::micro;
+  if (name == "strength") return ReductionMode::strength;
+  throw std::invalid_argument("unknown strength reduction mode '" + name + "' (micro, strength)");
+}
+const char* to_string(ReductionMode m) { return m == ReductionMode::micro ? "micro" : "strength"; }
+
 std::string StudyOptions::validate() const {
   if (const auto e = packing.validate(); !e.empty()) return "packing: " + e;
   ModelOptions m = model;
@@ -17,6 +24,9 @@ std::string StudyOptions::validate() const {
   if (!(frictional_duration > 0)) return "frictional_duration must be > 0 s";
   if (!(dem_cohesion >= 0) || !(dem_friction_deg >= 0 && dem_friction_deg < 90)) return "dem_cohesion >= 0 Pa and 0 <= dem_friction_deg < 90";
   const auto& r = reduction;
+  if (r.enabled && r.mode == ReductionMode::strength && !(material && material->reduction))
+    return "strength reduction mode 'strength' needs a material file with a [reduction_surface] (demcal material-calibrate)";
+  if (const auto e = shear.validate(); !e.empty()) return "direct shear: " + e;
   if (r.enabled && !(r.duration > 0 && r.movement > 0 && r.moving_fraction > 0 && r.moving_fraction < 1 && r.first > 0 &&
                      r.step > 1 && r.max_factor > r.first && r.tolerance > 0))
     return "strength reduction: need duration, movement > 0, 0 < moving_fraction < 1, step > 1, max_factor > first, tolerance > 0";
@@ -44,8 +54,41 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-StudyResult run_slope_study(const StudyOptions& o, const std::function<void(const std::string&, double)>& progress) {
-  if (const auto e = o.validate(); !e.empty()) throw std::invalid_argument("slope study: " + e);
+namespace {
+
+// The model template with a calibrated material's micro-parameters.
+ModelOptions with_material(ModelOptions mo, const MaterialFile& f) {
+  mo.normal_stiffness = f.micro.normal_stiffness;
+  mo.tangential_ratio = f.micro.tangential_ratio;
+  mo.mu_original = f.micro.friction;
+  mo.rolling_friction = f.micro.rolling_friction;
+  mo.bond_strength = f.micro.bond_strength;
+  mo.bond_gap_fraction = f.micro.bond_gap_fraction;
+  return mo;
+}
+
+MicroParameters micro_of(const ModelOptions& mo, const Packing& pk) {
+  const Material m = slope_disc_material(pk, mo);
+  MicroParameters p;
+  p.normal_stiffness = m.normal_stiffness;
+  p.tangential_ratio = m.tangential_stiffness_ratio;
+  p.friction = m.friction;
+  p.rolling_friction = m.rolling_friction;
+  p.bond_strength = m.bond_tensile_strength;
+  p.bond_gap_fraction = mo.bond_gap_fraction;
+  return p;
+}
+
+}  // namespace
+
+StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(const std::string&, double)>& progress) {
+  if (const auto e = so_in.validate(); !e.empty()) throw std::invalid_argument("slope study: " + e);
+  StudyOptions o = so_in;
+  if (o.material) {
+    o.model = with_material(o.model, *o.material);
+    o.dem_cohesion = std::max(0.0, o.material->cohesion);
+    o.dem_friction_deg = o.material->friction_deg;
+  }
   auto report = [&](const std::string& label, double f) {
     if (progress) progress(label, f);
   };
@@ -74,7 +117,8 @@ StudyResult run_slope_study(const StudyOptions& o, const std::function<void(cons
   res.lem.push_back({"DEM contact friction (c = 0)", own, LemMethod::bishop, find_critical_circle(outline, own, so)});
   if (o.dem_cohesion > 0) {
     const Soil measured{o.dem_cohesion, o.dem_friction_deg, res.packing.unit_weight};
-    res.lem.push_back({"DEM bonded material (direct shear)", measured, LemMethod::bishop, find_critical_circle(outline, measured, so)});
+    res.lem.push_back({o.material ? "DEM calibrated material (direct shear)" : "DEM bonded material (direct shear)", measured,
+                       LemMethod::bishop, find_critical_circle(outline, measured, so)});
   }
 
   t0 = std::chrono::steady_clock::now();
@@ -96,6 +140,32 @@ StudyResult run_slope_study(const StudyOptions& o, const std::function<void(cons
     }
   res.models_seconds = seconds_since(t0);
 
+  // Each friction model's own strength, on one set of shear packings of this recipe.
+  std::vector<SettledBox> boxes;
+  const PackingOptions& po = res.packing.options;
+  auto shear_boxes = [&]() -> const std::vector<SettledBox>& {
+    if (boxes.empty()) {
+      report("direct shear packings", 0);
+      boxes = settle_shear_boxes(po, res.packing.radius_lo, res.packing.radius_hi, o.shear);
+    }
+    return boxes;
+  };
+  if (o.material && o.element_tests) {
+    t0 = std::chrono::steady_clock::now();
+    for (FrictionModel model : o.models) {
+      report(fmt::format("direct shear {}", to_string(model)), 0);
+      ModelOptions mo = o.model;
+      mo.model = model;
+      mo.strength = Strength::bonded;
+      ShearOptions sh = o.shear;
+      if (model != FrictionModel::original)
+        sh.friction_rule = FrictionRule::size_pair(load_model_table(mo), mo.lookup, 2 * res.packing.radius_lo, 2 * res.packing.radius_hi);
+      const ShearResult r = shear_material(shear_boxes(), po, res.packing.radius_lo, micro_of(mo, res.packing), sh);
+      res.model_strengths.push_back({model, r.cohesion, r.cohesion_std_error, r.friction_deg, r.friction_std_error_deg});
+    }
+    res.element_seconds = seconds_since(t0);
+  }
+
   if (o.reduction.enabled) {
     t0 = std::chrono::steady_clock::now();
     const ReductionOptions& r = o.reduction;
@@ -103,13 +173,38 @@ StudyResult run_slope_study(const StudyOptions& o, const std::function<void(cons
     mo.model = r.model;
     mo.strength = Strength::bonded;
     mo.duration = r.duration;
+    res.reduction.mode = r.mode;
+    const ModelOptions base = mo;
+    std::optional<StrengthSurface> red;
+    if (r.mode == ReductionMode::strength) {
+      red = *o.material->reduction;
+      res.reduction.cohesion0 = red->cohesion(base.bond_strength, 1.0);
+      res.reduction.tan_phi0 = red->tan_phi(base.bond_strength, 1.0);
+    }
+    // The model options of a trial factor.
+    auto options_at = [&](double f, ReductionTrial* t) {
+      ModelOptions m = base;
+      if (r.mode == ReductionMode::micro) {
+        m.strength_reduction = f;
+        return m;
+      }
+      const auto sol = red->solve(res.reduction.cohesion0 / f, res.reduction.tan_phi0 / f);
+      m.bond_strength = std::max(sol.x, 1.0);  // bonded needs s_b > 0; 1 Pa holds nothing
+      m.mu_original = sol.y * base.mu_original;
+      m.rolling_friction = sol.y * base.rolling_friction;
+      if (t) t->bond_strength = sol.x, t->friction_scale = sol.y, t->cohesion = sol.cohesion, t->tan_phi = sol.tan_phi, t->reached = sol.reached;
+      return m;
+    };
+    double failed_factor = 0;
     auto trial = [&](double f, std::optional<ModelRun>* keep) {
-      mo.strength_reduction = f;
-      ModelRun run = run_slope_model(res.packing, res.points, mo, [&](double x) { report(fmt::format("strength reduction F = {:.3f}", f), x); });
-      ReductionTrial t{f, late_moving_fraction(run, r.movement), false};
+      ReductionTrial t;
+      t.factor = f;
+      const ModelOptions m = options_at(f, &t);
+      ModelRun run = run_slope_model(res.packing, res.points, m, [&](double x) { report(fmt::format("strength reduction F = {:.3f}", f), x); });
+      t.moving_fraction = late_moving_fraction(run, r.movement);
       t.failed = t.moving_fraction > r.moving_fraction;
       res.reduction.trials.push_back(t);
-      if (keep && t.failed) *keep = std::move(run);
+      if (keep && t.failed) *keep = std::move(run), failed_factor = f;
       return t.failed;
     };
     std::optional<ModelRun> failed;
@@ -144,9 +239,11 @@ StudyResult run_slope_study(const StudyOptions& o, const std::function<void(cons
     res.reduction.standing = lo;
     // Keep the run at the bracket's failing end.
     if (hi > 0) {
-      if (!failed || std::abs(failed->options.strength_reduction - hi) > 1e-12) {
-        mo.strength_reduction = hi;
-        failed = run_slope_model(res.packing, res.points, mo);
+      if (!failed || std::abs(failed_factor - hi) > 1e-12) failed = run_slope_model(res.packing, res.points, options_at(hi, nullptr));
+      if (r.mode == ReductionMode::strength && r.check) {
+        report("direct shear at the failing factor", 0);
+        const ModelOptions m = options_at(hi, nullptr);
+        res.reduction.check = shear_material(shear_boxes(), po, res.packing.radius_lo, micro_of(m, res.packing), o.shear);
       }
       res.reduction.failed_run = std::move(failed);
       res.failure_surface = extract_sliding_surface(res.reduction.failed_run->xm, res.reduction.failed_run->ym,

@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "slope/direct_shear.h"
 #include "slope/lem.h"
+#include "slope/material_calibration.h"
 #include "slope/packing.h"
 #include "slope/sliding_surface.h"
 #include "slope/slope_model.h"
@@ -19,8 +21,17 @@ namespace demcal::slope {
 // when more than `moving_fraction` of the discs move more than `movement` in the second half
 // of a run of `duration` (a slope that has found equilibrium has stopped by then). F steps up
 // by `step` until a run fails, then bisects to `tolerance`.
+// `micro` divides mu, mu_r and s_b by F (the classical DEM reduction); `strength` gives each
+// trial the micro-parameters whose direct-shear c and tan(phi) are the material's divided by
+// F, from the calibration's reduction surface (s_b, lambda: mu, mu_r times lambda).
+enum class ReductionMode { micro, strength };
+ReductionMode parse_reduction_mode(const std::string& name);  // throws std::invalid_argument
+const char* to_string(ReductionMode m);
+
 struct ReductionOptions {
   bool enabled = true;
+  ReductionMode mode = ReductionMode::micro;
+  bool check = true;            // strength mode: direct shear at the bracket's failing factor
   FrictionModel model = FrictionModel::original;
   double duration = 8.0;        // s
   double movement = 0.01;       // m
@@ -30,6 +41,9 @@ struct ReductionOptions {
 
 struct ReductionTrial {
   double factor = 1;
+  // Strength mode: the micro-parameters tried and the surface's c (Pa), tan(phi) there.
+  double bond_strength = 0, friction_scale = 1, cohesion = 0, tan_phi = 0;
+  bool reached = true;          // the surface reaches (c / F, tan(phi) / F) inside its design
   double moving_fraction = 0;   // discs that moved more than `movement` in the second half
   bool failed = false;
 };
@@ -40,6 +54,16 @@ struct ReductionResult {
   double standing = 0;           // the largest standing factor
   std::vector<ReductionTrial> trials;
   std::optional<ModelRun> failed_run;  // the run at `factor`
+  ReductionMode mode = ReductionMode::micro;
+  double cohesion0 = 0, tan_phi0 = 0;  // strength mode: the surface's c (Pa), tan(phi) at F = 1
+  std::optional<ShearResult> check;    // strength mode: direct shear at `factor`
+};
+
+// A friction model's own macroscopic strength (direct shear of the slope material with the
+// model's contact friction; the paper's comparison says what size-pair friction does to c, phi).
+struct ModelStrength {
+  FrictionModel model = FrictionModel::original;
+  double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, friction_std_error_deg = 0;  // Pa, deg
 };
 
 struct StudyOptions {
@@ -50,6 +74,12 @@ struct StudyOptions {
   std::vector<FrictionModel> models = {FrictionModel::original, FrictionModel::paper, FrictionModel::calibrated};
   std::vector<Strength> strengths = {Strength::bonded, Strength::frictional};
   ModelOptions model;            // the template; model and strength are set per run
+  // A calibrated material (demcal material-calibrate): its micro-parameters replace the
+  // template's, its measured c, phi the DEM-material LEM reference, and its reduction surface
+  // the strength reduction's (mode strength).
+  std::optional<MaterialFile> material;
+  bool element_tests = true;     // with a material: each friction model's c, phi by direct shear
+  ShearOptions shear;            // of those and of the reduction check
   double frictional_duration = 5.0;  // s, the paper's purely frictional case (it ravels)
   ReductionOptions reduction;
   SurfaceOptions surface;
@@ -86,7 +116,8 @@ struct StudyResult {
   std::vector<LemReference> lem;
   ReductionResult reduction;
   SlidingSurface failure_surface;   // of the strength-reduction run that failed
-  double models_seconds = 0, reduction_seconds = 0;
+  std::vector<ModelStrength> model_strengths;
+  double models_seconds = 0, reduction_seconds = 0, element_seconds = 0;
 };
 
 // Fraction of discs whose displacement between the half-way and the final state exceeds `movement`.

@@ -1,0 +1,192 @@
+// demcal material-calibrate: the slope material's micro-parameters from biaxial and direct-shear
+// element tests (slope/material_calibration.h), every target against its reached value.
+#include <fmt/format.h>
+
+#include "apps/commands.h"
+#include "apps/thread_option.h"
+#include "core/input_error.h"
+#include "core/output_folder.h"
+#include "core/plot.h"
+#include "core/provenance.h"
+#include "slope/material_calibration.h"
+
+namespace demcal::cli {
+
+namespace {
+
+struct MaterialCli {
+  slope::MaterialCalibrationOptions o;
+  double c_kpa = 10, phi_deg = 30, e_mpa = 14, nu = 0.3;
+  std::string out = "out/material";
+};
+
+std::string csv_targets(const slope::MaterialCalibration& cal) {
+  std::string s = "quantity,unit,target,reached,std_error,tolerance,met,reachable\n";
+  for (const auto& c : cal.checks)
+    s += fmt::format("{},{},{:.6g},{:.6g},{:.4g},{:.4g},{},{}\n", c.name, c.unit, c.target, c.reached, c.std_error, c.tolerance,
+                     c.met ? "yes" : "no", c.reachable ? "yes" : "no");
+  return s;
+}
+
+std::string markdown(const slope::MaterialCalibration& cal, const std::string& targets_csv) {
+  const auto& m = cal.micro;
+  std::string r = "# Slope material calibration\n\n";
+  r += "Micro-parameters of the slope's bonded disc material from element tests (docs/material.md). Free: k_n, k_s/k_n, "
+       "bond strength s_b, rolling resistance mu_r; fixed: contact friction mu = " + fmt::format("{:g}", m.friction) + ".\n\n";
+  r += "## Targets against the reached values (check on fresh packings)\n\n| quantity | target | reached | SE | goal | met |\n|---|---:|---:|---:|---:|---|\n";
+  for (const auto& c : cal.checks)
+    r += fmt::format("| {} ({}) | {:.4g} | {:.4g} | {:.2g} | ±{:.3g} | {}{} |\n", c.name, c.unit, c.target, c.reached, c.std_error,
+                     c.tolerance, c.met ? "yes" : "**no**", c.reachable ? "" : " (unreachable in the design)");
+  r += fmt::format("\n## Micro-parameters\n\n| k_n (N/m) | k_s/k_n | mu | mu_r | s_b (kPa) |\n|---:|---:|---:|---:|---:|\n"
+                   "| {:.4g} | {:.4f} | {:g} | {:.4f} | {:.3f} |\n\n(lattice rule for E, nu: k_n = {:.4g} N/m)\n",
+                   m.normal_stiffness, m.tangential_ratio, m.friction, m.rolling_friction, m.bond_strength / 1e3, cal.lattice_stiffness);
+  r += "\n## Springs: the elastic network over k_s/k_n (biaxial, unbreakable bonds), by design round\n\n| k_n (N/m) | k_s/k_n | E/k_n (1/m) | SE | nu | SE |\n|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& p : cal.stiffness_design)
+    r += fmt::format("| {:.4g} | {:.3f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} |\n", p.normal_stiffness, p.tangential_ratio, p.modulus_per_stiffness.mean,
+                     p.modulus_per_stiffness.std_error, p.poisson_ratio.mean, p.poisson_ratio.std_error);
+  r += "\n## Strength: direct shear over (s_b, mu_r)\n\n| s_b (kPa) | mu_r | c (kPa) | SE | phi (deg) |\n|---:|---:|---:|---:|---:|\n";
+  for (const auto& p : cal.strength_design)
+    r += fmt::format("| {:.1f} | {:.3f} | {:.2f} | {:.2f} | {:.2f} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
+                     p.cohesion_std_error / 1e3, p.friction_deg);
+  if (cal.reduction) {
+    r += "\n## Strength reduction surface: direct shear over (s_b, lambda), mu = lambda mu*, mu_r = lambda mu_r*\n\n"
+         "| s_b (kPa) | lambda | c (kPa) | SE | phi (deg) |\n|---:|---:|---:|---:|---:|\n";
+    for (const auto& p : cal.reduction_design)
+      r += fmt::format("| {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
+                       p.cohesion_std_error / 1e3, p.friction_deg);
+    r += fmt::format("\nc rms {:.2f} kPa, tan(phi) rms {:.4f}.\n", cal.reduction->cohesion.rms / 1e3, cal.reduction->tan_phi.rms);
+  }
+  r += fmt::format("\nQuadratic surfaces: c rms {:.2f} kPa, tan(phi) rms {:.4f}. Solution on the surface: c = {:.2f} kPa, phi = {:.2f} deg ({}).\n",
+                   cal.surface.cohesion.rms / 1e3, cal.surface.tan_phi.rms, cal.solution.cohesion / 1e3,
+                   std::atan(cal.solution.tan_phi) * 180 / M_PI, cal.solution.reached ? "reached" : "not reached inside the design");
+  r += fmt::format("\nBiaxial check of the whole material: {} tests; initial loading (eps_a <= 0.1%) E = {:.2f} +- {:.2f} MPa, "
+                   "nu = {:.3f} +- {:.3f} (bonds that break, contacts that slip: softer than the network's E, nu above); "
+                   "Mohr-Coulomb envelope of the peak deviators c = {:.2f} kPa, phi = {:.2f} deg.\n",
+                   cal.check_biaxial.tests.size(), cal.check_biaxial.youngs_modulus.mean / 1e6, cal.check_biaxial.youngs_modulus.std_error / 1e6,
+                   cal.check_biaxial.poisson_ratio.mean, cal.check_biaxial.poisson_ratio.std_error, cal.check_biaxial.cohesion / 1e3,
+                   cal.check_biaxial.friction_deg);
+  r += "\n| sigma_3 (kPa) | peak deviator (kPa) | SE |\n|---:|---:|---:|\n";
+  for (size_t l = 0; l < cal.check_biaxial.peak_deviator.size(); ++l)
+    r += fmt::format("| {:.0f} | {:.2f} | {:.2f} |\n", cal.options.biaxial.confining_stresses[l] / 1e3, cal.check_biaxial.peak_deviator[l].mean / 1e3,
+                     cal.check_biaxial.peak_deviator[l].std_error / 1e3);
+  r += fmt::format("\n{} element tests; {:.0f} s springs, {:.0f} s strength, {:.0f} s check.\n", cal.element_tests, cal.seconds_stiffness,
+                   cal.seconds_strength, cal.seconds_check);
+  (void)targets_csv;
+  return r;
+}
+
+}  // namespace
+
+void add_material_command(CLI::App& app, int& exit_code, const std::string& command_line) {
+  auto c = std::make_shared<MaterialCli>();
+  CLI::App* cmd = app.add_subcommand("material-calibrate", "Calibrate the slope material's micro-parameters to c, phi, E, nu by biaxial and direct-shear element tests");
+  cmd->add_option("--target-c-kpa", c->c_kpa, "Target cohesion, kPa (Table 3)")->check(CLI::Range(0.0, 1e5))->capture_default_str();
+  cmd->add_option("--target-phi-deg", c->phi_deg, "Target friction angle, deg (Table 3)")->check(CLI::Range(1.0, 70.0))->capture_default_str();
+  cmd->add_option("--target-e-mpa", c->e_mpa, "Target Young's modulus (plane stress), MPa (Table 3)")->check(CLI::Range(1e-3, 1e5))->capture_default_str();
+  cmd->add_option("--target-nu", c->nu, "Target Poisson's ratio (plane stress) (Table 3)")->check(CLI::Range(0.01, 0.95))->capture_default_str();
+  cmd->add_option("--friction", c->o.friction, "Contact friction mu (fixed; the original model's)")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--packings", c->o.design_packings, "Packings of the design tests")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--check-packings", c->o.check_packings, "Fresh packings of the check")->check(CLI::Range(2, 100))->capture_default_str();
+  cmd->add_option("--radius-lo", c->o.r_lo, "Smallest disc radius, m")->check(CLI::Range(1e-3, 10.0))->capture_default_str();
+  cmd->add_option("--radius-hi", c->o.r_hi, "Largest disc radius, m")->check(CLI::Range(1e-3, 10.0))->capture_default_str();
+  cmd->add_option("--seed", c->o.packing.seed, "Seed of the first packing")->check(CLI::Range(0.0, 9.2e18))->capture_default_str();
+  cmd->add_option("--threads", c->o.threads, "Threads (tests spread over them)")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("material-calibrate"));
+  cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
+  cmd->footer("Writes material.toml (read by demcal slope --material), targets.csv, the design tables, stress_strain.png, report.md, summary.json (docs/material.md).");
+  cmd->callback([c, &exit_code, command_line]() {
+    try {
+      auto& o = c->o;
+      o.targets.cohesion = c->c_kpa * 1e3;
+      o.targets.friction_deg = c->phi_deg;
+      o.targets.youngs_modulus = c->e_mpa * 1e6;
+      o.targets.poisson_ratio = c->nu;
+      o.packing.threads = 1;
+      if (const auto err = o.validate(); !err.empty()) throw InputError(err);
+      OutputFolder out(c->out, command_line);
+      const auto cal = slope::calibrate_material(o, [](const std::string& stage, double f) {
+        fmt::print(stderr, "material-calibrate: {} {:.0f}%\n", stage, 100 * f);
+      });
+      const auto& m = cal.micro;
+      slope::write_material_file(out.path() + "/material.toml", slope::material_file_of(cal),
+                                 fmt::format("targets c = {} kPa, phi = {} deg, E = {} MPa, nu = {}\n{}", c->c_kpa, c->phi_deg, c->e_mpa,
+                                             c->nu, provenance(command_line).dump()));
+      const std::string targets = csv_targets(cal);
+      write_file_atomically(out.path() + "/targets.csv", targets);
+      std::string sd = "normal_stiffness_N_per_m,tangential_ratio,modulus_per_stiffness_per_m,modulus_per_stiffness_se,poisson_ratio,poisson_ratio_se\n";
+      for (const auto& p : cal.stiffness_design)
+        sd += fmt::format("{:.6g},{:.4f},{:.6f},{:.6f},{:.5f},{:.5f}\n", p.normal_stiffness, p.tangential_ratio, p.modulus_per_stiffness.mean,
+                          p.modulus_per_stiffness.std_error, p.poisson_ratio.mean, p.poisson_ratio.std_error);
+      write_file_atomically(out.path() + "/stiffness_design.csv", sd);
+      std::string st = "bond_strength_kPa,rolling_friction,cohesion_kPa,cohesion_se_kPa,friction_deg,fit_rms_kPa\n";
+      for (const auto& p : cal.strength_design)
+        st += fmt::format("{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f}\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
+                          p.cohesion_std_error / 1e3, p.friction_deg, p.fit_rms / 1e3);
+      write_file_atomically(out.path() + "/strength_design.csv", st);
+      std::string bt = "packing,confining_kPa,youngs_modulus_MPa,poisson_ratio,peak_deviator_kPa,peak_axial_strain,residual_deviator_kPa,bonds_at_start,bonds_broken,discs\n";
+      std::string curves = "packing,confining_kPa,axial_strain,lateral_strain,sigma1_kPa,sigma3_kPa\n";
+      std::vector<LineSeries> series;
+      for (const auto& t : cal.check_biaxial.tests) {
+        bt += fmt::format("{},{:.1f},{:.4f},{:.4f},{:.3f},{:.5f},{:.3f},{},{},{}\n", t.packing, t.confining_stress / 1e3, t.youngs_modulus / 1e6,
+                          t.poisson_ratio, t.peak_deviator / 1e3, t.peak_axial_strain, t.residual_deviator / 1e3, t.bonds_at_start,
+                          t.bonds_broken, t.discs);
+        LineSeries s;
+        s.title = fmt::format("packing {} sigma_3 {:.0f} kPa", t.packing, t.confining_stress / 1e3);
+        for (size_t k = 0; k < t.axial_strain.size(); ++k) {
+          curves += fmt::format("{},{:.1f},{:.6f},{:.6f},{:.3f},{:.3f}\n", t.packing, t.confining_stress / 1e3, t.axial_strain[k],
+                                t.lateral_strain[k], t.sigma1[k] / 1e3, t.sigma3[k] / 1e3);
+          s.x.push_back(100 * t.axial_strain[k]);
+          s.y.push_back((t.sigma1[k] - t.sigma3[k]) / 1e3);
+        }
+        if (t.packing == 0) series.push_back(std::move(s));
+      }
+      write_file_atomically(out.path() + "/biaxial_tests.csv", bt);
+      write_file_atomically(out.path() + "/biaxial_curves.csv", curves);
+      const bool fig = line_figure(out.path() + "/stress_strain.png", series, "axial strain (%)", "deviator sigma_1 - sigma_3 (kPa)", false);
+      std::string sl = "packing,gravity_factor,normal_stress_kPa,peak_shear_stress_kPa,residual_shear_stress_kPa\n";
+      for (const auto& l : cal.check_shear.levels)
+        sl += fmt::format("{},{},{:.3f},{:.3f},{:.3f}\n", l.packing, l.gravity_factor, l.normal_stress / 1e3, l.peak_shear_stress / 1e3,
+                          l.residual_shear_stress / 1e3);
+      write_file_atomically(out.path() + "/shear_levels.csv", sl);
+      nlohmann::json checks = nlohmann::json::array();
+      for (const auto& k : cal.checks)
+        checks.push_back({{"quantity", k.name}, {"unit", k.unit}, {"target", k.target}, {"reached", k.reached}, {"std_error", k.std_error},
+                          {"tolerance", k.tolerance}, {"met", k.met}, {"reachable", k.reachable}});
+      nlohmann::json summary = {
+          {"command", "material-calibrate"},
+          {"targets", {{"cohesion_kPa", c->c_kpa}, {"friction_deg", c->phi_deg}, {"youngs_modulus_MPa", c->e_mpa}, {"poisson_ratio", c->nu}}},
+          {"free_parameters", {"normal_stiffness", "tangential_ratio", "bond_strength", "rolling_friction"}},
+          {"fixed", {{"friction", o.friction}, {"bond_gap_fraction", m.bond_gap_fraction}}},
+          {"micro", {{"normal_stiffness_N_per_m", m.normal_stiffness}, {"tangential_ratio", m.tangential_ratio}, {"friction", m.friction},
+                     {"rolling_friction", m.rolling_friction}, {"bond_strength_kPa", m.bond_strength / 1e3}}},
+          {"checks", checks},
+          {"design_packings", o.design_packings}, {"check_packings", o.check_packings}, {"seed", o.packing.seed},
+          {"radius_m", {o.r_lo, o.r_hi}},
+          {"biaxial", {{"specimen_m", {o.biaxial.width, o.biaxial.height}}, {"confining_kPa", o.biaxial.confining_stresses},
+                       {"strain_rate_per_s", o.biaxial.strain_rate}, {"modulus_strain", o.biaxial.modulus_strain},
+                       {"mohr_coulomb_cohesion_kPa", cal.check_biaxial.cohesion / 1e3}, {"mohr_coulomb_friction_deg", cal.check_biaxial.friction_deg}}},
+          {"shear", {{"box_m", {o.shear.width, o.shear.height}}, {"gravity_factors", o.shear.gravity_factors}}},
+          {"element_tests", cal.element_tests},
+          {"seconds", {{"springs", cal.seconds_stiffness}, {"strength", cal.seconds_strength}, {"check", cal.seconds_check}}},
+          {"figure", fig ? nlohmann::json("stress_strain.png") : nlohmann::json()},
+          {"provenance", provenance(command_line)}};
+      write_file_atomically(out.path() + "/report.md", markdown(cal, targets));
+      write_file_atomically(out.path() + "/summary.json", summary.dump(2) + "\n");
+      out.commit();
+      for (const auto& k : cal.checks)
+        fmt::print("material-calibrate: {} target {:.4g} {} reached {:.4g} +- {:.2g} ({})\n", k.name, k.target, k.unit, k.reached, k.std_error,
+                   k.met ? "met" : "NOT met");
+      exit_code = kOk;
+    } catch (const InputError& e) {
+      fmt::print(stderr, "demcal material-calibrate: {}\n", e.what());
+      exit_code = kBadInput;
+    } catch (const std::invalid_argument& e) {
+      fmt::print(stderr, "demcal material-calibrate: {}\n", e.what());
+      exit_code = kBadInput;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "demcal material-calibrate: {}\n", e.what());
+      exit_code = kCheckFailed;
+    }
+  });
+}
+
+}  // namespace demcal::cli

@@ -1,0 +1,334 @@
+#include "slope/material_calibration.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace demcal::slope {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The quadratic in coordinates normalised to the design box, so the fit is well conditioned.
+template <class T>
+T quadratic(const std::array<double, 6>& a, const T& u, const T& v) {
+  return a[0] + a[1] * u + a[2] * v + a[3] * u * u + a[4] * u * v + a[5] * v * v;
+}
+double unit(double x, double lo, double hi) { return hi > lo ? (x - lo) / (hi - lo) : 0.0; }
+
+}  // namespace
+
+double Quadratic2::operator()(double x, double y) const {
+  return quadratic(a, unit(x, x_lo, x_hi), unit(y, y_lo, y_hi));
+}
+
+Quadratic2 Quadratic2::fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z) {
+  const size_t n = z.size();
+  if (x.size() != n || y.size() != n || n < 6) throw std::invalid_argument("quadratic surface: needs at least 6 points");
+  Quadratic2 q;
+  q.x_lo = *std::min_element(x.begin(), x.end()), q.x_hi = *std::max_element(x.begin(), x.end());
+  q.y_lo = *std::min_element(y.begin(), y.end()), q.y_hi = *std::max_element(y.begin(), y.end());
+  if (!(q.x_hi > q.x_lo && q.y_hi > q.y_lo)) throw std::invalid_argument("quadratic surface: the design must span both variables");
+  Eigen::MatrixXd A(n, 6);
+  Eigen::VectorXd b(n);
+  for (size_t k = 0; k < n; ++k) {
+    const double u = unit(x[k], q.x_lo, q.x_hi), v = unit(y[k], q.y_lo, q.y_hi);
+    A.row(k) << 1, u, v, u * u, u * v, v * v;
+    b(k) = z[k];
+  }
+  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
+  for (int k = 0; k < 6; ++k) q.a[k] = c(k);
+  q.rms = std::sqrt((A * c - b).squaredNorm() / n);
+  return q;
+}
+
+namespace {
+
+struct SurfaceResidual {
+  const StrengthSurface* s;
+  double c_target, t_target;
+  template <class T>
+  bool operator()(const T* uv, T* r) const {
+    r[0] = (quadratic(s->cohesion.a, uv[0], uv[1]) - c_target) / 1e3;  // 1 kPa
+    r[1] = (quadratic(s->tan_phi.a, uv[0], uv[1]) - t_target) / 0.01;  // ~0.6 deg
+    return true;
+  }
+};
+
+}  // namespace
+
+StrengthSurface::Solution StrengthSurface::solve(double c_target, double t_target) const {
+  // Start from the best of a coarse scan (the quadratics may have two roots in the box).
+  double uv[2] = {0.5, 0.5}, best = HUGE_VAL;
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 10; ++j) {
+      const double u = i / 10.0, v = j / 10.0;
+      const double e = std::pow((quadratic(cohesion.a, u, v) - c_target) / 1e3, 2) + std::pow((quadratic(tan_phi.a, u, v) - t_target) / 0.01, 2);
+      if (e < best) best = e, uv[0] = u, uv[1] = v;
+    }
+  ceres::Problem problem;
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SurfaceResidual, 2, 2>(new SurfaceResidual{this, c_target, t_target}),
+                           nullptr, uv);
+  for (int k = 0; k < 2; ++k) {
+    problem.SetParameterLowerBound(uv, k, 0.0);
+    problem.SetParameterUpperBound(uv, k, 1.0);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.logging_type = ceres::SILENT;
+  so.max_num_iterations = 100;
+  so.function_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-12;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  Solution s;
+  s.x = cohesion.x_lo + uv[0] * (cohesion.x_hi - cohesion.x_lo);
+  s.y = cohesion.y_lo + uv[1] * (cohesion.y_hi - cohesion.y_lo);
+  s.cohesion = quadratic(cohesion.a, uv[0], uv[1]);
+  s.tan_phi = quadratic(tan_phi.a, uv[0], uv[1]);
+  s.reached = std::abs(s.cohesion - c_target) <= std::max(0.01 * c_target, 100.0) && std::abs(s.tan_phi - t_target) <= 0.01 * t_target;
+  return s;
+}
+
+std::string MaterialCalibrationOptions::validate() const {
+  if (const auto e = packing.validate(); !e.empty()) return "packing: " + e;
+  if (!(r_lo > 0 && r_hi >= r_lo)) return "radius range must satisfy 0 < r_lo <= r_hi";
+  if (const auto e = biaxial.validate(); !e.empty()) return "biaxial: " + e;
+  if (const auto e = shear.validate(); !e.empty()) return "direct shear: " + e;
+  if (!(targets.cohesion >= 0 && targets.cohesion < 1e9)) return "target cohesion must lie in [0, 1e9) Pa";
+  if (!(targets.friction_deg > 0 && targets.friction_deg < 80)) return "target friction angle must lie in (0, 80) deg";
+  if (!(targets.youngs_modulus > 0 && targets.youngs_modulus < 1e12)) return "target Young's modulus must lie in (0, 1e12) Pa";
+  if (!(targets.poisson_ratio > 0 && targets.poisson_ratio < 1)) return "target Poisson's ratio must lie in (0, 1) (2D)";
+  if (!(friction >= 0 && friction <= 10)) return "contact friction must lie in [0, 10]";
+  auto spread = [](const std::vector<double>& v, double lo, double hi) {
+    if (v.size() < 3) return false;
+    for (double x : v)
+      if (!(x >= lo && x <= hi)) return false;
+    return *std::max_element(v.begin(), v.end()) > *std::min_element(v.begin(), v.end());
+  };
+  if (!spread(stiffness_ratios, 0, 1)) return "stiffness_ratios: at least 3 values in [0, 1], not all equal";
+  if (!spread(bond_strengths, 0, 1e9)) return "bond_strengths: at least 3 values in [0, 1e9] Pa, not all equal";
+  if (!spread(rolling_frictions, 0, 10)) return "rolling_frictions: at least 3 values in [0, 10], not all equal";
+  if (stiffness_rounds < 1 || stiffness_rounds > 10) return "stiffness_rounds must lie in [1, 10]";
+  if (reduction_packings < 1) return "reduction_packings must be >= 1";
+  if (design_packings < 1 || check_packings < 2) return "need >= 1 design packing and >= 2 check packings";
+  if (reduction_surface && (!spread(bond_fractions, 0, 1) || !spread(friction_scales, 0.05, 1)))
+    return "reduction surface: at least 3 bond fractions in [0, 1] and 3 friction scales in [0.05, 1], not all equal";
+  if (threads < 1) return "threads must be >= 1";
+  return {};
+}
+
+PackingOptions with_springs(const PackingOptions& po, const MicroParameters& m) {
+  PackingOptions p = po;
+  p.normal_stiffness = m.normal_stiffness;
+  p.tangential_ratio = m.tangential_ratio;
+  return p;
+}
+
+ShearResult shear_material(const std::vector<SettledBox>& boxes, const PackingOptions& po, double r_lo, const MicroParameters& m,
+                           ShearOptions shear) {
+  shear.friction = m.friction;
+  shear.rolling_friction = m.rolling_friction;
+  shear.bond_strength = m.bond_strength;
+  shear.bond_gap_fraction = m.bond_gap_fraction;
+  return run_direct_shear(boxes, with_springs(po, m), r_lo, shear);
+}
+
+namespace {
+
+BiaxialOptions biaxial_of(BiaxialOptions b, const MicroParameters& m) {
+  b.friction = m.friction;
+  b.rolling_friction = m.rolling_friction;
+  b.bond_strength = m.bond_strength;
+  b.bond_gap_fraction = m.bond_gap_fraction;
+  return b;
+}
+
+// A 1D quadratic through (x, y) by least squares (exact through 3 points).
+std::array<double, 3> quadratic1(const std::vector<double>& x, const std::vector<double>& y) {
+  Eigen::MatrixXd A(x.size(), 3);
+  Eigen::VectorXd b(x.size());
+  for (size_t k = 0; k < x.size(); ++k) A.row(k) << 1, x[k], x[k] * x[k], b(k) = y[k];
+  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
+  return {c(0), c(1), c(2)};
+}
+double eval1(const std::array<double, 3>& c, double x) { return c[0] + c[1] * x + c[2] * x * x; }
+
+struct RatioResidual {
+  std::array<double, 3> nu;
+  double target;
+  template <class T>
+  bool operator()(const T* x, T* r) const {
+    r[0] = (nu[0] + nu[1] * x[0] + nu[2] * x[0] * x[0] - target) / 0.001;
+    return true;
+  }
+};
+
+}  // namespace
+
+MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, const std::function<void(const std::string&, double)>& progress) {
+  if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("material calibration: " + err);
+  auto report = [&](const std::string& stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  MaterialCalibration cal;
+  cal.options = o;
+  const MaterialTargets& tg = o.targets;
+  const PackingOptions& po = o.packing;
+  cal.lattice_stiffness = lattice_springs_2d(po.youngs_modulus, std::min(po.poisson_ratio, 0.33), po.thickness).normal_stiffness;
+
+  // 1. Springs: the elastic network (unbreakable bonds) over the design ratios.
+  auto t0 = Clock::now();
+  BiaxialOptions bx = o.biaxial;
+  bx.threads = o.threads;
+  bx.packings = o.design_packings;
+  const std::vector<BiaxialSpecimen> specimens = settle_biaxial_specimens(po, o.r_lo, o.r_hi, bx);
+  MicroParameters elastic;
+  elastic.friction = o.friction;
+  elastic.rolling_friction = 0;
+  elastic.bond_strength = 1e12;  // unbreakable
+  BiaxialOptions one_level = bx;
+  one_level.confining_stresses = {bx.confining_stresses[bx.confining_stresses.size() / 2]};
+  one_level.axial_strain = 2 * one_level.modulus_strain;  // an unbreakable network cannot be sheared far
+  // The network's E / k_n and nu depend on the stiffness level k_n / (sigma t) (the overlaps set
+  // the contacts), so the design is repeated at the solution's k_n until k_n settles.
+  double k_design = cal.lattice_stiffness;
+  for (int round = 0; round < o.stiffness_rounds; ++round) {
+    elastic.normal_stiffness = k_design;
+    std::vector<double> ratios, e_per_k, nus;
+    for (size_t k = 0; k < o.stiffness_ratios.size(); ++k) {
+      report("springs", (round + double(k) / o.stiffness_ratios.size()) / o.stiffness_rounds);
+      elastic.tangential_ratio = o.stiffness_ratios[k];
+      const BiaxialResult r = run_biaxial(specimens, with_springs(po, elastic), biaxial_of(one_level, elastic));
+      cal.element_tests += static_cast<long>(r.tests.size());
+      StiffnessPoint p;
+      p.normal_stiffness = k_design;
+      p.tangential_ratio = elastic.tangential_ratio;
+      std::vector<double> ek;
+      for (const auto& t : r.tests) ek.push_back(t.youngs_modulus / k_design);
+      p.modulus_per_stiffness = estimate_of(ek);
+      p.poisson_ratio = r.poisson_ratio;
+      cal.stiffness_design.push_back(p);
+      ratios.push_back(p.tangential_ratio);
+      e_per_k.push_back(p.modulus_per_stiffness.mean);
+      nus.push_back(p.poisson_ratio.mean);
+    }
+    const auto nu_fit = quadratic1(ratios, nus), e_fit = quadratic1(ratios, e_per_k);
+    const double ratio_lo = *std::min_element(ratios.begin(), ratios.end()), ratio_hi = *std::max_element(ratios.begin(), ratios.end());
+    double ratio = 0.5 * (ratio_lo + ratio_hi);
+    ceres::Problem problem;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RatioResidual, 1, 1>(new RatioResidual{nu_fit, tg.poisson_ratio}), nullptr, &ratio);
+    problem.SetParameterLowerBound(&ratio, 0, ratio_lo);
+    problem.SetParameterUpperBound(&ratio, 0, ratio_hi);
+    ceres::Solver::Options so;
+    so.logging_type = ceres::SILENT;
+    so.function_tolerance = 1e-14;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    cal.stiffness_reached = std::abs(eval1(nu_fit, ratio) - tg.poisson_ratio) <= 0.005;  // by the network
+    cal.micro.tangential_ratio = ratio;
+    cal.micro.normal_stiffness = tg.youngs_modulus / eval1(e_fit, ratio);
+    const bool settled = std::abs(cal.micro.normal_stiffness / k_design - 1) < 0.03;
+    k_design = cal.micro.normal_stiffness;
+    if (settled) break;
+  }
+  cal.micro.friction = o.friction;
+  cal.seconds_stiffness = since(t0);
+
+  // 2. Strength: the (s_b, mu_r) design on one set of shear packings.
+  t0 = Clock::now();
+  ShearOptions sh = o.shear;
+  sh.threads = o.threads;
+  sh.packings = o.design_packings;
+  const std::vector<SettledBox> boxes = settle_shear_boxes(po, o.r_lo, o.r_hi, sh);
+  std::vector<double> xs, ys, cs, ts;
+  const size_t design = o.bond_strengths.size() * o.rolling_frictions.size();
+  for (double sb : o.bond_strengths)
+    for (double mr : o.rolling_frictions) {
+      report("strength", double(cal.strength_design.size()) / design);
+      MicroParameters m = cal.micro;
+      m.bond_strength = sb;
+      m.rolling_friction = mr;
+      const ShearResult r = shear_material(boxes, po, o.r_lo, m, sh);
+      cal.element_tests += static_cast<long>(r.levels.size());
+      cal.strength_design.push_back({sb, mr, r.cohesion, r.cohesion_std_error, r.friction_deg, r.fit_rms});
+      xs.push_back(sb), ys.push_back(mr), cs.push_back(r.cohesion), ts.push_back(std::tan(r.friction_deg * M_PI / 180));
+    }
+  cal.surface.cohesion = Quadratic2::fit(xs, ys, cs);
+  cal.surface.tan_phi = Quadratic2::fit(xs, ys, ts);
+  cal.solution = cal.surface.solve(tg.cohesion, std::tan(tg.friction_deg * M_PI / 180));
+  cal.micro.bond_strength = cal.solution.x;
+  cal.micro.rolling_friction = cal.solution.y;
+  // 2b. The reduction surface: (s_b, lambda) around the solution on the same packings.
+  if (o.reduction_surface) {
+    const std::vector<SettledBox> rboxes(boxes.begin(), boxes.begin() + std::min<size_t>(boxes.size(), o.reduction_packings));
+    std::vector<double> rx, ry, rc, rt;
+    const size_t nr = o.bond_fractions.size() * o.friction_scales.size();
+    for (double bf : o.bond_fractions)
+      for (double lambda : o.friction_scales) {
+        report("reduction surface", double(cal.reduction_design.size()) / nr);
+        MicroParameters m = cal.micro;
+        m.bond_strength = bf * cal.micro.bond_strength;
+        m.friction = lambda * cal.micro.friction;
+        m.rolling_friction = lambda * cal.micro.rolling_friction;
+        const ShearResult r = shear_material(rboxes, po, o.r_lo, m, sh);
+        cal.element_tests += static_cast<long>(r.levels.size());
+        cal.reduction_design.push_back({m.bond_strength, lambda, r.cohesion, r.cohesion_std_error, r.friction_deg, r.fit_rms});
+        rx.push_back(m.bond_strength), ry.push_back(lambda), rc.push_back(r.cohesion), rt.push_back(std::tan(r.friction_deg * M_PI / 180));
+      }
+    if (cal.micro.bond_strength > 0) {
+      StrengthSurface red;
+      red.cohesion = Quadratic2::fit(rx, ry, rc);
+      red.tan_phi = Quadratic2::fit(rx, ry, rt);
+      cal.reduction = red;
+    }
+  }
+  cal.seconds_strength = since(t0);
+
+  // 3. Check on fresh packings.
+  t0 = Clock::now();
+  report("check", 0);
+  PackingOptions fresh = po;
+  fresh.seed = po.seed + o.check_seed_offset;
+  BiaxialOptions bc = biaxial_of(bx, cal.micro);
+  bc.packings = o.check_packings;
+  const auto fresh_specimens = settle_biaxial_specimens(fresh, o.r_lo, o.r_hi, bc);
+  MicroParameters network = cal.micro;
+  network.bond_strength = 1e12;
+  network.rolling_friction = 0;
+  BiaxialOptions be = biaxial_of(one_level, network);
+  be.packings = o.check_packings;
+  be.confining_stresses = bx.confining_stresses;
+  cal.check_elastic = run_biaxial(fresh_specimens, with_springs(po, network), be);
+  cal.check_biaxial = run_biaxial(fresh_specimens, with_springs(po, cal.micro), bc);
+  cal.element_tests += static_cast<long>(cal.check_biaxial.tests.size() + cal.check_elastic.tests.size());
+  report("check", 0.5);
+  ShearOptions sc = sh;
+  sc.packings = o.check_packings;
+  cal.check_shear = shear_material(settle_shear_boxes(fresh, o.r_lo, o.r_hi, sc), po, o.r_lo, cal.micro, sc);
+  cal.element_tests += static_cast<long>(cal.check_shear.levels.size());
+  cal.seconds_check = since(t0);
+
+  // The friction angle's standard error from the slope's: propagate through atan.
+  const auto& cs_ = cal.check_shear;
+  auto check = [&](std::string name, std::string unit, double target, double reached, double se, double tol, bool reachable) {
+    cal.checks.push_back({std::move(name), std::move(unit), target, reached, se, tol, std::abs(reached - target) <= tol, reachable});
+  };
+  check("c", "kPa", tg.cohesion / 1e3, cs_.cohesion / 1e3, cs_.cohesion_std_error / 1e3, tg.cohesion_tolerance / 1e3, cal.solution.reached);
+  check("phi", "deg", tg.friction_deg, cs_.friction_deg, cs_.friction_std_error_deg, tg.friction_tolerance_deg, cal.solution.reached);
+  check("E", "MPa", tg.youngs_modulus / 1e6, cal.check_elastic.youngs_modulus.mean / 1e6, cal.check_elastic.youngs_modulus.std_error / 1e6,
+        tg.modulus_tolerance * tg.youngs_modulus / 1e6, true);
+  check("nu", "-", tg.poisson_ratio, cal.check_elastic.poisson_ratio.mean, cal.check_elastic.poisson_ratio.std_error, tg.poisson_tolerance,
+        cal.stiffness_reached);
+  report("check", 1);
+  return cal;
+}
+
+}  // namespace demcal::slope

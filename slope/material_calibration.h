@@ -1,0 +1,163 @@
+// The slope material's micro-parameters from element tests (the second calibration of the
+// workbench, beside the tilt test's): the contact springs (k_n, k_s/k_n) from the biaxial
+// test's E and nu, the bond strength s_b and rolling resistance mu_r from the direct shear's
+// c and phi, at a fixed contact friction mu (the original model's 0.58).
+//
+// Method (the element tests are noisy, so they are fitted through response surfaces):
+//  1. Springs. E and nu of Table 3 are elastic constants; the DEM material's are those of its
+//     contact network without slip or breakage: biaxial tests with unbreakable bonds at the
+//     design ratios k_s/k_n, first at k_0 = the lattice rule's k_n. E / k_n and nu are
+//     quadratics in the ratio through the design points; Ceres solves nu(ratio) = nu_target in
+//     the design range; k_n = E_target / (E / k_n)(ratio). The network's E / k_n and nu move
+//     with the stiffness level k_n / (sigma t), so the design is repeated at that k_n until it
+//     changes by < 3% (`stiffness_rounds` at most). The
+//     whole material (bonds that break, contacts that slip) is softer from the first 0.1% of
+//     strain: its initial-loading moduli are reported beside, not fitted.
+//  2. Strength. Direct shear on one set of packings (common random numbers) over the design
+//     grid of (s_b, mu_r) with those springs: c and tan(phi) are each a full quadratic in
+//     (s_b, mu_r) fitted by least squares. Ceres solves c = c_target, tan(phi) = tan(phi_target)
+//     within the design box; a target outside the surface's reach is named.
+//  3. Check. Fresh packings (seeds the design did not use) run both tests at the solution;
+//     every target is reported against its reached value and standard error.
+// The strength surface is kept: the DEM strength reduction maps (c / F, tan(phi) / F) through
+// it to the micro-parameters of each trial factor (slope_study.h).
+#pragma once
+
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "slope/biaxial.h"
+#include "slope/direct_shear.h"
+#include "slope/packing.h"
+
+namespace demcal::slope {
+
+// The micro-parameters of the slope's bonded disc material.
+struct MicroParameters {
+  double normal_stiffness = 0;     // N/m (disc thickness t)
+  double tangential_ratio = 0;     // k_s / k_n
+  double friction = 0.58;          // contact mu
+  double rolling_friction = 0.5;   // mu_r (EPSD)
+  double bond_strength = 0;        // Pa, tensile = shear, over the contact width 2 r_min t
+  double bond_gap_fraction = 0.1;  // pairs closer than this x r_min are bonded
+};
+
+// z = a0 + a1 x + a2 y + a3 x^2 + a4 x y + a5 y^2 over a box of (x, y), least squares.
+struct Quadratic2 {
+  std::array<double, 6> a{};
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;  // the design box
+  double rms = 0;                                 // of the fit's residuals
+  double operator()(double x, double y) const;
+  static Quadratic2 fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z);
+};
+
+// c (Pa) and tan(phi) of the direct shear over two micro-parameters x, y: (s_b in Pa, mu_r)
+// for the calibration, (s_b in Pa, friction scale lambda) for the strength reduction.
+struct StrengthSurface {
+  Quadratic2 cohesion, tan_phi;
+  struct Solution {
+    double x = 0, y = 0;
+    double cohesion = 0, tan_phi = 0;  // the surface's values there
+    bool reached = false;              // both within 1% (c: of the target, or 0.1 kPa) inside the box
+  };
+  // (x, y) within the design box closest to the targets (Ceres, bounded).
+  Solution solve(double cohesion_target, double tan_phi_target) const;
+};
+
+struct MaterialTargets {
+  double cohesion = 10e3;        // Pa (Table 3)
+  double friction_deg = 30;      // deg
+  double youngs_modulus = 14e6;  // Pa
+  double poisson_ratio = 0.3;
+  // The goals the report checks against.
+  double cohesion_tolerance = 1e3, friction_tolerance_deg = 1, modulus_tolerance = 0.10, poisson_tolerance = 0.05;
+};
+
+struct MaterialCalibrationOptions {
+  MaterialTargets targets;
+  PackingOptions packing;            // the slope's recipe (sizes as radii r_lo..r_hi, density, settling)
+  double r_lo = 0.1, r_hi = 0.3;     // m
+  BiaxialOptions biaxial;            // specimen, levels, rates (the material fields are set here)
+  ShearOptions shear;                // box, levels (likewise)
+  double friction = 0.58;            // contact mu, fixed
+  std::vector<double> stiffness_ratios = {0.1, 0.4, 1.0};
+  int stiffness_rounds = 3;          // the springs' design, repeated at the solution's k_n
+  std::vector<double> bond_strengths = {0, 40e3, 80e3};     // Pa
+  std::vector<double> rolling_frictions = {0, 0.125, 0.25};
+  // The strength reduction's surface: s_b from 0 to the solution's, the friction pair
+  // (mu, mu_r) scaled by lambda over these (F up to ~2 lies inside).
+  bool reduction_surface = true;
+  std::vector<double> bond_fractions = {0, 0.5, 1.0};
+  std::vector<double> friction_scales = {0.4, 0.7, 1.0};
+  int reduction_packings = 2;        // of the design's packings (the first ones)
+  int design_packings = 3, check_packings = 4;
+  unsigned long check_seed_offset = 1000;  // the check's packings: seed + this + k
+  int threads = 1;
+  std::string validate() const;
+};
+
+struct StiffnessPoint {
+  double normal_stiffness = 0;       // k_n of the design round, N/m
+  double tangential_ratio = 0;
+  Estimate modulus_per_stiffness;    // E / k_n, 1/m
+  Estimate poisson_ratio;
+};
+struct StrengthPoint {
+  double bond_strength = 0, rolling_friction = 0;
+  double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, fit_rms = 0;
+};
+
+struct TargetCheck {
+  std::string name, unit;            // e.g. "c", "kPa"
+  double target = 0, reached = 0, std_error = 0, tolerance = 0;
+  bool met = false;                  // |reached - target| <= tolerance
+  bool reachable = true;             // the solve found the target inside the design
+};
+
+struct MaterialCalibration {
+  MaterialCalibrationOptions options;
+  MicroParameters micro;
+  double lattice_stiffness = 0;      // k_0, N/m
+  std::vector<StiffnessPoint> stiffness_design;
+  std::vector<StrengthPoint> strength_design;
+  StrengthSurface surface;           // over (s_b, mu_r) at mu
+  std::vector<StrengthPoint> reduction_design;  // rolling_friction holds lambda
+  std::optional<StrengthSurface> reduction;     // over (s_b, lambda): mu = lambda mu*, mu_r = lambda mu_r*
+  bool stiffness_reached = false;
+  StrengthSurface::Solution solution;
+  BiaxialResult check_elastic;       // the network (unbreakable bonds): E, nu
+  BiaxialResult check_biaxial;       // the whole material: peaks, initial-loading moduli
+  ShearResult check_shear;
+  std::vector<TargetCheck> checks;
+  long element_tests = 0;            // biaxial tests + direct-shear levels run
+  double seconds_stiffness = 0, seconds_strength = 0, seconds_check = 0;
+};
+
+// The element tests' PackingOptions with the given springs (specimens are settled with the
+// recipe's own springs, as the slope packing is, and tested with these).
+PackingOptions with_springs(const PackingOptions& po, const MicroParameters& m);
+// Direct shear of `m` on settled boxes (the material fields of `shear` are replaced).
+ShearResult shear_material(const std::vector<SettledBox>& boxes, const PackingOptions& po, double r_lo,
+                           const MicroParameters& m, ShearOptions shear);
+
+// `progress(stage, fraction)` may be empty.
+MaterialCalibration calibrate_material(const MaterialCalibrationOptions& options,
+                                       const std::function<void(const std::string&, double)>& progress = {});
+
+// material.toml: [material] (the micro-parameters), [measured] (the check's c and phi, the
+// network's E and nu), [strength_surface] and [reduction_surface] (the quadratics); reading
+// refuses unknown keys and names file:line:key (InputError).
+struct MaterialFile {
+  MicroParameters micro;
+  double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, friction_std_error_deg = 0;  // Pa, deg: measured
+  double youngs_modulus = 0, poisson_ratio = 0;  // Pa, -: measured (the network)
+  std::optional<StrengthSurface> surface, reduction;
+};
+MaterialFile material_file_of(const MaterialCalibration& cal);
+void write_material_file(const std::string& path, const MaterialFile& f, const std::string& provenance_comment);
+MaterialFile read_material_file(const std::string& path);
+
+}  // namespace demcal::slope

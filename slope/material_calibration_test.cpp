@@ -1,0 +1,134 @@
+#include "slope/material_calibration.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/input_error.h"
+
+namespace demcal::slope {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(StrengthSurface, QuadraticFitIsExactAndTheSolveFindsTheKnownPoint) {
+  // c and tan(phi) as known quadratics of (s_b, mu_r); the solve must land on (30 kPa, 0.2).
+  auto c_of = [](double x, double y) { return 2e3 + 0.2 * x + 8e3 * y + 1e-6 * x * x - 0.05 * x * y; };
+  auto t_of = [](double x, double y) { return 0.45 + 1e-6 * x + 0.9 * y - 0.4 * y * y; };
+  std::vector<double> xs, ys, cs, ts;
+  for (double x : {0.0, 25e3, 50e3})
+    for (double y : {0.0, 0.15, 0.3}) xs.push_back(x), ys.push_back(y), cs.push_back(c_of(x, y)), ts.push_back(t_of(x, y));
+  StrengthSurface s;
+  s.cohesion = Quadratic2::fit(xs, ys, cs);
+  s.tan_phi = Quadratic2::fit(xs, ys, ts);
+  EXPECT_LT(s.cohesion.rms, 1e-6);
+  EXPECT_NEAR(s.cohesion(12e3, 0.07), c_of(12e3, 0.07), 1e-6);
+  const auto sol = s.solve(c_of(30e3, 0.2), t_of(30e3, 0.2));
+  EXPECT_TRUE(sol.reached);
+  EXPECT_NEAR(sol.x, 30e3, 1.0);
+  EXPECT_NEAR(sol.y, 0.2, 1e-5);
+  // Out of reach: a cohesion no design point comes near is named, not extrapolated to.
+  EXPECT_FALSE(s.solve(1e6, 0.5).reached);
+}
+
+TEST(MaterialFile, RoundTripsAndRefusesUnknownKeysWithFileAndLine) {
+  const fs::path dir = fs::temp_directory_path() / "demcal_material_file_test";
+  fs::create_directories(dir);
+  MaterialFile f;
+  f.micro = {2.2e7, 0.35, 0.58, 0.1, 55e3, 0.1};
+  f.cohesion = 10.2e3, f.friction_deg = 30.4, f.youngs_modulus = 13.9e6, f.poisson_ratio = 0.29;
+  StrengthSurface s;
+  s.cohesion.a = {1, 2, 3, 4, 5, 6};
+  s.cohesion.x_lo = 0, s.cohesion.x_hi = 80e3, s.cohesion.y_lo = 0, s.cohesion.y_hi = 0.25;
+  s.tan_phi = s.cohesion;
+  s.tan_phi.a = {0.5, 0.1, 0.2, 0, 0, 0};
+  f.surface = s;
+  const std::string path = (dir / "material.toml").string();
+  write_material_file(path, f, "test");
+  const MaterialFile g = read_material_file(path);
+  EXPECT_DOUBLE_EQ(g.micro.normal_stiffness, 2.2e7);
+  EXPECT_DOUBLE_EQ(g.micro.bond_strength, 55e3);
+  ASSERT_TRUE(g.surface);
+  EXPECT_FALSE(g.reduction);
+  EXPECT_NEAR((*g.surface).cohesion(40e3, 0.1), s.cohesion(40e3, 0.1), 1e-9);
+  EXPECT_NEAR(g.friction_deg, 30.4, 1e-9);
+  {
+    std::ofstream bad(dir / "bad.toml");
+    bad << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\nrolling_friction = 0.1\n"
+           "bond_strength_Pa = 5e4\nstiffnes = 3\n";
+  }
+  try {
+    (void)read_material_file((dir / "bad.toml").string());
+    ADD_FAILURE() << "an unknown key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml:7"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("stiffnes"), std::string::npos) << e.what();
+  }
+  {
+    std::ofstream bad(dir / "negative.toml");
+    bad << "[material]\nnormal_stiffness_N_per_m = -2e7\ntangential_ratio = 0.3\nfriction = 0.58\nrolling_friction = 0.1\nbond_strength_Pa = 5e4\n";
+  }
+  EXPECT_THROW((void)read_material_file((dir / "negative.toml").string()), InputError);
+  fs::remove_all(dir);
+}
+
+// The calibration recovers known micro-parameters from their own element-test targets: the
+// targets are what a known material gives on the design packings, so only the surfaces' fit
+// stands between the two. Small boxes of coarse discs (a fast test, not a calibration).
+TEST(MaterialCalibration, RecoversKnownMicroParametersFromTheirOwnTargets) {
+  MaterialCalibrationOptions o;
+  o.r_lo = 0.15, o.r_hi = 0.3;
+  o.packing.seed = 7;
+  o.biaxial.width = 3, o.biaxial.height = 6;
+  o.biaxial.confining_stresses = {25e3, 50e3};
+  o.shear.width = 4, o.shear.height = 4;
+  o.shear.gravity_factors = {0.5, 1.0, 2.0};
+  o.design_packings = 1, o.check_packings = 2;
+  o.reduction_surface = false;
+  o.bond_strengths = {0, 40e3, 80e3};
+  o.rolling_frictions = {0, 0.15, 0.3};
+  o.stiffness_ratios = {0.1, 0.3, 1.0};  // the known ratio is a design point: round 1 lands on it
+  o.threads = 2;
+  // The known springs at the lattice rule's k_n, where the design's first round runs: the
+  // network's E / k_n and nu move with the stiffness level, which later rounds follow.
+  const double k0 = lattice_springs_2d(o.packing.youngs_modulus, o.packing.poisson_ratio, o.packing.thickness).normal_stiffness;
+  const MicroParameters known{k0, 0.3, 0.58, 0.15, 40e3, 0.1};
+  // Targets from the known material on the design packings.
+  BiaxialOptions b = o.biaxial;
+  b.packings = 1;
+  b.threads = 2;
+  b.confining_stresses = {50e3};
+  b.axial_strain = 2 * b.modulus_strain;
+  b.bond_strength = 1e12, b.rolling_friction = 0, b.friction = known.friction;
+  const auto specimens = settle_biaxial_specimens(o.packing, o.r_lo, o.r_hi, b);
+  const BiaxialResult network = run_biaxial(specimens, with_springs(o.packing, known), b);
+  ShearOptions sh = o.shear;
+  sh.packings = 1;
+  sh.threads = 2;
+  const ShearResult shear = shear_material(settle_shear_boxes(o.packing, o.r_lo, o.r_hi, sh), o.packing, o.r_lo, known, sh);
+  o.targets.youngs_modulus = network.youngs_modulus.mean;
+  o.targets.poisson_ratio = network.poisson_ratio.mean;
+  o.targets.cohesion = shear.cohesion;
+  o.targets.friction_deg = shear.friction_deg;
+  ASSERT_GT(o.targets.cohesion, 0) << "the known material has no cohesion on these packings";
+  const MaterialCalibration cal = calibrate_material(o);
+  EXPECT_NEAR(cal.micro.tangential_ratio, known.tangential_ratio, 0.05);
+  EXPECT_NEAR(cal.micro.normal_stiffness / known.normal_stiffness, 1.0, 0.08);
+  EXPECT_TRUE(cal.solution.reached);
+  // (s_b, mu_r) are not identifiable to better than the surfaces' noise on one small packing
+  // (a band of pairs gives the same c and phi), so the test is that the recovered pair gives
+  // the targets back on the same packings, within three times the surfaces' rms.
+  const ShearResult back = shear_material(settle_shear_boxes(o.packing, o.r_lo, o.r_hi, sh), o.packing, o.r_lo, cal.micro, sh);
+  EXPECT_NEAR(back.cohesion, o.targets.cohesion, 3 * std::max(cal.surface.cohesion.rms, 500.0));
+  EXPECT_NEAR(std::tan(back.friction_deg * M_PI / 180), std::tan(o.targets.friction_deg * M_PI / 180),
+              3 * std::max(cal.surface.tan_phi.rms, 0.01));
+  EXPECT_NEAR(cal.micro.bond_strength, known.bond_strength, 40e3);  // inside the design, not at an edge by accident
+  ASSERT_EQ(cal.checks.size(), 4u);
+  EXPECT_EQ(cal.checks[0].name, "c");
+  EXPECT_GT(cal.element_tests, 30);
+}
+
+}  // namespace
+}  // namespace demcal::slope
