@@ -26,12 +26,17 @@ replicate: build
 	$(DEMCAL) verify --out reports/verification
 	$(DEMCAL) replicate --threads $(JOBS) --out reports/replication
 
+# ctest runs JOBS tests at once, each with up to JOBS threads: OpenMP threads that spin while
+# they wait would take the cores from the other tests (a 2-thread test ran 25x slower beside
+# another on 2 cores), so the tests' threads sleep instead (results are the same).
+TEST_ENV := OMP_WAIT_POLICY=PASSIVE
+
 # The CI tier: everything but the long tests.
 test: build
-	cd $(BUILD) && ctest -LE long --output-on-failure -j $(JOBS)
+	cd $(BUILD) && $(TEST_ENV) ctest -LE long --output-on-failure -j $(JOBS)
 
 test-long: build
-	cd $(BUILD) && ctest -L long --output-on-failure -j $(JOBS)
+	cd $(BUILD) && $(TEST_ENV) ctest -L long --output-on-failure -j $(JOBS)
 
 bench: build
 	$(DEMCAL) bench --out $(BUILD)/bench
@@ -47,7 +52,7 @@ ASAN_BUILD ?= build-asan
 #   the quick replication      235 s under ASan (130 s in Release), longer than the rest of the tier;
 #                              its stages run in their own tests
 #   *_NOT_BUILT                the long tier's executables, not built here
-SANITIZE_EXCLUDE ?= ^Cli\.QuickReplicationWritesEverySectionAndResumes$$|_NOT_BUILT$$
+SANITIZE_EXCLUDE ?= ^Cli\.QuickReplicationWritesEverySectionAndResumes$$|^Cli\.CoarseMaterialCalibrationFeedsTheSlope$$|_NOT_BUILT$$
 SANITIZE_OPTIONS := halt_on_error=1:check_initialization_order=1:strict_init_order=1
 # Leaks are checked everywhere but in the processes that mpirun starts (mca_base_env_list sets
 # their environment): OpenMPI 4.1 leaves what MPI_Init allocated in components it unloads at
@@ -73,7 +78,7 @@ build-sanitize: configure-sanitize
 # The CI's second tier: the fast tier (with the fuzz replays and a 2000-run libFuzzer pass per
 # target) under the sanitizers, then a few command lines under them.
 test-sanitize: build-sanitize
-	cd $(ASAN_BUILD) && $(SANITIZE_ENV) ctest -LE long -E '$(SANITIZE_EXCLUDE)' --output-on-failure -j $(JOBS)
+	cd $(ASAN_BUILD) && $(TEST_ENV) $(SANITIZE_ENV) ctest -LE long -E '$(SANITIZE_EXCLUDE)' --output-on-failure -j $(JOBS)
 	$(SANITIZE_ENV) scripts/sanitize-cli $(ASAN_BUILD)
 
 # The fixed-count fuzz runs alone.

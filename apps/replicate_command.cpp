@@ -131,7 +131,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
     std::string scale = "default", out = "reports/replication";
     int threads = 0;
     bool force = false;
-    std::string slope_material = "calibrated";
+    std::string slope_material = "bond-rule";  // calibrated: issue 15 (c and phi not yet shown to their goals)
   };
   auto c = std::make_shared<ReplicateCli>();
   CLI::App* cmd = app.add_subcommand("replicate", "The paper end to end: tilt -> calibrate -> tilt -> slope -> LEM, speed-accuracy, stability, REPORT.md");

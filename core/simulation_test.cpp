@@ -102,7 +102,7 @@ TEST(Simulation, LinearCriticalTimeStepIsRootOfLightestMassOverStiffness) {
 }
 
 TEST(Simulation, PileComesToRestAndWallsCarryItsWeight) {
-  auto sim = pile(2, 6);
+  auto sim = pile(1, 6);  // one thread: ctest runs two tests at once on two cores
   sim.options.local_damping = 0.3;
   sim.initialize();
   sim.advance(3.0);

@@ -54,7 +54,8 @@ demcal_test(slope_tests fast
   ${PROJECT_SOURCE_DIR}/slope/biaxial_test.cpp
   ${PROJECT_SOURCE_DIR}/slope/material_calibration_test.cpp)
 target_link_libraries(slope_tests PRIVATE demcal_slope)
-demcal_test(slope_long_tests long ${PROJECT_SOURCE_DIR}/slope/direct_shear_long_test.cpp)
+demcal_test(slope_long_tests long ${PROJECT_SOURCE_DIR}/slope/direct_shear_long_test.cpp
+  ${PROJECT_SOURCE_DIR}/slope/material_calibration_long_test.cpp)
 target_link_libraries(slope_long_tests PRIVATE demcal_slope)
 
 # Runs exported decks in LAMMPS (the Debian package; scripts/install-deps --peers).

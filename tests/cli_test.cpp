@@ -1,5 +1,7 @@
 // The command line as a user meets it: exit codes, messages and the files a run leaves.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <hdf5.h>
 
 #include <algorithm>
@@ -41,7 +43,7 @@ fs::path fresh_dir(const std::string& name) {
 std::string scene(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/scenes/" + name; }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem", "slope", "shear", "stability", "replicate", "export-lammps", "peers"}) {
+  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem", "slope", "shear", "stability", "replicate", "export-lammps", "peers", "material-calibrate"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << r.output;
@@ -360,6 +362,43 @@ TEST(Cli, LemPrintsTheFactorOfSafetyAndWritesTheCircle) {
 
 // A coarse slope (about 400 discs, count-driven) end to end: every output is there, the
 // report names its assumptions, and a bad input is refused before anything is written.
+// material-calibrate at a coarse scale (a smoke test of the command, not a calibration: one
+// design packing of coarse discs) writes a material file that slope --material runs on, with
+// the strength reduction by c, tan(phi) / F and each model's own direct-shear strength.
+TEST(Cli, CoarseMaterialCalibrationFeedsTheSlope) {
+  const fs::path mat = fresh_dir("material");
+  const auto m = run("material-calibrate --radius-lo 0.3 --radius-hi 0.6 --packings 1 --check-packings 2 --threads 2 --out " + mat.string());
+  ASSERT_EQ(m.code, 0) << m.output;
+  for (const char* f : {"material.toml", "targets.csv", "stiffness_design.csv", "strength_design.csv", "biaxial_tests.csv",
+                        "biaxial_curves.csv", "shear_levels.csv", "report.md", "summary.json"})
+    EXPECT_TRUE(fs::exists(mat / f)) << f;
+  const auto ms = nlohmann::json::parse(std::ifstream(mat / "summary.json"));
+  ASSERT_EQ(ms["checks"].size(), 4u);
+  for (const auto& c : ms["checks"]) EXPECT_TRUE(std::isfinite(c["reached"].get<double>())) << c;
+  EXPECT_GT(ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1e6);
+  const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";
+  const fs::path out = fresh_dir("slope_material");
+  const auto r = run("slope --quiet --count 400 --strength bonded --duration 0.5 --reduction-duration 1 --threads 2 --material " +
+                     (mat / "material.toml").string() + " --outline " + data + "slope/slope_geometry_cheng2007.csv --measuring-points " +
+                     data + "slope/measuring_points.csv --table4 " + data + "slope/table4_slope_displacements.csv --paper-table " + data +
+                     "table2_sliding_friction.csv --calibrated-table " + data + "table2_sliding_friction.csv --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(s["material"]["source"], "calibrated (demcal material-calibrate)");
+  EXPECT_NEAR(s["material"]["normal_stiffness_N_per_m"].get<double>() / ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(s["strength_reduction"]["mode"], "strength");
+  EXPECT_EQ(s["model_strengths"].size(), 3u);
+  EXPECT_GE(s["strength_reduction"]["trials"].size(), 2u);
+  // The DEM-material LEM reference is the material's measured strength.
+  bool found = false;
+  for (const auto& l : s["lem"])
+    if (l["reference"] == "DEM calibrated material (direct shear)") {
+      found = true;
+      EXPECT_NEAR(l["cohesion_kPa"].get<double>(), std::max(0.0, s["material"]["measured_cohesion_kPa"].get<double>()), 1e-6);
+    }
+  EXPECT_TRUE(found);
+}
+
 TEST(Cli, CoarseSlopeWritesEveryOutputAndRefusesBadInput) {
   const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";
   const std::string inputs = " --outline " + data + "slope/slope_geometry_cheng2007.csv --measuring-points " + data +

@@ -1,0 +1,68 @@
+// Long tier: the material calibration at the slope's size, and the strength reduction of the
+// slope on that material against the LEM factor of the material's own measured strength.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "slope/material_calibration.h"
+#include "slope/slope_study.h"
+
+namespace demcal::slope {
+namespace {
+
+MaterialCalibration& table3_material() {
+  static MaterialCalibration cal = [] {
+    MaterialCalibrationOptions o;
+    o.threads = 2;
+    return calibrate_material(o);
+  }();
+  return cal;
+}
+
+// Table 3's targets at the slope's disc sizes: E and nu within the goals (10%, 0.05); c and phi
+// within their goals or, where the check's standard error is larger than the goal, within two
+// standard errors (the check can show no more).
+TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
+  const auto& cal = table3_material();
+  ASSERT_EQ(cal.checks.size(), 4u);
+  for (const auto& c : cal.checks) {
+    std::printf("%s: target %.4g reached %.4g +- %.3g %s\n", c.name.c_str(), c.target, c.reached, c.std_error, c.unit.c_str());
+    EXPECT_TRUE(c.reachable) << c.name;
+    EXPECT_LE(std::abs(c.reached - c.target), std::max(c.tolerance, 2 * c.std_error)) << c.name;
+  }
+  EXPECT_TRUE(cal.checks[2].met) << "E";
+  EXPECT_TRUE(cal.checks[3].met) << "nu";
+  ASSERT_TRUE(cal.reduction);
+}
+
+// The strength reduction that divides the material's c and tan(phi) by F gives the LEM factor
+// (Bishop) of the material's measured strength within 5%, and its failure surface lies within
+// 1 m (mean) of the Bishop critical circle.
+TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfTheMaterialsOwnStrength) {
+  StudyOptions o;
+  o.material = material_file_of(table3_material());
+  o.models = {FrictionModel::original};
+  o.strengths = {Strength::bonded};
+  o.element_tests = false;
+  o.reduction.mode = ReductionMode::strength;
+  o.model.threads = 2;
+  o.packing.threads = 2;
+  o.shear.threads = 2;
+  const StudyResult r = run_slope_study(o);
+  ASSERT_TRUE(r.reduction.found);
+  const LemReference* own = nullptr;
+  for (const auto& l : r.lem)
+    if (l.name.find("calibrated material") != std::string::npos) own = &l;
+  ASSERT_NE(own, nullptr);
+  const double lem = own->critical.result.factor_of_safety;
+  std::printf("DEM strength reduction F = %.3f (stands at %.3f); LEM of the material's strength %.3f\n", r.reduction.factor,
+              r.reduction.standing, lem);
+  EXPECT_NEAR(r.reduction.factor / lem, 1.0, 0.05);
+  ASSERT_FALSE(r.failure_surface.points.empty());
+  const auto d = distance_to_circle(r.failure_surface, own->critical.circle, own->critical.result.x_entry, own->critical.result.x_exit);
+  EXPECT_LT(d.mean, 1.0);
+}
+
+}  // namespace
+}  // namespace demcal::slope
