@@ -87,7 +87,8 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
       {table2}, quick ? 3 : 60);
   add("tilt_calibrated", "tilt test, calibrated mu_p",
       with({"tilt", "--fidelity", "two-body", "--micro-friction", calibrated, "--threads", t}, tilt_pairs), {table2, calibrated}, quick ? 2 : 25);
-  // The slope's material: calibrated to Table 3 by element tests (default), or the bond rule.
+  // The slope's material: the bond rule (default, until issue 15's c and phi are shown), or
+  // calibrated to Table 3 by element tests (--slope-material calibrated).
   std::vector<std::string> slope_args = {"slope", "--threads", t, "--calibrated-table", calibrated};
   std::vector<std::string> slope_inputs = {calibrated};
   if (slope_material == "calibrated") {

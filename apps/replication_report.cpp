@@ -214,7 +214,8 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   // 3. Slope.
   md << "## 3. The slope\n\n";
   const std::string sl_md = read_text_file(dir + "/slope/report.md");
-  if (fs::exists(dir + "/material/report.md")) {
+  const bool calibrated_material = sl.contains("material") && sl["material"].value("source", "").rfind("calibrated", 0) == 0;
+  if (calibrated_material && fs::exists(dir + "/material/report.md")) {
     const std::string mat_md = read_text_file(dir + "/material/report.md");
     md << "### The slope material, calibrated to Table 3 by element tests (material/)\n\n"
        << section(mat_md, "Targets against the reached values (check on fresh packings)", "material")

@@ -112,15 +112,17 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       o.reduction.enabled = !c->no_reduction;
       if (!c->material.empty()) {
         o.material = slope::read_material_file(c->material);
-        o.reduction.mode = o.material->reduction ? slope::ReductionMode::strength : slope::ReductionMode::micro;
+        // By strength where the reduction surface applies: the original model's constant mu.
+        o.reduction.mode = o.material->reduction && (c->model == "all" || c->model == "original") ? slope::ReductionMode::strength
+                                                                                                  : slope::ReductionMode::micro;
       }
       if (!c->reduction_mode.empty()) o.reduction.mode = slope::parse_reduction_mode(c->reduction_mode);
-      if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument(err);
       if (c->model != "all") o.models = {slope::parse_friction_model(c->model)};
       if (c->strength == "bonded") o.strengths = {slope::Strength::bonded};
       if (c->strength == "frictional") o.strengths = {slope::Strength::frictional};
       if (c->strength == "frictional") o.reduction.enabled = false;
       if (o.reduction.enabled && c->model != "all") o.reduction.model = o.models.front();
+      if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument(err);
       // Refuse missing inputs before any simulation.
       // Every input file is read and checked here, before the packing or any run.
       const auto outline = slope::SlopeOutline::from_csv(o.outline);

@@ -122,7 +122,7 @@ void Simulation<D>::initialize() {
   moving_mass_ = total_mass;
   energy_scale_ = std::max({kinetic_, total_mass * gravity.g0.norm() * extent,
                             0.5 * total_mass * wall_speed * wall_speed,
-                            0.5 * total_mass * options.characteristic_speed * options.characteristic_speed, 1e-300});
+                            0.5 * total_mass * std::max(0.0, options.characteristic_speed) * std::max(0.0, options.characteristic_speed), 1e-300});
 
   const double speed = options.characteristic_speed > 0
                            ? options.characteristic_speed
@@ -401,6 +401,8 @@ double Simulation<D>::wall_travel(size_t w) const {
 template <int D>
 void Simulation<D>::set_wall_velocity(size_t w, const Vec<D>& velocity) {
   if (w >= walls.size()) throw std::out_of_range("set_wall_velocity: no wall " + std::to_string(w));
+  if (walls[w].attached_clump() >= 0 || walls[w].motion().angular_rate != 0)
+    throw std::logic_error("set_wall_velocity: wall '" + walls[w].name + "' rotates or is carried by a clump");
   if (wall_travel_banked_.size() < walls.size()) wall_travel_banked_.resize(walls.size(), 0.0);
   const double reach = w < wall_contacts_.size() ? wall_contacts_[w].reach : 0.0;
   wall_travel_banked_[w] += walls[w].travel_since(t_at_build_, time_, reach);

@@ -232,14 +232,15 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
     sim.step();
     if ((s <= slow_steps && s % every_slow == 0) || (s > slow_steps && (s - slow_steps) % every_fast == 0)) record();
   }
+  if (slow_samples == 0) slow_samples = test.axial_strain.size();  // no fast phase
   test.bonds_broken = sim.counters().bonds_broken - broken0;
 
   // E and nu over the initial loading.
   const size_t n = slow_samples;  // the initial loading's
   if (n < 3) throw std::runtime_error(fmt::format("biaxial test: only {} samples below the modulus strain {}; raise samples", n, o.modulus_strain));
   // Plane-stress elasticity, with the servo's small excursions of sigma_3 taken into account:
-  // E eps_a + nu ds3 = ds1 and E eps_l... written as E eps_a + nu ds3 = ds1, E eps_l + nu ds1 = ds3
-  // (eps_l positive in expansion: E (-eps_l) = ds3 - nu ds1), least squares over the samples.
+  // E eps_a + nu ds3 = ds1 and -E eps_l + nu ds1 = ds3 (eps_l positive in expansion), least
+  // squares over the initial loading's samples.
   {
     double a00 = 0, a01 = 0, a11 = 0, b0 = 0, b1 = 0;
     auto row = [&](double c0, double c1, double rhs) {
@@ -251,6 +252,8 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
       row(-test.lateral_strain[k], ds1, ds3);
     }
     const double det = a00 * a11 - a01 * a01;
+    if (!(std::abs(det) > 0) || !std::isfinite(det))
+      throw std::runtime_error("biaxial test: the initial loading did not move the specimen (no strain to fit E and nu)");
     test.youngs_modulus = (a11 * b0 - a01 * b1) / det;
     test.poisson_ratio = (a00 * b1 - a01 * b0) / det;
   }
@@ -264,10 +267,13 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
     if (s / c > best) best = s / c, test.peak_axial_strain = test.axial_strain[k];
   }
   test.peak_deviator = best;
+  // Residual: the mean over the last fifth of the axial strain.
   double tail = 0;
-  const size_t from = total * 4 / 5;
-  for (size_t k = from; k < total; ++k) tail += test.sigma1[k] - test.sigma3[k];
-  test.residual_deviator = tail / (total - from);
+  int in_tail = 0;
+  const double from = 0.8 * test.axial_strain.back();
+  for (size_t k = 0; k < total; ++k)
+    if (test.axial_strain[k] >= from) tail += test.sigma1[k] - test.sigma3[k], ++in_tail;
+  test.residual_deviator = in_tail ? tail / in_tail : NAN;
   return test;
 }
 
@@ -324,6 +330,7 @@ BiaxialResult run_biaxial(const std::vector<BiaxialSpecimen>& specimens, const P
       if (t.confining_stress == o.confining_stresses[l]) q.push_back(t.peak_deviator);
     r.peak_deviator.push_back(estimate_of(q));
   }
+  r.cohesion = r.friction_deg = NAN;  // one level: no envelope
   if (nl >= 2) {
     const double b = slope_of(s, tt, s.size());
     double a = 0;

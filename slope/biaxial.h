@@ -18,10 +18,11 @@
 // Over the confining levels the peaks give a Mohr-Coulomb envelope:
 // (sigma_1 - sigma_3) / 2 = c cos(phi) + (sigma_1 + sigma_3) / 2 sin(phi).
 //
-// Servo: every 10 steps a wall moves at v = D (sigma - sigma_target) / (E_s tau) on the stress
-// averaged over those steps: D the specimen's size across the wall, E_s = k_n / t the scale
-// of a disc packing's modulus, tau = `servo_time` (longer than a stress wave's transit, so the
-// loop does not ring), capped at `servo_max_speed`. (A rule on the wall contacts' stiffness,
+// Servo: every 10 steps a wall moves at v = p + i on the stress averaged over those steps,
+// p = D (sigma - sigma_target) / (E_s tau) and i the integral of p dt / (4 tau) (it takes up the
+// steady speed a dilating specimen needs, so sigma_3 does not lag): D the specimen's size
+// across the wall, E_s = k_n / t the scale of a disc packing's modulus, tau = `servo_time`
+// (longer than a stress wave's transit, so the loop does not ring), capped at `servo_max_speed`. (A rule on the wall contacts' stiffness,
 // PFC's, settles the wall's own contacts fast but the specimen 20x slower, and the dashpots
 // answer each change of wall velocity at once.)
 #pragma once
@@ -35,7 +36,7 @@
 namespace demcal::slope {
 
 struct BiaxialOptions {
-  double width = 6, height = 12;                                // m, the specimen (~560 slope discs)
+  double width = 6, height = 12;                                // m, the specimen (~450 slope discs)
   std::vector<double> confining_stresses = {25e3, 50e3, 100e3};  // Pa
   double axial_strain = 0.08;       // end of the loading (past the peak)
   double strain_rate = 0.005;       // 1/s (inertial number ~ 5e-4 at 50 kPa: quasi-static)
@@ -73,7 +74,7 @@ struct BiaxialTest {
   double poisson_ratio = 0;
   double peak_deviator = 0;      // Pa
   double peak_axial_strain = 0;
-  double residual_deviator = 0;  // Pa, mean over the last fifth of the strain
+  double residual_deviator = 0;  // Pa, mean over the last fifth of the axial strain
   double consolidation_error = 0;  // largest |sigma / sigma_3 - 1| at the end of consolidation
   long bonds_at_start = 0, bonds_broken = 0;
   int discs = 0;
@@ -91,7 +92,7 @@ struct BiaxialResult {
   std::vector<BiaxialTest> tests;
   Estimate youngs_modulus, poisson_ratio;   // over every test
   std::vector<Estimate> peak_deviator;      // per confining level
-  double cohesion = 0, friction_deg = 0;    // Mohr-Coulomb envelope of the peaks
+  double cohesion = 0, friction_deg = 0;    // Mohr-Coulomb envelope of the peaks (NaN: one level)
   double wall_seconds = 0;
 };
 

@@ -234,7 +234,11 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     ceres::Solve(so, &problem, &summary);
     cal.stiffness_reached = std::abs(eval1(nu_fit, ratio) - tg.poisson_ratio) <= 0.005;  // by the network
     cal.micro.tangential_ratio = ratio;
-    cal.micro.normal_stiffness = tg.youngs_modulus / eval1(e_fit, ratio);
+    const double e_per_k_fit = eval1(e_fit, ratio);
+    if (!(e_per_k_fit > 0) || !std::isfinite(e_per_k_fit))
+      throw std::runtime_error(fmt::format("material calibration: the network's E / k_n fitted to {} at k_s/k_n = {:.3f}; "
+                                           "the springs' design gave no usable modulus", e_per_k_fit, ratio));
+    cal.micro.normal_stiffness = tg.youngs_modulus / e_per_k_fit;
     const bool settled = std::abs(cal.micro.normal_stiffness / k_design - 1) < 0.03;
     k_design = cal.micro.normal_stiffness;
     if (settled) break;
@@ -316,7 +320,6 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   cal.element_tests += static_cast<long>(cal.check_shear.levels.size());
   cal.seconds_check = since(t0);
 
-  // The friction angle's standard error from the slope's: propagate through atan.
   const auto& cs_ = cal.check_shear;
   auto check = [&](std::string name, std::string unit, double target, double reached, double se, double tol, bool reachable) {
     cal.checks.push_back({std::move(name), std::move(unit), target, reached, se, tol, std::abs(reached - target) <= tol, reachable});

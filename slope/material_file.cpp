@@ -1,4 +1,5 @@
 // material.toml: what `demcal material-calibrate` found, read by `demcal slope --material`.
+#include <cmath>
 #include <fmt/format.h>
 
 #include "core/input_error.h"
@@ -27,6 +28,12 @@ Quadratic2 read_quadratic(Section& s, const std::string& key, const Quadratic2& 
 }  // namespace
 
 MaterialFile material_file_of(const MaterialCalibration& cal) {
+  const auto& m = cal.micro;
+  if (!(m.normal_stiffness > 0 && m.normal_stiffness < 1e12 && m.tangential_ratio >= 0 && m.tangential_ratio <= 1 && m.bond_strength >= 1))
+    throw std::runtime_error("material calibration: the micro-parameters found are outside what a material file holds");
+  if (!std::isfinite(cal.check_shear.cohesion) || !(cal.check_shear.friction_deg >= 0 && cal.check_shear.friction_deg <= 89))
+    throw std::runtime_error(fmt::format("material calibration: the check measured c = {} Pa, phi = {} deg; not a material strength",
+                                         cal.check_shear.cohesion, cal.check_shear.friction_deg));
   MaterialFile f;
   f.micro = cal.micro;
   f.cohesion = cal.check_shear.cohesion;
@@ -111,7 +118,7 @@ MaterialFile read_material_file(const std::string& path) {
   f.micro.tangential_ratio = m.number_required("tangential_ratio", 0, 1);
   f.micro.friction = m.number_required("friction", 0, 10);
   f.micro.rolling_friction = m.number_required("rolling_friction", 0, 10);
-  f.micro.bond_strength = m.number_required("bond_strength_Pa", 0, 1e12);
+  f.micro.bond_strength = m.number_required("bond_strength_Pa", 1, 1e12);  // a bonded material
   f.micro.bond_gap_fraction = m.number("bond_gap_fraction", 0.1, 0, 0.999);
   m.finish();
   if (const toml::table* me = root.table("measured")) {

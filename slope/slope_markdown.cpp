@@ -147,6 +147,9 @@ std::string slope_report_markdown(const nlohmann::json& s, const std::string& di
                       sr["found"].get<bool>() ? fmt::format("{:.3f} (stands at {:.3f})", num(sr, "factor"), num(sr, "largest_standing_factor"))
                                               : std::string("not bracketed"));
     md << fmt::format("\nStrength-reduction criterion: {}. Trials in strength_reduction.csv.\n", text(sr["criterion"]));
+    if (sr.value("outside_surface", false))
+      md << "\nThe search reached a factor whose c / F, tan(phi) / F the reduction surface does not reach (its design box): "
+            "it stopped there, and the factor is not bracketed inside the surface.\n";
     if (by_strength && sr["check"].is_object()) {
       const auto& c = sr["check"];
       md << fmt::format("\nCheck by direct shear at the failing F = {:.3f}: c = {:.2f} +- {:.2f} kPa against c / F = {:.2f} kPa, "

@@ -219,10 +219,12 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   }
   {
     std::ostringstream csv;
-    csv << "factor,moving_fraction,failed,bond_strength_kPa,friction_scale,surface_cohesion_kPa,surface_friction_deg\n";
+    csv << "factor,moving_fraction,failed,bond_strength_kPa,friction_scale,surface_cohesion_kPa,surface_friction_deg,reached\n";
     for (const auto& t : res.reduction.trials)
-      csv << fmt::format("{:.4f},{:.5f},{},{:.3f},{:.4f},{:.3f},{:.3f}\n", t.factor, t.moving_fraction, t.failed ? 1 : 0, t.bond_strength / 1e3,
-                         t.friction_scale, t.cohesion / 1e3, std::atan(t.tan_phi) * 180 / M_PI);
+      csv << (res.reduction.mode == ReductionMode::strength
+                  ? fmt::format("{:.4f},{:.5f},{},{:.3f},{:.4f},{:.3f},{:.3f},{}\n", t.factor, t.moving_fraction, t.failed ? 1 : 0,
+                                t.bond_strength / 1e3, t.friction_scale, t.cohesion / 1e3, std::atan(t.tan_phi) * 180 / M_PI, t.reached ? 1 : 0)
+                  : fmt::format("{:.4f},{:.5f},{},,,,,\n", t.factor, t.moving_fraction, t.failed ? 1 : 0));
     write_file_atomically(dir + "/strength_reduction.csv", csv.str());
   }
   // VTK and HDF5.
@@ -329,6 +331,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
       {"model_strengths", strengths},
       {"strength_reduction", {{"enabled", o.reduction.enabled}, {"model", to_string(o.reduction.model)},
                               {"mode", to_string(res.reduction.mode)}, {"check", check},
+                              {"outside_surface", res.reduction.outside_surface},
                               {"found", res.reduction.found}, {"factor", res.reduction.factor},
                               {"largest_standing_factor", res.reduction.standing}, {"trials", trials},
                               {"criterion", fmt::format("more than {:.0f}% of the discs move more than {} mm in the second half of a {} s run",

@@ -13,9 +13,36 @@ ReductionMode parse_reduction_mode(const std::string& name) {
 }
 const char* to_string(ReductionMode m) { return m == ReductionMode::micro ? "micro" : "strength"; }
 
+namespace {
+
+// The model template with a calibrated material's micro-parameters.
+ModelOptions with_material(ModelOptions mo, const MaterialFile& f) {
+  mo.normal_stiffness = f.micro.normal_stiffness;
+  mo.tangential_ratio = f.micro.tangential_ratio;
+  mo.mu_original = f.micro.friction;
+  mo.rolling_friction = f.micro.rolling_friction;
+  mo.bond_strength = f.micro.bond_strength;
+  mo.bond_gap_fraction = f.micro.bond_gap_fraction;
+  return mo;
+}
+
+MicroParameters micro_of(const ModelOptions& mo, const Packing& pk) {
+  const Material m = slope_disc_material(pk, mo);
+  MicroParameters p;
+  p.normal_stiffness = m.normal_stiffness;
+  p.tangential_ratio = m.tangential_stiffness_ratio;
+  p.friction = m.friction;
+  p.rolling_friction = m.rolling_friction;
+  p.bond_strength = m.bond_tensile_strength;
+  p.bond_gap_fraction = mo.bond_gap_fraction;
+  return p;
+}
+
+}  // namespace
+
 std::string StudyOptions::validate() const {
   if (const auto e = packing.validate(); !e.empty()) return "packing: " + e;
-  ModelOptions m = model;
+  ModelOptions m = material ? with_material(model, *material) : model;
   if (m.strength == Strength::bonded || std::find(strengths.begin(), strengths.end(), Strength::bonded) != strengths.end()) {
     m.strength = Strength::bonded;
     if (const auto e = m.validate(); !e.empty()) return "model: " + e;
@@ -26,6 +53,9 @@ std::string StudyOptions::validate() const {
   const auto& r = reduction;
   if (r.enabled && r.mode == ReductionMode::strength && !(material && material->reduction))
     return "strength reduction mode 'strength' needs a material file with a [reduction_surface] (demcal material-calibrate)";
+  if (r.enabled && r.mode == ReductionMode::strength && r.model != FrictionModel::original)
+    return "strength reduction mode 'strength' reduces the original model's constant mu (the reduction surface's); "
+           "use --reduction-mode micro for a size-pair model";
   if (const auto e = shear.validate(); !e.empty()) return "direct shear: " + e;
   if (r.enabled && !(r.duration > 0 && r.movement > 0 && r.moving_fraction > 0 && r.moving_fraction < 1 && r.first > 0 &&
                      r.step > 1 && r.max_factor > r.first && r.tolerance > 0))
@@ -50,33 +80,6 @@ std::vector<double> late_displacement(const ModelRun& r) {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
-
-namespace {
-
-// The model template with a calibrated material's micro-parameters.
-ModelOptions with_material(ModelOptions mo, const MaterialFile& f) {
-  mo.normal_stiffness = f.micro.normal_stiffness;
-  mo.tangential_ratio = f.micro.tangential_ratio;
-  mo.mu_original = f.micro.friction;
-  mo.rolling_friction = f.micro.rolling_friction;
-  mo.bond_strength = f.micro.bond_strength;
-  mo.bond_gap_fraction = f.micro.bond_gap_fraction;
-  return mo;
-}
-
-MicroParameters micro_of(const ModelOptions& mo, const Packing& pk) {
-  const Material m = slope_disc_material(pk, mo);
-  MicroParameters p;
-  p.normal_stiffness = m.normal_stiffness;
-  p.tangential_ratio = m.tangential_stiffness_ratio;
-  p.friction = m.friction;
-  p.rolling_friction = m.rolling_friction;
-  p.bond_strength = m.bond_tensile_strength;
-  p.bond_gap_fraction = mo.bond_gap_fraction;
-  return p;
 }
 
 }  // namespace
@@ -196,10 +199,18 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
       return m;
     };
     double failed_factor = 0;
+    bool outside = false;  // strength mode: a factor whose (c / F, tan(phi) / F) the surface does not reach
     auto trial = [&](double f, std::optional<ModelRun>* keep) {
       ReductionTrial t;
       t.factor = f;
       const ModelOptions m = options_at(f, &t);
+      if (!t.reached) {
+        // The surface's corner would stand in for every such factor: stop the search here.
+        t.moving_fraction = NAN;
+        res.reduction.trials.push_back(t);
+        outside = true;
+        return false;
+      }
       ModelRun run = run_slope_model(res.packing, res.points, m, [&](double x) { report(fmt::format("strength reduction F = {:.3f}", f), x); });
       t.moving_fraction = late_moving_fraction(run, r.movement);
       t.failed = t.moving_fraction > r.moving_fraction;
@@ -216,15 +227,15 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
       // Bounded whatever the options: a step of 1 + 1e-12 would otherwise bracket for ever.
       for (int it = 0; it < 200 && f > 1.0 / r.max_factor; ++it) {
         f /= r.step;
-        if (!trial(f, &failed)) { lo = f; break; }
+        if (!trial(f, &failed)) { lo = outside ? 0 : f; break; }
         hi = f;
       }
     } else {
-      lo = f;
-      for (int it = 0; it < 200 && f < r.max_factor; ++it) {
+      lo = outside ? 0 : f;
+      for (int it = 0; it < 200 && f < r.max_factor && !outside; ++it) {
         f *= r.step;
         if (trial(f, &failed)) { hi = f; break; }
-        lo = f;
+        if (!outside) lo = f;
       }
     }
     if (lo > 0 && hi > 0) {
@@ -233,10 +244,12 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
         if (trial(mid, &failed)) hi = mid;
         else lo = mid;
       }
+      // (Inside a bracket whose ends the surface reaches, every factor is reached.)
       res.reduction.found = true;
     }
     res.reduction.factor = hi;
     res.reduction.standing = lo;
+    res.reduction.outside_surface = outside;
     // Keep the run at the bracket's failing end.
     if (hi > 0) {
       if (!failed || std::abs(failed_factor - hi) > 1e-12) failed = run_slope_model(res.packing, res.points, options_at(hi, nullptr));

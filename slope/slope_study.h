@@ -57,6 +57,7 @@ struct ReductionResult {
   ReductionMode mode = ReductionMode::micro;
   double cohesion0 = 0, tan_phi0 = 0;  // strength mode: the surface's c (Pa), tan(phi) at F = 1
   std::optional<ShearResult> check;    // strength mode: direct shear at `factor`
+  bool outside_surface = false;        // strength mode: the search reached a factor the surface cannot give
 };
 
 // A friction model's own macroscopic strength (direct shear of the slope material with the
