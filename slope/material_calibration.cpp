@@ -155,7 +155,10 @@ BiaxialOptions biaxial_of(BiaxialOptions b, const MicroParameters& m) {
 std::array<double, 3> quadratic1(const std::vector<double>& x, const std::vector<double>& y) {
   Eigen::MatrixXd A(x.size(), 3);
   Eigen::VectorXd b(x.size());
-  for (size_t k = 0; k < x.size(); ++k) A.row(k) << 1, x[k], x[k] * x[k], b(k) = y[k];
+  for (size_t k = 0; k < x.size(); ++k) {
+    A.row(k) << 1, x[k], x[k] * x[k];
+    b(k) = y[k];
+  }
   const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
   return {c(0), c(1), c(2)};
 }
