@@ -9,6 +9,7 @@
 
 #include "core/simulation.h"
 #include "jobs/run_jobs.h"
+#include "slope/element_scene.h"
 
 namespace demcal::slope {
 
@@ -100,23 +101,9 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
   if (sp.radius.empty()) throw std::invalid_argument("biaxial test: the specimen has no discs");
   const double t = po.thickness;
   Simulation<2> sim;
-  Material m = packing_material(po);
-  m.friction = o.friction;
-  m.rolling_friction = o.rolling_friction;
-  if (o.bond_strength > 0) m.bond_tensile_strength = m.bond_shear_strength = o.bond_strength;
-  const int mat = sim.materials.add(m);
-  Material smooth = m;
-  smooth.name = "frictionless platen";
-  smooth.friction = smooth.rolling_friction = 0;
-  smooth.bond_tensile_strength = smooth.bond_shear_strength = 0;
-  const int wall_mat = sim.materials.add(smooth);
-  sim.materials.set_pair_friction(mat, wall_mat, 0.0);
-  sim.materials.set_pair_rolling_friction(mat, wall_mat, 0.0);
-  ContactModelChoice choice;
-  if (o.bond_strength > 0) choice.cohesion = CohesionModel::bond;
-  if (o.rolling_friction > 0) choice.rolling = RollingModel::epsd;
-  sim.law = ContactLaw(choice);
-  sim.friction = o.friction_rule ? *o.friction_rule : FrictionRule::material_pair();
+  const ElementMaterials em = add_element_materials(sim, po, o.friction, o.rolling_friction, o.bond_strength, o.friction_rule, "frictionless platen");
+  const Material& m = em.disc;
+  const int mat = em.disc_id, wall_mat = em.boundary_id;
   double top = 0, r_min = HUGE_VAL, r_max = 0;
   for (size_t i = 0; i < sp.radius.size(); ++i) {
     const double r = sp.radius[i], mass = particle_mass<2>(r, po.density, t);

@@ -6,6 +6,7 @@
 
 #include "core/simulation.h"
 #include "jobs/run_jobs.h"
+#include "slope/element_scene.h"
 
 namespace demcal::slope {
 
@@ -51,24 +52,9 @@ Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
 ShearLevel shear_one_level(const SettledBox& box, const PackingOptions& po, double r_lo, const ShearOptions& o, double factor) {
   const double w = o.width, h_half = 0.5 * o.height;
   Simulation<2> sim;
-  Material m = packing_material(po);
-  m.friction = o.friction;
-  if (o.bond_strength > 0) m.bond_tensile_strength = m.bond_shear_strength = o.bond_strength;
-  m.rolling_friction = o.rolling_friction;
-  const int mat = sim.materials.add(m);
-  Material smooth = m;
-  smooth.name = "frictionless box";
-  smooth.friction = 0;
-  smooth.rolling_friction = 0;
-  smooth.bond_tensile_strength = smooth.bond_shear_strength = 0;
-  const int wall_mat = sim.materials.add(smooth);
-  sim.materials.set_pair_friction(mat, wall_mat, 0.0);
-  sim.materials.set_pair_rolling_friction(mat, wall_mat, 0.0);
-  ContactModelChoice choice;
-  if (o.bond_strength > 0) choice.cohesion = CohesionModel::bond;
-  if (o.rolling_friction > 0) choice.rolling = RollingModel::epsd;
-  sim.law = ContactLaw(choice);
-  sim.friction = o.friction_rule ? *o.friction_rule : FrictionRule::material_pair();
+  const ElementMaterials em = add_element_materials(sim, po, o.friction, o.rolling_friction, o.bond_strength, o.friction_rule, "frictionless box");
+  const Material& m = em.disc;
+  const int mat = em.disc_id, wall_mat = em.boundary_id;
   for (size_t i = 0; i < box.radius.size(); ++i) {
     if (box.y[i] > o.height) continue;  // trimmed flat at H
     const double mass = particle_mass<2>(box.radius[i], po.density, po.thickness);

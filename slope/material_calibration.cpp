@@ -255,47 +255,47 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   sh.threads = o.threads;
   sh.packings = o.design_packings;
   const std::vector<SettledBox> boxes = settle_shear_boxes(po, o.r_lo, o.r_hi, sh);
-  std::vector<double> xs, ys, cs, ts;
-  const size_t design = o.bond_strengths.size() * o.rolling_frictions.size();
-  for (double sb : o.bond_strengths)
-    for (double mr : o.rolling_frictions) {
-      report("strength", double(cal.strength_design.size()) / design);
-      MicroParameters m = cal.micro;
-      m.bond_strength = sb;
-      m.rolling_friction = mr;
-      const ShearResult r = shear_material(boxes, po, o.r_lo, m, sh);
-      cal.element_tests += static_cast<long>(r.levels.size());
-      cal.strength_design.push_back({sb, mr, r.cohesion, r.cohesion_std_error, r.friction_deg, r.fit_rms});
-      xs.push_back(sb), ys.push_back(mr), cs.push_back(r.cohesion), ts.push_back(std::tan(r.friction_deg * M_PI / 180));
-    }
-  cal.surface.cohesion = Quadratic2::fit(xs, ys, cs);
-  cal.surface.tan_phi = Quadratic2::fit(xs, ys, ts);
+  // One design: direct shear at every (x, y) of the grid; c and tan(phi) as quadratics in (x, y).
+  // `micro_at(x, y)` gives the material of a point; its s_b is the surface's first variable.
+  auto shear_design = [&](const std::vector<SettledBox>& on, const std::vector<double>& gx, const std::vector<double>& gy,
+                          const std::function<MicroParameters(double, double)>& micro_at, const std::string& stage,
+                          std::vector<StrengthPoint>& points) {
+    std::vector<double> xs, ys, cs, ts;
+    for (double x : gx)
+      for (double y : gy) {
+        report(stage, double(points.size()) / (gx.size() * gy.size()));
+        const MicroParameters m = micro_at(x, y);
+        const ShearResult r = shear_material(on, po, o.r_lo, m, sh);
+        cal.element_tests += static_cast<long>(r.levels.size());
+        points.push_back({m.bond_strength, y, r.cohesion, r.cohesion_std_error, r.friction_deg, r.fit_rms});
+        xs.push_back(m.bond_strength), ys.push_back(y), cs.push_back(r.cohesion), ts.push_back(std::tan(r.friction_deg * M_PI / 180));
+      }
+    StrengthSurface surface;
+    surface.cohesion = Quadratic2::fit(xs, ys, cs);
+    surface.tan_phi = Quadratic2::fit(xs, ys, ts);
+    return surface;
+  };
+  cal.surface = shear_design(boxes, o.bond_strengths, o.rolling_frictions, [&](double sb, double mr) {
+    MicroParameters m = cal.micro;
+    m.bond_strength = sb;
+    m.rolling_friction = mr;
+    return m;
+  }, "strength", cal.strength_design);
   cal.solution = cal.surface.solve(tg.cohesion, std::tan(tg.friction_deg * M_PI / 180));
   cal.micro.bond_strength = cal.solution.x;
   cal.micro.rolling_friction = cal.solution.y;
-  // 2b. The reduction surface: (s_b, lambda) around the solution on the same packings.
-  if (o.reduction_surface) {
+  // 2b. The reduction surface: (s_b, lambda) around the solution on the same packings (none
+  // when the solution needs no bonds: s_b would not vary).
+  if (o.reduction_surface && cal.micro.bond_strength > 0) {
     const std::vector<SettledBox> rboxes(boxes.begin(), boxes.begin() + std::min<size_t>(boxes.size(), o.reduction_packings));
-    std::vector<double> rx, ry, rc, rt;
-    const size_t nr = o.bond_fractions.size() * o.friction_scales.size();
-    for (double bf : o.bond_fractions)
-      for (double lambda : o.friction_scales) {
-        report("reduction surface", double(cal.reduction_design.size()) / nr);
-        MicroParameters m = cal.micro;
-        m.bond_strength = bf * cal.micro.bond_strength;
-        m.friction = lambda * cal.micro.friction;
-        m.rolling_friction = lambda * cal.micro.rolling_friction;
-        const ShearResult r = shear_material(rboxes, po, o.r_lo, m, sh);
-        cal.element_tests += static_cast<long>(r.levels.size());
-        cal.reduction_design.push_back({m.bond_strength, lambda, r.cohesion, r.cohesion_std_error, r.friction_deg, r.fit_rms});
-        rx.push_back(m.bond_strength), ry.push_back(lambda), rc.push_back(r.cohesion), rt.push_back(std::tan(r.friction_deg * M_PI / 180));
-      }
-    if (cal.micro.bond_strength > 0) {
-      StrengthSurface red;
-      red.cohesion = Quadratic2::fit(rx, ry, rc);
-      red.tan_phi = Quadratic2::fit(rx, ry, rt);
-      cal.reduction = red;
-    }
+    const MicroParameters solved = cal.micro;
+    cal.reduction = shear_design(rboxes, o.bond_fractions, o.friction_scales, [&](double bf, double lambda) {
+      MicroParameters m = solved;
+      m.bond_strength = bf * solved.bond_strength;
+      m.friction = lambda * solved.friction;
+      m.rolling_friction = lambda * solved.rolling_friction;
+      return m;
+    }, "reduction surface", cal.reduction_design);
   }
   cal.seconds_strength = since(t0);
 
