@@ -76,7 +76,7 @@ if(DEMCAL_SANITIZE OR DEMCAL_FUZZ)
       endforeach()
     endforeach()
     if(DEMCAL_FUZZ)
-      foreach(reader core/scene_file core/text_input core/friction_rule core/hdf5_file core/lammps_export
+      foreach(reader io/scene_file io/text_input io/friction_table io/hdf5_file interop/lammps_export
                      tiltbench/sample tiltbench/apparatus calibration/target_data
                      slope/lem slope/slope_model slope/slope_report slope/packing)
         get_filename_component(dir ${reader} DIRECTORY)
@@ -111,16 +111,23 @@ if(DEMCAL_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+# The layers, each a library (README.md "Where things are"): core is the engine; io, interop,
+# verify and jobs sit around it; tiltbench, calibration and slope are the study's rooms; bench
+# and replication serve the command line in apps/.
+if(DEMCAL_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
 add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(interop)
+add_subdirectory(verify)
 add_subdirectory(jobs)
 add_subdirectory(tiltbench)
 add_subdirectory(calibration)
 add_subdirectory(slope)
+add_subdirectory(bench)
+add_subdirectory(replication)
 add_subdirectory(apps)
 if(DEMCAL_BUILD_TESTS)
   add_subdirectory(tests)
-endif()
-if(DEMCAL_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
 endif()

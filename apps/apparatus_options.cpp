@@ -2,8 +2,9 @@
 
 #include <fmt/format.h>
 
-#include "core/input_error.h"
-#include "core/text_input.h"
+#include "io/friction_table.h"
+#include "io/input_error.h"
+#include "io/text_input.h"
 
 namespace demcal::cli {
 
@@ -169,7 +170,7 @@ tilt::MicroFriction parse_micro_friction(const std::string& text) {
     if (!(v >= 0 && v <= 10)) throw InputError(fmt::format("--micro-friction {}: expected a friction coefficient in [0, 10]", text));
     m.value = v;
   } else {
-    m.table = SizePairTable::from_csv(text);
+    m.table = read_size_pair_table(text);
     for (int a = 0; a < m.table->classes(); ++a)
       for (int b = 0; b < m.table->classes(); ++b)
         if (!(m.table->at(a, b) <= 10))

@@ -14,8 +14,8 @@
 #include "apps/thread_option.h"
 #include "apps/progress.h"
 #include "bench/scenes.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
 
 namespace demcal::cli {
 

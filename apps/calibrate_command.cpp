@@ -8,12 +8,12 @@
 #include "apps/apparatus_options.h"
 #include "apps/commands.h"
 #include "apps/thread_option.h"
-#include "core/input_error.h"
+#include "io/input_error.h"
 #include "jobs/mpi.h"
 #include "apps/progress.h"
 #include "calibration/calibration_report.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
 
 namespace demcal::cli {
 

@@ -1,14 +1,14 @@
-// demcal export-lammps: a model as a LAMMPS data file and input deck (core/lammps_export.h),
+// demcal export-lammps: a model as a LAMMPS data file and input deck (interop/lammps_export.h),
 // for runs that outgrow one machine (mpirun -np N lmp; docs/scale-out.md).
 #include <filesystem>
 #include <fmt/format.h>
 
 #include "apps/commands.h"
 #include "bench/scenes.h"
-#include "core/lammps_export.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
-#include "core/scene_file.h"
+#include "interop/lammps_export.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
+#include "io/scene_file.h"
 #include "slope/packing.h"
 #include "slope/slope_study.h"
 

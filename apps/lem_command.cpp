@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
 #include "slope/lem.h"
 
 namespace demcal::cli {

@@ -6,7 +6,7 @@
 
 #include "apps/commands.h"
 #include "jobs/mpi.h"
-#include "core/version.h"
+#include "io/version.h"
 
 int main(int argc, char** argv) {
   // Under mpirun, calibration and studies spread their runs over the ranks (jobs/run_jobs.h).

@@ -4,10 +4,10 @@
 
 #include "apps/commands.h"
 #include "apps/thread_option.h"
-#include "core/input_error.h"
-#include "core/output_folder.h"
-#include "core/plot.h"
-#include "core/provenance.h"
+#include "io/input_error.h"
+#include "io/output_folder.h"
+#include "io/plot.h"
+#include "io/provenance.h"
 #include "slope/material_calibration.h"
 
 namespace demcal::cli {

@@ -13,8 +13,8 @@
 #include "apps/progress.h"
 #include "bench/peers.h"
 #include "bench/scenes.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
 
 namespace demcal::cli {
 

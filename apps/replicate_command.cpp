@@ -18,11 +18,11 @@
 #include "apps/commands.h"
 #include "apps/thread_option.h"
 #include "apps/progress.h"
-#include "apps/replication_report.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
-#include "core/text_input.h"
-#include "core/version.h"
+#include "replication/replication_report.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
+#include "io/text_input.h"
+#include "io/version.h"
 
 namespace demcal::cli {
 
@@ -181,7 +181,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
           std::string cmdline = shell_quote(self);
           for (const auto& a : s.args) cmdline += " " + shell_quote(a);
           // The log is kept beside the stage folder while the stage runs, because the stage
-          // replaces its folder whole when it finishes (core/output_folder.h).
+          // replaces its folder whole when it finishes (io/output_folder.h).
           const std::string log_tmp = fmt::format("{}.log.tmp-{}", dir, getpid());
           cmdline += " > " + shell_quote(log_tmp) + " 2>&1";
           const auto ts = std::chrono::steady_clock::now();

@@ -8,10 +8,10 @@
 #include "apps/commands.h"
 #include "apps/thread_option.h"
 #include "apps/progress.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
-#include "core/run_recorder.h"
-#include "core/scene_file.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
+#include "io/run_recorder.h"
+#include "io/scene_file.h"
 #include "core/start_state.h"
 
 namespace demcal::cli {

@@ -4,9 +4,9 @@
 
 #include "apps/commands.h"
 #include "apps/thread_option.h"
-#include "core/plot.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
+#include "io/plot.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
 #include "slope/direct_shear.h"
 
 namespace demcal::cli {

@@ -1,12 +1,12 @@
 // demcal stability: the stability map — time step / critical estimate against integrator and
-// contact law (core/stability_map.h).
+// contact law (verify/stability_map.h).
 #include <fmt/format.h>
 
 #include "apps/commands.h"
-#include "core/plot.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
-#include "core/stability_map.h"
+#include "io/plot.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
+#include "verify/stability_map.h"
 
 namespace demcal::cli {
 

@@ -5,15 +5,16 @@
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "io/friction_table.h"
 #include "apps/apparatus_options.h"
 #include "apps/commands.h"
 #include "apps/thread_option.h"
 #include "apps/progress.h"
 #include "apps/tilt_studies.h"
-#include "core/input_error.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
-#include "core/text_input.h"
+#include "io/input_error.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
+#include "io/text_input.h"
 #include "jobs/mpi.h"
 #include "tiltbench/tilt_report.h"
 
@@ -124,7 +125,7 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
       const auto fidelities = parse_fidelities(c->fidelities);
       c->o.fidelity = fidelities.front();
       std::optional<SizePairTable> measured;
-      if (!c->measured.empty()) measured = SizePairTable::from_csv(c->measured);
+      if (!c->measured.empty()) measured = read_size_pair_table(c->measured);
       const int modes = c->convergence + !c->agreement_mu.empty() + !c->response_mu.empty() + c->geometry_scan;
       if (modes > 1) throw InputError("run one study at a time: --convergence, --agreement, --response, --geometry-scan");
       for (double mu : c->agreement_mu) if (!(mu >= 0 && mu <= 10)) throw InputError(fmt::format("--agreement {}: expected mu_p in [0, 10]", mu));

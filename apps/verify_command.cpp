@@ -6,10 +6,10 @@
 #include <optional>
 
 #include "apps/commands.h"
-#include "core/input_error.h"
-#include "core/output_folder.h"
-#include "core/provenance.h"
-#include "core/verification.h"
+#include "io/input_error.h"
+#include "io/output_folder.h"
+#include "io/provenance.h"
+#include "verify/verification.h"
 
 namespace demcal::cli {
 

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "core/provenance.h"
+#include "io/provenance.h"
 
 namespace demcal::bench {
 

@@ -1,12 +1,12 @@
 // The peer codes beside demcal on the benchmark scenes (docs/peers.md): LAMMPS through the
-// general exporter (core/lammps_export.h), LIGGGHTS 3.8 for the 3D Hertz-Mindlin scene C, and
+// general exporter (interop/lammps_export.h), LIGGGHTS 3.8 for the 3D Hertz-Mindlin scene C, and
 // the statistics that compare their physics with demcal's.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "core/lammps_export.h"
+#include "interop/lammps_export.h"
 #include "core/simulation.h"
 
 namespace demcal::bench {

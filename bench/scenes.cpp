@@ -1,4 +1,5 @@
 #include "bench/scenes.h"
+#include "io/friction_table.h"
 
 #include <cmath>
 #include <filesystem>
@@ -21,7 +22,7 @@ SizePairTable paper_table2() {
 template <int D>
 void apply_friction(Simulation<D>& sim, const SceneOptions& o) {
   if (!o.size_pair) return;
-  SizePairTable t = o.table_path.empty() ? paper_table2() : SizePairTable::from_csv(o.table_path);
+  SizePairTable t = o.table_path.empty() ? paper_table2() : read_size_pair_table(o.table_path);
   sim.friction = FrictionRule::size_pair(std::move(t), SizeLookup::nearest, 0.1, 0.3);
 }
 

@@ -7,8 +7,8 @@
 #include <numeric>
 #include <sstream>
 
-#include "core/plot.h"
-#include "core/provenance.h"
+#include "io/plot.h"
+#include "io/provenance.h"
 
 namespace demcal::cal {
 

@@ -9,7 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "core/text_input.h"
+#include "io/text_input.h"
 
 namespace demcal::cal {
 

@@ -23,13 +23,8 @@ namespace demcal {
 
 class SizePairTable {
  public:
-  // Reads a CSV whose header is `label,L1,...,Ln` and whose rows are `Li,mu_i1,...,mu_in`.
-  // Class diameters come from `class_diameters_m` when given, else from the labels' numbers in
-  // centimetres (the paper's "S3.5" is a 35 mm sphere). Throws std::runtime_error naming the
-  // file, line and field for: bad numbers, a non-square or relabelled table, a negative mu, an
-  // asymmetric table (|mu_ij - mu_ji| > symmetry_tolerance), unsorted diameters.
-  static SizePairTable from_csv(const std::string& path, const std::vector<double>& class_diameters_m = {},
-                                double symmetry_tolerance = 1e-9);
+  // From a square table of class labels, diameters and mu (row-major); io/friction_table.h reads one
+  // from a CSV file. Throws std::runtime_error for a non-square, asymmetric or negative table.
   static SizePairTable from_values(std::vector<std::string> labels, std::vector<double> diameters_m,
                                    std::vector<double> mu_row_major, double symmetry_tolerance = 1e-9);
 

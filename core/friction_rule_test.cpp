@@ -2,54 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 
 namespace demcal {
 namespace {
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path) << text;
-  return path.string();
-}
-
-TEST(SizePairTable, ReadsThePapersTable2) {
-  const auto t = SizePairTable::from_csv(std::string(DEMCAL_SOURCE_DIR) + "/data/table2_sliding_friction.csv");
-  ASSERT_EQ(t.classes(), 7);
-  EXPECT_NEAR(t.diameters().front(), 0.030, 1e-15);
-  EXPECT_NEAR(t.diameters().back(), 0.060, 1e-15);
-  EXPECT_DOUBLE_EQ(t.at(0, 0), 0.46);
-  EXPECT_DOUBLE_EQ(t.at(5, 6), 0.58);
-  EXPECT_DOUBLE_EQ(t.at(4, 6), 0.56);
-}
-
-TEST(SizePairTable, RefusesAnAsymmetricTableNamingTheCells) {
-  const auto path = write_temp("asym.csv", "label,S3,S4\nS3,0.4,0.5\nS4,0.45,0.6\n");
-  try {
-    SizePairTable::from_csv(path);
-    FAIL() << "accepted an asymmetric table";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("not symmetric"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("mu(S3, S4)"), std::string::npos) << e.what();
-  }
-}
-
-TEST(SizePairTable, RefusesANegativeValueWithFileAndLine) {
-  const auto path = write_temp("neg.csv", "label,S3,S4\nS3,0.4,-0.5\nS4,-0.5,0.6\n");
-  try {
-    SizePairTable::from_csv(path);
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ":2"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("negative"), std::string::npos) << e.what();
-  }
-}
-
-TEST(SizePairTable, RefusesANonNumberAndANonSquareTable) {
-  EXPECT_THROW(SizePairTable::from_csv(write_temp("nan.csv", "label,S3,S4\nS3,0.4,abc\nS4,0.5,0.6\n")), std::runtime_error);
-  EXPECT_THROW(SizePairTable::from_csv(write_temp("rect.csv", "label,S3,S4\nS3,0.4,0.5\n")), std::runtime_error);
-}
 
 TEST(FrictionRule, MapsTheModelRangeLinearlyOntoTheClasses) {
   const auto t = SizePairTable::from_values({"a", "b"}, {0.03, 0.06}, {0.4, 0.5, 0.5, 0.6});

@@ -12,7 +12,7 @@ set(DEMCAL_FUZZ_RUNS 2000 CACHE STRING "libFuzzer executions per target in the f
 # The packing target writes and reads an HDF5 file per execution (about 30 opens, 0.1 s under
 # ASan): fewer runs keep it as short as the others.
 set(DEMCAL_FUZZ_RUNS_packing_h5 300)
-set(demcal_fuzz_libs demcal_core demcal_tiltbench demcal_calibration demcal_slope)
+set(demcal_fuzz_libs demcal_core demcal_io demcal_interop demcal_tiltbench demcal_calibration demcal_slope)
 
 set(demcal_fuzz_sources)
 foreach(t IN LISTS DEMCAL_FUZZ_TARGETS)

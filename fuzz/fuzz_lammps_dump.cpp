@@ -1,8 +1,8 @@
-// LAMMPS `write_dump ... custom` text files (core/lammps_export.h read_lammps_dump), through a
+// LAMMPS `write_dump ... custom` text files (interop/lammps_export.h read_lammps_dump), through a
 // file; the peers comparison and the export tests read them back.
 #include <exception>
 
-#include "core/lammps_export.h"
+#include "interop/lammps_export.h"
 #include "fuzz/fuzz_target.h"
 
 DEMCAL_FUZZ_TARGET(lammps_dump) {

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "core/hdf5_file.h"
+#include "io/hdf5_file.h"
 #include "fuzz/fuzz_target.h"
 #include "slope/packing.h"
 

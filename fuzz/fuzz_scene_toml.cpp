@@ -1,4 +1,4 @@
-// Scene files (core/scene_file.h): parse_scene on the input as TOML text, relative paths (the
+// Scene files (io/scene_file.h): parse_scene on the input as TOML text, relative paths (the
 // size-pair friction table) taken from data/scenes/ like the examples'.
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <string>
 #include <toml++/toml.h>
 
-#include "core/scene_file.h"
+#include "io/scene_file.h"
 #include "fuzz/fuzz_target.h"
 
 namespace {

@@ -12,7 +12,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "core/text_input.h"
+#include "io/text_input.h"
 
 namespace demcal::slope {
 

@@ -2,10 +2,10 @@
 #include <cmath>
 #include <fmt/format.h>
 
-#include "core/input_error.h"
-#include "core/provenance.h"
-#include "core/text_input.h"
-#include "core/toml_section.h"
+#include "io/input_error.h"
+#include "io/provenance.h"
+#include "io/text_input.h"
+#include "io/toml_section.h"
 #include "slope/material_calibration.h"
 
 namespace demcal::slope {

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 #include <random>
 
-#include "core/hdf5_file.h"
+#include "io/hdf5_file.h"
 #include "core/simulation.h"
 
 namespace demcal::slope {

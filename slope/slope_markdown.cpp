@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/text_input.h"
+#include "io/text_input.h"
 
 namespace demcal::slope {
 

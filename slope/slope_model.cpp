@@ -8,7 +8,8 @@
 #include <fstream>
 
 #include "core/simulation.h"
-#include "core/text_input.h"
+#include "io/friction_table.h"
+#include "io/text_input.h"
 #include "slope/lem.h"
 #include "slope/packing.h"
 
@@ -100,7 +101,7 @@ SizePairTable load_model_table(const ModelOptions& o) {
     throw std::runtime_error(fmt::format("{}: cannot open the {} friction table{} (not a regular file)", path, to_string(o.model),
                                          o.model == FrictionModel::calibrated ? " (made by `demcal calibrate`)" : ""));
   // A fitted table can be slightly asymmetric; a contact has no order, so use the mean.
-  const SizePairTable raw = SizePairTable::from_csv(path, {}, 0.05);
+  const SizePairTable raw = read_size_pair_table(path, {}, 0.05);
   const int n = raw.classes();
   std::vector<double> mu(static_cast<size_t>(n) * n);
   for (int a = 0; a < n; ++a)

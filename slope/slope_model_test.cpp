@@ -8,8 +8,8 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "core/lammps_export.h"
-#include "core/text_input.h"
+#include "interop/lammps_export.h"
+#include "io/text_input.h"
 #include "slope/sliding_surface.h"
 
 namespace demcal::slope {

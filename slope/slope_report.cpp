@@ -6,10 +6,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/hdf5_file.h"
-#include "core/plot.h"
-#include "core/provenance.h"
-#include "core/text_input.h"
+#include "io/hdf5_file.h"
+#include "io/plot.h"
+#include "io/provenance.h"
+#include "io/text_input.h"
 #include "slope/slope_markdown.h"
 
 namespace demcal::slope {

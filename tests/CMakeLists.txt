@@ -1,9 +1,9 @@
-# Unit tests live beside their units (core/foo_test.cpp); this folder holds the closed-form
-# verification suite and the command-line tests. Labels: "fast" runs in CI (make test),
+# Unit tests live beside their units (core/foo_test.cpp); this folder holds the command-line
+# tests. Labels: "fast" runs in CI (make test),
 # "long" is the slower, tighter tier (make test-long).
 function(demcal_test name labels)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE demcal_core GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE demcal_core demcal_io GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE DEMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              DEMCAL_BINARY="$<TARGET_FILE:demcal>")
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
@@ -13,15 +13,19 @@ demcal_test(core_unit_tests fast
   ${PROJECT_SOURCE_DIR}/core/bodies_test.cpp
   ${PROJECT_SOURCE_DIR}/core/contact_law_test.cpp
   ${PROJECT_SOURCE_DIR}/core/friction_rule_test.cpp
-  ${PROJECT_SOURCE_DIR}/core/integrator_stability_test.cpp
-  ${PROJECT_SOURCE_DIR}/core/output_folder_test.cpp
   ${PROJECT_SOURCE_DIR}/core/restitution_test.cpp
-  ${PROJECT_SOURCE_DIR}/core/scene_file_test.cpp
   ${PROJECT_SOURCE_DIR}/core/simulation_test.cpp
   ${PROJECT_SOURCE_DIR}/core/start_state_test.cpp
   ${PROJECT_SOURCE_DIR}/core/wall_test.cpp)
-demcal_test(verification_tests fast verification_test.cpp)
-demcal_test(verification_long_tests long verification_long_test.cpp)
+demcal_test(io_tests fast
+  ${PROJECT_SOURCE_DIR}/io/friction_table_test.cpp
+  ${PROJECT_SOURCE_DIR}/io/output_folder_test.cpp
+  ${PROJECT_SOURCE_DIR}/io/scene_file_test.cpp)
+demcal_test(verification_tests fast ${PROJECT_SOURCE_DIR}/verify/verification_test.cpp
+  ${PROJECT_SOURCE_DIR}/verify/stability_map_test.cpp)
+target_link_libraries(verification_tests PRIVATE demcal_verify)
+demcal_test(verification_long_tests long ${PROJECT_SOURCE_DIR}/verify/verification_long_test.cpp)
+target_link_libraries(verification_long_tests PRIVATE demcal_verify)
 demcal_test(cli_tests fast cli_test.cpp)
 add_dependencies(cli_tests demcal)
 target_include_directories(cli_tests PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -59,9 +63,10 @@ demcal_test(slope_long_tests long ${PROJECT_SOURCE_DIR}/slope/direct_shear_long_
 target_link_libraries(slope_long_tests PRIVATE demcal_slope)
 
 # Runs exported decks in LAMMPS (the Debian package; scripts/install-deps --peers).
-demcal_test(lammps_export_tests "fast;peers" ${PROJECT_SOURCE_DIR}/core/lammps_export_test.cpp)
+demcal_test(lammps_export_tests "fast;peers" ${PROJECT_SOURCE_DIR}/interop/lammps_export_test.cpp)
+target_link_libraries(lammps_export_tests PRIVATE demcal_interop)
 
-# Kills, races and a large scene: what --out holds afterwards (core/output_folder.h).
+# Kills, races and a large scene: what --out holds afterwards (io/output_folder.h).
 demcal_test(cli_reliability_tests fast cli_reliability_test.cpp)
 add_dependencies(cli_reliability_tests demcal)
 target_link_libraries(cli_reliability_tests PRIVATE demcal_core)

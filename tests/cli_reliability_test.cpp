@@ -1,5 +1,5 @@
 // What a run leaves when it is killed, raced or fed a large scene: --out holds the previous
-// complete result or the new one, never files of two runs (core/output_folder.h).
+// complete result or the new one, never files of two runs (io/output_folder.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,7 +16,7 @@
 #include <thread>
 #include <unistd.h>
 
-#include "core/hdf5_file.h"
+#include "io/hdf5_file.h"
 
 namespace {
 

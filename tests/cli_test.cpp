@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include "core/hdf5_file.h"
+#include "io/hdf5_file.h"
 #include <sstream>
 #include <unistd.h>
 

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/text_input.h"
-#include "core/toml_section.h"
+#include "io/text_input.h"
+#include "io/toml_section.h"
 
 namespace demcal::tilt {
 

@@ -47,7 +47,7 @@ struct Apparatus {
 
 // Reads an apparatus file; relative layout files are taken from the file's folder. With
 // `classes`, also checks that every sample fits every class (Apparatus::validate), naming the
-// table whose keys made it. Throws InputError (core/input_error.h) naming file:line:[table] key.
+// table whose keys made it. Throws InputError (io/input_error.h) naming file:line:[table] key.
 Apparatus load_apparatus(const std::string& path, const std::vector<SizeClass>& classes = {});
 Apparatus parse_apparatus(const std::string& text, const std::string& origin, const std::string& base_dir,
                           const std::vector<SizeClass>& classes = {});

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/input_error.h"
+#include "io/input_error.h"
 
 namespace demcal::tilt {
 namespace {

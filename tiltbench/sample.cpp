@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/input_error.h"
-#include "core/text_input.h"
+#include "io/input_error.h"
+#include "io/text_input.h"
 
 namespace demcal::tilt {
 

@@ -7,10 +7,10 @@
 #include <map>
 #include <sstream>
 
-#include "core/hdf5_file.h"
-#include "core/plot.h"
-#include "core/provenance.h"
-#include "core/run_recorder.h"
+#include "io/hdf5_file.h"
+#include "io/plot.h"
+#include "io/provenance.h"
+#include "io/run_recorder.h"
 #include "jobs/mpi.h"
 
 namespace demcal::tilt {

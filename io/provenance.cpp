@@ -1,4 +1,4 @@
-#include "core/provenance.h"
+#include "io/provenance.h"
 
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
@@ -14,7 +14,7 @@
 #include <thread>
 #include <unistd.h>
 
-#include "core/version.h"
+#include "io/version.h"
 
 namespace demcal {
 

@@ -1,11 +1,11 @@
-#include "core/run_recorder.h"
+#include "io/run_recorder.h"
 
 #include <filesystem>
 #include <fmt/format.h>
 #include <sstream>
 
-#include "core/hdf5_file.h"
-#include "core/provenance.h"
+#include "io/hdf5_file.h"
+#include "io/provenance.h"
 
 namespace demcal {
 

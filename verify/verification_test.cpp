@@ -8,8 +8,8 @@
 #include <fstream>
 #include <numbers>
 
-#include "core/input_error.h"
-#include "core/verification.h"
+#include "io/input_error.h"
+#include "verify/verification.h"
 
 namespace demcal {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/hdf5_file.h"
+#include "io/hdf5_file.h"
 
 #include <filesystem>
 #include <fmt/format.h>

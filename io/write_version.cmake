@@ -1,4 +1,4 @@
-# Writes core/version.h with the git revision of the source tree at build time (run by the
+# Writes io/version.h with the git revision of the source tree at build time (run by the
 # demcal_revision target before every build), so a binary never records a stale revision.
 # configure_file leaves the header untouched when nothing changed, so nothing recompiles.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${SOURCE_DIR}

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/scene_file.h"
+#include "io/scene_file.h"
 #include "core/simulation.h"
 
 namespace demcal {

@@ -1,6 +1,6 @@
 // Output folders as transactions: the target holds the previous complete result or the new one,
 // never a mix; a second writer is refused; a foreign folder is never replaced.
-#include "core/output_folder.h"
+#include "io/output_folder.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "core/provenance.h"
+#include "io/provenance.h"
 
 namespace demcal {
 namespace {

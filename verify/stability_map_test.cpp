@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "core/simulation.h"
-#include "core/stability_map.h"
+#include "verify/stability_map.h"
 
 namespace demcal {
 namespace {

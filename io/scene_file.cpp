@@ -1,4 +1,4 @@
-#include "core/scene_file.h"
+#include "io/scene_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,11 +11,12 @@
 #include <set>
 #include <sstream>
 
-#include "core/input_error.h"
-#include "core/text_input.h"
+#include "io/friction_table.h"
+#include "io/input_error.h"
+#include "io/text_input.h"
 #include <toml++/toml.h>
 
-#include "core/toml_section.h"
+#include "io/toml_section.h"
 
 namespace demcal {
 
@@ -307,7 +308,7 @@ void parse_friction(Section& root, Simulation<D>& sim, Common& c) {
       if (!(lo > 0 && hi >= lo)) s.fail("model_diameter_range_m", "expected [smallest, largest] with 0 < smallest <= largest (m)");
     }
     try {
-      sim.friction = FrictionRule::size_pair(SizePairTable::from_csv(p.string(), classes), lookup == "nearest" ? SizeLookup::nearest : SizeLookup::bilinear, lo, hi);
+      sim.friction = FrictionRule::size_pair(read_size_pair_table(p.string(), classes), lookup == "nearest" ? SizeLookup::nearest : SizeLookup::bilinear, lo, hi);
     } catch (const std::runtime_error& e) {
       s.fail("table", e.what());
     }

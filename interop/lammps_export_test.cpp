@@ -1,4 +1,4 @@
-#include "core/lammps_export.h"
+#include "interop/lammps_export.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <tuple>
 #include <unistd.h>
 
-#include "core/text_input.h"
+#include "io/text_input.h"
 
 namespace demcal {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/plot.h"
+#include "io/plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "core/provenance.h"
+#include "io/provenance.h"
 
 namespace demcal {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/simulation.h"
-#include "core/input_error.h"
+#include "io/input_error.h"
 
 namespace demcal {
 

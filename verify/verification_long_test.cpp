@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "core/simulation.h"
-#include "core/verification.h"
+#include "verify/verification.h"
 
 namespace demcal {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/text_input.h"
+#include "io/text_input.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/input_error.h"
+#include "io/input_error.h"
 
 namespace demcal {
 

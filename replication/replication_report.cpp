@@ -1,4 +1,4 @@
-#include "apps/replication_report.h"
+#include "replication/replication_report.h"
 
 #include <cmath>
 #include <filesystem>
@@ -8,9 +8,9 @@
 #include <regex>
 #include <sstream>
 
-#include "core/plot.h"
-#include "core/provenance.h"
-#include "core/text_input.h"
+#include "io/plot.h"
+#include "io/provenance.h"
+#include "io/text_input.h"
 
 namespace demcal::cli {
 

@@ -1,4 +1,4 @@
-#include "core/stability_map.h"
+#include "verify/stability_map.h"
 
 #include <cmath>
 #include <fmt/format.h>

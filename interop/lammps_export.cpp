@@ -1,4 +1,4 @@
-#include "core/lammps_export.h"
+#include "interop/lammps_export.h"
 
 #include <algorithm>
 #include <cctype>
@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/provenance.h"
+#include "io/provenance.h"
 
 namespace demcal {
 

@@ -14,7 +14,7 @@
 #include <toml++/toml.h>
 #include <vector>
 
-#include "core/input_error.h"
+#include "io/input_error.h"
 
 namespace demcal {
 

@@ -1,4 +1,4 @@
-#include "core/output_folder.h"
+#include "io/output_folder.h"
 
 #include <cerrno>
 #include <chrono>
@@ -11,7 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "core/provenance.h"
+#include "io/provenance.h"
 
 namespace demcal {
 

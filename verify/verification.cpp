@@ -1,4 +1,4 @@
-#include "core/verification.h"
+#include "verify/verification.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,11 +8,11 @@
 #include <numbers>
 #include <random>
 
-#include "core/input_error.h"
+#include "io/input_error.h"
 #include "core/restitution.h"
 #include "core/simulation.h"
-#include "core/text_input.h"
-#include "core/toml_section.h"
+#include "io/text_input.h"
+#include "io/toml_section.h"
 
 namespace demcal {
 

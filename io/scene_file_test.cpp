@@ -1,4 +1,4 @@
-#include "core/scene_file.h"
+#include "io/scene_file.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,4 @@
+# Other codes: a demcal scene as a LAMMPS deck and LAMMPS dumps read back (lammps_export.h).
+add_library(demcal_interop lammps_export.cpp)
+add_library(demcal::interop ALIAS demcal_interop)
+target_link_libraries(demcal_interop PUBLIC demcal_core PRIVATE demcal_io)
