@@ -1,9 +1,11 @@
 #include "apps/apparatus_options.h"
 
+#include <filesystem>
 #include <fmt/format.h>
 
 #include "io/friction_table.h"
 #include "io/input_error.h"
+#include "io/scene_file.h"
 #include "io/text_input.h"
 
 namespace demcal::cli {
@@ -163,21 +165,28 @@ tilt::Apparatus resolve_apparatus(const ApparatusOptions& o, const std::vector<t
   return a;
 }
 
-tilt::MicroFriction parse_micro_friction(const std::string& text) {
-  tilt::MicroFriction m;
+FrictionRule parse_micro_friction(const std::string& text, const std::vector<tilt::SizeClass>& classes) {
   double v;
   if (parse_double(text, v)) {
     if (!(v >= 0 && v <= 10)) throw InputError(fmt::format("--micro-friction {}: expected a friction coefficient in [0, 10]", text));
-    m.value = v;
-  } else {
-    m.table = read_size_pair_table(text);
-    for (int a = 0; a < m.table->classes(); ++a)
-      for (int b = 0; b < m.table->classes(); ++b)
-        if (!(m.table->at(a, b) <= 10))
-          throw InputError(fmt::format("{}: mu of {} / {} is {}: expected a friction coefficient in [0, 10]", text, m.table->labels()[a],
-                                       m.table->labels()[b], m.table->at(a, b)));
+    return FrictionRule::constant(v, WallFriction::material_pair);
   }
-  return m;
+  if (std::filesystem::path(text).extension() == ".toml") {  // a rule file, e.g. the calibration's law
+    const FrictionRule rule = load_friction_rule(text);
+    if (rule.kind() == FrictionRuleKind::constant) return FrictionRule::constant(rule.constant_mu(), WallFriction::material_pair);
+    if (rule.kind() == FrictionRuleKind::material_pair)
+      throw InputError(fmt::format("--micro-friction {}: a material-pair rule gives no contact friction; expected a constant, a size law or a table", text));
+    return rule;
+  }
+  std::vector<std::string> labels;
+  std::vector<double> diameters;
+  for (const auto& k : classes) labels.push_back(k.label), diameters.push_back(k.nominal_diameter);
+  try {
+    // The table's values are checked to lie in [0, 10] by the reader (file:line:column).
+    return FrictionRule::size_pair(read_size_pair_table_of_classes(text, labels, diameters), SizeLookup::nearest);
+  } catch (const std::runtime_error& e) {
+    throw InputError(fmt::format("--micro-friction: {}", e.what()));
+  }
 }
 
 }  // namespace demcal::cli

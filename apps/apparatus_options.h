@@ -33,6 +33,9 @@ CLI::Validator finite_number();
 tilt::ClassLength length_option(const std::string& name, const std::string& text);
 
 // --micro-friction: a number (every pair) or a table in the layout of Table 2.
-tilt::MicroFriction parse_micro_friction(const std::string& text);
+// --micro-friction: a number (a constant mu_p; the mortar faces keep mu_m) or a table CSV in
+// the layout of Table 2 whose labels are the run's classes (the engine's size-pair rule at the
+// classes' diameters).
+FrictionRule parse_micro_friction(const std::string& text, const std::vector<tilt::SizeClass>& classes);
 
 }  // namespace demcal::cli

@@ -3,12 +3,17 @@
 #include <cmath>
 #include <cstdlib>
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include "apps/commands.h"
 #include "jobs/mpi.h"
 #include "io/version.h"
 
 int main(int argc, char** argv) {
+  // Ceres logs through glog; a rank-deficient covariance of a calibration is a warning there,
+  // and the calibration reports it in its results (a NaN sigma with its reason). Logging is the
+  // program's choice, not the libraries': no library call sets it.
+  FLAGS_minloglevel = 2;
   // Under mpirun, calibration and studies spread their runs over the ranks (jobs/run_jobs.h).
   demcal::mpi::start(argc, argv);
   struct StopMpi {

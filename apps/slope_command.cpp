@@ -89,7 +89,7 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--rolling-friction", o.model.rolling_friction, "Rolling resistance mu_r of the bonded material")->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--lookup", c->lookup, "Size-pair lookup: nearest or bilinear")->check(CLI::IsMember({"nearest", "bilinear"}))->capture_default_str();
   cmd->add_option("--paper-table", o.model.paper_table, "The measured size-pair table (Table 2)")->capture_default_str();
-  cmd->add_option("--calibrated-table", o.model.calibrated_table, "The micro-friction table from `demcal calibrate`")->capture_default_str();
+  cmd->add_option("--calibrated-table", o.model.calibrated_table, "The calibrated micro-friction from `demcal calibrate`: its table (micro_friction.csv) or its law (micro_friction_rule.toml)")->capture_default_str();
   cmd->add_option("--dem-cohesion-kpa", c->dem_cohesion_kpa, "LEM reference for the bonded DEM material: its cohesion from `demcal shear`, kPa (0: skip)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--dem-friction-deg", o.dem_friction_deg, "... and its friction angle from `demcal shear`, deg")->check(CLI::Range(0.0, 89.0))->capture_default_str();
@@ -132,7 +132,7 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       for (auto m : o.models) {
         slope::ModelOptions mo = o.model;
         mo.model = m;
-        if (m != slope::FrictionModel::original) (void)slope::load_model_table(mo);
+        if (m != slope::FrictionModel::original) (void)slope::model_friction_rule(mo, 1, 1);  // reads and checks the file
       }
       OutputFolder out(c->out, command_line);
       Progress progress("slope", c->quiet);

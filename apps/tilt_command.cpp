@@ -120,8 +120,9 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
       if (const auto err = c->o.draws.validate(); !err.empty()) throw InputError(err);
       const auto used = tilt::used_classes(classes, c->o.pairs);  // the apparatus is checked for the classes the cells use
       c->o.apparatus = resolve_apparatus(c->apparatus, used);
-      c->o.micro = parse_micro_friction(c->micro);
-      for (const auto& [u, l] : c->o.pairs) c->o.micro(u, l);  // every cell has a friction entry
+      c->o.micro = parse_micro_friction(c->micro, classes);
+      if (const auto err = tilt::check_micro_friction(c->o.micro, classes, c->o.pairs); !err.empty())
+        throw InputError(fmt::format("--micro-friction {}: {}", c->micro, err));
       const auto fidelities = parse_fidelities(c->fidelities);
       c->o.fidelity = fidelities.front();
       std::optional<SizePairTable> measured;
@@ -131,7 +132,7 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
       for (double mu : c->agreement_mu) if (!(mu >= 0 && mu <= 10)) throw InputError(fmt::format("--agreement {}: expected mu_p in [0, 10]", mu));
       for (double mu : c->response_mu) if (!(mu >= 0 && mu <= 10)) throw InputError(fmt::format("--response {}: expected mu_p in [0, 10]", mu));
       if (c->geometry_scan) {
-        if (c->o.micro.table) throw InputError("--geometry-scan runs at one contact friction: give --micro-friction a number, e.g. 0.5");
+        if (c->o.micro.kind() != FrictionRuleKind::constant) throw InputError("--geometry-scan runs at one contact friction: give --micro-friction a number, e.g. 0.5");
         resolve_scan(c->scan, c->o.apparatus, used);  // refuses a bad grid before any run
       }
 

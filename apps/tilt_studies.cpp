@@ -167,7 +167,7 @@ int agreement_study(const TiltStudyInput& in, const std::vector<double>& mu_valu
   bool all_pass = true;
   for (double mu : mu_values) {
     tilt::TiltTableOptions ro = base;
-    ro.micro = tilt::MicroFriction{mu, std::nullopt};
+    ro.micro = FrictionRule::constant(mu, WallFriction::material_pair);
     ro.fidelity = tilt::Fidelity::dem;
     ro.apparatus.schedule = tilt::reference_schedule(base.apparatus.schedule);
     const auto ref = run_table(in, ro, fmt::format("agreement: reference, mu_p {}", mu));
@@ -230,7 +230,7 @@ int response_study(const TiltStudyInput& in, const std::vector<double>& mu_value
   std::string csv = "upper,lower,mu_p,draws,slid,mean_mu_app,se_mu_app,sd_mu_app,draws_rising_from_previous_mu_p\n";
   for (double mu : mu_values) {
     tilt::TiltTableOptions o = base;
-    o.micro = tilt::MicroFriction{mu, std::nullopt};
+    o.micro = FrictionRule::constant(mu, WallFriction::material_pair);
     tables.push_back(run_table(in, o, fmt::format("response: mu_p {}", mu)));
   }
   std::vector<BandSeries> series;
@@ -310,7 +310,7 @@ std::vector<ScanGeometry> resolve_scan(const GeometryScanSpec& spec, const tilt:
 
 int geometry_scan(const TiltStudyInput& in, const GeometryScanSpec& spec) {
   const auto grid = resolve_scan(spec, in.options.apparatus, tilt::used_classes(in.classes, in.options.pairs));
-  const double mu = in.options.micro.table ? std::nan("") : in.options.micro.value;
+  const double mu = in.options.micro.kind() == FrictionRuleKind::constant ? in.options.micro.constant_mu() : std::nan("");
   std::vector<double> diam;
   for (const auto& c : in.classes) diam.push_back(c.nominal_diameter);
   auto diameter = [&](const std::string& l) { return tilt::find_class(in.classes, l).nominal_diameter; };
@@ -347,7 +347,7 @@ int geometry_scan(const TiltStudyInput& in, const GeometryScanSpec& spec) {
         tilt::TiltTableOptions so = o;
         so.pairs = mono_pairs;
         so.draws.target_se = 0;
-        so.micro = tilt::MicroFriction{std::max(0.0, m), std::nullopt};
+        so.micro = FrictionRule::constant(std::max(0.0, m), WallFriction::material_pair);
         sweep.push_back(tilt::run_tilt_table(in.classes, so));
       }
       for (size_t k = 0; k < mono_pairs.size(); ++k) {

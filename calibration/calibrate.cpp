@@ -1,7 +1,6 @@
 #include "calibration/calibrate.h"
 
 #include <ceres/ceres.h>
-#include <glog/logging.h>
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -24,37 +23,15 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 }  // namespace
 
-Method parse_method(const std::string& n) {
-  if (n == "root") return Method::root;
-  if (n == "nlopt-bobyqa") return Method::nlopt_bobyqa;
-  if (n == "nlopt-sbplx") return Method::nlopt_sbplx;
-  if (n == "nlopt-cobyla") return Method::nlopt_cobyla;
-  if (n == "ceres-surface") return Method::ceres_surface;
-  if (n == "ceres-direct") return Method::ceres_direct;
-  throw std::invalid_argument(fmt::format(
-      "unknown method '{}' (expected root, nlopt-bobyqa, nlopt-sbplx, nlopt-cobyla, ceres-surface, ceres-direct)", n));
-}
-
-const char* to_string(Method m) {
-  switch (m) {
-    case Method::root: return "root";
-    case Method::nlopt_bobyqa: return "nlopt-bobyqa";
-    case Method::nlopt_sbplx: return "nlopt-sbplx";
-    case Method::nlopt_cobyla: return "nlopt-cobyla";
-    case Method::ceres_surface: return "ceres-surface";
-    case Method::ceres_direct: return "ceres-direct";
-  }
-  return "?";
-}
+Method parse_method(const std::string& n) { return parse_keyword(kMethodKeywords, n, "method"); }
+const char* to_string(Method m) { return to_keyword(kMethodKeywords, m); }
 
 bool uses_surface(Method m) { return m == Method::ceres_surface; }
 
-Parametrisation parse_parametrisation(const std::string& n) {
-  if (n == "per-pair") return Parametrisation::per_pair;
-  if (n == "law") return Parametrisation::law;
-  throw std::invalid_argument(fmt::format("unknown parametrisation '{}' (expected per-pair or law)", n));
-}
-const char* to_string(Parametrisation p) { return p == Parametrisation::per_pair ? "per-pair" : "law"; }
+Parametrisation parse_parametrisation(const std::string& n) { return parse_keyword(kParametrisationKeywords, n, "parametrisation"); }
+const char* to_string(Parametrisation p) { return to_keyword(kParametrisationKeywords, p); }
+const char* to_string(UnknownStatus s) { return to_keyword(kUnknownStatusKeywords, s); }
+const char* to_string(MethodState s) { return to_keyword(kMethodStateKeywords, s); }
 
 std::string CalibrationOptions::validate() const {
   // Ranges as well as order: Ceres and NLopt take these as bounds and steps unchecked.
@@ -68,8 +45,23 @@ std::string CalibrationOptions::validate() const {
   return {};
 }
 
-double law_mu(const std::vector<double>& c, double du, double dl) {
-  return c[0] + c[1] * (0.5 * (du + dl) - kLawDiameter) / kLawDiameter + c[2] * std::abs(du - dl) / kLawDiameter;
+FrictionRule law_rule(const std::vector<double>& c, const TiltModel& model) {
+  SizeLaw law;
+  law.base = c[0];
+  law.mean_slope = c[1];
+  law.difference_slope = c[2];
+  law.reference_diameter_m = kLawDiameter;
+  law.class_lo_m = HUGE_VAL;
+  law.class_hi_m = 0;
+  for (const auto& k : model.classes()) {
+    law.class_lo_m = std::min(law.class_lo_m, k.nominal_diameter);
+    law.class_hi_m = std::max(law.class_hi_m, k.nominal_diameter);
+  }
+  return FrictionRule::size_law(law);
+}
+
+double law_mu(const std::vector<double>& c, const TiltModel& model, const std::string& upper, const std::string& lower) {
+  return tilt::contact_friction(law_rule(c, model), tilt::find_class(model.classes(), upper), tilt::find_class(model.classes(), lower));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -85,7 +77,7 @@ bool fitted(const CalibrationOptions& o, const std::string& u, const std::string
 
 // Text forms of results that travel between MPI ranks (jobs/run_jobs.h).
 nlohmann::json to_json(const UnknownResult& u) {
-  return {{"a", u.a}, {"b", u.b}, {"mu", mpi::json_number(u.mu)}, {"status", u.status}, {"detail", u.detail},
+  return {{"a", u.a}, {"b", u.b}, {"mu", mpi::json_number(u.mu)}, {"status", to_string(u.status)}, {"detail", u.detail},
           {"sigma_covariance", mpi::json_number(u.sigma_covariance)}, {"sigma_bootstrap", mpi::json_number(u.sigma_bootstrap)},
           {"reach_lo", mpi::json_number(u.reach_lo)}, {"reach_hi", mpi::json_number(u.reach_hi)}, {"evaluations", u.evaluations}};
 }
@@ -94,7 +86,7 @@ UnknownResult unknown_from_json(const nlohmann::json& j) {
   u.a = j["a"];
   u.b = j["b"];
   u.mu = mpi::json_number(j["mu"]);
-  u.status = j["status"];
+  u.status = parse_keyword(kUnknownStatusKeywords, j["status"].get<std::string>(), "status");
   u.detail = j["detail"];
   u.sigma_covariance = mpi::json_number(j["sigma_covariance"]);
   u.sigma_bootstrap = mpi::json_number(j["sigma_bootstrap"]);
@@ -240,15 +232,15 @@ void finish_pair(UnknownResult& u, double residual, const CalibrationOptions& o,
   const bool low = u.mu <= o.mu_lo + o.mu_tol && residual > o.match_tol;
   const bool high = u.mu >= o.mu_hi - o.mu_tol && residual < -o.match_tol;
   if (low || high) {
-    u.status = "unreachable";
+    u.status = UnknownStatus::unreachable;
     u.detail = fmt::format("the target mean lies {} the reachable mu_app interval [{:.4f}, {:.4f}] for mu_p in [{}, {}]",
                            low ? "below" : "above", u.reach_lo, u.reach_hi, o.mu_lo, o.mu_hi);
   } else if (optimizer_converged) {
-    u.status = "converged";
+    u.status = UnknownStatus::converged;
     if (std::abs(residual) > o.match_tol)
       u.detail = fmt::format("least-squares optimum; the pair's cells keep a mean residual of {:.4f}", residual);
   } else {
-    u.status = "stalled";
+    u.status = UnknownStatus::stalled;
     u.detail = fmt::format("stopped with a mean residual of {:.4f}", residual);
   }
 }
@@ -372,8 +364,8 @@ UnknownResult solve_pair(TiltModel& model, const PairProblem& p, Method method, 
       // No sign change anywhere on the grid: the nearest the range comes to the target.
       u.mu = gx[closest];
       finish_pair(u, gr[closest], o, false);
-      if (u.status != "unreachable") {
-        u.status = "unreachable";
+      if (u.status != UnknownStatus::unreachable) {
+        u.status = UnknownStatus::unreachable;
         u.detail = fmt::format("no mu_p in [{}, {}] brings the mean of the pair's cells to the target: reachable mu_app [{:.4f}, {:.4f}]",
                                o.mu_lo, o.mu_hi, u.reach_lo, u.reach_hi);
       }
@@ -408,7 +400,7 @@ UnknownResult solve_pair(TiltModel& model, const PairProblem& p, Method method, 
     if (std::abs(fhi) < std::abs(best)) best = fhi, best_mu = hi;
     u.mu = best_mu;
     finish_pair(u, best, o, std::abs(best) <= o.match_tol);
-    if (u.status == "stalled")
+    if (u.status == UnknownStatus::stalled)
       u.detail += evals >= o.max_evals ? fmt::format(" after {} evaluations", evals)
                                        : fmt::format(": the bracket closed on a jump of the response at mu_p = {:.4f} "
                                                      "(a contact configuration changes there)", best_mu);
@@ -467,7 +459,7 @@ UnknownResult solve_pair(TiltModel& model, const PairProblem& p, Method method, 
     if (on_surface && std::abs(resid - surface_resid) > o.match_tol)
       u.detail = fmt::format("the surface's solution misses the simulator by {:.4f} in mu_app (interpolation between {} samples); "
                              "refine with root", resid - surface_resid, o.surface_points);
-    if (u.status == "stalled" && !on_surface) u.detail += fmt::format(" (Ceres: {})", summary.BriefReport());
+    if (u.status == UnknownStatus::stalled && !on_surface) u.detail += fmt::format(" (Ceres: {})", summary.BriefReport());
   } else {
     const nlopt::algorithm alg = method == Method::nlopt_bobyqa ? nlopt::LN_BOBYQA
                                  : method == Method::nlopt_sbplx ? nlopt::LN_SBPLX
@@ -547,7 +539,7 @@ double MethodResult::mu_for(const std::string& u, const std::string& l, const Ti
   if (param == Parametrisation::law) {
     std::vector<double> c;
     for (const auto& k : unknowns) c.push_back(k.mu);
-    return law_mu(c, model.nominal_diameter(u), model.nominal_diameter(l));
+    return law_mu(c, model, u, l);
   }
   for (const auto& k : unknowns)
     if ((k.a == u && k.b == l) || (k.a == l && k.b == u)) return k.mu;
@@ -557,7 +549,6 @@ double MethodResult::mu_for(const std::string& u, const std::string& l, const Ti
 MethodResult calibrate(TiltModel& model, const TargetData& targets, Method method, const CalibrationOptions& o,
                        const Surfaces* surfaces) {
   if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("calibration options: " + err);
-  FLAGS_minloglevel = 2;  // Ceres' rank-deficiency warnings are reported in the results instead
   MethodResult res;
   res.method = method;
   res.param = o.param;
@@ -604,7 +595,7 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
       } else {
         res.unknowns[k].a = problems[k].a;
         res.unknowns[k].b = problems[k].b;
-        res.unknowns[k].status = "failed";
+        res.unknowns[k].status = UnknownStatus::failed;
         res.unknowns[k].detail = outcomes[k].error;
       }
     }
@@ -623,7 +614,7 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
       }
     std::vector<double> c = {0.5, 0.0, 0.0};
     auto sim_cell = [&](const TargetCell* t, const std::vector<double>& coef) {
-      const double mu = std::clamp(law_mu(coef, model.nominal_diameter(t->upper), model.nominal_diameter(t->lower)), o.mu_lo, o.mu_hi);
+      const double mu = std::clamp(law_mu(coef, model, t->upper, t->lower), o.mu_lo, o.mu_hi);
       return surfaces && method == Method::ceres_surface ? surfaces->find(t->upper, t->lower)->value(mu)
                                                          : model.cell(t->upper, t->lower, mu).mean;
     };
@@ -674,7 +665,7 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
         u.a = names[k];
         u.mu = c[k];
         u.sigma_covariance = std::sqrt(C[4 * k] * s2);
-        u.status = summary.IsSolutionUsable() ? "converged" : "failed";
+        u.status = summary.IsSolutionUsable() ? UnknownStatus::converged : UnknownStatus::failed;
         res.unknowns.push_back(u);
       }
     } else if (method == Method::root) {
@@ -708,7 +699,7 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
         UnknownResult u;
         u.a = names[k];
         u.mu = c[k];
-        u.status = opt.get_numevals() < o.max_evals ? "converged" : "stalled";
+        u.status = opt.get_numevals() < o.max_evals ? UnknownStatus::converged : UnknownStatus::stalled;
         res.unknowns.push_back(u);
       }
     }
@@ -760,8 +751,8 @@ MethodResult calibrate(TiltModel& model, const TargetData& targets, Method metho
   res.rmse = nf ? std::sqrt(ss / nf) : 0.0;
   res.holdout_rmse = nh ? std::sqrt(hs / nh) : 0.0;
   int converged = 0;
-  for (const auto& u : res.unknowns) converged += u.status == "converged";
-  res.state = converged == static_cast<int>(res.unknowns.size()) ? "converged" : converged ? "partial" : "failed";
+  for (const auto& u : res.unknowns) converged += u.status == UnknownStatus::converged;
+  res.state = converged == static_cast<int>(res.unknowns.size()) ? MethodState::converged : converged ? MethodState::partial : MethodState::failed;
   res.history = std::move(rec.rows);
   std::sort(res.history.begin(), res.history.end(), [](const HistoryRow& a, const HistoryRow& b) { return a.seconds < b.seconds; });
   for (size_t k = 0; k < res.history.size(); ++k) res.history[k].evaluation = static_cast<int>(k + 1);

@@ -28,19 +28,44 @@
 #include <vector>
 
 #include "calibration/response_surface.h"
+#include "core/keywords.h"
 #include "calibration/target_data.h"
 #include "calibration/tilt_model.h"
 
 namespace demcal::cal {
 
 enum class Method { root, nlopt_bobyqa, nlopt_sbplx, nlopt_cobyla, ceres_surface, ceres_direct };
-Method parse_method(const std::string& name);
+inline constexpr KeywordTable<Method, 6> kMethodKeywords{{{Method::root, "root"},
+                                                          {Method::nlopt_bobyqa, "nlopt-bobyqa"},
+                                                          {Method::nlopt_sbplx, "nlopt-sbplx"},
+                                                          {Method::nlopt_cobyla, "nlopt-cobyla"},
+                                                          {Method::ceres_surface, "ceres-surface"},
+                                                          {Method::ceres_direct, "ceres-direct"}}};
+Method parse_method(const std::string& name);  // throws std::invalid_argument
 const char* to_string(Method m);
 bool uses_surface(Method m);
 
 enum class Parametrisation { per_pair, law };
-Parametrisation parse_parametrisation(const std::string& name);
+inline constexpr KeywordTable<Parametrisation, 2> kParametrisationKeywords{
+    {{Parametrisation::per_pair, "per-pair"}, {Parametrisation::law, "law"}}};
+Parametrisation parse_parametrisation(const std::string& name);  // throws std::invalid_argument
 const char* to_string(Parametrisation p);
+
+// How the search for one unknown ended: converged; stalled (the method stopped without matching,
+// e.g. at its evaluation limit or a step of the response); unreachable (the target lies outside
+// what mu_p in [mu_lo, mu_hi] reaches); failed (the solver gave no usable solution).
+enum class UnknownStatus { converged, stalled, unreachable, failed };
+inline constexpr KeywordTable<UnknownStatus, 4> kUnknownStatusKeywords{{{UnknownStatus::converged, "converged"},
+                                                                        {UnknownStatus::stalled, "stalled"},
+                                                                        {UnknownStatus::unreachable, "unreachable"},
+                                                                        {UnknownStatus::failed, "failed"}}};
+const char* to_string(UnknownStatus s);
+
+// A method's result as a whole: every unknown converged, some, or none.
+enum class MethodState { converged, partial, failed };
+inline constexpr KeywordTable<MethodState, 3> kMethodStateKeywords{
+    {{MethodState::converged, "converged"}, {MethodState::partial, "partial"}, {MethodState::failed, "failed"}}};
+const char* to_string(MethodState s);
 
 struct CalibrationOptions {
   Parametrisation param = Parametrisation::per_pair;
@@ -63,7 +88,7 @@ Surfaces sample_surfaces(TiltModel& model, const TargetData& targets, const Cali
 struct UnknownResult {
   std::string a, b;                 // the pair (per_pair) or the coefficient name (law)
   double mu = std::numeric_limits<double>::quiet_NaN();
-  std::string status;               // converged | stalled | unreachable | failed
+  UnknownStatus status = UnknownStatus::failed;
   std::string detail;
   double sigma_covariance = std::numeric_limits<double>::quiet_NaN();
   double sigma_bootstrap = std::numeric_limits<double>::quiet_NaN();
@@ -88,7 +113,7 @@ struct CellResidual {
 struct MethodResult {
   Method method = Method::root;
   Parametrisation param = Parametrisation::per_pair;
-  std::string state;                    // converged | partial | failed
+  MethodState state = MethodState::failed;
   std::vector<UnknownResult> unknowns;
   std::vector<HistoryRow> history;
   std::vector<CellResidual> residuals;  // simulated at the result, every target cell
@@ -104,7 +129,10 @@ struct MethodResult {
 MethodResult calibrate(TiltModel& model, const TargetData& targets, Method method, const CalibrationOptions& o,
                        const Surfaces* surfaces);
 
-// The law's mu_p for two classes of nominal diameters du, dl (m).
-double law_mu(const std::vector<double>& c, double du, double dl);
+// The law as the engine's friction rule (core/friction_rule.h SizeLaw): coefficients c =
+// (base, mean slope, difference slope) with D0 = 45 mm, over the model's classes, and its mu_p
+// for the cell upper / lower (at the classes' nominal diameters, as the tilt bench asks it).
+FrictionRule law_rule(const std::vector<double>& c, const TiltModel& model);
+double law_mu(const std::vector<double>& c, const TiltModel& model, const std::string& upper, const std::string& lower);
 
 }  // namespace demcal::cal

@@ -12,7 +12,7 @@ TEST(RecoveryDem, ConvergedMethodsRecoverAKnownLaw) {
   o.draws.draws = 2;
   TiltModel model(classes, o);
   auto truth = [&](const std::string& u, const std::string& l) {
-    return law_mu({0.45, 0.1, 0.05}, model.nominal_diameter(u), model.nominal_diameter(l));
+    return law_mu({0.45, 0.1, 0.05}, model, u, l);
   };
   TargetData t;
   for (const char* u : {"S4", "S5"})
@@ -24,7 +24,7 @@ TEST(RecoveryDem, ConvergedMethodsRecoverAKnownLaw) {
     const auto r = calibrate(model, t, m, co, &s);
     int converged = 0;
     for (const auto& u : r.unknowns)
-      if (u.status == "converged") {
+      if (u.status == UnknownStatus::converged) {
         ++converged;
         EXPECT_NEAR(u.mu, truth(u.a, u.b), 0.005) << to_string(m) << " " << u.a << "/" << u.b;
       }

@@ -13,6 +13,19 @@ namespace {
 
 std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/" + name; }
 
+TEST(Law, IsTheEngineSizeLawAtTheClassesNominalDiameters) {
+  const auto classes = tilt::read_size_classes(std::string(DEMCAL_SOURCE_DIR) + "/data/table1_samples.csv");
+  TiltModel model(classes, tilt::TiltTableOptions{});
+  const std::vector<double> c{0.45, 0.1, 0.05};
+  // mu = c0 + c1 (d_mean - d0)/d0 + c2 |du - dl|/d0 with d0 = 45 mm
+  const double du = tilt::find_class(classes, "S3").nominal_diameter, dl = tilt::find_class(classes, "S6").nominal_diameter;
+  EXPECT_DOUBLE_EQ(law_mu(c, model, "S3", "S6"), 0.45 + 0.1 * (0.5 * (du + dl) - 0.045) / 0.045 + 0.05 * std::abs(du - dl) / 0.045);
+  const FrictionRule rule = law_rule(c, model);
+  EXPECT_EQ(rule.kind(), FrictionRuleKind::size_law);
+  EXPECT_DOUBLE_EQ(rule.law().class_lo_m, du);
+  EXPECT_DOUBLE_EQ(rule.law().class_hi_m, dl);
+}
+
 TEST(MonotoneSurface, PoolsViolatorsAndInterpolatesThroughTheNodes) {
   const auto y = monotone_fit({0.1, 0.3, 0.2, 0.5});
   ASSERT_EQ(y.size(), 4u);
@@ -60,7 +73,7 @@ class Recovery : public ::testing::Test {
       }
   }
   double true_mu(const std::string& u, const std::string& l) const {
-    return law_mu({0.4, 0.15, 0.1}, model->nominal_diameter(u), model->nominal_diameter(l));
+    return law_mu({0.4, 0.15, 0.1}, *model, u, l);
   }
   std::vector<tilt::SizeClass> classes;
   std::unique_ptr<TiltModel> model;
@@ -77,7 +90,7 @@ TEST_F(Recovery, EveryConvergedMethodRecoversThePerPairFriction) {
     const MethodResult r = calibrate(*model, targets, m, o, &s);
     int converged = 0;
     for (const auto& u : r.unknowns) {
-      if (u.status != "converged") continue;
+      if (u.status != UnknownStatus::converged) continue;
       ++converged;
       EXPECT_NEAR(u.mu, true_mu(u.a, u.b), 0.005) << to_string(m) << " " << u.a << "/" << u.b << " " << u.detail;
     }
@@ -122,7 +135,7 @@ TEST(Calibration, UnreachableTargetsAreReportedWithTheInterval) {
   co.bootstrap = 0;
   const MethodResult r = calibrate(model, t, Method::root, co, nullptr);
   ASSERT_EQ(r.unknowns.size(), 1u);
-  EXPECT_EQ(r.unknowns[0].status, "unreachable");
+  EXPECT_EQ(r.unknowns[0].status, UnknownStatus::unreachable);
   EXPECT_NE(r.unknowns[0].detail.find("above the reachable"), std::string::npos) << r.unknowns[0].detail;
   EXPECT_LT(r.unknowns[0].reach_hi, 1.9);
 }

@@ -9,6 +9,7 @@
 
 #include "io/plot.h"
 #include "io/provenance.h"
+#include "io/scene_file.h"
 
 namespace demcal::cal {
 
@@ -20,7 +21,7 @@ size_t best_method(const std::vector<MethodResult>& methods) {
   size_t best = 0;
   auto score = [](const MethodResult& m) {
     int c = 0;
-    for (const auto& u : m.unknowns) c += u.status == "converged";
+    for (const auto& u : m.unknowns) c += u.status == UnknownStatus::converged;
     return c;
   };
   for (size_t k = 1; k < methods.size(); ++k) {
@@ -53,6 +54,14 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
     mf << "\n";
   }
   write_file_atomically(in.directory + "/micro_friction.csv", mf.str());
+  // The law itself, as the engine's rule: the slope takes it unchanged (--calibrated-table FILE.toml).
+  if (best.param == Parametrisation::law) {
+    std::vector<double> c;
+    for (const auto& k : best.unknowns) c.push_back(k.mu);
+    write_file_atomically(in.directory + "/micro_friction_rule.toml",
+                          "# demcal calibrate --param law: the fitted size law as a friction rule (docs/scene-files.md [friction])\n" +
+                              friction_rule_toml(law_rule(c, model)));
+  }
 
   // residuals.csv, history.csv
   std::ostringstream rs, hs;
@@ -109,12 +118,12 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
   for (const auto& m : in.methods) {
     int conv_n = 0, unreach = 0, stalled = 0, failed = 0;
     for (const auto& u : m.unknowns) {
-      conv_n += u.status == "converged";
-      unreach += u.status == "unreachable";
-      stalled += u.status == "stalled";
-      failed += u.status == "failed";
+      conv_n += u.status == UnknownStatus::converged;
+      unreach += u.status == UnknownStatus::unreachable;
+      stalled += u.status == UnknownStatus::stalled;
+      failed += u.status == UnknownStatus::failed;
     }
-    methods.push_back({{"method", to_string(m.method)}, {"parametrisation", to_string(m.param)}, {"state", m.state},
+    methods.push_back({{"method", to_string(m.method)}, {"parametrisation", to_string(m.param)}, {"state", to_string(m.state)},
                        {"converged", conv_n}, {"unreachable", unreach}, {"stalled", stalled}, {"failed", failed},
                        {"rmse_mu", m.rmse}, {"max_abs_error_mu", m.max_abs}, {"simulator_runs", m.runs},
                        {"wall_seconds", m.seconds}, {"note", m.note}});
@@ -161,7 +170,7 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
   md << "| unknown | mu_p | sigma (Ceres covariance) | sigma (bootstrap over repeats) | status | evaluations | mu_app at mu_lo, mu_hi | detail |\n|---|---:|---:|---:|---|---:|---|---|\n";
   for (const auto& u : best.unknowns)
     md << fmt::format("| {}{} | {} | {} | {} | {} | {} | [{}, {}] | {} |\n", u.a, u.b.empty() ? "" : "/" + u.b, num(u.mu),
-                      num(u.sigma_covariance), num(u.sigma_bootstrap), u.status, u.evaluations, num(u.reach_lo, 3), num(u.reach_hi, 3),
+                      num(u.sigma_covariance), num(u.sigma_bootstrap), to_string(u.status), u.evaluations, num(u.reach_lo, 3), num(u.reach_hi, 3),
                       u.detail);
   md << "\n## Residuals\n\nCells that cannot be matched within 0.01 and why:\n\n";
   int unmatched = 0;
@@ -171,7 +180,7 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
     std::string why = "no simulation";
     for (const auto& u : best.unknowns)
       if ((u.a == r.upper && u.b == r.lower) || (u.a == r.lower && u.b == r.upper))
-        why = u.status == "converged" ? "its pair partner's cell pulls the shared mu_p the other way" : u.status + ": " + u.detail;
+        why = u.status == UnknownStatus::converged ? "its pair partner's cell pulls the shared mu_p the other way" : std::string(to_string(u.status)) + ": " + u.detail;
     md << fmt::format("- {}/{}: measured {:.3f}, simulated {:.3f} — {}\n", r.upper, r.lower, r.measured, r.simulated, why);
   }
   if (!unmatched) md << "- none: every cell is within 0.01.\n";
@@ -198,7 +207,7 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
     md << "\n";
     for (const auto& g : in.geometry) {
       int c = 0;
-      for (const auto& u : g.result.unknowns) c += u.status == "converged";
+      for (const auto& u : g.result.unknowns) c += u.status == UnknownStatus::converged;
       md << fmt::format("| {} | {:.4f} | {:.4f} | {}/{} |", g.name, g.result.rmse, g.result.max_abs, c, g.result.unknowns.size());
       for (const auto& l : labels) md << " " << num(g.result.mu_for(l, l, model), 3) << " |";
       md << "\n";

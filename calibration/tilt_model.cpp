@@ -19,8 +19,7 @@ CellEvaluation TiltModel::cell(const std::string& u, const std::string& l, doubl
     if (auto it = cache_.find(key); it != cache_.end()) return it->second;
   }
   tilt::TiltTableOptions o = options_;
-  o.micro.table.reset();
-  o.micro.value = mu;
+  o.micro = FrictionRule::constant(mu, WallFriction::material_pair);
   CellEvaluation ev;
   for (int r = 0; r < o.draws.draws; ++r) {
     tilt::TiltRecord rec;

@@ -2,45 +2,52 @@
 
 #include <fmt/format.h>
 
+#include "core/restitution.h"
+
 namespace demcal {
 
+namespace {
+
+// The five slots: their names, lists and the field of ContactModelChoice each sets.
+template <class F>
+void for_each_slot(F&& f) {
+  f("normal", NormalModels{}, &ContactModelChoice::normal);
+  f("damping", DampingModels{}, &ContactModelChoice::damping);
+  f("tangential", TangentialModels{}, &ContactModelChoice::tangential);
+  f("rolling", RollingModels{}, &ContactModelChoice::rolling);
+  f("cohesion", CohesionModels{}, &ContactModelChoice::cohesion);
+}
+
+}  // namespace
+
 const std::vector<SubModelEntry>& contact_submodel_registry() {
-  static const std::vector<SubModelEntry> registry = {
-      {"normal", "linear", "linear spring F = k_n d (Cundall-Strack)"},
-      {"normal", "hertz", "Hertz F = 4/3 E* sqrt(R*) d^1.5"},
-      {"damping", "none", "no normal dashpot (elastic, e = 1)"},
-      {"damping", "restitution", "normal dashpot set from the pair restitution e"},
-      {"tangential", "none", "frictionless"},
-      {"tangential", "history", "incremental linear spring k_t = ratio k_n, Coulomb cap mu F_n"},
-      {"tangential", "mindlin", "incremental Mindlin spring k_t = 8 G* sqrt(R* d), Coulomb cap"},
-      {"rolling", "none", "no rolling resistance"},
-      {"rolling", "epsd", "elastic-plastic spring-type rolling resistance, limit mu_r R* F_n"},
-      {"cohesion", "none", "no cohesion: contacts carry no tension"},
-      {"cohesion", "bond", "contact bonds (set by bond_contacts) carry tension and shear up to strength x width"},
-  };
+  static const std::vector<SubModelEntry> registry = [] {
+    std::vector<SubModelEntry> rows;
+    for_each_slot([&](const char* slot, auto list, auto) {
+      decltype(list)::for_each([&](auto m) { rows.push_back({slot, decltype(m)::keyword, decltype(m)::summary}); });
+    });
+    return rows;
+  }();
   return registry;
 }
 
 std::string set_submodel(ContactModelChoice& choice, const std::string& slot, const std::string& keyword) {
-  if (slot == "normal") {
-    if (keyword == "linear") { choice.normal = NormalModel::linear; return {}; }
-    if (keyword == "hertz") { choice.normal = NormalModel::hertz; return {}; }
-  } else if (slot == "damping") {
-    if (keyword == "none") { choice.damping = DampingModel::none; return {}; }
-    if (keyword == "restitution") { choice.damping = DampingModel::restitution; return {}; }
-  } else if (slot == "tangential") {
-    if (keyword == "none") { choice.tangential = TangentialModel::none; return {}; }
-    if (keyword == "history") { choice.tangential = TangentialModel::history; return {}; }
-    if (keyword == "mindlin") { choice.tangential = TangentialModel::mindlin; return {}; }
-  } else if (slot == "rolling") {
-    if (keyword == "none") { choice.rolling = RollingModel::none; return {}; }
-    if (keyword == "epsd") { choice.rolling = RollingModel::epsd; return {}; }
-  } else if (slot == "cohesion") {
-    if (keyword == "none") { choice.cohesion = CohesionModel::none; return {}; }
-    if (keyword == "bond") { choice.cohesion = CohesionModel::bond; return {}; }
-  } else {
+  bool slot_known = false, set = false;
+  for_each_slot([&](const char* name, auto list, auto field) {
+    if (slot != name) return;
+    slot_known = true;
+    std::size_t k = 0;
+    decltype(list)::for_each([&](auto m) {
+      if (!set && keyword == decltype(m)::keyword) {
+        choice.*field = static_cast<std::remove_reference_t<decltype(choice.*field)>>(k);
+        set = true;
+      }
+      ++k;
+    });
+  });
+  if (!slot_known)
     return fmt::format("unknown contact sub-model slot '{}' (expected normal, damping, tangential, rolling or cohesion)", slot);
-  }
+  if (set) return {};
   std::string allowed;
   for (const auto& e : contact_submodel_registry())
     if (slot == e.slot) allowed += (allowed.empty() ? "" : ", ") + std::string(e.keyword);
@@ -48,14 +55,28 @@ std::string set_submodel(ContactModelChoice& choice, const std::string& slot, co
 }
 
 std::string describe(const ContactModelChoice& c) {
-  const char* normal = c.normal == NormalModel::linear ? "linear" : "hertz";
-  const char* damping = c.damping == DampingModel::none ? "none" : "restitution";
-  const char* tangential = c.tangential == TangentialModel::none      ? "none"
-                           : c.tangential == TangentialModel::history ? "history"
-                                                                      : "mindlin";
-  const char* rolling = c.rolling == RollingModel::none ? "none" : "epsd";
-  const char* cohesion = c.cohesion == CohesionModel::none ? "none" : "bond";
-  return fmt::format("normal={} damping={} tangential={} rolling={} cohesion={}", normal, damping, tangential, rolling, cohesion);
+  std::string out;
+  for_each_slot([&](const char* slot, auto list, auto field) {
+    const auto keyword = decltype(list)::visit(static_cast<std::size_t>(c.*field), [](auto m) { return decltype(m)::keyword; });
+    out += fmt::format("{}{}={}", out.empty() ? "" : " ", slot, keyword);
+  });
+  return out;
+}
+
+PairParameters ContactLaw::parameters(const MaterialPair& mp) const {
+  PairParameters pp;
+  pp.normal_stiffness = mp.normal_stiffness;
+  pp.tangential_stiffness = mp.tangential_stiffness;
+  pp.effective_youngs = mp.effective_youngs;
+  pp.effective_shear = mp.effective_shear;
+  pp.tangential_damping_fraction = mp.tangential_damping_fraction;
+  pp.rolling_friction = mp.rolling_friction;
+  pp.bond_tensile_strength = mp.bond_tensile_strength;
+  pp.bond_shear_strength = mp.bond_shear_strength;
+  if (choice_.damping == DampingModel::restitution)
+    pp.damping_ratio = choice_.normal == NormalModel::linear ? linear_damping_ratio_from_restitution(mp.restitution)
+                                                             : hertz_damping_from_restitution(mp.restitution);
+  return pp;
 }
 
 ContactConstants ContactLaw::constants(const PairParameters& p, double friction, double effective_radius,

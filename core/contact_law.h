@@ -25,19 +25,23 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "core/material.h"
 #include "core/space.h"
 
 namespace demcal {
 
-enum class NormalModel { linear, hertz };
-enum class DampingModel { none, restitution };
-enum class TangentialModel { none, history, mindlin };
-enum class RollingModel { none, epsd };
-enum class CohesionModel { none, bond };
+enum class NormalModel : std::uint8_t { linear, hertz };
+enum class DampingModel : std::uint8_t { none, restitution };
+enum class TangentialModel : std::uint8_t { none, history, mindlin };
+enum class RollingModel : std::uint8_t { none, epsd };
+enum class CohesionModel : std::uint8_t { none, bond };
 
 struct ContactModelChoice {
   NormalModel normal = NormalModel::linear;
@@ -46,19 +50,6 @@ struct ContactModelChoice {
   RollingModel rolling = RollingModel::none;
   CohesionModel cohesion = CohesionModel::none;
 };
-
-// One row of the sub-model registry: every keyword a scene file may use.
-struct SubModelEntry {
-  const char* slot;      // "normal", "damping", "tangential", "rolling", "cohesion"
-  const char* keyword;   // e.g. "hertz"
-  const char* summary;
-};
-const std::vector<SubModelEntry>& contact_submodel_registry();
-
-// Sets the sub-model of `slot` from `keyword`; returns an empty string on success, otherwise the
-// error naming the allowed keywords.
-std::string set_submodel(ContactModelChoice& choice, const std::string& slot, const std::string& keyword);
-std::string describe(const ContactModelChoice& choice);
 
 // Per material pair, derived once when a scene is built.
 struct PairParameters {
@@ -81,6 +72,143 @@ struct ContactConstants {
   double normal_damping = 0;      // linear: N s/m; hertz: N s/m^(5/4) (multiplies d^(1/4))
   double hertz_stiffness = 0;     // 4/3 E* sqrt(R*), N/m^(3/2)
 };
+
+// ---------------------------------------------------------------------------------------------
+// The sub-model registry. Each sub-model is a type with its keyword and summary (what a scene
+// file names and `demcal run --help` lists); where a slot's physics is one formula, the type
+// holds it and the force function asks the chosen type. A slot's enum above names the position
+// in its list (the order must match; checked below). Adding a tangential model is one type with
+// `keyword`, `summary` and `stiffness()`, and its name at the end of TangentialModels (code that
+// names it uses submodel_id<TangentialModels, NewType>() or a new enumerator).
+
+struct LinearNormal {
+  static constexpr const char* keyword = "linear";
+  static constexpr const char* summary = "linear spring F = k_n d (Cundall-Strack)";
+  static double elastic_force(const PairParameters& p, const ContactConstants&, double d) { return p.normal_stiffness * d; }
+  static double tangent_stiffness(const PairParameters& p, const ContactConstants&, double) { return p.normal_stiffness; }
+  static double dashpot(const ContactConstants& c, double) { return c.normal_damping; }
+};
+struct HertzNormal {
+  static constexpr const char* keyword = "hertz";
+  static constexpr const char* summary = "Hertz F = 4/3 E* sqrt(R*) d^1.5";
+  static double elastic_force(const PairParameters&, const ContactConstants& c, double d) { return c.hertz_stiffness * d * std::sqrt(d); }
+  static double tangent_stiffness(const PairParameters&, const ContactConstants& c, double d) {
+    return 1.5 * c.hertz_stiffness * std::sqrt(d);
+  }
+  static double dashpot(const ContactConstants& c, double d) { return c.normal_damping * std::sqrt(std::sqrt(d)); }
+};
+
+struct NoDamping {
+  static constexpr const char* keyword = "none";
+  static constexpr const char* summary = "no normal dashpot (elastic, e = 1)";
+};
+struct RestitutionDamping {
+  static constexpr const char* keyword = "restitution";
+  static constexpr const char* summary = "normal dashpot set from the pair restitution e";
+};
+
+// stiffness(): k_t at overlap d; a model with active = false applies no tangential force.
+struct NoTangential {
+  static constexpr const char* keyword = "none";
+  static constexpr const char* summary = "frictionless";
+  static constexpr bool active = false;
+  static double stiffness(const PairParameters&, const ContactConstants&, double) { return 0; }
+};
+struct HistoryTangential {
+  static constexpr const char* keyword = "history";
+  static constexpr const char* summary = "incremental linear spring k_t = ratio k_n, Coulomb cap mu F_n";
+  static constexpr bool active = true;
+  static double stiffness(const PairParameters& p, const ContactConstants&, double) { return p.tangential_stiffness; }
+};
+struct MindlinTangential {
+  static constexpr const char* keyword = "mindlin";
+  static constexpr const char* summary = "incremental Mindlin spring k_t = 8 G* sqrt(R* d), Coulomb cap";
+  static constexpr bool active = true;
+  static double stiffness(const PairParameters& p, const ContactConstants& c, double d) {
+    return 8.0 * p.effective_shear * std::sqrt(c.effective_radius * d);
+  }
+};
+
+struct NoRolling {
+  static constexpr const char* keyword = "none";
+  static constexpr const char* summary = "no rolling resistance";
+};
+struct EpsdRolling {
+  static constexpr const char* keyword = "epsd";
+  static constexpr const char* summary = "elastic-plastic spring-type rolling resistance, limit mu_r R* F_n";
+};
+
+struct NoCohesion {
+  static constexpr const char* keyword = "none";
+  static constexpr const char* summary = "no cohesion: contacts carry no tension";
+};
+struct BondCohesion {
+  static constexpr const char* keyword = "bond";
+  static constexpr const char* summary = "contact bonds (set by bond_contacts) carry tension and shear up to strength x width";
+};
+
+template <class... Models>
+struct SubModels {
+  static constexpr std::size_t size = sizeof...(Models);
+  // Calls f(Model{}) for the model at `index` (the enum's value) and returns its result.
+  template <class F>
+  static decltype(auto) visit(std::size_t index, F&& f) {
+    return visit_from<0, Models...>(index, f);
+  }
+  template <class F>
+  static constexpr void for_each(F&& f) {
+    (f(Models{}), ...);
+  }
+
+ private:
+  template <std::size_t I, class M, class... Rest, class F>
+  static decltype(auto) visit_from(std::size_t index, F& f) {
+    if constexpr (sizeof...(Rest) == 0) {
+      return f(M{});
+    } else {
+      if (index == I) return f(M{});
+      return visit_from<I + 1, Rest...>(index, f);
+    }
+  }
+};
+
+// Position of Model in List (its enum value).
+template <class List, class Model>
+constexpr std::size_t submodel_index() {
+  std::size_t index = 0, k = 0;
+  List::for_each([&](auto m) {
+    if (std::is_same_v<decltype(m), Model>) index = k;
+    ++k;
+  });
+  return index;
+}
+
+using NormalModels = SubModels<LinearNormal, HertzNormal>;
+using DampingModels = SubModels<NoDamping, RestitutionDamping>;
+using TangentialModels = SubModels<NoTangential, HistoryTangential, MindlinTangential>;
+using RollingModels = SubModels<NoRolling, EpsdRolling>;
+using CohesionModels = SubModels<NoCohesion, BondCohesion>;
+
+// The enums name these positions.
+static_assert(submodel_index<NormalModels, HertzNormal>() == static_cast<std::size_t>(NormalModel::hertz));
+static_assert(submodel_index<DampingModels, RestitutionDamping>() == static_cast<std::size_t>(DampingModel::restitution));
+static_assert(submodel_index<TangentialModels, HistoryTangential>() == static_cast<std::size_t>(TangentialModel::history));
+static_assert(submodel_index<TangentialModels, MindlinTangential>() == static_cast<std::size_t>(TangentialModel::mindlin));
+static_assert(submodel_index<RollingModels, EpsdRolling>() == static_cast<std::size_t>(RollingModel::epsd));
+static_assert(submodel_index<CohesionModels, BondCohesion>() == static_cast<std::size_t>(CohesionModel::bond));
+
+// One row of the registry as text: every keyword a scene file may use.
+struct SubModelEntry {
+  const char* slot;      // "normal", "damping", "tangential", "rolling", "cohesion"
+  const char* keyword;   // e.g. "hertz"
+  const char* summary;
+};
+const std::vector<SubModelEntry>& contact_submodel_registry();
+
+// Sets the sub-model of `slot` from `keyword`; returns an empty string on success, otherwise the
+// error naming the allowed keywords.
+std::string set_submodel(ContactModelChoice& choice, const std::string& slot, const std::string& keyword);
+std::string describe(const ContactModelChoice& choice);
 
 template <int D>
 struct ContactHistory {
@@ -116,6 +244,11 @@ class ContactLaw {
   explicit ContactLaw(ContactModelChoice choice) : choice_(choice) {}
   const ContactModelChoice& choice() const { return choice_; }
 
+  // The law's parameters of a material pair (material.h mixes the two materials' properties):
+  // the stiffnesses and strengths as mixed, the normal damping from the pair's restitution by
+  // this law's normal model (restitution.h).
+  PairParameters parameters(const MaterialPair& pair) const;
+
   // Constants of a new contact between two bodies of effective radius R* and mass m*.
   ContactConstants constants(const PairParameters& p, double friction, double effective_radius,
                              double effective_mass) const;
@@ -137,12 +270,12 @@ class ContactLaw {
 
 inline double ContactLaw::elastic_normal_force(const PairParameters& p, const ContactConstants& c,
                                                double d) const {
-  return choice_.normal == NormalModel::linear ? p.normal_stiffness * d : c.hertz_stiffness * d * std::sqrt(d);
+  return NormalModels::visit(static_cast<std::size_t>(choice_.normal), [&](auto m) { return decltype(m)::elastic_force(p, c, d); });
 }
 
 inline double ContactLaw::normal_tangent_stiffness(const PairParameters& p, const ContactConstants& c,
                                                    double d) const {
-  return choice_.normal == NormalModel::linear ? p.normal_stiffness : 1.5 * c.hertz_stiffness * std::sqrt(d);
+  return NormalModels::visit(static_cast<std::size_t>(choice_.normal), [&](auto m) { return decltype(m)::tangent_stiffness(p, c, d); });
 }
 
 template <int D>
@@ -154,14 +287,10 @@ inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const Contact
   const double vn = in.relative_velocity.dot(n);
 
   double fn_elastic, dashpot;  // dashpot: the normal damping coefficient at this overlap, N s/m
-  if (choice_.normal == NormalModel::linear) {
-    fn_elastic = p.normal_stiffness * d;
-    dashpot = c.normal_damping;
-  } else {
-    const double sd = std::sqrt(d);
-    fn_elastic = c.hertz_stiffness * d * sd;
-    dashpot = c.normal_damping * std::sqrt(sd);
-  }
+  NormalModels::visit(static_cast<std::size_t>(choice_.normal), [&](auto m) {
+    fn_elastic = decltype(m)::elastic_force(p, c, d);
+    dashpot = decltype(m)::dashpot(c, d);
+  });
   const double fn = fn_elastic - dashpot * vn;
 
   ContactOutput<D> out;
@@ -181,7 +310,8 @@ inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const Contact
   }
   Vec<D> force = fn * n;
 
-  if (choice_.tangential != TangentialModel::none) {
+  const std::size_t tangential = static_cast<std::size_t>(choice_.tangential);
+  if (TangentialModels::visit(tangential, [](auto m) { return decltype(m)::active; })) {
     const Vec<D> vt = in.relative_velocity - vn * n;
     // Keep the spring in the current tangent plane (the contact frame turns with the bodies):
     // drop its normal component and restore its length.
@@ -194,9 +324,7 @@ inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const Contact
       if (new2 > 0) xi *= std::sqrt(len2 / new2);
     }
     xi += vt * in.dt;
-    const double kt = choice_.tangential == TangentialModel::history
-                          ? p.tangential_stiffness
-                          : 8.0 * p.effective_shear * std::sqrt(c.effective_radius * d);
+    const double kt = TangentialModels::visit(tangential, [&](auto m) { return decltype(m)::stiffness(p, c, d); });
     const double ct = p.tangential_damping_fraction * dashpot;
     Vec<D> ft = -kt * xi - ct * vt;
     if (h.bonded() && ft.squaredNorm() > h.bond_shear * h.bond_shear) {

@@ -105,6 +105,26 @@ TEST(ContactModelRegistry, EveryKeywordIsAcceptedAndUnknownOnesNamed) {
   ContactModelChoice c;
   const auto err = set_submodel(c, "normal", "jkr");
   EXPECT_NE(err.find("linear, hertz"), std::string::npos) << err;
+  EXPECT_NE(set_submodel(c, "adhesion", "jkr").find("unknown contact sub-model slot"), std::string::npos);
+}
+
+TEST(ContactModelRegistry, TheRegistryIsTheTypesAndDescribeNamesTheChoice) {
+  // Every type of every slot appears once, in list order; describe() names what set_submodel set.
+  size_t rows = NormalModels::size + DampingModels::size + TangentialModels::size + RollingModels::size + CohesionModels::size;
+  EXPECT_EQ(contact_submodel_registry().size(), rows);
+  ContactModelChoice c;
+  EXPECT_EQ(describe(c), "normal=linear damping=restitution tangential=history rolling=none cohesion=none");
+  EXPECT_EQ(set_submodel(c, "tangential", "mindlin"), "");
+  EXPECT_EQ(c.tangential, TangentialModel::mindlin);
+  EXPECT_EQ(set_submodel(c, "normal", "hertz"), "");
+  EXPECT_EQ(describe(c), "normal=hertz damping=restitution tangential=mindlin rolling=none cohesion=none");
+  // The force function takes k_t from the chosen type: Mindlin's 8 G* sqrt(R* d).
+  PairParameters p;
+  p.effective_shear = 1e7;
+  ContactConstants k;
+  k.effective_radius = 0.01;
+  EXPECT_DOUBLE_EQ(MindlinTangential::stiffness(p, k, 1e-4), 8.0 * 1e7 * std::sqrt(0.01 * 1e-4));
+  EXPECT_EQ((submodel_index<TangentialModels, MindlinTangential>()), 2u);
 }
 
 }  // namespace

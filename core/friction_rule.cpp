@@ -59,55 +59,110 @@ double SizePairTable::interpolate(double da, double db) const {
          wa * wb * at(a + 1, b + 1);
 }
 
-FrictionRule FrictionRule::constant(double mu) {
+double SizeLaw::operator()(double da, double db) const {
+  const double mu = base + mean_slope * (0.5 * (da + db) - reference_diameter_m) / reference_diameter_m +
+                    difference_slope * std::abs(da - db) / reference_diameter_m;
+  return mu > 0 ? mu : 0.0;
+}
+
+std::string SizeLaw::validate() const {
+  if (!(std::isfinite(base) && std::isfinite(mean_slope) && std::isfinite(difference_slope)))
+    return "size law: base, mean_slope and difference_slope must be finite";
+  if (!(reference_diameter_m > 0 && std::isfinite(reference_diameter_m))) return "size law: reference_diameter_m must be > 0 m";
+  if (!(class_lo_m > 0 && class_hi_m >= class_lo_m && std::isfinite(class_hi_m)))
+    return "size law: the class range must satisfy 0 < class_lo_m <= class_hi_m";
+  return {};
+}
+
+FrictionRule FrictionRule::constant(double mu, WallFriction walls) {
   FrictionRule r;
   r.kind_ = FrictionRuleKind::constant;
   r.constant_ = mu;
+  r.walls_ = walls;
   return r;
 }
 
 FrictionRule FrictionRule::material_pair() { return FrictionRule{}; }
 
-FrictionRule FrictionRule::size_pair(SizePairTable table, SizeLookup lookup, double lo, double hi) {
+namespace {
+void check_model_range(const char* what, double lo, double hi) {
   if (!(hi >= lo) || !(lo > 0))
-    throw std::runtime_error(fmt::format("size-pair friction: model diameter range [{}, {}] m must satisfy 0 < lo <= hi", lo, hi));
+    throw std::runtime_error(fmt::format("{} friction: model diameter range [{}, {}] m must satisfy 0 < lo <= hi", what, lo, hi));
+}
+}  // namespace
+
+FrictionRule FrictionRule::size_pair(SizePairTable table, SizeLookup lookup) {
   FrictionRule r;
   r.kind_ = FrictionRuleKind::size_pair;
+  r.class_lo_ = table.diameters().front();
+  r.class_hi_ = table.diameters().back();
   r.table_ = std::move(table);
   r.lookup_ = lookup;
+  return r;
+}
+
+FrictionRule FrictionRule::size_pair(SizePairTable table, SizeLookup lookup, double lo, double hi) {
+  check_model_range("size-pair", lo, hi);
+  FrictionRule r = size_pair(std::move(table), lookup);
+  r.mapped_ = true;
+  r.model_lo_ = lo;
+  r.model_hi_ = hi;
+  return r;
+}
+
+FrictionRule FrictionRule::size_law(SizeLaw law) {
+  if (const auto err = law.validate(); !err.empty()) throw std::runtime_error(err);
+  FrictionRule r;
+  r.kind_ = FrictionRuleKind::size_law;
+  r.law_ = law;
+  r.class_lo_ = law.class_lo_m;
+  r.class_hi_ = law.class_hi_m;
+  return r;
+}
+
+FrictionRule FrictionRule::size_law(SizeLaw law, double lo, double hi) {
+  check_model_range("size-law", lo, hi);
+  FrictionRule r = size_law(law);
+  r.mapped_ = true;
   r.model_lo_ = lo;
   r.model_hi_ = hi;
   return r;
 }
 
 double FrictionRule::to_table_diameter(double d) const {
-  const auto& cd = table_.diameters();
-  if (model_hi_ == model_lo_) return 0.5 * (cd.front() + cd.back());  // monodisperse model
-  return cd.front() + (d - model_lo_) * (cd.back() - cd.front()) / (model_hi_ - model_lo_);
+  if (!mapped_) return d;
+  if (model_hi_ == model_lo_) return 0.5 * (class_lo_ + class_hi_);  // monodisperse model
+  return class_lo_ + (d - model_lo_) * (class_hi_ - class_lo_) / (model_hi_ - model_lo_);
 }
 
 FrictionLookup FrictionRule::particle_pair(double pair_mu, double di, double dj) const {
   switch (kind_) {
     case FrictionRuleKind::constant: return {constant_, false};
     case FrictionRuleKind::material_pair: return {pair_mu, false};
-    case FrictionRuleKind::size_pair: break;
+    case FrictionRuleKind::size_pair:
+    case FrictionRuleKind::size_law: break;
   }
   const double ti = to_table_diameter(di), tj = to_table_diameter(dj);
-  const auto& cd = table_.diameters();
-  const double slack = 1e-9 * (cd.back() - cd.front() + 1e-300);
-  const bool clamped = ti < cd.front() - slack || ti > cd.back() + slack || tj < cd.front() - slack || tj > cd.back() + slack;
+  const double slack = 1e-9 * (class_hi_ - class_lo_ + 1e-300);
+  const bool clamped = ti < class_lo_ - slack || ti > class_hi_ + slack || tj < class_lo_ - slack || tj > class_hi_ + slack;
+  if (kind_ == FrictionRuleKind::size_law)
+    return {law_(std::clamp(ti, class_lo_, class_hi_), std::clamp(tj, class_lo_, class_hi_)), clamped};
   if (lookup_ == SizeLookup::nearest) return {table_.at(table_.nearest_class(ti), table_.nearest_class(tj)), clamped};
   return {table_.interpolate(ti, tj), clamped};
 }
 
 std::string FrictionRule::describe() const {
+  const std::string mapping = mapped_ ? fmt::format(", model diameters [{}, {}] m mapped onto [{}, {}] m", model_lo_, model_hi_, class_lo_, class_hi_)
+                                      : std::string(", model diameters are class diameters");
   switch (kind_) {
-    case FrictionRuleKind::constant: return fmt::format("constant mu = {}", constant_);
+    case FrictionRuleKind::constant:
+      return fmt::format("constant mu = {}{}", constant_, walls_ == WallFriction::material_pair ? " (walls: material pair)" : "");
     case FrictionRuleKind::material_pair: return "material pair";
     case FrictionRuleKind::size_pair:
-      return fmt::format("size pair ({} classes, {} lookup, model diameters [{}, {}] m mapped onto [{}, {}] m)",
-                         table_.classes(), lookup_ == SizeLookup::nearest ? "nearest" : "bilinear", model_lo_,
-                         model_hi_, table_.diameters().front(), table_.diameters().back());
+      return fmt::format("size pair ({} classes, {} lookup{})", table_.classes(), lookup_ == SizeLookup::nearest ? "nearest" : "bilinear", mapping);
+    case FrictionRuleKind::size_law:
+      return fmt::format("size law (mu = {} + {} (D_mean - D0)/D0 + {} |D_a - D_b|/D0, D0 = {} m, classes [{}, {}] m{})", law_.base,
+                         law_.mean_slope, law_.difference_slope, law_.reference_diameter_m, class_lo_, class_hi_, mapping);
   }
   return {};
 }

@@ -161,21 +161,7 @@ void Simulation<D>::derive_pair_parameters() {
   const int nm = materials.size();
   pair_params_.assign(static_cast<size_t>(nm) * nm, PairParameters{});
   for (int a = 0; a < nm; ++a)
-    for (int b = 0; b < nm; ++b) {
-      const MaterialPair& mp = materials.pair(a, b);
-      PairParameters& pp = pair_params_[a * nm + b];
-      pp.normal_stiffness = mp.normal_stiffness;
-      pp.tangential_stiffness = mp.tangential_stiffness;
-      pp.effective_youngs = mp.effective_youngs;
-      pp.effective_shear = mp.effective_shear;
-      pp.tangential_damping_fraction = mp.tangential_damping_fraction;
-      pp.rolling_friction = mp.rolling_friction;
-      pp.bond_tensile_strength = mp.bond_tensile_strength;
-      pp.bond_shear_strength = mp.bond_shear_strength;
-      if (law.choice().damping == DampingModel::restitution)
-        pp.damping_ratio = law.choice().normal == NormalModel::linear ? linear_damping_ratio_from_restitution(mp.restitution)
-                                                                       : hertz_damping_from_restitution(mp.restitution);
-    }
+    for (int b = 0; b < nm; ++b) pair_params_[a * nm + b] = law.parameters(materials.pair(a, b));
 }
 
 template <int D>

@@ -21,9 +21,12 @@ double label_diameter_m(const std::string& label, const std::string& where) {
   return cm * 0.01;
 }
 
-}  // namespace
+struct RawTable {
+  std::vector<std::string> labels;
+  std::vector<double> mu;  // row-major
+};
 
-SizePairTable read_size_pair_table(const std::string& path, const std::vector<double>& class_diameters, double tol) {
+RawTable read_raw_table(const std::string& path) {
   std::istringstream in(read_input_file(path, "size-pair table"));
   auto rows = read_csv_rows(in);
   if (rows.empty()) throw std::runtime_error(fmt::format("{}: empty file, expected a header 'label,S1,...'", path));
@@ -51,6 +54,14 @@ SizePairTable read_size_pair_table(const std::string& path, const std::vector<do
       mu[r * n + c] = v;
     }
   }
+  return {std::move(labels), std::move(mu)};
+}
+
+}  // namespace
+
+SizePairTable read_size_pair_table(const std::string& path, const std::vector<double>& class_diameters, double tol) {
+  auto [labels, mu] = read_raw_table(path);
+  const size_t n = labels.size();
   std::vector<double> d = class_diameters;
   if (d.empty())
     for (const auto& l : labels) d.push_back(label_diameter_m(l, path));
@@ -58,6 +69,32 @@ SizePairTable read_size_pair_table(const std::string& path, const std::vector<do
     throw std::runtime_error(fmt::format("{}: {} class diameters given for {} classes", path, d.size(), n));
   try {
     return SizePairTable::from_values(std::move(labels), std::move(d), std::move(mu), tol);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
+
+SizePairTable read_size_pair_table_of_classes(const std::string& path, const std::vector<std::string>& class_labels,
+                                              const std::vector<double>& class_diameters_m) {
+  const auto [labels, mu] = read_raw_table(path);
+  const size_t n = labels.size();
+  std::vector<size_t> keep;
+  std::vector<std::string> kept_labels;
+  std::vector<double> d;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t k = 0; k < class_labels.size() && k < class_diameters_m.size(); ++k)
+      if (labels[i] == class_labels[k]) {
+        keep.push_back(i);
+        kept_labels.push_back(labels[i]);
+        d.push_back(class_diameters_m[k]);
+      }
+  if (keep.empty()) throw std::runtime_error(fmt::format("{}: none of the table's classes is a size class of the run", path));
+  std::vector<double> kept_mu;
+  for (size_t i : keep)
+    for (size_t j : keep) kept_mu.push_back(mu[i * n + j]);
+  try {
+    return SizePairTable::from_values(std::move(kept_labels), std::move(d), std::move(kept_mu));
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
   }

@@ -17,4 +17,10 @@ namespace demcal {
 SizePairTable read_size_pair_table(const std::string& path, const std::vector<double>& class_diameters_m = {},
                                   double symmetry_tolerance = 1e-9);
 
+// The same file read for a run whose size classes are known: each label takes its class's
+// diameter, and labels that name no class are left out (no cell can use them). Throws as
+// above, and when no label names a class.
+SizePairTable read_size_pair_table_of_classes(const std::string& path, const std::vector<std::string>& class_labels,
+                                              const std::vector<double>& class_diameters_m);
+
 }  // namespace demcal

@@ -51,5 +51,16 @@ TEST(SizePairTable, RefusesANonNumberAndANonSquareTable) {
   EXPECT_THROW(read_size_pair_table(write_temp("rect.csv", "label,S3,S4\nS3,0.4,0.5\n")), std::runtime_error);
 }
 
+TEST(SizePairTable, ReadForKnownClassesTakesTheirDiametersAndDropsOtherLabels) {
+  const auto path = write_temp("classes.csv", "label,small,S4,big\nsmall,0.4,0.5,0.6\nS4,0.5,0.7,0.8\nbig,0.6,0.8,0.9\n");
+  const auto t = read_size_pair_table_of_classes(path, {"small", "big"}, {0.031, 0.062});
+  ASSERT_EQ(t.classes(), 2);
+  EXPECT_EQ(t.labels()[1], "big");
+  EXPECT_DOUBLE_EQ(t.diameters()[0], 0.031);
+  EXPECT_DOUBLE_EQ(t.at(0, 1), 0.6);
+  EXPECT_DOUBLE_EQ(t.at(1, 1), 0.9);
+  EXPECT_THROW(read_size_pair_table_of_classes(path, {"other"}, {0.03}), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace demcal

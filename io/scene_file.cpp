@@ -281,38 +281,61 @@ void parse_walls(Section& root, Simulation<D>& sim, Common& c) {
   }
 }
 
+// A [friction] section. `model_lo`, `model_hi`: the model's diameter range (m), onto which a
+// size rule maps its classes unless the section gives model_diameter_range_m; 0, 0: none known
+// (a rule file read alone: a size rule is then left unmapped, model diameters = class ones).
+FrictionRule friction_rule_of(Section& s, const std::string& base_dir, double model_lo, double model_hi) {
+  const std::string rule = s.text("rule", "material_pair", {"constant", "material_pair", "size_pair", "size_law"});
+  if (rule == "constant") return FrictionRule::constant(s.number_required("value", 0));
+  if (rule == "material_pair") return FrictionRule::material_pair();
+  double lo = model_lo, hi = model_hi;
+  if (s.has("model_diameter_range_m")) {
+    const auto range = s.numbers("model_diameter_range_m", 2);
+    lo = range[0];
+    hi = range[1];
+    if (!(lo > 0 && hi >= lo)) s.fail("model_diameter_range_m", "expected [smallest, largest] with 0 < smallest <= largest (m)");
+  }
+  const bool mapped = hi > 0;
+  if (rule == "size_law") {
+    SizeLaw law;
+    law.base = s.number_required("base", -10, 10);
+    law.mean_slope = s.number("mean_slope", 0, -100, 100);
+    law.difference_slope = s.number("difference_slope", 0, -100, 100);
+    law.reference_diameter_m = s.number("reference_diameter_m", law.reference_diameter_m, 1e-9);
+    const auto classes = s.numbers("class_diameter_range_m", 2);
+    law.class_lo_m = classes[0];
+    law.class_hi_m = classes[1];
+    if (const auto err = law.validate(); !err.empty()) s.fail("class_diameter_range_m", err);
+    return mapped ? FrictionRule::size_law(law, lo, hi) : FrictionRule::size_law(law);
+  }
+  std::string table = s.text_required("table");
+  std::filesystem::path p(table);
+  if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+  const std::string lookup = s.text("lookup", "nearest", {"nearest", "bilinear"});
+  std::vector<double> classes;
+  if (s.has("class_diameters_m")) classes = s.numbers("class_diameters_m", 0);
+  try {
+    const SizeLookup how = lookup == "nearest" ? SizeLookup::nearest : SizeLookup::bilinear;
+    SizePairTable t = read_size_pair_table(p.string(), classes);
+    return mapped ? FrictionRule::size_pair(std::move(t), how, lo, hi) : FrictionRule::size_pair(std::move(t), how);
+  } catch (const std::runtime_error& e) {
+    s.fail("table", e.what());
+  }
+  return {};
+}
+
 template <int D>
 void parse_friction(Section& root, Simulation<D>& sim, Common& c) {
   const toml::table* t = root.table("friction");
   if (!t) return;
   Section s(*t, "friction", c.origin);
-  const std::string rule = s.text("rule", "material_pair", {"constant", "material_pair", "size_pair"});
-  if (rule == "constant") {
-    sim.friction = FrictionRule::constant(s.number_required("value", 0));
-  } else if (rule == "size_pair") {
-    std::string table = s.text_required("table");
-    std::filesystem::path p(table);
-    if (p.is_relative()) p = std::filesystem::path(c.base_dir) / p;
-    const std::string lookup = s.text("lookup", "nearest", {"nearest", "bilinear"});
-    std::vector<double> classes;
-    if (s.has("class_diameters_m")) classes = s.numbers("class_diameters_m", 0);
-    double lo = HUGE_VAL, hi = 0;
-    for (double r : sim.particles.radius) {
-      lo = std::min(lo, 2 * r);
-      hi = std::max(hi, 2 * r);
-    }
-    if (s.has("model_diameter_range_m")) {
-      const auto range = s.numbers("model_diameter_range_m", 2);
-      lo = range[0];
-      hi = range[1];
-      if (!(lo > 0 && hi >= lo)) s.fail("model_diameter_range_m", "expected [smallest, largest] with 0 < smallest <= largest (m)");
-    }
-    try {
-      sim.friction = FrictionRule::size_pair(read_size_pair_table(p.string(), classes), lookup == "nearest" ? SizeLookup::nearest : SizeLookup::bilinear, lo, hi);
-    } catch (const std::runtime_error& e) {
-      s.fail("table", e.what());
-    }
+  double lo = HUGE_VAL, hi = 0;
+  for (double r : sim.particles.radius) {
+    lo = std::min(lo, 2 * r);
+    hi = std::max(hi, 2 * r);
   }
+  if (hi == 0) lo = 0;  // no particles: the rule is left unmapped
+  sim.friction = friction_rule_of(s, c.base_dir, lo, hi);
   s.finish();
 }
 
@@ -476,6 +499,40 @@ Scene parse_scene(const std::string& text, const std::string& origin, const std:
   simsec.finish();
   root.finish();
   return scene;
+}
+
+FrictionRule load_friction_rule(const std::string& path) {
+  const std::string text = read_input_file(path, "friction rule file", std::size_t(1) << 20);
+  toml::table root_table;
+  try {
+    root_table = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(fmt::format("{}:{}:{}: TOML syntax: {}", path, e.source().begin.line, e.source().begin.column, e.description()));
+  }
+  Section root(root_table, "top level", path);
+  const toml::table* t = root.table("friction");
+  if (!t) root.fail_here("missing [friction] table (rule = ...)");
+  Section s(*t, "friction", path);
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  FrictionRule rule = friction_rule_of(s, dir.empty() ? "." : dir, 0, 0);
+  s.finish();
+  root.finish();
+  return rule;
+}
+
+std::string friction_rule_toml(const FrictionRule& rule) {
+  switch (rule.kind()) {
+    case FrictionRuleKind::constant: return fmt::format("[friction]\nrule = \"constant\"\nvalue = {:.17g}\n", rule.constant_mu());
+    case FrictionRuleKind::material_pair: return "[friction]\nrule = \"material_pair\"\n";
+    case FrictionRuleKind::size_law: {
+      const SizeLaw& l = rule.law();
+      return fmt::format("[friction]\nrule = \"size_law\"\nbase = {:.17g}\nmean_slope = {:.17g}\ndifference_slope = {:.17g}\n"
+                         "reference_diameter_m = {:.17g}\nclass_diameter_range_m = [{:.17g}, {:.17g}]\n",
+                         l.base, l.mean_slope, l.difference_slope, l.reference_diameter_m, l.class_lo_m, l.class_hi_m);
+    }
+    case FrictionRuleKind::size_pair: break;
+  }
+  throw std::invalid_argument("a size-pair rule is written as its table (CSV in the layout of Table 2), not as a rule file");
 }
 
 Scene load_scene(const std::string& path) {

@@ -53,4 +53,12 @@ Scene load_scene(const std::string& path);
 // The same from text; `origin` names it in errors, `base_dir` resolves relative paths.
 Scene parse_scene(const std::string& text, const std::string& origin, const std::string& base_dir);
 
+// A friction rule alone: a TOML file with one [friction] section, the same keys as a scene's
+// (docs/scene-files.md), e.g. what `demcal calibrate --param law` writes. A size rule stays
+// unmapped (model diameters = class diameters) unless the file gives model_diameter_range_m.
+FrictionRule load_friction_rule(const std::string& path);
+// The [friction] section that load_friction_rule reads back to the same rule (constant,
+// material_pair, size_law; a size-pair rule's table is a CSV file, so it throws for one).
+std::string friction_rule_toml(const FrictionRule& rule);
+
 }  // namespace demcal

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 namespace demcal {
 namespace {
@@ -32,6 +33,38 @@ std::string error_of(const std::string& text) {
     return e.what();
   }
   return "";
+}
+
+TEST(SceneFile, ASizeLawRuleIsReadAndARuleFileRoundTrips) {
+  const std::string law = std::string(kMinimal) + R"(
+[friction]
+rule = "size_law"
+base = 0.45
+mean_slope = 0.1
+difference_slope = 0.05
+class_diameter_range_m = [0.03, 0.06]
+model_diameter_range_m = [0.05, 0.15]
+)";
+  const Scene scene = parse_scene(law, "law.toml", ".");
+  const FrictionRule& rule = scene.sim2->friction;
+  ASSERT_EQ(rule.kind(), FrictionRuleKind::size_law);
+  EXPECT_TRUE(rule.mapped());
+  EXPECT_NEAR(rule.particle_pair(0, 0.1, 0.1).mu, 0.45, 1e-12);  // 0.1 m maps onto D0 = 0.045 m
+  // Alone in a file, the section is a rule file; what friction_rule_toml writes reads back.
+  const auto path = (std::filesystem::temp_directory_path() / "demcal_rule.toml").string();
+  std::ofstream(path) << friction_rule_toml(FrictionRule::size_law(rule.law()));
+  const FrictionRule back = load_friction_rule(path);
+  ASSERT_EQ(back.kind(), FrictionRuleKind::size_law);
+  EXPECT_FALSE(back.mapped());
+  EXPECT_DOUBLE_EQ(back.particle_pair(0, 0.03, 0.05).mu, rule.law()(0.03, 0.05));
+  std::ofstream(path) << "[friction]\nrule = \"size_law\"\nbase = 0.4\nslope = 1\nclass_diameter_range_m = [0.03, 0.06]\n";
+  try {
+    load_friction_rule(path);
+    FAIL() << "accepted an unknown key";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("slope"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SceneFile, BuildsAMinimalScene) {

@@ -9,6 +9,7 @@
 
 #include "core/simulation.h"
 #include "jobs/run_jobs.h"
+#include "jobs/statistics.h"
 #include "slope/element_scene.h"
 
 namespace demcal::slope {
@@ -40,14 +41,9 @@ Estimate estimate_of(const std::vector<double>& v) {
   Estimate e;
   e.n = static_cast<int>(v.size());
   if (v.empty()) return e;
-  double s = 0;
-  for (double x : v) s += x;
-  e.mean = s / e.n;
-  if (e.n > 1) {
-    double ss = 0;
-    for (double x : v) ss += (x - e.mean) * (x - e.mean);
-    e.std_error = std::sqrt(ss / (e.n - 1) / e.n);
-  }
+  const jobs::SampleStatistics st = jobs::sample_statistics(v);
+  e.mean = st.mean;
+  e.std_error = st.se;
   return e;
 }
 

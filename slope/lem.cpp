@@ -21,12 +21,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = std::numbers::pi / 180;
 }  // namespace
 
-LemMethod parse_lem_method(const std::string& n) {
-  if (n == "bishop") return LemMethod::bishop;
-  if (n == "spencer") return LemMethod::spencer;
-  throw std::invalid_argument(fmt::format("unknown method '{}' (expected bishop or spencer)", n));
-}
-const char* to_string(LemMethod m) { return m == LemMethod::bishop ? "bishop" : "spencer"; }
+LemMethod parse_lem_method(const std::string& name) { return parse_keyword(kLemMethodKeywords, name, "method"); }
+const char* to_string(LemMethod v) { return to_keyword(kLemMethodKeywords, v); }
 
 SlopeOutline SlopeOutline::from_csv(const std::string& path) {
   std::istringstream in(read_input_file(path, "slope outline"));

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "core/keywords.h"
+
 namespace demcal::slope {
 
 struct Soil {
@@ -21,6 +23,9 @@ struct Soil {
 };
 
 enum class LemMethod { bishop, spencer };
+inline constexpr KeywordTable<LemMethod, 2> kLemMethodKeywords{{
+    {LemMethod::bishop, "bishop"},
+    {LemMethod::spencer, "spencer"}}};
 LemMethod parse_lem_method(const std::string& name);  // throws std::invalid_argument
 const char* to_string(LemMethod m);
 

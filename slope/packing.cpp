@@ -11,13 +11,9 @@
 
 namespace demcal::slope {
 
-SizeReading parse_size_reading(const std::string& name) {
-  if (name == "radius") return SizeReading::radius;
-  if (name == "diameter") return SizeReading::diameter;
-  throw std::invalid_argument(fmt::format("unknown size reading '{}' (expected radius or diameter)", name));
-}
+SizeReading parse_size_reading(const std::string& name) { return parse_keyword(kSizeReadingKeywords, name, "size reading"); }
 
-const char* to_string(SizeReading r) { return r == SizeReading::radius ? "radius" : "diameter"; }
+const char* to_string(SizeReading v) { return to_keyword(kSizeReadingKeywords, v); }
 
 LatticeSprings lattice_springs_2d(double e, double nu, double t) {
   if (!(e > 0) || !(t > 0)) throw std::invalid_argument("lattice springs: E and thickness must be > 0");

@@ -14,12 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "core/keywords.h"
 #include "core/material.h"
 #include "slope/lem.h"
 
 namespace demcal::slope {
 
 enum class SizeReading { radius, diameter };
+inline constexpr KeywordTable<SizeReading, 2> kSizeReadingKeywords{{
+    {SizeReading::radius, "radius"},
+    {SizeReading::diameter, "diameter"}}};
 SizeReading parse_size_reading(const std::string& name);  // throws std::invalid_argument
 const char* to_string(SizeReading r);
 

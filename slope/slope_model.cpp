@@ -9,43 +9,24 @@
 
 #include "core/simulation.h"
 #include "io/friction_table.h"
+#include "io/scene_file.h"
 #include "io/text_input.h"
 #include "slope/lem.h"
 #include "slope/packing.h"
 
 namespace demcal::slope {
 
-FrictionModel parse_friction_model(const std::string& name) {
-  if (name == "original") return FrictionModel::original;
-  if (name == "paper") return FrictionModel::paper;
-  if (name == "calibrated") return FrictionModel::calibrated;
-  throw std::invalid_argument(fmt::format("unknown friction model '{}' (expected original, paper or calibrated)", name));
-}
+FrictionModel parse_friction_model(const std::string& name) { return parse_keyword(kFrictionModelKeywords, name, "friction model"); }
 
-const char* to_string(FrictionModel m) {
-  switch (m) {
-    case FrictionModel::original: return "original";
-    case FrictionModel::paper: return "paper";
-    case FrictionModel::calibrated: return "calibrated";
-  }
-  return "?";
-}
+const char* to_string(FrictionModel v) { return to_keyword(kFrictionModelKeywords, v); }
 
-Strength parse_strength(const std::string& name) {
-  if (name == "frictional") return Strength::frictional;
-  if (name == "bonded") return Strength::bonded;
-  throw std::invalid_argument(fmt::format("unknown strength '{}' (expected frictional or bonded)", name));
-}
+Strength parse_strength(const std::string& name) { return parse_keyword(kStrengthKeywords, name, "strength"); }
 
-const char* to_string(Strength s) { return s == Strength::frictional ? "frictional" : "bonded"; }
+const char* to_string(Strength v) { return to_keyword(kStrengthKeywords, v); }
 
-Reference parse_reference(const std::string& name) {
-  if (name == "trimmed") return Reference::trimmed;
-  if (name == "equilibrium") return Reference::equilibrium;
-  throw std::invalid_argument(fmt::format("unknown reference '{}' (expected trimmed or equilibrium)", name));
-}
+Reference parse_reference(const std::string& name) { return parse_keyword(kReferenceKeywords, name, "reference"); }
 
-const char* to_string(Reference r) { return r == Reference::trimmed ? "trimmed" : "equilibrium"; }
+const char* to_string(Reference v) { return to_keyword(kReferenceKeywords, v); }
 
 std::vector<MeasuringPoint> read_measuring_points(const std::string& path, const SlopeOutline* outline) {
   std::istringstream in(read_input_file(path, "measuring-point file"));
@@ -95,18 +76,32 @@ std::string ModelOptions::validate() const {
   return {};
 }
 
-SizePairTable load_model_table(const ModelOptions& o) {
+FrictionRule model_friction_rule(const ModelOptions& o, double d_lo, double d_hi) {
+  const double f = o.strength_reduction;
+  if (o.model == FrictionModel::original) return FrictionRule::constant(o.mu_original / f);
   const std::string& path = o.model == FrictionModel::paper ? o.paper_table : o.calibrated_table;
   if (!std::filesystem::is_regular_file(path))
     throw std::runtime_error(fmt::format("{}: cannot open the {} friction table{} (not a regular file)", path, to_string(o.model),
                                          o.model == FrictionModel::calibrated ? " (made by `demcal calibrate`)" : ""));
+  if (std::filesystem::path(path).extension() == ".toml") {
+    // A rule file (`demcal calibrate --param law` writes one): the law as fitted, mapped onto
+    // this packing's sizes like a table, every coefficient divided by the reduction factor.
+    const FrictionRule r = load_friction_rule(path);
+    if (r.kind() != FrictionRuleKind::size_law)
+      throw std::runtime_error(fmt::format("{}: the slope takes a size law from a rule file (rule = \"size_law\"); a table is a CSV file", path));
+    SizeLaw law = r.law();
+    law.base /= f;
+    law.mean_slope /= f;
+    law.difference_slope /= f;
+    return FrictionRule::size_law(law, d_lo, d_hi);
+  }
   // A fitted table can be slightly asymmetric; a contact has no order, so use the mean.
   const SizePairTable raw = read_size_pair_table(path, {}, 0.05);
   const int n = raw.classes();
   std::vector<double> mu(static_cast<size_t>(n) * n);
   for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b) mu[a * n + b] = 0.5 * (raw.at(a, b) + raw.at(b, a)) / o.strength_reduction;
-  return SizePairTable::from_values(raw.labels(), raw.diameters(), mu);
+    for (int b = 0; b < n; ++b) mu[a * n + b] = 0.5 * (raw.at(a, b) + raw.at(b, a)) / f;
+  return FrictionRule::size_pair(SizePairTable::from_values(raw.labels(), raw.diameters(), mu), o.lookup, d_lo, d_hi);
 }
 
 Material slope_disc_material(const Packing& pk, const ModelOptions& o) {
@@ -145,11 +140,7 @@ Simulation<2> build_slope_simulation(const Packing& pk, const ModelOptions& o, b
   if (o.strength == Strength::bonded || elastic_stage) choice.cohesion = CohesionModel::bond;
   if (o.strength == Strength::bonded && o.rolling_friction > 0) choice.rolling = RollingModel::epsd;
   sim.law = ContactLaw(choice);
-  if (o.model == FrictionModel::original) {
-    sim.friction = FrictionRule::constant(o.mu_original / f);
-  } else {
-    sim.friction = FrictionRule::size_pair(load_model_table(o), o.lookup, 2 * pk.radius_lo, 2 * pk.radius_hi);
-  }
+  sim.friction = model_friction_rule(o, 2 * pk.radius_lo, 2 * pk.radius_hi);
   // The walls take the material-pair mu (a wall has no size) except under the constant rule,
   // whose mu is the original one anyway.
   for (int i = 0; i < pk.size(); ++i) {

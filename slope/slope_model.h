@@ -35,17 +35,28 @@
 #include <vector>
 
 #include "core/friction_rule.h"
+#include "core/keywords.h"
 #include "core/simulation.h"
 #include "slope/packing.h"
 
 namespace demcal::slope {
 
 enum class FrictionModel { original, paper, calibrated };
+inline constexpr KeywordTable<FrictionModel, 3> kFrictionModelKeywords{{
+    {FrictionModel::original, "original"},
+    {FrictionModel::paper, "paper"},
+    {FrictionModel::calibrated, "calibrated"}}};
 enum class Reference { trimmed, equilibrium };
+inline constexpr KeywordTable<Reference, 2> kReferenceKeywords{{
+    {Reference::trimmed, "trimmed"},
+    {Reference::equilibrium, "equilibrium"}}};
 FrictionModel parse_friction_model(const std::string& name);  // throws std::invalid_argument
 const char* to_string(FrictionModel m);
 
 enum class Strength { frictional, bonded };
+inline constexpr KeywordTable<Strength, 2> kStrengthKeywords{{
+    {Strength::frictional, "frictional"},
+    {Strength::bonded, "bonded"}}};
 Strength parse_strength(const std::string& name);
 Reference parse_reference(const std::string& name);  // throws std::invalid_argument
 const char* to_string(Reference r);
@@ -126,7 +137,9 @@ Material slope_disc_material(const Packing& packing, const ModelOptions& options
 // With `elastic_stage` every bond is unbreakable (the equilibrium reference's first stage).
 Simulation<2> build_slope_simulation(const Packing& packing, const ModelOptions& options, bool elastic_stage = false);
 
-// The size-pair table a model uses, divided by F (strength reduction); throws naming the file.
-SizePairTable load_model_table(const ModelOptions& options);
+// The friction rule of a model over model diameters [d_lo, d_hi], every mu divided by F
+// (strength reduction): the constant mu_original, or the paper's or the calibrated table (CSV)
+// or law (a rule file, .toml) mapped onto those diameters. Throws naming the file.
+FrictionRule model_friction_rule(const ModelOptions& options, double d_lo_m, double d_hi_m);
 
 }  // namespace demcal::slope

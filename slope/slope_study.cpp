@@ -6,12 +6,8 @@
 
 namespace demcal::slope {
 
-ReductionMode parse_reduction_mode(const std::string& name) {
-  if (name == "micro") return ReductionMode::micro;
-  if (name == "strength") return ReductionMode::strength;
-  throw std::invalid_argument("unknown strength reduction mode '" + name + "' (micro, strength)");
-}
-const char* to_string(ReductionMode m) { return m == ReductionMode::micro ? "micro" : "strength"; }
+ReductionMode parse_reduction_mode(const std::string& name) { return parse_keyword(kReductionModeKeywords, name, "strength reduction mode"); }
+const char* to_string(ReductionMode v) { return to_keyword(kReductionModeKeywords, v); }
 
 namespace {
 
@@ -162,7 +158,7 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
       mo.strength = Strength::bonded;
       ShearOptions sh = o.shear;
       if (model != FrictionModel::original)
-        sh.friction_rule = FrictionRule::size_pair(load_model_table(mo), mo.lookup, 2 * res.packing.radius_lo, 2 * res.packing.radius_hi);
+        sh.friction_rule = model_friction_rule(mo, 2 * res.packing.radius_lo, 2 * res.packing.radius_hi);
       const ShearResult r = shear_material(shear_boxes(), po, res.packing.radius_lo, micro_of(mo, res.packing), sh);
       res.model_strengths.push_back({model, r.cohesion, r.cohesion_std_error, r.friction_deg, r.friction_std_error_deg});
     }

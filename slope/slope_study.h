@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/keywords.h"
 #include "slope/direct_shear.h"
 #include "slope/lem.h"
 #include "slope/material_calibration.h"
@@ -25,6 +26,9 @@ namespace demcal::slope {
 // trial the micro-parameters whose direct-shear c and tan(phi) are the material's divided by
 // F, from the calibration's reduction surface (s_b, lambda: mu, mu_r times lambda).
 enum class ReductionMode { micro, strength };
+inline constexpr KeywordTable<ReductionMode, 2> kReductionModeKeywords{{
+    {ReductionMode::micro, "micro"},
+    {ReductionMode::strength, "strength"}}};
 ReductionMode parse_reduction_mode(const std::string& name);  // throws std::invalid_argument
 const char* to_string(ReductionMode m);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "jobs/statistics.h"
+
 namespace demcal::tilt {
 
 double quantile(std::vector<double> v, double q) {
@@ -25,15 +27,10 @@ CellStats summarize(const std::string& upper, const std::string& lower, const st
   c.failed = failed;
   c.runs = c.slid + toppled + no_slip + failed;
   if (mu.empty()) return c;
-  double sum = 0;
-  for (double v : mu) sum += v;
-  c.mean = sum / c.slid;
-  if (c.slid > 1) {
-    double ss = 0;
-    for (double v : mu) ss += (v - c.mean) * (v - c.mean);
-    c.sd = std::sqrt(ss / (c.slid - 1));
-    c.se = c.sd / std::sqrt(double(c.slid));
-  }
+  const jobs::SampleStatistics st = jobs::sample_statistics(mu);
+  c.mean = st.mean;
+  c.sd = st.sd;
+  c.se = st.se;
   c.p5 = quantile(mu, 0.05);
   c.p25 = quantile(mu, 0.25);
   c.p50 = quantile(mu, 0.5);

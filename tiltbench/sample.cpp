@@ -83,23 +83,9 @@ std::string SphereSetting::describe() const {
   return fmt::format("{} {}", by == SetBy::protrusion ? "protrusion" : "embedment", length.describe());
 }
 
-Layout parse_layout(const std::string& name) {
-  if (name == "square") return Layout::square;
-  if (name == "hexagonal") return Layout::hexagonal;
-  if (name == "random") return Layout::random;
-  if (name == "file") return Layout::file;
-  throw std::invalid_argument(fmt::format("unknown layout '{}' (expected square, hexagonal, random or file)", name));
-}
+Layout parse_layout(const std::string& name) { return parse_keyword(kLayoutKeywords, name, "layout"); }
 
-const char* to_string(Layout l) {
-  switch (l) {
-    case Layout::square: return "square";
-    case Layout::hexagonal: return "hexagonal";
-    case Layout::random: return "random";
-    case Layout::file: return "file";
-  }
-  return "?";
-}
+const char* to_string(Layout v) { return to_keyword(kLayoutKeywords, v); }
 
 std::vector<LayoutSphere> read_layout_file(const std::string& path) {
   std::istringstream in(read_input_file(path, "layout file (CSV x_m,y_m,diameter_m)"));

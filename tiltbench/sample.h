@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "core/keywords.h"
+
 namespace demcal::tilt {
 
 struct SizeClass {
@@ -43,6 +45,11 @@ struct ClassLength {
 };
 
 enum class Layout { square, hexagonal, random, file };
+inline constexpr KeywordTable<Layout, 4> kLayoutKeywords{{
+    {Layout::square, "square"},
+    {Layout::hexagonal, "hexagonal"},
+    {Layout::random, "random"},
+    {Layout::file, "file"}}};
 Layout parse_layout(const std::string& name);
 const char* to_string(Layout layout);
 

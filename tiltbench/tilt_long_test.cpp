@@ -18,7 +18,7 @@ TEST(TiltLong, DefaultForwardRunAgreesWithTheReferenceOnEveryCell) {
     TiltTableOptions o;
     o.pairs = all_pairs(labels);
     o.draws.draws = 3;
-    o.micro.value = mu;
+    o.micro = FrictionRule::constant(mu, WallFriction::material_pair);
     TiltTableOptions ref = o;
     ref.fidelity = Fidelity::dem;
     ref.apparatus.schedule = reference_schedule(o.apparatus.schedule);

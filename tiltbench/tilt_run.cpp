@@ -15,30 +15,10 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180;
 }
 
-Fidelity parse_fidelity(const std::string& name) {
-  if (name == "dem") return Fidelity::dem;
-  if (name == "two-body") return Fidelity::two_body;
-  if (name == "quasistatic") return Fidelity::quasistatic;
-  throw std::invalid_argument(fmt::format("unknown fidelity '{}' (expected dem, two-body or quasistatic)", name));
-}
-const char* to_string(Fidelity f) {
-  switch (f) {
-    case Fidelity::dem: return "dem";
-    case Fidelity::two_body: return "two-body";
-    case Fidelity::quasistatic: return "quasistatic";
-  }
-  return "?";
-}
+Fidelity parse_fidelity(const std::string& name) { return parse_keyword(kFidelityKeywords, name, "fidelity"); }
+const char* to_string(Fidelity v) { return to_keyword(kFidelityKeywords, v); }
 
-const char* to_string(Outcome o) {
-  switch (o) {
-    case Outcome::slid: return "slid";
-    case Outcome::no_slip: return "no_slip";
-    case Outcome::toppled: return "toppled";
-    case Outcome::failed: return "failed";
-  }
-  return "?";
-}
+const char* to_string(Outcome v) { return to_keyword(kOutcomeKeywords, v); }
 
 std::string TiltSchedule::validate() const {
   if (!(settle_time >= 0)) return "settle_time must be >= 0 s";

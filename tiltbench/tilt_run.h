@@ -17,15 +17,22 @@
 #include <string>
 #include <vector>
 
+#include "core/keywords.h"
 #include "tiltbench/tilt_scene.h"
 
 namespace demcal::tilt {
 
 enum class Fidelity { dem, two_body, quasistatic };
+inline constexpr KeywordTable<Fidelity, 3> kFidelityKeywords{{
+    {Fidelity::dem, "dem"},
+    {Fidelity::two_body, "two-body"},
+    {Fidelity::quasistatic, "quasistatic"}}};
 Fidelity parse_fidelity(const std::string& name);
 const char* to_string(Fidelity f);
 
 enum class Outcome { slid, no_slip, toppled, failed };
+inline constexpr KeywordTable<Outcome, 4> kOutcomeKeywords{
+    {{Outcome::slid, "slid"}, {Outcome::no_slip, "no_slip"}, {Outcome::toppled, "toppled"}, {Outcome::failed, "failed"}}};
 const char* to_string(Outcome o);
 
 struct TiltSchedule {

@@ -100,7 +100,7 @@ namespace {
 TEST(TiltBench, DefaultsAreConvergedInTimeStepAndTiltRate) {
   const auto classes = read_size_classes(data("table1_samples.csv"));
   TiltTableOptions o;
-  o.micro.value = 0.5;
+  o.micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   TiltTableOptions fine = o;
   fine.apparatus.schedule.dt_fraction /= 2;
   fine.apparatus.schedule.slow_rate_deg /= 2;

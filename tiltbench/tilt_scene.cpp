@@ -64,7 +64,10 @@ TiltScene build_tilt_scene(const Sample& upper, const Sample& lower, double mu_p
   };
   const int mortar_lower = material("mortar_lower", 2100), mortar_upper = material("mortar_upper", 2100);
   const int sphere_lower = material("sphere_lower", cs.sphere_density), sphere_upper = material("sphere_upper", cs.sphere_density);
-  sim.materials.set_pair_friction(sphere_upper, sphere_lower, mu_p);
+  // The spheres' contact friction is the friction rule's (a constant mu_p here: the caller has
+  // asked the bench's rule at the classes' diameters, tilt_table.h); the walls, the mortar
+  // faces, keep their material-pair mu_m.
+  sim.friction = FrictionRule::constant(mu_p, WallFriction::material_pair);
   sim.materials.set_pair_friction(sphere_upper, mortar_lower, cs.mortar_friction);
   sim.materials.set_pair_friction(sphere_lower, mortar_upper, cs.mortar_friction);
   sim.law = ContactLaw(ContactModelChoice{});  // linear, restitution dashpot, tangential history

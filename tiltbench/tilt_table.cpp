@@ -10,13 +10,24 @@
 
 namespace demcal::tilt {
 
-double MicroFriction::operator()(const std::string& upper, const std::string& lower) const {
-  if (!table) return value;
-  const auto& labels = table->labels();
-  const auto a = std::find(labels.begin(), labels.end(), upper), b = std::find(labels.begin(), labels.end(), lower);
-  if (a == labels.end() || b == labels.end())
-    throw std::runtime_error(fmt::format("micro-friction table has no entry for {} / {}", upper, lower));
-  return table->at(static_cast<int>(a - labels.begin()), static_cast<int>(b - labels.begin()));
+double contact_friction(const FrictionRule& micro, const SizeClass& upper, const SizeClass& lower) {
+  if (micro.kind() == FrictionRuleKind::material_pair)
+    throw std::invalid_argument("the tilt bench's contact friction is a constant, a table by class or a law, not a material-pair rule");
+  return micro.particle_pair(0, upper.nominal_diameter, lower.nominal_diameter).mu;
+}
+
+std::string check_micro_friction(const FrictionRule& micro, const std::vector<SizeClass>& classes,
+                                 const std::vector<std::pair<std::string, std::string>>& pairs) {
+  if (micro.kind() == FrictionRuleKind::material_pair) return "the micro-friction must be a constant, a table by class or a law";
+  if (micro.kind() != FrictionRuleKind::size_pair) return {};
+  const auto& d = micro.table().diameters();
+  for (const auto& [u, l] : pairs)
+    for (const auto* label : {&u, &l}) {
+      const double dn = find_class(classes, *label).nominal_diameter;
+      const bool held = std::any_of(d.begin(), d.end(), [&](double x) { return std::abs(x - dn) <= 1e-9 * dn; });
+      if (!held) return fmt::format("micro-friction table has no entry for {} / {} (no class of {} m)", u, l, dn);
+    }
+  return {};
 }
 
 std::uint64_t run_seed(std::uint64_t base, int u, int l, int draw) {
@@ -52,7 +63,7 @@ TiltRecord run_one(const std::vector<SizeClass>& classes, const TiltTableOptions
   rec.lower = lower;
   rec.draw = draw;
   rec.seed = run_seed(o.seed, class_index(classes, upper), class_index(classes, lower), draw);
-  rec.mu_p = o.micro(upper, lower);
+  rec.mu_p = contact_friction(o.micro, find_class(classes, upper), find_class(classes, lower));
   std::mt19937_64 rng(rec.seed);
   const Apparatus& a = o.apparatus;
   const Sample up = make_sample(find_class(classes, upper), a.upper, rng);
@@ -161,8 +172,8 @@ TiltTable run_tilt_table(const std::vector<SizeClass>& classes, const TiltTableO
   for (const auto& [u, l] : o.pairs) {  // fail early on unknown labels or friction entries
     find_class(classes, u);
     find_class(classes, l);
-    o.micro(u, l);
   }
+  if (const auto err = check_micro_friction(o.micro, classes, o.pairs); !err.empty()) throw std::invalid_argument(err);
   const size_t n = o.pairs.size();
   std::vector<std::vector<TiltRecord>> per_cell(n);
   std::vector<int> have(n, 0), want(n, o.draws.draws);

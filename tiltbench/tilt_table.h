@@ -17,13 +17,17 @@
 
 namespace demcal::tilt {
 
-// Contact (microscopic) friction between the spheres of two size classes: one value or a
-// square table in the layout of Table 2 (rows: upper class, columns: lower class).
-struct MicroFriction {
-  double value = 0.5;
-  std::optional<SizePairTable> table;
-  double operator()(const std::string& upper, const std::string& lower) const;
-};
+// The contact (microscopic) friction mu_p between the spheres of two size classes is the
+// engine's friction rule (core/friction_rule.h: a constant, a table by class or a law in the
+// diameters) at the two classes' nominal diameters: the paper's friction is a property of the
+// class pair, while a drawn sphere's diameter scatters about its class's (Table 1's SD), so the
+// rule is not asked again per sphere. A constant rule leaves the mortar faces their own mu_m.
+// Throws std::invalid_argument for a material-pair rule (no mu_p to give).
+double contact_friction(const FrictionRule& micro, const SizeClass& upper, const SizeClass& lower);
+// Empty when `micro` gives every cell of `pairs` its own value: a table must hold each used
+// class (a class of its own diameter), or the nearest class would stand in for it silently.
+std::string check_micro_friction(const FrictionRule& micro, const std::vector<SizeClass>& classes,
+                                 const std::vector<std::pair<std::string, std::string>>& pairs);
 
 // How many draws a cell gets: `draws`, or with target_se > 0 as many as it takes for the
 // standard error of the cell's mean mu_app to reach target_se, `draws` at first and at most
@@ -42,7 +46,7 @@ struct TiltTableOptions {
   Fidelity fidelity = Fidelity::two_body;
   int threads = 2;
   Apparatus apparatus;
-  MicroFriction micro;
+  FrictionRule micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   // Draws of each cell that keep their time series and sphere positions (for tilt_series.h5
   // and VTK); the others keep their scalars only, so that a table of thousands of draws per
   // cell stays small in memory and between MPI ranks.

@@ -29,12 +29,30 @@ const CellStats& cell(const TiltTable& t, const std::string& u, const std::strin
   throw std::runtime_error("no cell " + u + "/" + l);
 }
 
+TEST(TiltTable, ContactFrictionIsTheEngineRuleAtTheClassesNominalDiameters) {
+  const auto classes = read_size_classes(data("table1_samples.csv"));
+  // Table 2 as the engine's size-pair rule at the classes' diameters gives each cell its value.
+  const SizePairTable t2 = SizePairTable::from_values({"S3", "S5"}, {find_class(classes, "S3").nominal_diameter, find_class(classes, "S5").nominal_diameter},
+                                                      {0.46, 0.51, 0.51, 0.55});
+  const FrictionRule table = FrictionRule::size_pair(t2, SizeLookup::nearest);
+  EXPECT_DOUBLE_EQ(contact_friction(table, find_class(classes, "S3"), find_class(classes, "S5")), 0.51);
+  EXPECT_DOUBLE_EQ(contact_friction(table, find_class(classes, "S5"), find_class(classes, "S5")), 0.55);
+  EXPECT_EQ(check_micro_friction(table, classes, {{"S3", "S5"}}), "");
+  // A class the table does not hold is named, not replaced by its nearest neighbour.
+  const std::string err = check_micro_friction(table, classes, {{"S3", "S4"}});
+  EXPECT_NE(err.find("no entry for S3 / S4"), std::string::npos) << err;
+  // A constant is mu_p for every cell; a material-pair rule gives none.
+  EXPECT_DOUBLE_EQ(contact_friction(FrictionRule::constant(0.3, WallFriction::material_pair), classes[0], classes[1]), 0.3);
+  EXPECT_THROW(contact_friction(FrictionRule::material_pair(), classes[0], classes[1]), std::invalid_argument);
+  EXPECT_NE(check_micro_friction(FrictionRule::material_pair(), classes, {{"S3", "S5"}}), "");
+}
+
 TEST(TiltTable, StandardErrorIsTheSpreadOverTheSquareRootOfTheDraws) {
   const auto classes = read_size_classes(data("table1_samples.csv"));
   TiltTableOptions o;
   o.pairs = {{"S4", "S5"}};
   o.draws.draws = 6;
-  o.micro.value = 0.5;
+  o.micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   const TiltTable t = run_tilt_table(classes, o);
   ASSERT_EQ(t.records.size(), 6u);
   std::vector<double> mu;
@@ -58,7 +76,7 @@ TEST(TiltTable, AdaptiveDrawsStopAtTheTarget) {
   const auto classes = read_size_classes(data("table1_samples.csv"));
   TiltTableOptions narrow;
   narrow.pairs = {{"S4", "S4"}};
-  narrow.micro.value = 0.3;
+  narrow.micro = FrictionRule::constant(0.3, WallFriction::material_pair);
   narrow.apparatus.upper.setting = {SetBy::protrusion, ClassLength::diameters(0.3)};
   narrow.apparatus.lower = narrow.apparatus.upper;
   narrow.apparatus.placement = PlacementSpec::in_pockets();
@@ -103,7 +121,7 @@ TEST(TiltTable, MirrorSymmetricGeometryGivesBothOrientationsTheSameMean) {
   ASSERT_EQ(o.apparatus.validate(classes), "");
   o.pairs = {{"S3", "S6"}, {"S6", "S3"}, {"S4", "S5"}, {"S5", "S4"}};
   o.draws.draws = 30;
-  o.micro.value = 0.5;
+  o.micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   const TiltTable t = run_tilt_table(classes, o);
   const auto roles = role_symmetry(t.cells);
   ASSERT_EQ(roles.size(), 2u);
@@ -123,7 +141,7 @@ TEST(TiltTable, LengthsInMillimetresBreakScaleInvariance) {
   TiltTableOptions o;
   o.pairs = {{"S3", "S3"}, {"S6", "S6"}};
   o.draws.draws = 6;
-  o.micro.value = 0.3;
+  o.micro = FrictionRule::constant(0.3, WallFriction::material_pair);
   o.apparatus.placement = PlacementSpec::in_pockets(0.05, 2);
   auto censored = [&](const TiltTable& t, const std::string& label) {
     std::vector<double> v;
@@ -154,7 +172,7 @@ TEST(TiltTable, QuietTiltKeepsTheAnglesAtFewerSteps) {
   TiltTableOptions o;
   o.pairs = {{"S3", "S4"}, {"S6", "S6"}};
   o.draws.draws = 2;
-  o.micro.value = 0.5;
+  o.micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   TiltTableOptions constant = o;
   constant.apparatus.schedule.quiet_rate_deg = constant.apparatus.schedule.slow_rate_deg;
   const TiltTable a = run_tilt_table(classes, o), b = run_tilt_table(classes, constant);
@@ -189,7 +207,7 @@ TEST(TiltTable, DefaultForwardRunAgreesWithTheReferenceOnAFewCells) {
   TiltTableOptions o;
   o.pairs = {{"S3", "S3"}, {"S4.5", "S6"}, {"S6", "S3.5"}};
   o.draws.draws = 3;
-  o.micro.value = 0.5;
+  o.micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   TiltTableOptions ref = o;
   ref.fidelity = Fidelity::dem;
   ref.apparatus.schedule = reference_schedule(o.apparatus.schedule);

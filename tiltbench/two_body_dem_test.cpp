@@ -57,7 +57,7 @@ TEST(TwoBodyDem, FollowsTheEngineStepByStep) {
 TEST(TwoBodyDem, SlipAnglesMatchTheEngine) {
   const auto classes = read_size_classes(data("table1_samples.csv"));
   TiltTableOptions o;
-  o.micro.value = 0.5;
+  o.micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   for (const auto& [u, l] : {std::pair{"S3", "S4"}, std::pair{"S5", "S5"}}) {
     for (int draw = 0; draw < 2; ++draw) {
       o.fidelity = Fidelity::dem;
