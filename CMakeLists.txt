@@ -10,6 +10,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# bin/, share/, include/, lib/ of `cmake --install` (cmake/install.cmake); io/ compiles in where
+# the installed data lies relative to bin/ (io/data_path.h).
+include(GNUInstallDirs)
 
 option(DEMCAL_NATIVE "Tune for the build machine (-march=native); off keeps binaries portable" OFF)
 option(DEMCAL_BUILD_TESTS "Build the test suite" ON)

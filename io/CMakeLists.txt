@@ -11,6 +11,7 @@ add_custom_target(demcal_revision
   VERBATIM)
 
 add_library(demcal_io
+  data_path.cpp
   friction_table.cpp
   hdf5_file.cpp
   output_folder.cpp
@@ -24,6 +25,12 @@ add_library(demcal::io ALIAS demcal_io)
 add_dependencies(demcal_io demcal_revision)
 target_include_directories(demcal_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 target_link_libraries(demcal_io PUBLIC demcal_core nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
-# CLI11 only for the version string provenance records; HDF5 behind hdf5_file.h.
-target_include_directories(demcal_io PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(demcal_io PRIVATE CLI11::CLI11 ${HDF5_C_LIBRARIES})
+# CLI11 only for the version string provenance records (header-only, so the installed package
+# does not need it: BUILD_INTERFACE); HDF5 behind hdf5_file.h, as its imported target, so that the
+# installed package finds it again rather than naming this machine's library files.
+target_link_libraries(demcal_io PRIVATE $<BUILD_INTERFACE:CLI11::CLI11> HDF5::HDF5)
+# Where the default data files lie (io/data_path.h): from an installed bin/ to its share/demcal/data,
+# and the source tree's data/ for the binaries of a build tree. On the one source that uses them.
+file(RELATIVE_PATH demcal_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/demcal/data)
+set_source_files_properties(data_path.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DEMCAL_DATA_FROM_BIN=\"${demcal_data_from_bin}\";DEMCAL_SOURCE_DATA_DIR=\"${PROJECT_SOURCE_DIR}/data\"")

@@ -14,6 +14,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "io/data_path.h"
 #include "io/version.h"
 
 namespace demcal {
@@ -28,6 +29,9 @@ nlohmann::json provenance(const std::string& command_line) {
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   unsigned h5_major = 0, h5_minor = 0, h5_release = 0;
   H5get_libversion(&h5_major, &h5_minor, &h5_release);
+  // The folder the defaults of data files are read from (io/data_path.h); the files themselves
+  // are in each command's settings.
+  const auto data = find_data_dir(data_search());
   return {
       {"program", "demcal"},
       {"version", DEMCAL_VERSION},
@@ -38,6 +42,7 @@ nlohmann::json provenance(const std::string& command_line) {
       {"host", host},
       {"hardware_threads", std::thread::hardware_concurrency()},
       {"started_utc", stamp},
+      {"data_dir", data ? nlohmann::json{{"path", data->path}, {"found_by", data->found_by}} : nlohmann::json(nullptr)},
       {"libraries",
        {{"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
         {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100)},

@@ -1,5 +1,5 @@
 // What every output records about how it was made: the program and library versions, the git
-// revision, the machine, the command line and the time (reproducibility).
+// revision, the machine, the command line, the time and the data folder (reproducibility).
 #pragma once
 
 #include <nlohmann/json.hpp>

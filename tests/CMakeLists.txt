@@ -18,6 +18,7 @@ demcal_test(core_unit_tests fast
   ${PROJECT_SOURCE_DIR}/core/start_state_test.cpp
   ${PROJECT_SOURCE_DIR}/core/wall_test.cpp)
 demcal_test(io_tests fast
+  ${PROJECT_SOURCE_DIR}/io/data_path_test.cpp
   ${PROJECT_SOURCE_DIR}/io/friction_table_test.cpp
   ${PROJECT_SOURCE_DIR}/io/output_folder_test.cpp
   ${PROJECT_SOURCE_DIR}/io/scene_file_test.cpp)
