@@ -20,8 +20,7 @@ namespace demcal::cli {
 namespace {
 
 struct CalibrateCli {
-  std::string target = "data/table2_sliding_friction.csv";
-  std::string classes = "data/table1_samples.csv";
+  std::string target, classes;  // defaults from the data folder, looked up when the command runs
   std::string param = "per-pair";
   std::vector<std::string> methods = {"ceres-surface", "root"};
   std::string fidelity = "two-body";
@@ -40,8 +39,9 @@ struct CalibrateCli {
 void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& command_line) {
   auto c = std::make_shared<CalibrateCli>();
   CLI::App* cmd = app.add_subcommand("calibrate", "Fit the contact friction mu_p so that simulated tilt tests match measured ones");
-  cmd->add_option("--target", c->target, "Measured data: a Table 2 matrix or a long CSV upper,lower,repeat,mu|tilt_deg")->capture_default_str();
-  cmd->add_option("--classes", c->classes, "Size classes in the layout of Table 1")->capture_default_str();
+  cmd->add_option("--target", c->target, "Measured data: a Table 2 matrix or a long CSV upper,lower,repeat,mu|tilt_deg")
+      ->default_str(data_default("table2_sliding_friction.csv"));
+  cmd->add_option("--classes", c->classes, "Size classes in the layout of Table 1")->default_str(data_default("table1_samples.csv"));
   cmd->add_option("--param", c->param, "per-pair (one mu_p per unordered pair) or law (3 coefficients)")
       ->check(CLI::IsMember({"per-pair", "law"}))->capture_default_str();
   cmd->add_option("--method", c->methods, "Methods, run in order: root, nlopt-bobyqa, nlopt-sbplx, nlopt-cobyla, ceres-surface, ceres-direct, or all")
@@ -65,9 +65,11 @@ void add_calibrate_command(CLI::App& app, int& exit_code, const std::string& com
   cmd->add_flag("--quiet", c->quiet, "No progress line");
   cmd->footer("Writes micro_friction.csv, residuals.csv, history.csv, residuals.png, convergence.png, report.md and\n"
               "summary.json (docs/calibration.md). Exit code 2 on bad input.");
-  cmd->callback([c, &exit_code, command_line]() {
+  cmd->callback([c, cmd, &exit_code, command_line]() {
     try {
       const auto t0 = std::chrono::steady_clock::now();
+      default_data_file(cmd, "--target", c->target, "table2_sliding_friction.csv");
+      default_data_file(cmd, "--classes", c->classes, "table1_samples.csv");
       const auto classes = tilt::read_size_classes(c->classes);
       std::vector<std::string> labels;
       for (const auto& k : classes) labels.push_back(k.label);

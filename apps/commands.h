@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "io/data_path.h"
+
 namespace demcal::cli {
 
 // Exit codes shared by every subcommand.
@@ -12,6 +14,16 @@ constexpr int kOk = 0;
 constexpr int kCheckFailed = 1;   // a verification or benchmark goal failed
 constexpr int kBadInput = 2;      // a scene file, option or input file was refused
 constexpr int kUnstable = 3;      // the simulation went unstable and was stopped
+
+// An option whose default is a file of the data folder (io/data_path.h). The default is looked up
+// when the command runs, not when the option is declared, so that --help needs no data; a path
+// given on the command line stays as given, relative to the working folder. Throws InputError
+// (exit 2, before any work) naming the option, the folders looked in and DEMCAL_DATA_DIR.
+inline void default_data_file(const CLI::App* cmd, const std::string& option, std::string& value, const std::string& name) {
+  if (cmd->count(option) == 0) value = data_file(name, option);
+}
+// How --help shows such a default.
+inline std::string data_default(const std::string& name) { return "<data>/" + name; }
 
 void add_run_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_verify_command(CLI::App& app, int& exit_code, const std::string& command_line);

@@ -121,6 +121,14 @@ void add_export_command(CLI::App& app, int& exit_code, const std::string& comman
               "What differs from the demcal model is listed in in.lammps and summary.json (notes). docs/scale-out.md.");
   cmd->callback([o, &exit_code, command_line]() {
     try {
+      // A slope source reads the data folder (io/data_path.h): the outline when the packing is
+      // generated here, Table 2 for the paper model; looked up before anything is written.
+      const std::string& src = o->source;
+      const bool packing_source = src == "slope" || std::filesystem::is_directory(src) ||
+                                  (src.size() > 3 && src.substr(src.size() - 3) == ".h5");
+      nlohmann::json data_files = nlohmann::json::object();
+      if (src == "slope") data_files["outline"] = o->study.outline = data_file("slope/slope_geometry_cheng2007.csv");
+      if (packing_source && o->model == "paper") data_files["paper_table"] = o->study.model.paper_table = data_file("table2_sliding_friction.csv");
       OutputFolder out(o->out, command_line);  // aborted (nothing left) if the source is refused
       const bool steps_given = o->lammps.steps != LammpsExportOptions{}.steps;
       nlohmann::json info;
@@ -146,6 +154,7 @@ void add_export_command(CLI::App& app, int& exit_code, const std::string& comman
       title = o->source;
       const std::string what = build_and_export(*o, exporter);
       info["source"] = what;
+      if (!data_files.empty()) info["data_files"] = data_files;
       info["command"] = "export-lammps";
       info["files"] = {"data.lammps", "in.lammps"};
       info["run"] = "cd " + o->out + " && mpirun -np N lmp -in in.lammps";

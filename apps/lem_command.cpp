@@ -11,7 +11,7 @@ namespace demcal::cli {
 
 namespace {
 struct LemCli {
-  std::string outline = "data/slope/slope_geometry_cheng2007.csv";
+  std::string outline;  // default from the data folder, looked up when the command runs
   double cohesion_kpa = 10, friction_deg = 30, unit_weight = 20;
   std::string method = "bishop";
   std::string out = "out/lem";
@@ -22,7 +22,8 @@ struct LemCli {
 void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_line) {
   auto c = std::make_shared<LemCli>();
   CLI::App* cmd = app.add_subcommand("lem", "Limit-equilibrium factor of safety of a slope (Bishop, Spencer) and its critical circle");
-  cmd->add_option("--outline", c->outline, "Slope cross-section: CSV x_m,y_m (a closed polygon)")->capture_default_str();
+  cmd->add_option("--outline", c->outline, "Slope cross-section: CSV x_m,y_m (a closed polygon)")
+      ->default_str(data_default("slope/slope_geometry_cheng2007.csv"));
   cmd->add_option("--cohesion-kpa", c->cohesion_kpa, "Cohesion c, kPa")->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--friction-deg", c->friction_deg, "Friction angle phi, deg")->check(CLI::Range(0.0, 89.0))->capture_default_str();
   cmd->add_option("--unit-weight", c->unit_weight, "Unit weight, kN/m^3")->check(CLI::PositiveNumber)->capture_default_str();
@@ -30,8 +31,9 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
   cmd->add_option("--slices", c->slices, "Slices per circle")->check(CLI::Range(4, 10000))->capture_default_str();
   cmd->add_option("--out", c->out, "Output folder (summary.json, critical_circle.csv)")->capture_default_str();
   cmd->footer("Dry homogeneous Mohr-Coulomb soil, circular slip surfaces, plane strain (docs: slope/README.md).");
-  cmd->callback([c, &exit_code, command_line]() {
+  cmd->callback([c, cmd, &exit_code, command_line]() {
     try {
+      default_data_file(cmd, "--outline", c->outline, "slope/slope_geometry_cheng2007.csv");
       const auto slope = slope::SlopeOutline::from_csv(c->outline);
       OutputFolder out(c->out, command_line);
       const slope::Soil soil{c->cohesion_kpa * 1e3, c->friction_deg, c->unit_weight * 1e3};

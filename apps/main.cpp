@@ -57,6 +57,19 @@ int main(int argc, char** argv) {
   demcal::cli::add_replicate_command(app, exit_code, command_line);
   demcal::cli::add_export_command(app, exit_code, command_line);
   demcal::cli::add_peers_command(app, exit_code, command_line);
+  // What "<data>/" in a default means (apps/commands.h), in the help of each command that has one.
+  const auto data = demcal::find_data_dir(demcal::data_search());
+  const std::string data_line = fmt::format(
+      "<data> in a default is the data folder: $DEMCAL_DATA_DIR if set, else <prefix>/share/demcal/data of an installed demcal, "
+      "else data/ of the source tree it was built from; here: {}.",
+      data ? fmt::format("{} ({})", data->path, data->found_by) : std::string("none found"));
+  app.footer(data_line);
+  for (auto* sub : app.get_subcommands({}))
+    for (const auto* opt : sub->get_options())
+      if (opt->get_default_str().rfind("<data>/", 0) == 0) {
+        sub->footer(sub->get_footer() + "\n" + data_line);
+        break;
+      }
   if (argc > 1 && argv[1][0] != '-') {
     std::string known;
     bool found = false;

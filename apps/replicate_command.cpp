@@ -41,10 +41,25 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
+// The data files the stages read by default (io/data_path.h), looked up once here: the stages,
+// run by this executable in this environment, find the same folder, and a stage's key holds the
+// contents of those it reads, so that another data folder (DEMCAL_DATA_DIR) is not taken for
+// an unchanged stage.
+struct StageData {
+  std::string table1 = data_file("table1_samples.csv");
+  std::string table2 = data_file("table2_sliding_friction.csv");
+  std::string outline = data_file("slope/slope_geometry_cheng2007.csv");
+  std::string points = data_file("slope/measuring_points.csv");
+  std::string table4 = data_file("slope/table4_slope_displacements.csv");
+};
+
 // The stages of one scale. `out` is the replication folder.
-std::vector<ReplicationStage> plan(const std::string& scale, const std::string& out, int threads, const std::string& slope_material) {
+std::vector<ReplicationStage> plan(const std::string& scale, const std::string& out, int threads, const std::string& slope_material,
+                                   const StageData& data) {
   const std::string t = std::to_string(threads);
-  const std::string table2 = "data/table2_sliding_friction.csv";
+  const std::string& table2 = data.table2;
+  const std::vector<std::string> tilt_data = {data.table1, table2};
+  const std::vector<std::string> slope_data = {data.outline, data.points, data.table4, table2};
   const std::string calibrated = out + "/calibration/micro_friction.csv";
   const std::string packing = out + "/slope/packing.h5";
   std::vector<ReplicationStage> s;
@@ -73,24 +88,25 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
     return a;
   };
   const bool quick = scale == "quick";
-  add("tilt_measured", "tilt test, mu_p = Table 2", with({"tilt", "--fidelity", "both", "--threads", t}, tilt_pairs), {table2}, quick ? 2 : 30);
+  add("tilt_measured", "tilt test, mu_p = Table 2", with({"tilt", "--fidelity", "both", "--threads", t}, tilt_pairs), tilt_data, quick ? 2 : 30);
   std::vector<std::string> cal = {"calibrate", "--threads", t};
   // Quick: the 3-coefficient law (a full table from a few cells) on the 3 x 3 pairs the quick tilt test runs.
   if (quick)
     cal = with(cal, {"--fidelity", "quasistatic", "--param", "law", "--draws", "2", "--fit-cells", "S3:S3", "S3:S4.5", "S3:S6", "S4.5:S3",
                      "S4.5:S4.5", "S4.5:S6", "S6:S3", "S6:S4.5", "S6:S6"});
   else cal.push_back("--holdout");  // the geometry study (three more geometries, > 8 min) is `demcal calibrate --geometry-study`
-  add("calibration", "calibration (default method, two-body DEM)", cal, {table2}, quick ? 3 : 60);
+  add("calibration", "calibration (default method, two-body DEM)", cal, tilt_data, quick ? 3 : 60);
   add("calibration_methods", "calibration, every method (quasi-static)",
       with({"calibrate", "--method", "all", "--fidelity", "quasistatic", "--threads", t},
            quick ? std::vector<std::string>{"--fit-cells", "S3:S3", "S4.5:S6", "--draws", "2"} : std::vector<std::string>{}),
-      {table2}, quick ? 3 : 60);
+      tilt_data, quick ? 3 : 60);
   add("tilt_calibrated", "tilt test, calibrated mu_p",
-      with({"tilt", "--fidelity", "two-body", "--micro-friction", calibrated, "--threads", t}, tilt_pairs), {table2, calibrated}, quick ? 2 : 25);
+      with({"tilt", "--fidelity", "two-body", "--micro-friction", calibrated, "--threads", t}, tilt_pairs), with(tilt_data, {calibrated}),
+      quick ? 2 : 25);
   // The slope's material: the bond rule (default, until issue 15's c and phi are shown), or
   // calibrated to Table 3 by element tests (--slope-material calibrated).
   std::vector<std::string> slope_args = {"slope", "--threads", t, "--calibrated-table", calibrated};
-  std::vector<std::string> slope_inputs = {calibrated};
+  std::vector<std::string> slope_inputs = with(slope_data, {calibrated});
   if (slope_material == "calibrated") {
     const std::string material = out + "/material/material.toml";
     // Quick: coarse discs and fewer packings (a smoke test of the stage, not a calibration).
@@ -104,10 +120,10 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
   }
   add("slope", "slope: original, paper, calibrated", with(with(slope_args, slope_size), slope_runs), slope_inputs, quick ? 20 : 90);
   for (const char* m : {"bishop", "spencer"})
-    add(std::string("lem_") + m, std::string("limit equilibrium, ") + m, {"lem", "--method", m}, {}, 1);
+    add(std::string("lem_") + m, std::string("limit equilibrium, ") + m, {"lem", "--method", m}, {data.outline}, 1);
   add("stability", "stability map", quick ? std::vector<std::string>{"stability", "--periods", "20"} : std::vector<std::string>{"stability"},
       {}, quick ? 2 : 8);
-  add("speed_tilt", "speed-accuracy: tilt test", with({"tilt", "--convergence", "--threads", t}, speed_tilt), {}, quick ? 8 : 60);
+  add("speed_tilt", "speed-accuracy: tilt test", with({"tilt", "--convergence", "--threads", t}, speed_tilt), tilt_data, quick ? 8 : 60);
   // The slope's speed-accuracy settings: time step and stiffness on the study's packing (bonded
   // original model), particle count on packings of their own. dt / 4 is the reference.
   const std::vector<std::string> one = {"slope", "--threads", t, "--model", "original", "--strength", "bonded", "--no-strength-reduction"};
@@ -116,11 +132,11 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
            {"dt_0.05", {"--dt-fraction", "0.05"}}, {"dt_0.1", {"--dt-fraction", "0.1"}}, {"dt_0.2", {"--dt-fraction", "0.2"}},
            {"dt_0.3", {"--dt-fraction", "0.3"}}, {"stiffness_x0.25", {"--stiffness-scale", "0.25"}},
            {"stiffness_x0.5", {"--stiffness-scale", "0.5"}}, {"stiffness_x4", {"--stiffness-scale", "4"}}})
-    add("speed_slope/" + name, "speed-accuracy: slope " + name, with(with(one, {"--packing", packing, "--duration", dur}), extra), {packing},
+    add("speed_slope/" + name, "speed-accuracy: slope " + name, with(with(one, {"--packing", packing, "--duration", dur}), extra), with(slope_data, {packing}),
         quick ? 3 : 8);
   const std::vector<std::string> counts = quick ? std::vector<std::string>{"400", "800", "1600"} : std::vector<std::string>{"2000", "5000", "8000"};
   for (const auto& n : counts)
-    add("speed_slope/count_" + n, "speed-accuracy: slope with " + n + " discs", with(one, {"--count", n, "--duration", dur}), {},
+    add("speed_slope/count_" + n, "speed-accuracy: slope with " + n + " discs", with(one, {"--count", n, "--duration", dur}), slope_data,
         quick ? 3 : 25);
   return s;
 }
@@ -144,15 +160,15 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
   cmd->add_option("--slope-material", c->slope_material,
                   "The slope's disc material: calibrated (material-calibrate to Table 3's c, phi, E, nu) or bond-rule (lattice springs, s_b = 60 kPa, mu_r = 0.5)")
       ->check(CLI::IsMember({"calibrated", "bond-rule"}))->capture_default_str();
-  cmd->footer("Run from the top of the source tree (it reads data/). Stages run as child processes into DIR/<stage>/;\n"
+  cmd->footer("Reads Tables 1, 2 and the slope's files from the data folder ($DEMCAL_DATA_DIR, else the install's or the source\n"
+              "tree's; io/data_path.h), from any working folder. Stages run as child processes into DIR/<stage>/;\n"
               "an unchanged stage is not recomputed. Writes DIR/REPORT.md, its CSV tables and figures, DIR/summary.json.");
   cmd->callback([c, &exit_code, command_line]() {
     try {
-      if (!fs::exists("data/table2_sliding_friction.csv"))
-        throw std::runtime_error("data/table2_sliding_friction.csv: not found; run demcal replicate from the top of the source tree");
+      const StageData data;  // refused (exit 2) before any stage when the data folder lacks a file
       const int threads = c->threads > 0 ? c->threads : std::max(1u, std::thread::hardware_concurrency());
       const std::string self = fs::read_symlink("/proc/self/exe").string();
-      auto stages = plan(c->scale, c->out, threads, c->slope_material);
+      auto stages = plan(c->scale, c->out, threads, c->slope_material, data);
       // One replication per folder at a time; each stage is its own output transaction.
       check_output_target(c->out);
       fs::create_directories(c->out);

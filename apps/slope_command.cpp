@@ -22,7 +22,7 @@ struct SlopeCli {
   slope::StudyOptions o;
   std::string model = "all", strength = "both", reading = "radius", lookup = "nearest", reference = "equilibrium";
   std::string out = "out/slope";
-  std::string table4 = "data/slope/table4_slope_displacements.csv";
+  std::string table4;  // default from the data folder, as are o's outline, measuring points and paper table
   double bond_kpa = 60;
   double dem_cohesion_kpa = 20.7;
   bool no_reduction = false, quiet = false;
@@ -33,7 +33,7 @@ nlohmann::json settings_json(const SlopeCli& c) {
   const auto& o = c.o;
   const auto& p = o.packing;
   const auto& m = o.model;
-  return {{"outline", o.outline}, {"measuring_points", o.measuring_points}, {"packing_file", o.packing_file},
+  return {{"outline", o.outline}, {"measuring_points", o.measuring_points}, {"table4", c.table4}, {"packing_file", o.packing_file},
           {"models", c.model}, {"strengths", c.strength},
           {"size_reading", c.reading}, {"size_lo_m", p.size_lo}, {"size_hi_m", p.size_hi}, {"target_count", p.target_count},
           {"density_kg_m3", p.density}, {"youngs_modulus_Pa", p.youngs_modulus}, {"poisson_ratio", p.poisson_ratio},
@@ -65,9 +65,10 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       ->check(CLI::IsMember({"bonded", "frictional", "both"}))->capture_default_str();
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->add_option("--packing", o.packing_file, "Start from this saved packing (packing.h5) instead of generating one");
-  cmd->add_option("--outline", o.outline, "Slope outline CSV (x_m,y_m)")->capture_default_str();
-  cmd->add_option("--measuring-points", o.measuring_points, "Measuring points CSV (point,x_m,y_m)")->capture_default_str();
-  cmd->add_option("--table4", c->table4, "The paper's Table 4 (CSV)")->capture_default_str();
+  cmd->add_option("--outline", o.outline, "Slope outline CSV (x_m,y_m)")->default_str(data_default("slope/slope_geometry_cheng2007.csv"));
+  cmd->add_option("--measuring-points", o.measuring_points, "Measuring points CSV (point,x_m,y_m)")
+      ->default_str(data_default("slope/measuring_points.csv"));
+  cmd->add_option("--table4", c->table4, "The paper's Table 4 (CSV)")->default_str(data_default("slope/table4_slope_displacements.csv"));
   cmd->add_option("--reference", c->reference,
                   "Where displacement is zero: equilibrium (the trimmed slope first at rest as an elastic body) or trimmed (as cut, the paper's sequence)")
       ->check(CLI::IsMember({"equilibrium", "trimmed"}))->capture_default_str();
@@ -88,7 +89,8 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--rolling-friction", o.model.rolling_friction, "Rolling resistance mu_r of the bonded material")->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--lookup", c->lookup, "Size-pair lookup: nearest or bilinear")->check(CLI::IsMember({"nearest", "bilinear"}))->capture_default_str();
-  cmd->add_option("--paper-table", o.model.paper_table, "The measured size-pair table (Table 2)")->capture_default_str();
+  cmd->add_option("--paper-table", o.model.paper_table, "The measured size-pair table (Table 2)")
+      ->default_str(data_default("table2_sliding_friction.csv"));
   cmd->add_option("--calibrated-table", o.model.calibrated_table, "The micro-friction table from `demcal calibrate`")->capture_default_str();
   cmd->add_option("--dem-cohesion-kpa", c->dem_cohesion_kpa, "LEM reference for the bonded DEM material: its cohesion from `demcal shear`, kPa (0: skip)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -100,9 +102,14 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--reduction-duration", o.reduction.duration, "Strength reduction: simulated time per trial, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_flag("--quiet", c->quiet, "No progress line");
   cmd->footer("Units: SI; displacements in mm in the CSV files. Assumptions (sizes, stiffness rule, bonds, measuring points): docs/slope.md.");
-  cmd->callback([c, &exit_code, command_line]() {
+  cmd->callback([c, cmd, &exit_code, command_line]() {
     auto& o = c->o;
     try {
+      default_data_file(cmd, "--outline", o.outline, "slope/slope_geometry_cheng2007.csv");
+      default_data_file(cmd, "--measuring-points", o.measuring_points, "slope/measuring_points.csv");
+      default_data_file(cmd, "--table4", c->table4, "slope/table4_slope_displacements.csv");
+      // Read only by the paper model, so looked up only for it: a run without it needs no Table 2.
+      if (c->model == "all" || c->model == "paper") default_data_file(cmd, "--paper-table", o.model.paper_table, "table2_sliding_friction.csv");
       o.packing.reading = slope::parse_size_reading(c->reading);
       o.packing.threads = o.model.threads;
       o.model.reference = slope::parse_reference(c->reference);

@@ -25,9 +25,8 @@ namespace {
 struct TiltCli {
   std::vector<std::string> upper, lower;
   std::vector<std::string> fidelities = {"two-body"};
-  std::string micro = "data/table2_sliding_friction.csv";
-  std::string classes = "data/table1_samples.csv";
-  std::string measured = "data/table2_sliding_friction.csv";
+  // Defaults from the data folder (default_data_file, apps/commands.h), looked up when the command runs.
+  std::string micro, classes, measured;
   std::string out = "out/tilt";
   ApparatusOptions apparatus;
   tilt::TiltTableOptions o;
@@ -60,6 +59,7 @@ nlohmann::json settings_json(const TiltCli& c, const std::vector<tilt::Fidelity>
           {"threads", o.threads},
           {"micro_friction", c.micro},
           {"size_classes", c.classes},
+          {"measured", c.measured},
           {"apparatus", o.apparatus.to_json()}};
 }
 
@@ -79,9 +79,11 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
   cmd->add_option("--fidelity", c->fidelities, "two-body (DEM on the small-body path), dem (the general engine), quasistatic; "
                                                "several: the first makes the table, the others are compared with it")
       ->check(CLI::IsMember({"dem", "two-body", "quasistatic", "both"}))->capture_default_str();
-  cmd->add_option("--micro-friction", c->micro, "Sphere-sphere contact friction: a number, or a table CSV in the layout of Table 2")->capture_default_str();
-  cmd->add_option("--classes", c->classes, "Size classes in the layout of Table 1")->capture_default_str();
-  cmd->add_option("--measured", c->measured, "Measured table to compare with (empty: none)")->capture_default_str();
+  cmd->add_option("--micro-friction", c->micro, "Sphere-sphere contact friction: a number, or a table CSV in the layout of Table 2")
+      ->default_str(data_default("table2_sliding_friction.csv"));
+  cmd->add_option("--classes", c->classes, "Size classes in the layout of Table 1")->default_str(data_default("table1_samples.csv"));
+  cmd->add_option("--measured", c->measured, "Measured table to compare with (empty: none)")
+      ->default_str(data_default("table2_sliding_friction.csv"));
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->add_option("--threads", c->o.threads, "Runs in parallel")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("tilt"));
   add_apparatus_options(cmd, c->apparatus);
@@ -104,8 +106,11 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
   cmd->add_flag("--quiet", c->quiet, "No progress line");
   cmd->footer("Writes tilt_runs.csv, cells.csv, table2_simulated*.csv, role_symmetry.csv, tilt_series.h5, heatmaps.png,\n"
               "distributions.png, report.md and summary.json (docs/tiltbench.md, docs/outputs.md). Exit code 2 on bad input.");
-  cmd->callback([c, &exit_code, command_line]() {
+  cmd->callback([c, cmd, &exit_code, command_line]() {
     try {
+      default_data_file(cmd, "--micro-friction", c->micro, "table2_sliding_friction.csv");
+      default_data_file(cmd, "--classes", c->classes, "table1_samples.csv");
+      default_data_file(cmd, "--measured", c->measured, "table2_sliding_friction.csv");
       const auto classes = tilt::read_size_classes(c->classes);
       std::vector<std::string> labels;
       std::vector<double> diameters;

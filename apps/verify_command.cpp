@@ -33,8 +33,8 @@ void add_verify_command(CLI::App& app, int& exit_code, const std::string& comman
   cmd->add_flag("--quick", opt->quick, "Skip the slow cases (clump sliding, integrator energy)");
   cmd->add_option("--case", opt->cases, "Run only these cases (repeatable)");
   cmd->add_option("--inputs", opt->inputs,
-                  "The published benchmark inputs (TOML; default data/verification/chung_ooi_2011.toml, "
-                  "from the working folder or the source tree)");
+                  "The published benchmark inputs (TOML; default <data>/verification/chung_ooi_2011.toml, "
+                  "<data> the data folder: $DEMCAL_DATA_DIR, else the install's or the source tree's)");
   cmd->add_option("--out", opt->out, "Also write summary.json and verify.txt (the table) into this folder");
   std::string names;
   for (const auto& c : verification_cases()) names += fmt::format("  {:16} {}\n", c.name, c.summary);

@@ -8,6 +8,7 @@
 #include <regex>
 #include <sstream>
 
+#include "io/data_path.h"
 #include "io/plot.h"
 #include "io/provenance.h"
 #include "io/text_input.h"
@@ -172,7 +173,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   md << "## 2. Table 2: measured, simulated, calibrated\n\n";
   {
     std::vector<std::string> labels;
-    const auto measured = read_matrix("data/table2_sliding_friction.csv", labels);
+    const auto measured = read_matrix(data_file("table2_sliding_friction.csv"), labels);  // the tilt stages' default
     const auto sim_m = read_matrix(dir + "/tilt_measured/table2_simulated.csv", labels);
     const auto sim_c = read_matrix(dir + "/tilt_calibrated/table2_simulated.csv", labels);
     const auto micro = read_matrix(dir + "/calibration/micro_friction.csv", labels);

@@ -12,8 +12,7 @@
 //            appear
 //   out:     what @OUT@ is before the run: none (default, it does not exist), file (a regular
 //            file) or foreign (a folder holding a file demcal did not write)
-//   cwd:     tmp (default: the command runs in @TMP@) or src (it runs in @SRC@, for demcal
-//            replicate, which reads data/ from its working folder)
+//   cwd:     tmp (default: the command runs in @TMP@) or src (it runs in @SRC@)
 //
 // In args and message, @SRC@ is the source tree, @CASE@ the case's folder (tests/bad_inputs for a
 // .case file), @OUT@ the output folder to name with --out, and @TMP@ the scratch folder the

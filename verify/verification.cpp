@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
 #include <random>
 
+#include "io/data_path.h"
 #include "io/input_error.h"
 #include "core/restitution.h"
 #include "core/simulation.h"
@@ -101,18 +101,7 @@ VerificationInputs read_verification_inputs(const std::string& path) {
   return parse_verification_inputs(read_input_file(path, "verification inputs (TOML)"), path);
 }
 
-std::string default_verification_inputs_path() {
-  namespace fs = std::filesystem;
-  const std::string rel = "data/verification/chung_ooi_2011.toml";
-  if (fs::is_regular_file(rel)) return rel;
-  // The tests run from build/tests and the library has no source-folder definition: the path of
-  // this file, absolute in a CMake build, names the source tree.
-  const fs::path in_source = fs::path(__FILE__).parent_path().parent_path() / rel;
-  if (in_source.is_absolute() && fs::is_regular_file(in_source)) return in_source.string();
-  throw InputError(fmt::format("{}: cannot open the verification inputs (looked in the working folder and in {}); "
-                               "run from the top of the source tree or give --inputs FILE",
-                               rel, in_source.parent_path().parent_path().parent_path().string()));
-}
+std::string default_verification_inputs_path() { return data_file("verification/chung_ooi_2011.toml", "--inputs"); }
 
 namespace {
 

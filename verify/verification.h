@@ -54,8 +54,8 @@ struct VerificationInputs {
 // what was expected), as is a file that leaves one of tests 1-4 without a benchmark.
 VerificationInputs read_verification_inputs(const std::string& path);
 VerificationInputs parse_verification_inputs(const std::string& text, const std::string& origin);
-// data/verification/chung_ooi_2011.toml under the working folder, else under the source tree
-// this binary was built from; InputError naming both when neither has it.
+// verification/chung_ooi_2011.toml of the data folder (io/data_path.h: $DEMCAL_DATA_DIR, the
+// install prefix, the source tree); InputError naming the folders looked in when none has it.
 std::string default_verification_inputs_path();
 
 struct VerificationCase {
