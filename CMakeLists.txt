@@ -134,3 +134,5 @@ add_subdirectory(apps)
 if(DEMCAL_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+# cmake --install: the program, its data and docs, and the libraries as the CMake package demcal.
+include(cmake/install.cmake)

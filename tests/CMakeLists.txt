@@ -75,3 +75,17 @@ target_link_libraries(cli_reliability_tests PRIVATE demcal_core)
 # Bad input of every kind, one case per file in tests/bad_inputs/ (issue 14).
 demcal_test(bad_inputs_tests fast bad_inputs_test.cpp)
 add_dependencies(bad_inputs_tests demcal)
+
+# cmake --install into a scratch prefix, examples/consumer built against it and run, and the
+# installed demcal run outside the checkout on its default data (install_test.sh). The consumer
+# is built with this build's generator, compilers and, in the sanitized tier, its sanitizers
+# (the installed libraries need their runtime).
+set(demcal_consumer_args -G ${CMAKE_GENERATOR} -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER}
+                         -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+if(DEMCAL_SANITIZE OR DEMCAL_FUZZ)
+  string(JOIN " " demcal_consumer_flags ${DEMCAL_SANITIZER_FLAGS})
+  list(APPEND demcal_consumer_args "-DCMAKE_CXX_FLAGS=${demcal_consumer_flags}" "-DCMAKE_EXE_LINKER_FLAGS=${demcal_consumer_flags}")
+endif()
+add_test(NAME Install.ConsumerBuildsAndInstalledDemcalFindsItsData
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${demcal_consumer_args})
+set_tests_properties(Install.ConsumerBuildsAndInstalledDemcalFindsItsData PROPERTIES LABELS fast TIMEOUT 300)
