@@ -13,21 +13,6 @@ namespace {
 
 std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/" + name; }
 
-TEST(MonotoneSurface, PoolsViolatorsAndInterpolatesThroughTheNodes) {
-  const auto y = monotone_fit({0.1, 0.3, 0.2, 0.5});
-  ASSERT_EQ(y.size(), 4u);
-  EXPECT_DOUBLE_EQ(y[1], 0.25);
-  EXPECT_DOUBLE_EQ(y[2], 0.25);
-  const std::vector<double> x = {0, 1, 2, 3};
-  for (size_t k = 0; k < x.size(); ++k) EXPECT_NEAR(monotone_interpolate(x, y, x[k]), y[k], 1e-15);
-  double prev = -1;
-  for (double t = 0; t <= 3; t += 0.01) {
-    const double v = monotone_interpolate(x, y, t);
-    EXPECT_GE(v, prev - 1e-15);
-    prev = v;
-  }
-}
-
 // Synthetic targets from the forward model with a known law of mu_p; every method that calls
 // itself converged must give back the law's mu_p within 0.005. The forward model is the groove
 // apparatus (rows of upper spheres in the grooves of lower rows, every contact inclined 30 deg,

@@ -53,18 +53,6 @@ TEST(Simulation, OneAndTwoThreadsAgreeToRoundOff) {
   for (int i = 0; i < a.particles.size(); ++i) EXPECT_NEAR((a.particles.x[i] - b.particles.x[i]).norm(), 0.0, 1e-9);
 }
 
-TEST(Simulation, MemoryBytesCountsTheColumnsAndTheContactState) {
-  auto sim = pile(1, 5);
-  sim.initialize();
-  const std::size_t n = sim.particles.size();
-  // At least the particle columns (x, v, f, w, torque and seven scalar columns) ...
-  EXPECT_GE(sim.memory_bytes(), n * (3 * sizeof(Vec<2>) + 2 * sizeof(double) + 5 * sizeof(double) + 2 * sizeof(int)));
-  sim.advance_steps(2000);  // settled into contact: the neighbour rows and contact states grow
-  const std::size_t settled = sim.memory_bytes();
-  EXPECT_GT(settled, n * 150);
-  EXPECT_LT(settled, n * 2000);  // ... and not an order of magnitude more
-}
-
 TEST(Simulation, RefusesATimeStepAboveTheStabilityLimit) {
   auto sim = pile(1, 1);
   sim.options.dt = 1.0;

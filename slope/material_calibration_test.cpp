@@ -3,15 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-
-#include "io/input_error.h"
 
 namespace demcal::slope {
 namespace {
-
-namespace fs = std::filesystem;
 
 TEST(StrengthSurface, QuadraticFitIsExactAndTheSolveFindsTheKnownPoint) {
   // c and tan(phi) as known quadratics of (s_b, mu_r); the solve must land on (30 kPa, 0.2).
@@ -31,47 +25,6 @@ TEST(StrengthSurface, QuadraticFitIsExactAndTheSolveFindsTheKnownPoint) {
   EXPECT_NEAR(sol.y, 0.2, 1e-5);
   // Out of reach: a cohesion no design point comes near is named, not extrapolated to.
   EXPECT_FALSE(s.solve(1e6, 0.5).reached);
-}
-
-TEST(MaterialFile, RoundTripsAndRefusesUnknownKeysWithFileAndLine) {
-  const fs::path dir = fs::temp_directory_path() / "demcal_material_file_test";
-  fs::create_directories(dir);
-  MaterialFile f;
-  f.micro = {2.2e7, 0.35, 0.58, 0.1, 55e3, 0.1};
-  f.cohesion = 10.2e3, f.friction_deg = 30.4, f.youngs_modulus = 13.9e6, f.poisson_ratio = 0.29;
-  StrengthSurface s;
-  s.cohesion.a = {1, 2, 3, 4, 5, 6};
-  s.cohesion.x_lo = 0, s.cohesion.x_hi = 80e3, s.cohesion.y_lo = 0, s.cohesion.y_hi = 0.25;
-  s.tan_phi = s.cohesion;
-  s.tan_phi.a = {0.5, 0.1, 0.2, 0, 0, 0};
-  f.surface = s;
-  const std::string path = (dir / "material.toml").string();
-  write_material_file(path, f, "test");
-  const MaterialFile g = read_material_file(path);
-  EXPECT_DOUBLE_EQ(g.micro.normal_stiffness, 2.2e7);
-  EXPECT_DOUBLE_EQ(g.micro.bond_strength, 55e3);
-  ASSERT_TRUE(g.surface);
-  EXPECT_FALSE(g.reduction);
-  EXPECT_NEAR((*g.surface).cohesion(40e3, 0.1), s.cohesion(40e3, 0.1), 1e-9);
-  EXPECT_NEAR(g.friction_deg, 30.4, 1e-9);
-  {
-    std::ofstream bad(dir / "bad.toml");
-    bad << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\nrolling_friction = 0.1\n"
-           "bond_strength_Pa = 5e4\nstiffnes = 3\n";
-  }
-  try {
-    (void)read_material_file((dir / "bad.toml").string());
-    ADD_FAILURE() << "an unknown key was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.toml:7"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("stiffnes"), std::string::npos) << e.what();
-  }
-  {
-    std::ofstream bad(dir / "negative.toml");
-    bad << "[material]\nnormal_stiffness_N_per_m = -2e7\ntangential_ratio = 0.3\nfriction = 0.58\nrolling_friction = 0.1\nbond_strength_Pa = 5e4\n";
-  }
-  EXPECT_THROW((void)read_material_file((dir / "negative.toml").string()), InputError);
-  fs::remove_all(dir);
 }
 
 // The calibration recovers known micro-parameters from their own element-test targets: the

@@ -10,7 +10,6 @@
 
 #include "interop/lammps_export.h"
 #include "io/text_input.h"
-#include "slope/sliding_surface.h"
 
 namespace demcal::slope {
 namespace {
@@ -166,35 +165,6 @@ TEST(SlopeModel, MeasuringPointFileErrorsNameTheLine) {
   EXPECT_EQ(points.size(), 3u);
   // A point with no disc near it is refused.
   EXPECT_THROW(run_slope_model(mini_packing(), {{1, 50, 50, "air"}}, mini_model(Strength::frictional, 0.05)), std::runtime_error);
-}
-
-// A block sliding on a plane y = 1 + 0.3 x over a still base: the rule recovers the plane.
-TEST(SlidingSurface, RecoversAKnownSlipPlane) {
-  std::vector<double> x, y, u;
-  for (double xi = 0.1; xi < 10; xi += 0.2)
-    for (double yi = 0.1; yi < 6; yi += 0.2) {
-      x.push_back(xi);
-      y.push_back(yi);
-      u.push_back(yi > 1 + 0.3 * xi ? 0.5 : 0.0);
-    }
-  const SlidingSurface s = extract_sliding_surface(x, y, u);
-  ASSERT_GE(s.points.size(), 8u);
-  for (const auto& p : s.points) EXPECT_NEAR(p.y, 1 + 0.3 * p.x, 0.25) << p.x;
-  // A still field has no surface.
-  EXPECT_TRUE(extract_sliding_surface(x, y, std::vector<double>(x.size(), 0.001)).points.empty());
-}
-
-TEST(SlidingSurface, DistanceToACircleIsZeroOnItAndTheOffsetOffIt) {
-  SlidingSurface s;
-  const Circle c{5, 10, 8};
-  for (double a = -2.0; a <= -1.0; a += 0.1) s.points.push_back({c.xc + c.radius * std::cos(a), c.yc + c.radius * std::sin(a)});
-  const SurfaceDistance on = distance_to_circle(s, c, 0, 20);
-  EXPECT_NEAR(on.mean, 0, 1e-9);
-  EXPECT_EQ(on.points, static_cast<int>(s.points.size()));
-  const SurfaceDistance off = distance_to_circle(s, {5, 10, 7.5}, 0, 20);
-  EXPECT_NEAR(off.mean, 0.5, 1e-9);
-  EXPECT_NEAR(off.max, 0.5, 1e-9);
-  EXPECT_EQ(distance_to_circle(s, c, 100, 200).points, 0);
 }
 
 }  // namespace

@@ -13,14 +13,23 @@ demcal_test(core_unit_tests fast
   ${PROJECT_SOURCE_DIR}/core/bodies_test.cpp
   ${PROJECT_SOURCE_DIR}/core/contact_law_test.cpp
   ${PROJECT_SOURCE_DIR}/core/friction_rule_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/material_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/neighbor_list_test.cpp
   ${PROJECT_SOURCE_DIR}/core/restitution_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/simulation_diagnostics_test.cpp
   ${PROJECT_SOURCE_DIR}/core/simulation_test.cpp
   ${PROJECT_SOURCE_DIR}/core/start_state_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/timestep_test.cpp
   ${PROJECT_SOURCE_DIR}/core/wall_test.cpp)
 demcal_test(io_tests fast
   ${PROJECT_SOURCE_DIR}/io/friction_table_test.cpp
+  ${PROJECT_SOURCE_DIR}/io/hdf5_file_test.cpp
   ${PROJECT_SOURCE_DIR}/io/output_folder_test.cpp
-  ${PROJECT_SOURCE_DIR}/io/scene_file_test.cpp)
+  ${PROJECT_SOURCE_DIR}/io/plot_test.cpp
+  ${PROJECT_SOURCE_DIR}/io/provenance_test.cpp
+  ${PROJECT_SOURCE_DIR}/io/run_recorder_test.cpp
+  ${PROJECT_SOURCE_DIR}/io/scene_file_test.cpp
+  ${PROJECT_SOURCE_DIR}/io/text_input_test.cpp)
 demcal_test(verification_tests fast ${PROJECT_SOURCE_DIR}/verify/verification_test.cpp
   ${PROJECT_SOURCE_DIR}/verify/stability_map_test.cpp)
 target_link_libraries(verification_tests PRIVATE demcal_verify)
@@ -34,19 +43,25 @@ target_link_libraries(cli_tests PRIVATE ${HDF5_C_LIBRARIES})
 demcal_test(tiltbench_tests fast
   ${PROJECT_SOURCE_DIR}/tiltbench/apparatus_test.cpp
   ${PROJECT_SOURCE_DIR}/tiltbench/cell_stats_test.cpp
+  ${PROJECT_SOURCE_DIR}/tiltbench/limit_equilibrium_test.cpp
   ${PROJECT_SOURCE_DIR}/tiltbench/sample_test.cpp
+  ${PROJECT_SOURCE_DIR}/tiltbench/tilt_report_test.cpp
   ${PROJECT_SOURCE_DIR}/tiltbench/tilt_run_test.cpp
+  ${PROJECT_SOURCE_DIR}/tiltbench/tilt_scene_test.cpp
   ${PROJECT_SOURCE_DIR}/tiltbench/tilt_table_test.cpp
   ${PROJECT_SOURCE_DIR}/tiltbench/two_body_dem_test.cpp)
 demcal_test(tiltbench_long_tests long ${PROJECT_SOURCE_DIR}/tiltbench/tilt_long_test.cpp)
 target_link_libraries(tiltbench_long_tests PRIVATE demcal_tiltbench)
-demcal_test(jobs_tests fast ${PROJECT_SOURCE_DIR}/jobs/run_jobs_test.cpp)
+demcal_test(jobs_tests fast ${PROJECT_SOURCE_DIR}/jobs/mpi_test.cpp ${PROJECT_SOURCE_DIR}/jobs/run_jobs_test.cpp)
 target_link_libraries(jobs_tests PRIVATE demcal_jobs)
 target_link_libraries(tiltbench_tests PRIVATE demcal_tiltbench)
 
 demcal_test(calibration_tests fast
   ${PROJECT_SOURCE_DIR}/calibration/target_data_test.cpp
-  ${PROJECT_SOURCE_DIR}/calibration/calibrate_test.cpp)
+  ${PROJECT_SOURCE_DIR}/calibration/calibrate_test.cpp
+  ${PROJECT_SOURCE_DIR}/calibration/calibration_report_test.cpp
+  ${PROJECT_SOURCE_DIR}/calibration/response_surface_test.cpp
+  ${PROJECT_SOURCE_DIR}/calibration/tilt_model_test.cpp)
 target_link_libraries(calibration_tests PRIVATE demcal_calibration)
 demcal_test(calibration_long_tests long ${PROJECT_SOURCE_DIR}/calibration/calibrate_long_test.cpp)
 target_link_libraries(calibration_long_tests PRIVATE demcal_calibration)
@@ -56,11 +71,24 @@ demcal_test(slope_tests fast
   ${PROJECT_SOURCE_DIR}/slope/packing_test.cpp
   ${PROJECT_SOURCE_DIR}/slope/slope_model_test.cpp
   ${PROJECT_SOURCE_DIR}/slope/biaxial_test.cpp
-  ${PROJECT_SOURCE_DIR}/slope/material_calibration_test.cpp)
+  ${PROJECT_SOURCE_DIR}/slope/direct_shear_test.cpp
+  ${PROJECT_SOURCE_DIR}/slope/material_calibration_test.cpp
+  ${PROJECT_SOURCE_DIR}/slope/material_file_test.cpp
+  ${PROJECT_SOURCE_DIR}/slope/sliding_surface_test.cpp
+  ${PROJECT_SOURCE_DIR}/slope/slope_markdown_test.cpp
+  ${PROJECT_SOURCE_DIR}/slope/slope_report_test.cpp
+  ${PROJECT_SOURCE_DIR}/slope/slope_study_test.cpp)
 target_link_libraries(slope_tests PRIVATE demcal_slope)
 demcal_test(slope_long_tests long ${PROJECT_SOURCE_DIR}/slope/direct_shear_long_test.cpp
   ${PROJECT_SOURCE_DIR}/slope/material_calibration_long_test.cpp)
 target_link_libraries(slope_long_tests PRIVATE demcal_slope)
+
+# The benchmark scenes and what the peer comparison computes (no peer code is run: peers_test
+# stands a script in for LAMMPS).
+demcal_test(bench_tests fast ${PROJECT_SOURCE_DIR}/bench/peers_test.cpp ${PROJECT_SOURCE_DIR}/bench/scenes_test.cpp)
+target_link_libraries(bench_tests PRIVATE demcal_bench)
+demcal_test(replication_tests fast ${PROJECT_SOURCE_DIR}/replication/replication_report_test.cpp)
+target_link_libraries(replication_tests PRIVATE demcal_replication)
 
 # Runs exported decks in LAMMPS (the Debian package; scripts/install-deps --peers).
 demcal_test(lammps_export_tests "fast;peers" ${PROJECT_SOURCE_DIR}/interop/lammps_export_test.cpp)
