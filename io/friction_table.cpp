@@ -1,6 +1,7 @@
 #include "io/friction_table.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -89,7 +90,9 @@ SizePairTable read_size_pair_table_of_classes(const std::string& path, const std
         kept_labels.push_back(labels[i]);
         d.push_back(class_diameters_m[k]);
       }
-  if (keep.empty()) throw std::runtime_error(fmt::format("{}: none of the table's classes is a size class of the run", path));
+  if (keep.empty())
+    throw std::runtime_error(fmt::format("{}: none of the table's labels ({}) names a size class of the run ({})", path,
+                                         fmt::join(labels, ", "), fmt::join(class_labels, ", ")));
   std::vector<double> kept_mu;
   for (size_t i : keep)
     for (size_t j : keep) kept_mu.push_back(mu[i * n + j]);

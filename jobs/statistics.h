@@ -10,8 +10,10 @@ namespace demcal::jobs {
 struct SampleStatistics {
   int n = 0;
   double mean = 0;
-  double sd = 0;  // sample standard deviation (n - 1); 0 for fewer than two values
-  double se = 0;  // standard error of the mean, sd / sqrt(n)
+  // Sample standard deviation (n - 1) and standard error of the mean, sd / sqrt(n); 0 for fewer
+  // than two values, where callers say what no spread means (the tilt cells keep NaN).
+  double sd = 0;
+  double se = 0;
 };
 
 inline SampleStatistics sample_statistics(const std::vector<double>& values) {

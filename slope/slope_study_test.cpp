@@ -23,7 +23,7 @@ TEST(SlopeStudy, ReductionModesByName) {
     (void)parse_reduction_mode("macro");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'macro' (micro, strength)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'macro' (expected micro or strength)"), std::string::npos) << e.what();
   }
 }
 

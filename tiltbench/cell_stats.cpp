@@ -29,8 +29,10 @@ CellStats summarize(const std::string& upper, const std::string& lower, const st
   if (mu.empty()) return c;
   const jobs::SampleStatistics st = jobs::sample_statistics(mu);
   c.mean = st.mean;
-  c.sd = st.sd;
-  c.se = st.se;
+  if (st.n > 1) {  // no spread from one value: sd and se stay NaN
+    c.sd = st.sd;
+    c.se = st.se;
+  }
   c.p5 = quantile(mu, 0.05);
   c.p25 = quantile(mu, 0.25);
   c.p50 = quantile(mu, 0.5);
