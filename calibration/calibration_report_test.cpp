@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "io/text_input.h"
+#include "tests/support/test_support.h"
 
 namespace demcal::cal {
 namespace {
@@ -79,18 +80,7 @@ TEST(CalibrationReport, BestMethodByConvergedUnknownsThenRmse) {
   EXPECT_EQ(best_method({f.methods[1]}), 0u);
 }
 
-// Figures are plot_test.cpp's concern: gnuplot is hidden from this test (PATH emptied), so the
-// report is written without them, quickly, and says so.
-class NoGnuplot {
- public:
-  NoGnuplot() : path_(std::getenv("PATH") ? std::getenv("PATH") : "") { ::setenv("PATH", "/nonexistent", 1); }
-  ~NoGnuplot() { ::setenv("PATH", path_.c_str(), 1); }
-  NoGnuplot(const NoGnuplot&) = delete;
-  NoGnuplot& operator=(const NoGnuplot&) = delete;
-
- private:
-  std::string path_;
-};
+using testing_support::NoGnuplot;  // the report is written without figures (tests/support/test_support.h)
 
 class Outputs : public ::testing::Test {
  protected:

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "tests/support/test_support.h"
+
 namespace demcal {
 namespace {
 
@@ -154,29 +156,7 @@ TEST(SimulationDiagnostics, IndexOfFindsParticlesByIdAfterSorting) {
   EXPECT_NEAR(s.sim.particles.x[s.sim.index_of(3)].x(), 5.0, 1e-15);
 }
 
-// (Moved here from simulation_test.cpp.)
-Simulation<2> pile(int threads, unsigned seed) {
-  Simulation<2> sim;
-  Material m;
-  m.normal_stiffness = 1e6;
-  m.restitution = 0.4;
-  m.friction = 0.5;
-  const int id = sim.materials.add(m);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int k = 0; k < 200; ++k) {
-    const double r = 0.02 + 0.02 * u(rng);
-    const double mass = particle_mass<2>(r, m.density, 1.0);
-    sim.particles.add(Vec<2>(0.05 + 0.09 * (k % 20), 0.05 + 0.09 * (k / 20)), r, mass, particle_inertia<2>(r, mass), id);
-  }
-  sim.walls.push_back(Wall<2>::plane({0, 0}, {0, 1}, id));
-  sim.walls.push_back(Wall<2>::plane({0, 0}, {1, 0}, id));
-  sim.walls.push_back(Wall<2>::plane({1.85, 0}, {-1, 0}, id));
-  sim.gravity.g0 = Vec<2>(0, -9.81);
-  sim.options.dt = 5e-5;
-  sim.options.threads = threads;
-  return sim;
-}
+Simulation<2> pile(int threads, unsigned seed) { return testing_support::disc_pile(threads, seed); }
 
 TEST(SimulationDiagnostics, MemoryBytesCountsTheColumnsAndTheContactState) {
   auto sim = pile(1, 5);

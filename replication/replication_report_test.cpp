@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "io/text_input.h"
+#include "tests/support/test_support.h"
 
 namespace demcal::cli {
 namespace {
@@ -29,18 +30,7 @@ std::string slope_summary(double wall, const std::vector<double>& u, double pack
       .dump();
 }
 
-// Figures are plot_test.cpp's concern: gnuplot is hidden from this test (PATH emptied), so the
-// report is written without them, quickly, and says so.
-class NoGnuplot {
- public:
-  NoGnuplot() : path_(std::getenv("PATH") ? std::getenv("PATH") : "") { ::setenv("PATH", "/nonexistent", 1); }
-  ~NoGnuplot() { ::setenv("PATH", path_.c_str(), 1); }
-  NoGnuplot(const NoGnuplot&) = delete;
-  NoGnuplot& operator=(const NoGnuplot&) = delete;
-
- private:
-  std::string path_;
-};
+using testing_support::NoGnuplot;  // the report is written without figures (tests/support/test_support.h)
 
 // The stages' outputs of a small replication: two tilt tables (S3, S4 only), a calibration,
 // the slope with two LEM references and a strength reduction, and the speed studies.

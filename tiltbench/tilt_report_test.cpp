@@ -10,6 +10,7 @@
 
 #include "io/hdf5_file.h"
 #include "io/text_input.h"
+#include "tests/support/test_support.h"
 
 namespace demcal::tilt {
 namespace {
@@ -71,18 +72,7 @@ TiltReportInput fixture(const std::string& dir) {
   return in;
 }
 
-// Figures are plot_test.cpp's concern: gnuplot is hidden from this test (PATH emptied), so the
-// report is written without them, quickly, and says so.
-class NoGnuplot {
- public:
-  NoGnuplot() : path_(std::getenv("PATH") ? std::getenv("PATH") : "") { ::setenv("PATH", "/nonexistent", 1); }
-  ~NoGnuplot() { ::setenv("PATH", path_.c_str(), 1); }
-  NoGnuplot(const NoGnuplot&) = delete;
-  NoGnuplot& operator=(const NoGnuplot&) = delete;
-
- private:
-  std::string path_;
-};
+using testing_support::NoGnuplot;  // the report is written without figures (tests/support/test_support.h)
 
 class TiltOutputs : public ::testing::Test {
  protected:
