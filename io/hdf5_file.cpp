@@ -12,22 +12,42 @@ namespace {
 void check(long long status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5: " + what);
 }
+
+// HDF5 prints its error stack to stderr by default, a setting of the whole process. These calls
+// report errors by exception instead, so each one silences the printing for its own duration
+// and puts back whatever the process had: no library call leaves global state changed.
+class QuietHdf5Errors {
+ public:
+  QuietHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
 }  // namespace
 
 Hdf5File::Hdf5File(const std::string& path) : path_(path), tmp_(fmt::format("{}.tmp-{}", path, getpid())) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions instead
+  const QuietHdf5Errors quiet;
   file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   check(file_, fmt::format("cannot create {}", tmp_));
 }
 
 Hdf5File::~Hdf5File() {
   if (file_ >= 0) {
+    const QuietHdf5Errors quiet;
     H5Fclose(file_);
     std::filesystem::remove(tmp_);  // not closed properly: leave nothing half-written
   }
 }
 
 void Hdf5File::group(const std::string& name) {
+  const QuietHdf5Errors quiet;
   const hid_t g = H5Gcreate2(file_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   check(g, "cannot create group " + name);
   H5Gclose(g);
@@ -54,9 +74,11 @@ static void write_any(hid_t file, const std::string& name, const std::vector<T>&
 }
 
 void Hdf5File::write(const std::string& name, const std::vector<double>& data, const std::vector<unsigned long long>& dims) {
+  const QuietHdf5Errors quiet;
   write_any(file_, name, data, dims, H5T_NATIVE_DOUBLE);
 }
 void Hdf5File::write(const std::string& name, const std::vector<std::int64_t>& data, const std::vector<unsigned long long>& dims) {
+  const QuietHdf5Errors quiet;
   write_any(file_, name, data, dims, H5T_NATIVE_INT64);
 }
 
@@ -64,6 +86,7 @@ void Hdf5File::write(const std::string& name, const std::vector<std::int64_t>& d
 constexpr size_t kMaxAttributeBytes = 60000;
 
 void Hdf5File::attribute(const std::string& object, const std::string& key, const std::string& value) {
+  const QuietHdf5Errors quiet;
   if (value.size() > kMaxAttributeBytes)
     throw std::runtime_error(fmt::format("HDF5: attribute {} on {} is {} bytes, over the {} an attribute holds; write it with text()",
                                          key, object, value.size(), kMaxAttributeBytes));
@@ -82,6 +105,7 @@ void Hdf5File::attribute(const std::string& object, const std::string& key, cons
 }
 
 void Hdf5File::text(const std::string& name, const std::string& value) {
+  const QuietHdf5Errors quiet;
   const hid_t type = H5Tcopy(H5T_C_S1);
   H5Tset_size(type, value.empty() ? 1 : value.size());
   const hid_t space = H5Screate(H5S_SCALAR);
@@ -94,6 +118,7 @@ void Hdf5File::text(const std::string& name, const std::string& value) {
 }
 
 void Hdf5File::attribute(const std::string& object, const std::string& key, double value) {
+  const QuietHdf5Errors quiet;
   const hid_t obj = H5Oopen(file_, object.c_str(), H5P_DEFAULT);
   check(obj, "cannot open " + object);
   const hid_t space = H5Screate(H5S_SCALAR);
@@ -106,6 +131,7 @@ void Hdf5File::attribute(const std::string& object, const std::string& key, doub
 }
 
 void Hdf5File::close() {
+  const QuietHdf5Errors quiet;
   if (file_ < 0) return;
   check(H5Fclose(file_), "cannot close " + tmp_);
   file_ = -1;
@@ -116,11 +142,11 @@ namespace {
 // An open file for reading, closed on scope exit.
 struct ReadHandle {
   explicit ReadHandle(const std::string& path) : path(path) {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (id < 0) throw std::runtime_error(fmt::format("{}: cannot open as HDF5", path));
   }
   ~ReadHandle() { H5Fclose(id); }
+  QuietHdf5Errors quiet;  // first member: quiet from before the open until after the close
   std::string path;
   hid_t id;
 };

@@ -1,5 +1,6 @@
 #include "io/hdf5_file.h"
 
+#include <H5Epublic.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -131,6 +132,35 @@ TEST_F(Hdf5, ReadingRefusesMissingObjectsAndOtherTypes) {
   std::ofstream(not_h5) << "not hdf5";
   EXPECT_NE(error_of([&] { (void)read_hdf5_doubles(not_h5, "/x"); }).find("cannot open as HDF5"), std::string::npos);
   EXPECT_NE(error_of([&] { (void)read_hdf5_text(path("absent.h5"), "/x"); }).find("cannot open as HDF5"), std::string::npos);
+}
+
+int handler_calls = 0;
+herr_t counting_handler(hid_t, void*) {
+  ++handler_calls;
+  return 0;
+}
+
+TEST_F(Hdf5, ErrorsAreReportedByExceptionAndTheProcessHandlerIsPutBack) {
+  // The process's own error printing (a setting of the whole process) is silenced only during
+  // each call and is the same before and after: a library call leaves no global state changed.
+  H5E_auto2_t before_func = nullptr;
+  void* before_data = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &before_func, &before_data);
+  H5Eset_auto2(H5E_DEFAULT, counting_handler, nullptr);
+  handler_calls = 0;
+  EXPECT_NE(error_of([&] { (void)read_hdf5_text(path("absent.h5"), "/x"); }).find("cannot open as HDF5"), std::string::npos);
+  {
+    Hdf5File f(path("a.h5"));
+    f.write("x", std::vector<double>{1.0}, {1});
+    EXPECT_THROW(f.write("x", std::vector<double>{2.0}, {1}), std::runtime_error);  // exists already
+    f.close();
+  }
+  EXPECT_EQ(handler_calls, 0);  // quiet inside the calls
+  H5E_auto2_t func = nullptr;
+  void* data = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &func, &data);
+  EXPECT_EQ(func, &counting_handler);  // and the process's handler back afterwards
+  H5Eset_auto2(H5E_DEFAULT, before_func, before_data);
 }
 
 }  // namespace

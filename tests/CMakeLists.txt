@@ -31,6 +31,7 @@ demcal_test(io_tests fast
   ${PROJECT_SOURCE_DIR}/io/run_recorder_test.cpp
   ${PROJECT_SOURCE_DIR}/io/scene_file_test.cpp
   ${PROJECT_SOURCE_DIR}/io/text_input_test.cpp)
+target_link_libraries(io_tests PRIVATE HDF5::HDF5)  # hdf5_file_test checks the process's error handler
 demcal_test(verification_tests fast ${PROJECT_SOURCE_DIR}/verify/verification_test.cpp
   ${PROJECT_SOURCE_DIR}/verify/stability_map_test.cpp)
 target_link_libraries(verification_tests PRIVATE demcal_verify)
