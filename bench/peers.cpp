@@ -32,7 +32,8 @@ LiggghtsDeck liggghts_deck(const Simulation<3>& sim, long steps, long thermo_eve
       c.cohesion != CohesionModel::none)
     throw std::invalid_argument("LIGGGHTS deck: only Hertz-Mindlin without rolling or bonds is written");
   if (sim.materials.size() != 1) throw std::invalid_argument("LIGGGHTS deck: one material only");
-  if (sim.friction.kind() == FrictionRuleKind::size_pair) throw std::invalid_argument("LIGGGHTS deck: the size-pair rule is not written");
+  if (sim.friction.kind() == FrictionRuleKind::size_pair || sim.friction.kind() == FrictionRuleKind::size_law)
+    throw std::invalid_argument("LIGGGHTS deck: size-dependent friction (a size-pair table or a size law) is not written");
   const auto& p = sim.particles;
   const int n = p.size();
   const Material& mat = sim.materials[0];

@@ -104,7 +104,7 @@ TEST(Peers, LiggghtsDeckRefusesWhatItCannotWrite) {
   two.materials.add(Material{});
   EXPECT_TRUE(refused(two, "one material only"));
   o.size_pair = true;
-  EXPECT_TRUE(refused(make_scene_3d(o), "size-pair rule"));
+  EXPECT_TRUE(refused(make_scene_3d(o), "size-dependent friction"));
   Simulation<3> dashpot = base;
   Material m = dashpot.materials[0];
   m.tangential_damping_fraction = 0.5;

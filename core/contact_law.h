@@ -78,8 +78,8 @@ struct ContactConstants {
 // file names and `demcal run --help` lists); where a slot's physics is one formula, the type
 // holds it and the force function asks the chosen type. A slot's enum above names the position
 // in its list (the order must match; checked below). Adding a tangential model is one type with
-// `keyword`, `summary` and `stiffness()`, and its name at the end of TangentialModels (code that
-// names it uses submodel_id<TangentialModels, NewType>() or a new enumerator).
+// `keyword`, `summary`, `active` and `stiffness()`, and its name at the end of TangentialModels
+// (code that names it uses submodel_index<TangentialModels, NewType>() or a new enumerator).
 
 struct LinearNormal {
   static constexpr const char* keyword = "linear";

@@ -91,8 +91,9 @@ class FrictionRule {
   const SizeLaw& law() const { return law_; }
   bool mapped() const { return mapped_; }
   double constant_mu() const { return constant_; }
-  double model_d_lo() const { return model_lo_; }
-  double model_d_hi() const { return model_hi_; }
+  // The model's diameter range; without a mapping, the class range (model = class diameters).
+  double model_d_lo() const { return mapped_ ? model_lo_ : class_lo_; }
+  double model_d_hi() const { return mapped_ ? model_hi_ : class_hi_; }
   // Maps a model diameter to table space (no clamping).
   double to_table_diameter(double model_diameter_m) const;
 

@@ -53,6 +53,8 @@ void refuse_unexportable(const Simulation<D>& sim, const LammpsExportOptions& o)
     if (sim.particles.motion[i] != Motion::free)
       refuse(fmt::format("particle id {} is fixed or prescribed; only free particles are exported", sim.particles.id[i]));
   if (sim.gravity.rate != 0) refuse("rotating gravity has no LAMMPS counterpart in the export");
+  if (sim.friction.kind() == FrictionRuleKind::size_law)
+    refuse("the size-law friction rule is not exported (a table by class is: give the law's values as a size_pair table)");
   for (size_t w = 0; w < sim.walls.size(); ++w) {
     const auto& wall = sim.walls[w];
     const std::string name = wall.name.empty() ? fmt::format("#{}", w) : wall.name;

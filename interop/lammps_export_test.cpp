@@ -162,6 +162,18 @@ TEST(LammpsExport, RefusesWhatLammpsCannotRepresent) {
     o.drop_bonds = true;
     EXPECT_NO_THROW(export_to_lammps(sim, o));
   }
+  {
+    // A size law has no per-type-pair counterpart: refused, not exported as the material-pair mu.
+    auto sim = squeezed_discs(SizeLookup::nearest, false);
+    sim.friction = FrictionRule::size_law(SizeLaw{}, 0.196, 0.202);
+    sim.initialize();
+    try {
+      export_to_lammps(sim);
+      FAIL() << "a size-law model was exported";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("size-law"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // --- The exported deck in LAMMPS --------------------------------------------------------------
