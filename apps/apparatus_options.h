@@ -32,10 +32,10 @@ CLI::Validator finite_number();
 // A length option ("1.25d", "75mm"); InputError naming the option otherwise.
 tilt::ClassLength length_option(const std::string& name, const std::string& text);
 
-// --micro-friction: a number (every pair) or a table in the layout of Table 2.
 // --micro-friction: a number (a constant mu_p; the mortar faces keep mu_m) or a table CSV in
 // the layout of Table 2 whose labels are the run's classes (the engine's size-pair rule at the
-// classes' diameters).
+// classes' diameters), or a friction rule file (.toml: a constant or a size law, e.g. what
+// `demcal calibrate --param law` writes).
 FrictionRule parse_micro_friction(const std::string& text, const std::vector<tilt::SizeClass>& classes);
 
 }  // namespace demcal::cli

@@ -152,8 +152,9 @@ int run_scene(Simulation<D>& sim, Scene& scene, const RunOptions& opt, const std
     walls.push_back({{"name", w.name}, {"force_N", f}, {"rotation_deg", w.angle() * 180 / M_PI}});
   }
   summary["walls_final"] = walls;
-  if (sim.friction.kind() == FrictionRuleKind::size_pair && sim.counters().clamped_size_lookups > 0)
-    fmt::print(stderr, "demcal run: note: {} size-pair lookups fell outside the table and were clamped\n",
+  if ((sim.friction.kind() == FrictionRuleKind::size_pair || sim.friction.kind() == FrictionRuleKind::size_law) &&
+      sim.counters().clamped_size_lookups > 0)
+    fmt::print(stderr, "demcal run: note: {} size-dependent friction lookups fell outside the classes and were clamped\n",
                sim.counters().clamped_size_lookups);
   summary["outputs"] = {"series.csv", "run.h5", "vtk/particles.pvd", "vtk/walls.vtp", "summary.json"};
   try {

@@ -79,7 +79,7 @@ void add_tilt_command(CLI::App& app, int& exit_code, const std::string& command_
   cmd->add_option("--fidelity", c->fidelities, "two-body (DEM on the small-body path), dem (the general engine), quasistatic; "
                                                "several: the first makes the table, the others are compared with it")
       ->check(CLI::IsMember({"dem", "two-body", "quasistatic", "both"}))->capture_default_str();
-  cmd->add_option("--micro-friction", c->micro, "Sphere-sphere contact friction: a number, or a table CSV in the layout of Table 2")
+  cmd->add_option("--micro-friction", c->micro, "Sphere-sphere contact friction: a number, a table CSV in the layout of Table 2, or a friction rule file (.toml, e.g. calibrate's micro_friction_rule.toml)")
       ->default_str(data_default("table2_sliding_friction.csv"));
   cmd->add_option("--classes", c->classes, "Size classes in the layout of Table 1")->default_str(data_default("table1_samples.csv"));
   cmd->add_option("--measured", c->measured, "Measured table to compare with (empty: none)")

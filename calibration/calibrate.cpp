@@ -61,6 +61,8 @@ FrictionRule law_rule(const std::vector<double>& c, const TiltModel& model) {
 }
 
 double law_mu(const std::vector<double>& c, const TiltModel& model, const std::string& upper, const std::string& lower) {
+  for (double v : c)
+    if (!std::isfinite(v)) return kNaN;  // an unconverged coefficient: no mu, as before
   return tilt::contact_friction(law_rule(c, model), tilt::find_class(model.classes(), upper), tilt::find_class(model.classes(), lower));
 }
 

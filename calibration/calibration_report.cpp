@@ -55,9 +55,13 @@ nlohmann::json write_calibration_outputs(const CalibrationReportInput& in, const
   }
   write_file_atomically(in.directory + "/micro_friction.csv", mf.str());
   // The law itself, as the engine's rule: the slope takes it unchanged (--calibrated-table FILE.toml).
-  if (best.param == Parametrisation::law) {
-    std::vector<double> c;
-    for (const auto& k : best.unknowns) c.push_back(k.mu);
+  // Written for a usable fit only (every coefficient finite, not a failed method). The rule is the
+  // law as fitted: the calibration's runs clamped its mu to [mu_lo, mu_hi]; a user of the file
+  // far outside the fitted classes sees the law itself (floored at 0).
+  std::vector<double> c;
+  for (const auto& k : best.unknowns) c.push_back(k.mu);
+  const bool usable = std::all_of(c.begin(), c.end(), [](double v) { return std::isfinite(v); }) && best.state != MethodState::failed;
+  if (best.param == Parametrisation::law && usable) {
     write_file_atomically(in.directory + "/micro_friction_rule.toml",
                           "# demcal calibrate --param law: the fitted size law as a friction rule (docs/scene-files.md [friction])\n" +
                               friction_rule_toml(law_rule(c, model)));

@@ -13,7 +13,7 @@ namespace {
 
 // A valid scene may ask for up to 2e7 generated particles, or a clump mass grid of up to 1e8
 // cells: right for a user, too much memory and time for one fuzz input. Such inputs are skipped
-// (the TOML is parsed here first, and the sizes reckoned as core/scene_file.cpp does); larger
+// (the TOML is parsed here first, and the sizes reckoned as io/scene_file.cpp does); larger
 // ones go on to the reader, which refuses them at once, and so does a syntax error.
 constexpr double kMaxParticles = 20000, kReaderParticles = 2e7;
 constexpr double kMaxGridCells = 4e6, kReaderGridCells = 1e8;

@@ -527,8 +527,9 @@ std::string friction_rule_toml(const FrictionRule& rule) {
     case FrictionRuleKind::size_law: {
       const SizeLaw& l = rule.law();
       return fmt::format("[friction]\nrule = \"size_law\"\nbase = {:.17g}\nmean_slope = {:.17g}\ndifference_slope = {:.17g}\n"
-                         "reference_diameter_m = {:.17g}\nclass_diameter_range_m = [{:.17g}, {:.17g}]\n",
-                         l.base, l.mean_slope, l.difference_slope, l.reference_diameter_m, l.class_lo_m, l.class_hi_m);
+                         "reference_diameter_m = {:.17g}\nclass_diameter_range_m = [{:.17g}, {:.17g}]\n{}",
+                         l.base, l.mean_slope, l.difference_slope, l.reference_diameter_m, l.class_lo_m, l.class_hi_m,
+                         rule.mapped() ? fmt::format("model_diameter_range_m = [{:.17g}, {:.17g}]\n", rule.model_d_lo(), rule.model_d_hi()) : "");
     }
     case FrictionRuleKind::size_pair: break;
   }

@@ -58,7 +58,8 @@ Scene parse_scene(const std::string& text, const std::string& origin, const std:
 // unmapped (model diameters = class diameters) unless the file gives model_diameter_range_m.
 FrictionRule load_friction_rule(const std::string& path);
 // The [friction] section that load_friction_rule reads back to the same rule (constant,
-// material_pair, size_law; a size-pair rule's table is a CSV file, so it throws for one).
+// material_pair, size_law with its mapping if any; a size-pair rule's table is a CSV file, so it
+// throws for one). A constant's WallFriction is the caller's, not the file's.
 std::string friction_rule_toml(const FrictionRule& rule);
 
 }  // namespace demcal

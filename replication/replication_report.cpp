@@ -317,7 +317,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   md << fmt::format("A sphere oscillating on a floor under gravity (no friction), run {} contact periods at dt = ratio x the engine's critical ", str(st["periods"]));
   md << "estimate (sqrt(m/k) for the linear law): bounded (energy growth <= 2, stays on the floor), growing, or stopped by the "
         "engine's guard (docs/engine.md). Tested: velocity Verlet and symplectic Euler bounded below ratio 2 on the undamped "
-        "linear contact and diverging above, explicit Euler growing at every ratio (core/integrator_stability_test.cpp).\n\n";
+        "linear contact and diverging above, explicit Euler growing at every ratio (verify/stability_map_test.cpp).\n\n";
   md << figure(dir, "stability/stability_map.png", "stability map: verdict by time step / critical estimate (-), integrator and contact law");
   {
     std::string csv = "integrator,law,largest_bounded_ratio\n";

@@ -19,11 +19,16 @@ std::string text(const nlohmann::json& v) {
   return v.dump();
 }
 
+// The text of j[key], or "?" where the summary lacks it (const operator[] on a missing key is
+// undefined behaviour in nlohmann::json).
+std::string text(const nlohmann::json& j, const char* key) { return j.is_object() && j.contains(key) ? text(j[key]) : "?"; }
+
 double num(const nlohmann::json& j, const char* key, double fallback = NAN) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
 }
 
 bool has_figure(const nlohmann::json& summary, const std::string& name) {
+  if (!summary.contains("figures")) return false;
   for (const auto& f : summary["figures"])
     if (f.get<std::string>() == name) return true;
   return false;
@@ -36,15 +41,18 @@ std::string figure(const nlohmann::json& summary, const std::string& name, const
 
 }  // namespace
 
-std::string slope_report_markdown(const nlohmann::json& s, const std::string& directory) {
-  const auto& set = s["settings"];
-  const auto& pk = s["packing"];
-  const auto& prov = s["provenance"];
-  const auto& sr = s["strength_reduction"];
+std::string slope_report_markdown(const nlohmann::json& summary, const std::string& directory) {
+  // A copy read through non-const access: a key the summary lacks reads as null (const
+  // operator[] on a missing key is undefined behaviour in nlohmann::json).
+  nlohmann::json s = summary;
+  auto& set = s["settings"];
+  auto& pk = s["packing"];
+  auto& prov = s["provenance"];
+  auto& sr = s["strength_reduction"];
   std::ostringstream md;
   md << "# Cheng's two-inclination slope in 2D DEM\n\n";
-  md << fmt::format("`{}` — revision {}, {} ({} hardware threads), started {}.\n\n", text(prov["command_line"]),
-                    text(prov["git_revision"]), text(prov["host"]), text(prov["hardware_threads"]), text(prov["started_utc"]));
+  md << fmt::format("`{}` — revision {}, {} ({} hardware threads), started {}.\n\n", text(prov, "command_line"),
+                    text(prov, "git_revision"), text(prov, "host"), text(prov, "hardware_threads"), text(prov, "started_utc"));
   md << "The paper (Liu, Rui & Wang 2024, Section 4) applies its size-pair friction to the slope of\n"
         "Cheng, Lansivaara & Wei (2007) and compares the displacement of three measuring points (Table 4)\n"
         "between a single contact friction (mu = 0.58) and the size-pair friction of its Table 2. This\n"
@@ -55,42 +63,42 @@ std::string slope_report_markdown(const nlohmann::json& s, const std::string& di
   md << "## Setup, and what the paper leaves open\n\n";
   md << "| item | value used | why / where set |\n|---|---|---|\n";
   md << fmt::format("| outline | {} | Cheng et al. (2007): toe (10,10), break (16,16), crest (26,21) m; `--outline` |\n",
-                    text(set["outline"]));
+                    text(set, "outline"));
   md << fmt::format("| particle size 0.1-0.3 | read as a {}: radii {:.3f}-{:.3f} m, uniform in radius | the paper's 8000 "
                     "discs and its size range disagree for a 783 m^2 outline (radius: ~4,800 dense; diameter: ~19,000); "
                     "the radius reading keeps the stated size; `--size-reading`, `--count` for count-driven |\n",
-                    text(pk["size_reading"]), num(pk, "radius_lo_m"), num(pk, "radius_hi_m"));
+                    text(pk, "size_reading"), num(pk, "radius_lo_m"), num(pk, "radius_hi_m"));
   md << fmt::format("| discs | {} in the slope ({} in the settled box) | generation: fill a box, settle, delete outside the outline |\n",
-                    text(pk["discs"]), text(pk["discs_in_box"]));
+                    text(pk, "discs"), text(pk, "discs_in_box"));
   md << fmt::format("| settling | {:.1f} s simulated to unbalanced force ratio {:.1e} ({}) with mu = {} | a low settling friction "
                     "gives a dense packing (area fraction {:.3f}); `PackingOptions` |\n",
                     num(pk, "settle_time_s"), num(pk, "final_unbalanced_ratio"),
-                    pk["settled"].get<bool>() ? "at rest" : "NOT at rest", text(set["settle_friction"]), num(pk, "area_fraction"));
+                    pk.value("settled", false) ? "at rest" : "NOT at rest", text(set, "settle_friction"), num(pk, "area_fraction"));
   md << fmt::format("| density, unit weight | {} kg/m^3, packing gamma = {:.2f} kN/m^3 | solid density chosen so the packing's unit weight "
                     "is near Cheng's 20 kN/m^3 |\n",
-                    text(set["density_kg_m3"]), num(pk, "unit_weight_kN_m3"));
+                    text(set, "density_kg_m3"), num(pk, "unit_weight_kN_m3"));
   md << fmt::format("| contact stiffness | from E = {} Pa, nu = {} by the hexagonal-lattice plane-stress rule | "
                     "k_n = E t (3 + r)/(2 sqrt(3)(1 + r)), k_t/k_n = r = (1 - 3 nu)/(1 + nu); docs/slope.md |\n",
-                    text(set["youngs_modulus_Pa"]), text(set["poisson_ratio"]));
+                    text(set, "youngs_modulus_Pa"), text(set, "poisson_ratio"));
   md << fmt::format("| time step | {} x sqrt(m_min / k_n) | the critical estimate with a safety fraction; dt study in docs/slope.md |\n",
-                    text(set["dt_fraction"]));
+                    text(set, "dt_fraction"));
   md << fmt::format("| damping | Cundall local damping {}, restitution {} | quasi-static loading, as in PFC-type slope models |\n",
-                    text(set["local_damping"]), text(set["restitution"]));
-  md << fmt::format("| boundaries | fixed planes left, right, bottom; wall mu = {} | as the paper |\n", text(set["wall_friction"]));
+                    text(set, "local_damping"), text(set, "restitution"));
+  md << fmt::format("| boundaries | fixed planes left, right, bottom; wall mu = {} | as the paper |\n", text(set, "wall_friction"));
   md << fmt::format("| size mapping | {}; lookup {} | Table 2's classes are 30-60 mm spheres; the slope's discs are mapped linearly |\n",
-                    text(set["size_mapping"]), text(set["size_lookup"]));
+                    text(set, "size_mapping"), text(set, "size_lookup"));
   md << fmt::format("| measuring points | {} (disc mean within {} m) | Figure 7 is not available: on the upper face, at the toe, on the lower face |\n",
-                    text(set["measuring_points"]), text(set["point_radius_m"]));
+                    text(set, "measuring_points"), text(set, "point_radius_m"));
   md << fmt::format("| displacement reference | {} | `equilibrium`: the trimmed slope first at rest as an unbreakable elastic "
                     "body (ratio {}), so the trimming rebound is not counted; `trimmed`: the paper's sequence |\n",
-                    text(set["reference"]), text(set["equilibrium_ratio"]));
+                    text(set, "reference"), text(set, "equilibrium_ratio"));
   md << fmt::format("| strength: frictional | friction only, {} s | the paper's material; it cannot stand (LEM F ~ 0.6) and ravels |\n",
-                    text(set["frictional_duration_s"]));
+                    text(set, "frictional_duration_s"));
   md << fmt::format("| strength: bonded | bonds s_b = {} kPa (tensile = shear, x contact width 2 r_min t) between discs closer than "
                     "{} r_min, rolling resistance mu_r = {}, {} s | s_b from `demcal shear --target-cohesion-kpa 10` "
                     "(direct shear: bonded minus unbonded peak strength = 10 kPa); mu_r gives the packing phi ~ 30 deg |\n",
-                    text(set["bond_strength_kPa"]), text(set["bond_gap_fraction"]), text(set["rolling_friction"]),
-                    text(set["bonded_duration_s"]));
+                    text(set, "bond_strength_kPa"), text(set, "bond_gap_fraction"), text(set, "rolling_friction"),
+                    text(set, "bonded_duration_s"));
   md << "\n**Table 4 is compared with the bonded runs** (the slope stands, as Cheng's soil does, so the\n"
         "displacements have an end value); the frictional runs are shown beside them, but their\n"
         "displacements grow with the run length and have no final value to compare.\n\n";
@@ -102,9 +110,9 @@ std::string slope_report_markdown(const nlohmann::json& s, const std::string& di
   md << (table4.empty() ? "(table4_simulated.csv is missing)\n\n" : markdown_table_from_csv(table4));
   md << "| run | mean contact mu | bonds at start | bonds broken | still moving at the end | wall time (s) |\n"
         "|---|---:|---:|---:|---:|---:|\n";
-  for (const auto& r : s["runs"])
-    md << fmt::format("| {} | {:.3f} | {} | {} | {:.1f}% of discs | {:.1f} |\n", text(r["name"]), num(r, "mean_contact_friction"),
-                      text(r["bonds_at_start"]), text(r["bonds_broken"]), 100 * num(r, "late_moving_fraction"), num(r, "wall_seconds"));
+  for (auto& r : s["runs"])
+    md << fmt::format("| {} | {:.3f} | {} | {} | {:.1f}% of discs | {:.1f} |\n", text(r, "name"), num(r, "mean_contact_friction"),
+                      text(r, "bonds_at_start"), text(r, "bonds_broken"), 100 * num(r, "late_moving_fraction"), num(r, "wall_seconds"));
   md << "\n(\"still moving\": discs that moved more than 10 mm in the second half of the run.)\n\n";
 
   md << "## Displacement against time (Figures 10-15)\n\n";
@@ -127,31 +135,31 @@ std::string slope_report_markdown(const nlohmann::json& s, const std::string& di
   auto distance_rows = [&](const std::string& name, const nlohmann::json& d, size_t points) {
     for (const auto& [circle, v] : d.items())
       if (points > 0 && v["mean_m"].is_number())
-        md << fmt::format("| {} | {} | {} | {:.2f} | {:.2f} |\n", name, circle, text(v["points"]), num(v, "mean_m"), num(v, "max_m"));
+        md << fmt::format("| {} | {} | {} | {:.2f} | {:.2f} |\n", name, circle, text(v, "points"), num(v, "mean_m"), num(v, "max_m"));
   };
   distance_rows("strength reduction", sr["sliding_surface_distance"], sr["sliding_surface_points"].get<size_t>());
-  for (const auto& r : s["runs"]) distance_rows(text(r["name"]), r["sliding_surface_distance"], r["sliding_surface_points"].get<size_t>());
+  for (auto& r : s["runs"]) distance_rows(text(r, "name"), r["sliding_surface_distance"], r["sliding_surface_points"].get<size_t>());
   md << "\n(A bonded run that stands has no moving discs and so no sliding surface.)\n\n";
 
   md << "## Factor of safety: limit equilibrium and DEM strength reduction\n\n";
   md << "| reference | method | c (kPa) | phi (deg) | gamma (kN/m^3) | F | critical circle (xc, yc, R) m |\n"
         "|---|---|---:|---:|---:|---:|---|\n";
-  for (const auto& l : s["lem"])
-    md << fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.2f} | {:.3f} | ({:.2f}, {:.2f}, {:.2f}) |\n", text(l["reference"]),
-                      text(l["method"]), num(l, "cohesion_kPa"), num(l, "friction_deg"), num(l, "unit_weight_kN_m3"),
+  for (auto& l : s["lem"])
+    md << fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.2f} | {:.3f} | ({:.2f}, {:.2f}, {:.2f}) |\n", text(l, "reference"),
+                      text(l, "method"), num(l, "cohesion_kPa"), num(l, "friction_deg"), num(l, "unit_weight_kN_m3"),
                       num(l, "factor_of_safety"), num(l["circle"], "xc_m"), num(l["circle"], "yc_m"), num(l["circle"], "radius_m"));
-  const bool by_strength = sr.contains("mode") && text(sr["mode"]) == "strength";
+  const bool by_strength = sr.contains("mode") && text(sr, "mode") == "strength";
   if (sr["enabled"].get<bool>()) {
-    md << fmt::format("| DEM strength reduction ({} model, bonded) | {} | | | | {} | |\n", text(sr["model"]),
+    md << fmt::format("| DEM strength reduction ({} model, bonded) | {} | | | | {} | |\n", text(sr, "model"),
                       by_strength ? "c / F, tan(phi) / F (reduction surface)" : "mu, mu_r, s_b / F",
                       sr["found"].get<bool>() ? fmt::format("{:.3f} (stands at {:.3f})", num(sr, "factor"), num(sr, "largest_standing_factor"))
                                               : std::string("not bracketed"));
-    md << fmt::format("\nStrength-reduction criterion: {}. Trials in strength_reduction.csv.\n", text(sr["criterion"]));
+    md << fmt::format("\nStrength-reduction criterion: {}. Trials in strength_reduction.csv.\n", text(sr, "criterion"));
     if (sr.value("outside_surface", false))
       md << "\nThe search reached a factor whose c / F, tan(phi) / F the reduction surface does not reach (its design box): "
             "it stopped there, and the factor is not bracketed inside the surface.\n";
     if (by_strength && sr["check"].is_object()) {
-      const auto& c = sr["check"];
+      auto& c = sr["check"];
       md << fmt::format("\nCheck by direct shear at the failing F = {:.3f}: c = {:.2f} +- {:.2f} kPa against c / F = {:.2f} kPa, "
                         "phi = {:.2f} +- {:.2f} deg against atan(tan(phi) / F) = {:.2f} deg.\n",
                         num(c, "factor"), num(c, "cohesion_kPa"), num(c, "cohesion_std_error_kPa"), num(c, "target_cohesion_kPa"),
@@ -161,11 +169,11 @@ std::string slope_report_markdown(const nlohmann::json& s, const std::string& di
   if (s.contains("model_strengths") && !s["model_strengths"].empty()) {
     md << "\n### Each friction model's own strength (direct shear of the slope material)\n\n"
           "| model | c (kPa) | SE | phi (deg) | SE |\n|---|---:|---:|---:|---:|\n";
-    for (const auto& m : s["model_strengths"])
-      md << fmt::format("| {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", text(m["model"]), num(m, "cohesion_kPa"), num(m, "cohesion_std_error_kPa"),
+    for (auto& m : s["model_strengths"])
+      md << fmt::format("| {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", text(m, "model"), num(m, "cohesion_kPa"), num(m, "cohesion_std_error_kPa"),
                         num(m, "friction_deg"), num(m, "friction_std_error_deg"));
   }
-  if (s.contains("material")) md << fmt::format("\nMaterial: {}.\n", text(s["material"]["source"]));
+  if (s.contains("material")) md << fmt::format("\nMaterial: {}.\n", text(s["material"], "source"));
   md << "\nCheng et al. (2007) publish F = 1.38 (Bishop) for this slope with c = 10 kPa, phi = 30 deg,\n"
         "gamma = 20 kN/m^3. The DEM's own strength differs from Cheng's soil: with contact friction alone\n"
         "(c = 0) the slope has F ~ 0.6 and cannot stand; the bonded material's strength measured in direct\n"
@@ -190,7 +198,7 @@ std::string slope_report_markdown(const nlohmann::json& s, const std::string& di
         "  bonded slope that stands, friction carries little of the load, so the models differ by far less\n"
         "  than in the paper (up to a factor 2: point 1 horizontal, -1.4 against -2.7 mm). In the frictional runs the differences are those of a ravelling flow.\n\n";
 
-  const auto& t = s["timing"];
+  auto& t = s["timing"];
   md << "## Speed\n\n";
   md << fmt::format("Packing {:.1f} s, model runs {:.1f} s, strength reduction {:.1f} s; {:.1f} s in all. Model runs reach {:.3g} "
                     "particle-steps per second (elastic stage included).\n\n",

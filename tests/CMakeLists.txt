@@ -80,7 +80,7 @@ demcal_test(slope_tests fast
   ${PROJECT_SOURCE_DIR}/slope/slope_markdown_test.cpp
   ${PROJECT_SOURCE_DIR}/slope/slope_report_test.cpp
   ${PROJECT_SOURCE_DIR}/slope/slope_study_test.cpp)
-target_link_libraries(slope_tests PRIVATE demcal_slope)
+target_link_libraries(slope_tests PRIVATE demcal_slope demcal_interop)
 demcal_test(slope_long_tests long ${PROJECT_SOURCE_DIR}/slope/direct_shear_long_test.cpp
   ${PROJECT_SOURCE_DIR}/slope/material_calibration_long_test.cpp)
 target_link_libraries(slope_long_tests PRIVATE demcal_slope)

@@ -19,14 +19,21 @@ double contact_friction(const FrictionRule& micro, const SizeClass& upper, const
 std::string check_micro_friction(const FrictionRule& micro, const std::vector<SizeClass>& classes,
                                  const std::vector<std::pair<std::string, std::string>>& pairs) {
   if (micro.kind() == FrictionRuleKind::material_pair) return "the micro-friction must be a constant, a table by class or a law";
-  if (micro.kind() != FrictionRuleKind::size_pair) return {};
-  const auto& d = micro.table().diameters();
-  for (const auto& [u, l] : pairs)
-    for (const auto* label : {&u, &l}) {
-      const double dn = find_class(classes, *label).nominal_diameter;
-      const bool held = std::any_of(d.begin(), d.end(), [&](double x) { return std::abs(x - dn) <= 1e-9 * dn; });
-      if (!held) return fmt::format("micro-friction table has no entry for {} / {} (no class of {} m)", u, l, dn);
+  if (micro.kind() == FrictionRuleKind::constant) return {};
+  for (const auto& [u, l] : pairs) {
+    const double du = find_class(classes, u).nominal_diameter, dl = find_class(classes, l).nominal_diameter;
+    if (micro.kind() == FrictionRuleKind::size_pair) {
+      const auto& d = micro.table().diameters();
+      for (const auto& [label, dn] : {std::pair{u, du}, std::pair{l, dl}}) {
+        const double t = micro.to_table_diameter(dn);
+        const bool held = std::any_of(d.begin(), d.end(), [&](double x) { return std::abs(x - t) <= 1e-9 * t; });
+        if (!held) return fmt::format("micro-friction table has no entry for {} / {} (no class of {} m)", u, l, t);
+      }
     }
+    if (micro.particle_pair(0, du, dl).clamped)
+      return fmt::format("the micro-friction rule's classes [{}, {}] m do not reach {} / {} ({} and {} m)", micro.to_table_diameter(micro.model_d_lo()),
+                         micro.to_table_diameter(micro.model_d_hi()), u, l, du, dl);
+  }
   return {};
 }
 

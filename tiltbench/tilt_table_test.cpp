@@ -45,6 +45,13 @@ TEST(TiltTable, ContactFrictionIsTheEngineRuleAtTheClassesNominalDiameters) {
   EXPECT_DOUBLE_EQ(contact_friction(FrictionRule::constant(0.3, WallFriction::material_pair), classes[0], classes[1]), 0.3);
   EXPECT_THROW(contact_friction(FrictionRule::material_pair(), classes[0], classes[1]), std::invalid_argument);
   EXPECT_NE(check_micro_friction(FrictionRule::material_pair(), classes, {{"S3", "S5"}}), "");
+  // A law fitted over S3..S5 does not reach S6: refused rather than clamped without a word.
+  SizeLaw law;
+  law.class_lo_m = find_class(classes, "S3").nominal_diameter;
+  law.class_hi_m = find_class(classes, "S5").nominal_diameter;
+  EXPECT_EQ(check_micro_friction(FrictionRule::size_law(law), classes, {{"S3", "S5"}}), "");
+  const std::string reach = check_micro_friction(FrictionRule::size_law(law), classes, {{"S3", "S6"}});
+  EXPECT_NE(reach.find("do not reach S3 / S6"), std::string::npos) << reach;
 }
 
 TEST(TiltTable, StandardErrorIsTheSpreadOverTheSquareRootOfTheDraws) {

@@ -1,4 +1,4 @@
-// The closed-form verification cases (core/verification.cpp) as tests: every row must lie
+// The closed-form verification cases (verify/verification.cpp) as tests: every row must lie
 // within its tolerance. `demcal verify` prints the same rows. The published benchmarks' inputs
 // come from data/verification/chung_ooi_2011.toml.
 #include <gtest/gtest.h>
