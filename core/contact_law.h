@@ -152,7 +152,7 @@ struct SubModels {
   static constexpr std::size_t size = sizeof...(Models);
   // Calls f(Model{}) for the model at `index` (the enum's value) and returns its result.
   template <class F>
-  static decltype(auto) visit(std::size_t index, F&& f) {
+  [[gnu::always_inline]] static decltype(auto) visit(std::size_t index, F&& f) {
     return visit_from<0, Models...>(index, f);
   }
   template <class F>
@@ -162,7 +162,7 @@ struct SubModels {
 
  private:
   template <std::size_t I, class M, class... Rest, class F>
-  static decltype(auto) visit_from(std::size_t index, F& f) {
+  [[gnu::always_inline]] static decltype(auto) visit_from(std::size_t index, F& f) {
     if constexpr (sizeof...(Rest) == 0) {
       return f(M{});
     } else {
@@ -278,8 +278,10 @@ inline double ContactLaw::normal_tangent_stiffness(const PairParameters& p, cons
   return NormalModels::visit(static_cast<std::size_t>(choice_.normal), [&](auto m) { return decltype(m)::tangent_stiffness(p, c, d); });
 }
 
+// Always inlined into the pair loops: the sub-model dispatch made the body large enough for GCC
+// to call it out of line, 24% more instructions per contact (callgrind, one contact loop).
 template <int D>
-inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const ContactConstants& c,
+[[gnu::always_inline]] inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const ContactConstants& c,
                                           const ContactInput<D>& in, ContactHistory<D>& h) const {
   using S = Space<D>;
   const Vec<D>& n = in.normal;
