@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "calibration/calibration_report.h"
+#include "tests/support/tilt_support.h"
 
 namespace demcal::cal {
 namespace {
@@ -37,18 +38,7 @@ class Recovery : public ::testing::Test {
  protected:
   void SetUp() override {
     classes = tilt::read_size_classes(data("table1_samples.csv"));
-    tilt::TiltTableOptions o;
-    o.fidelity = tilt::Fidelity::quasistatic;
-    o.draws.draws = 2;
-    o.threads = 1;
-    tilt::SampleGeometry g;  // every class the same samples: the lengths in m
-    g.layout = tilt::Layout::file;
-    g.setting = {tilt::SetBy::protrusion, tilt::ClassLength::metres(0.02)};
-    g.thickness = tilt::ClassLength::metres(0.02);
-    o.apparatus.upper = o.apparatus.lower = g;
-    o.apparatus.upper.layout_spheres = tilt::read_layout_file(data("tilt/groove_upper.csv"));
-    o.apparatus.lower.layout_spheres = tilt::read_layout_file(data("tilt/groove_lower.csv"));
-    o.apparatus.placement = tilt::PlacementSpec::aligned(0, 0);
+    const tilt::TiltTableOptions o = testing_support::groove_tilt_options(2);
     model = std::make_unique<TiltModel>(classes, o);
     targets.source = "synthetic";
     for (const char* u : {"S3", "S4.5", "S6"})

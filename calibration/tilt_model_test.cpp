@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "jobs/run_jobs.h"
+#include "tests/support/tilt_support.h"
 
 namespace demcal::cal {
 namespace {
@@ -16,21 +17,7 @@ constexpr double kDeg = std::numbers::pi / 180;
 // The groove apparatus (rows of upper spheres in the grooves of lower rows, every contact
 // inclined 30 deg, set down without offset), quasi-static: every draw slips at
 // theta = atan(mu_p) + 30 deg, a closed form (as in calibrate_test.cpp's Recovery).
-tilt::TiltTableOptions groove_options(int draws) {
-  tilt::TiltTableOptions o;
-  o.fidelity = tilt::Fidelity::quasistatic;
-  o.draws.draws = draws;
-  o.threads = 1;
-  tilt::SampleGeometry g;
-  g.layout = tilt::Layout::file;
-  g.setting = {tilt::SetBy::protrusion, tilt::ClassLength::metres(0.02)};
-  g.thickness = tilt::ClassLength::metres(0.02);
-  o.apparatus.upper = o.apparatus.lower = g;
-  o.apparatus.upper.layout_spheres = tilt::read_layout_file(data("tilt/groove_upper.csv"));
-  o.apparatus.lower.layout_spheres = tilt::read_layout_file(data("tilt/groove_lower.csv"));
-  o.apparatus.placement = tilt::PlacementSpec::aligned(0, 0);
-  return o;
-}
+tilt::TiltTableOptions groove_options(int draws) { return testing_support::groove_tilt_options(draws); }
 
 TiltModel groove_model(int draws) { return TiltModel(tilt::read_size_classes(data("table1_samples.csv")), groove_options(draws)); }
 
