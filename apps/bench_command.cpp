@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
@@ -26,7 +27,7 @@ struct BenchOptions {
   std::vector<int> threads = {1, 2};
   std::vector<int> sizes = {2000, 8000, 32000, 128000, 512000};
   long steps = 2000;
-  int repeats = 5;
+  int repeats = 10;
   bool lammps = false;
   bool scaling = true;
   std::string out = "out/bench";
@@ -50,6 +51,59 @@ Timing time_steps(Simulation<D>& sim, long steps, int repeats) {
   }
   std::sort(rates.begin(), rates.end());
   return {rates[rates.size() / 2], rates.back()};
+}
+
+// The thread counts timed in alternating blocks of one run (every count sees the same machine
+// load): per count the rates of its blocks and its phase times (Simulation::phase_times).
+struct ThreadScan {
+  std::vector<int> threads;
+  std::vector<std::vector<double>> rates;  // [count][block], particle-steps/s
+  std::vector<PhaseTimes> phases;
+  double median(size_t k) const {
+    auto v = rates[k];
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  }
+  // Median over blocks r of rate(threads k, r) / (threads k x rate(1 thread, r)): the parallel
+  // efficiency from pairs of neighbouring blocks. NaN without a 1-thread count.
+  double efficiency(size_t k) const {
+    const auto one = std::find(threads.begin(), threads.end(), 1);
+    if (one == threads.end()) return std::nan("");
+    const size_t u = one - threads.begin();
+    std::vector<double> e;
+    for (size_t r = 0; r < rates[k].size(); ++r) e.push_back(rates[k][r] / (threads[k] * rates[u][r]));
+    std::sort(e.begin(), e.end());
+    return e[e.size() / 2];
+  }
+};
+
+template <int D>
+ThreadScan scan_threads(Simulation<D>& sim, const std::vector<int>& threads, long steps, int repeats) {
+  ThreadScan scan{threads, std::vector<std::vector<double>>(threads.size()), std::vector<PhaseTimes>(threads.size())};
+  const long block = std::max(1L, steps / repeats);
+  const bool profile = sim.options.profile;
+  sim.options.profile = true;
+  for (int r = 0; r < repeats; ++r)
+    for (size_t k = 0; k < threads.size(); ++k) {
+      sim.options.threads = threads[k];
+      sim.advance_steps(r == 0 ? std::max(1L, steps / 10) : 5);  // warm caches and the thread shares
+      sim.reset_phase_times();
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.advance_steps(block);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      scan.rates[k].push_back(sim.particles.size() * double(block) / s);
+      const PhaseTimes& p = sim.phase_times();
+      PhaseTimes& sum = scan.phases[k];
+      sum.steps += p.steps;
+      sum.integrate += p.integrate;
+      sum.neighbor += p.neighbor;
+      sum.force += p.force;
+      sum.force_halo += p.force_halo;
+      sum.force_imbalance += p.force_imbalance;
+      sum.other += p.other;
+    }
+  sim.options.profile = profile;
+  return scan;
 }
 
 // Runs LAMMPS on an exported deck and returns particle-steps per second of its timed run
@@ -93,7 +147,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread)")->check(CLI::Range(100, 10000000))->capture_default_str();
   cmd->add_flag("!--no-scaling", opt->scaling, "Skip the particle-count scan");
   cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
-  cmd->add_option("--repeats", opt->repeats, "Timed blocks per measurement (the median is reported)")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--repeats", opt->repeats, "Timed blocks per measurement, alternating between the thread counts (the median is reported; the parallel efficiency is the median over pairs of neighbouring blocks)")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_flag("--lammps", opt->lammps, "Also run LAMMPS (Debian package lammps) on the same settled scene A, alternately");
   cmd->add_option("--out", opt->out, "Output folder for bench.csv and summary.json")->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
@@ -124,6 +178,36 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
                          {"best_particle_steps_per_s", t.best}, {"ns_per_particle_step", ns}, {"contacts", contacts}});
       progress.update(std::min(1.0, ++finished / planned));
     };
+    std::string phases_csv =
+        "scene,particles,threads,integrate_ns,neighbor_ns,force_ns,force_halo_ns,force_imbalance_ns,other_ns,"
+        "unaccounted_ns,parallel_efficiency\n";
+    // Times one scene at every thread count in alternating blocks, with its phase breakdown.
+    auto record_scan = [&](const std::string& scene, auto& sim) {
+      const ThreadScan scan = scan_threads(sim, opt->threads, opt->steps, opt->repeats);
+      const double n = sim.particles.size();
+      for (size_t k = 0; k < scan.threads.size(); ++k) {
+        const auto& r = scan.rates[k];
+        record(scene, sim.particles.size(), scan.threads[k], Timing{scan.median(k), *std::max_element(r.begin(), r.end())},
+               sim.contact_count());
+        const PhaseTimes& p = scan.phases[k];
+        const double per = 1e9 / (n * double(p.steps));  // s -> ns per particle-step
+        const double eff = scan.efficiency(k);
+        const double unaccounted = 1e9 / scan.median(k) - p.total() * per;
+        fmt::print("{:8} {:>2} thread(s) ns per particle-step: integrate {:.1f}, neighbours {:.1f}, forces {:.1f} (halos {:.1f}, "
+                   "imbalance {:.1f}), other {:.1f}{}\n",
+                   "", scan.threads[k], p.integrate * per, p.neighbor * per, p.force * per, p.force_halo * per,
+                   p.force_imbalance * per, p.other * per,
+                   scan.threads[k] > 1 && std::isfinite(eff) ? fmt::format("; parallel efficiency {:.3f}", eff) : "");
+        phases_csv += fmt::format("{},{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{}\n", scene, sim.particles.size(),
+                                  scan.threads[k], p.integrate * per, p.neighbor * per, p.force * per, p.force_halo * per,
+                                  p.force_imbalance * per, p.other * per, unaccounted,
+                                  std::isfinite(eff) ? fmt::format("{:.4g}", eff) : "");
+        results.back()["phases_ns_per_particle_step"] = {
+            {"integrate", p.integrate * per}, {"neighbor", p.neighbor * per}, {"force", p.force * per},
+            {"force_halo", p.force_halo * per}, {"force_imbalance", p.force_imbalance * per}, {"other", p.other * per}};
+        if (std::isfinite(eff)) results.back()["parallel_efficiency"] = eff;
+      }
+    };
     nlohmann::json lammps_json;
     for (const auto& scene : opt->scenes) {
       bench::SceneOptions so;
@@ -132,19 +216,13 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         auto sim = bench::make_scene_3d(so);
         sim.initialize();
         bench::settle(sim, 4.0);
-        for (int t : opt->threads) {
-          sim.options.threads = t;
-          record("C", sim.particles.size(), t, time_steps(sim, opt->steps, opt->repeats), sim.contact_count());
-        }
+        record_scan("C", sim);
         continue;
       }
       auto sim = bench::make_scene_2d(so);
       sim.initialize();
       bench::settle(sim, 4.0);
-      for (int t : opt->threads) {
-        sim.options.threads = t;
-        record(scene, sim.particles.size(), t, time_steps(sim, opt->steps, opt->repeats), sim.contact_count());
-      }
+      record_scan(scene, sim);
       if (scene == "A" && opt->lammps) {
         sim.options.threads = 1;
         const std::string deck = bench::export_lammps_scene_a(sim, std::filesystem::absolute(folder.path() + "/lammps").string(), opt->steps);
@@ -202,6 +280,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
     nlohmann::json summary = {{"command", "bench"}, {"results", results}, {"provenance", provenance(command_line)}};
     if (!lammps_json.is_null()) summary["lammps_scene_a"] = lammps_json;
     write_file_atomically(folder.path() + "/bench.csv", csv);
+    write_file_atomically(folder.path() + "/phases.csv", phases_csv);
     write_file_atomically(folder.path() + "/summary.json", summary.dump(2) + "\n");
     folder.commit();
     exit_code = kOk;

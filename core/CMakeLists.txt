@@ -9,6 +9,7 @@ add_library(demcal_core
   restitution.cpp
   simulation.cpp
   simulation_diagnostics.cpp
+  simulation_forces.cpp
   start_state.cpp
   timestep.cpp
   wall.cpp

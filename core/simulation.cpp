@@ -2,6 +2,7 @@
 
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <omp.h>
@@ -56,6 +57,18 @@ Vec<D> Gravity<D>::at(double t) const {
   } else {
     return Eigen::AngleAxisd(a, axis.normalized()) * g0;
   }
+}
+
+namespace {
+double clock_seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+}  // namespace
+
+template <int D>
+void Simulation<D>::lap(double& slot) {
+  if (!profiling_) return;
+  const double now = clock_seconds();
+  slot += now - lap_start_;
+  lap_start_ = now;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -146,13 +159,13 @@ void Simulation<D>::initialize() {
 
   const double rmax = *std::max_element(particles.radius.begin(), particles.radius.end());
   skin_ = options.skin >= 0 ? options.skin : 0.2 * rmax;
-  thread_force_.assign(options.threads, {});
-  thread_torque_.assign(options.threads, {});
+  shares_.clear();
   wall_contacts_.assign(walls.size(), {});
   for (auto& w : walls) w.update(time_);
   place_attached_walls();
   build_neighbors();
   compute_forces(false);
+  plan_shares();  // again, now that the contacts are known (the shares weigh them)
   initialized_ = true;
 }
 
@@ -357,6 +370,7 @@ void Simulation<D>::build_neighbors() {
   wall_travel_banked_.assign(walls.size(), 0.0);
   max_drift2_ = 0;
   ++counters_.neighbor_builds;
+  plan_shares();
 }
 
 template <int D>
@@ -407,313 +421,134 @@ void Simulation<D>::place_attached_walls() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Forces
+// Integration (the forces are in simulation_forces.cpp)
 
+// The particle part of a kick (v += h F/m, h > 0) followed by a drift (x += dt v, dt > 0) of
+// the rows [begin, end); either may be 0. Returns the largest squared displacement since the
+// neighbour build among the drifted particles and, with `energy`, adds their kinetic energy
+// (after the kick) to `ke`. Clump members are left to the clumps.
 template <int D>
-void Simulation<D>::pair_forces() {
-  using S = Space<D>;
+double Simulation<D>::integrate_rows(int begin, int end, double h, double dt, bool energy, double& ke) {
   Particles<D>& p = particles;
-  const int n = p.size();
-  const int nm = materials.size();
-  const double dt = history_dt_;
-  const int threads = options.threads;
-  double max_ratio = counters_.max_overlap_ratio;
-  long clamped = 0, formed = 0, broken = 0;
-  if (static_cast<int>(thread_force_.size()) < threads) {  // the thread count may change between steps
-    thread_force_.resize(threads);
-    thread_torque_.resize(threads);
-  }
-
-  // The contacts of particles [begin, end), forces into f/tq (the particles' own arrays, or a
-  // thread's private copy).
-  auto accumulate = [&](int begin, int end, Vec<D>* f, Spin<D>* tq, double& max_ratio, long& clamped, long& formed, long& broken) {
-    for (int i = begin; i < end; ++i) {
-      const Vec<D> xi = p.x[i];
-      const double ri = p.radius[i];
-      Vec<D> fi = Vec<D>::Zero();
-      Spin<D> ti = S::zero_spin();
-      for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
-        const int j = rows_.partner[k];
-        const Vec<D> dx = xi - p.x[j];
-        const double rs = ri + p.radius[j];
-        const double d2 = dx.squaredNorm();
-        ContactState& s = pair_state_[k];
-        if (d2 >= rs * rs && !(pair_touching_[k] && s.history.bonded())) {
-          pair_touching_[k] = 0;
-          continue;
-        }
-        if (!pair_touching_[k]) {
-          pair_touching_[k] = 1;
-          s.history = ContactHistory<D>{};
-          s.constants = new_contact(i, j, clamped);
-          ++formed;
-        }
-        const double d = std::sqrt(d2);
-        const Vec<D> nrm = dx / d;
-        const double overlap = rs - d;
-        const double ai = ri - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
-        const Vec<D> vrel = p.v[i] - p.v[j] - S::cross(Spin<D>(ai * p.w[i] + aj * p.w[j]), nrm);
-        const ContactInput<D> in{overlap, nrm, vrel, p.w[i] - p.w[j], dt};
-        const ContactOutput<D> out =
-            law.force(pair_params_[p.material[i] * nm + p.material[j]], s.constants, in, s.history);
-        if (out.bond_broke) {
-          ++broken;
-          if (overlap <= 0) pair_touching_[k] = 0;
-        }
-        const Spin<D> arm = S::cross(nrm, out.force);
-        fi += out.force;
-        f[j] -= out.force;
-        ti += -ai * arm + out.rolling_torque;
-        tq[j] += -aj * arm - out.rolling_torque;
-        // Divide only when this overlap may set a new maximum.
-        const double r_small = std::min(ri, p.radius[j]);
-        if (overlap > max_ratio * r_small) max_ratio = overlap / r_small;
-      }
-      f[i] += fi;
-      tq[i] += ti;
+  Vec<D>* const x = p.x.data();
+  Vec<D>* const v = p.v.data();
+  Spin<D>* const w = p.w.data();
+  const Vec<D>* const f = p.f.data();
+  const Spin<D>* const tq = p.torque.data();
+  const Vec<D>* const x0 = x_at_build_.data();
+  double drift2 = 0, e = 0;
+  for (int i = begin; i < end; ++i) {
+    if (p.body[i] >= 0) continue;
+    const Motion motion = p.motion[i];
+    if (motion == Motion::free && h > 0) {
+      v[i] += (h * p.inv_mass[i]) * f[i];
+      w[i] += (h * p.inv_inertia[i]) * tq[i];
     }
-  };
-  if (threads <= 1) {  // no OpenMP region for one thread: see parallel_for.h
-    accumulate(0, n, p.f.data(), p.torque.data(), max_ratio, clamped, formed, broken);
-  } else {
-#pragma omp parallel num_threads(threads) reduction(max : max_ratio) reduction(+ : clamped, formed, broken)
-    {
-      const int t = omp_get_thread_num();
-      const int nt = omp_get_num_threads();
-      Vec<D>* f = p.f.data();
-      Spin<D>* tq = p.torque.data();
-      if (t > 0) {
-        thread_force_[t].assign(n, Vec<D>::Zero());
-        thread_torque_[t].assign(n, S::zero_spin());
-        f = thread_force_[t].data();
-        tq = thread_torque_[t].data();
-      }
-#pragma omp barrier
-      const int begin = static_cast<int>(long(n) * t / nt), end = static_cast<int>(long(n) * (t + 1) / nt);
-      accumulate(begin, end, f, tq, max_ratio, clamped, formed, broken);
-#pragma omp barrier
-      if (nt > 1) {
-#pragma omp for schedule(static)
-        for (int i = 0; i < n; ++i)
-          for (int u = 1; u < nt; ++u) {
-            p.f[i] += thread_force_[u][i];
-            p.torque[i] += thread_torque_[u][i];
-          }
-      }
+    if (energy)
+      e += motion == Motion::free ? 0.5 * (p.mass[i] * v[i].squaredNorm() + p.inertia[i] * Space<D>::dot_spin(w[i], w[i]))
+                                  : 0.5 * p.mass[i] * v[i].squaredNorm();
+    if (dt > 0 && motion != Motion::fixed) {
+      x[i] += dt * v[i];
+      drift2 = std::max(drift2, (x[i] - x0[i]).squaredNorm());
     }
   }
-  counters_.max_overlap_ratio = max_ratio;
-  counters_.clamped_size_lookups += clamped;
-  counters_.contacts_formed += formed;
-  counters_.bonds_broken += broken;
+  ke += e;
+  return drift2;
 }
 
 template <int D>
-void Simulation<D>::wall_forces() {
-  using S = Space<D>;
-  Particles<D>& p = particles;
-  const int nm = materials.size();
-  for (size_t w = 0; w < walls.size(); ++w) {
-    Wall<D>& wall = walls[w];
-    wall.force.setZero();
-    wall.torque = S::zero_spin();
-    WallContacts& list = wall_contacts_[w];
-    const Vec<D> pivot = wall.pivot();
-    for (size_t k = 0; k < list.particle.size(); ++k) {
-      const int i = list.particle[k];
-      ContactState& s = list.state[k];
-      double overlap;
-      Vec<D> nrm;
-      if (!wall.contact(p.x[i], p.radius[i], overlap, nrm)) {
-        list.touching[k] = 0;
-        continue;
-      }
-      const int a = p.material[i], b = wall.material();
-      if (!list.touching[k]) {
-        list.touching[k] = 1;
-        s.history = ContactHistory<D>{};
-        const double mu = friction.wall(materials.pair(a, b).friction);
-        const double carrier_inv_mass = wall.attached_clump() >= 0 ? clumps[wall.attached_clump()].inv_mass : 0.0;
-        s.constants = law.constants(pair_params_[a * nm + b], mu, p.radius[i], 1.0 / (p.inv_mass[i] + carrier_inv_mass));
-        ++counters_.contacts_formed;
-      }
-      const double arm_len = p.radius[i] - overlap;  // centre to the wall surface
-      const Vec<D> cp = p.x[i] - arm_len * nrm;
-      const Vec<D> vrel = p.v[i] - arm_len * S::cross(p.w[i], nrm) - wall.surface_velocity(cp);
-      const ContactInput<D> in{overlap, nrm, vrel, p.w[i], history_dt_};
-      const ContactOutput<D> out = law.force(pair_params_[a * nm + b], s.constants, in, s.history);
-      p.f[i] += out.force;
-      p.torque[i] += -arm_len * S::cross(nrm, out.force) + out.rolling_torque;
-      wall.force -= out.force;
-      wall.torque += S::cross(Vec<D>(cp - pivot), Vec<D>(-out.force)) - out.rolling_torque;
-      counters_.max_overlap_ratio = std::max(counters_.max_overlap_ratio, overlap / p.radius[i]);
-    }
-  }
-}
-
-template <int D>
-void Simulation<D>::reduce_clumps() {
-  using S = Space<D>;
-  const Vec<D> g = gravity.at(time_);
-  for (auto& c : clumps) {
-    c.force = c.mass * g;
-    c.torque = S::zero_spin();
-    for (int m : c.members) {
-      c.force += particles.f[m];
-      c.torque += S::cross(Vec<D>(particles.x[m] - c.x), particles.f[m]) + particles.torque[m];
-    }
-  }
-  // A face carried by a clump passes the force on it (and its torque about the clump's centre,
-  // which is the face's pivot) to the clump.
-  for (const auto& w : walls)
-    if (w.attached_clump() >= 0) {
-      clumps[w.attached_clump()].force += w.force;
-      clumps[w.attached_clump()].torque += w.torque;
-    }
-}
-
-template <int D>
-void Simulation<D>::apply_local_damping() {
-  const double a = options.local_damping;
-  if (a <= 0) return;
-  // Cundall's local damping: each force component is reduced by a |F| against the velocity,
-  // which removes a fixed fraction of the work per cycle without a viscous time scale.
-  auto damp_vec = [a](Vec<D>& f, const Vec<D>& v) {
-    for (int k = 0; k < D; ++k) f[k] -= a * std::abs(f[k]) * (v[k] > 0 ? 1.0 : (v[k] < 0 ? -1.0 : 0.0));
-  };
-  auto damp_spin = [a](Spin<D>& t, const Spin<D>& w) {
-    if constexpr (D == 2) {
-      t -= a * std::abs(t) * (w > 0 ? 1.0 : (w < 0 ? -1.0 : 0.0));
-    } else {
-      for (int k = 0; k < 3; ++k) t[k] -= a * std::abs(t[k]) * (w[k] > 0 ? 1.0 : (w[k] < 0 ? -1.0 : 0.0));
-    }
-  };
-  Particles<D>& p = particles;
-  const int n = p.size();
-  parallel_for(n, options.threads, [&](int i) {
-    if (p.body[i] >= 0 || p.motion[i] != Motion::free) return;
-    damp_vec(p.f[i], p.v[i]);
-    damp_spin(p.torque[i], p.w[i]);
-  });
-  for (auto& c : clumps) {
-    if (c.motion != Motion::free) continue;
-    damp_vec(c.force, c.v);
-    damp_spin(c.torque, c.w);
-  }
-}
-
-template <int D>
-void Simulation<D>::compute_forces(bool advance_history) {
-  using S = Space<D>;
-  history_dt_ = advance_history ? options.dt : 0.0;
-  Particles<D>& p = particles;
-  const int n = p.size();
-  const Vec<D> g = gravity.at(time_);
-  parallel_for(n, options.threads, [&](int i) {
-    p.f[i] = p.body[i] < 0 ? Vec<D>(p.mass[i] * g) : Vec<D>::Zero();
-    p.torque[i] = S::zero_spin();
-  });
-  pair_forces();
-  wall_forces();
-  reduce_clumps();
-  apply_local_damping();
-}
-
-// ---------------------------------------------------------------------------------------------
-// Integration
-
-template <int D>
-void Simulation<D>::kick(double h, bool last) {
-  Particles<D>& p = particles;
-  const int n = p.size();
-  double ke = 0;
-  auto kick_one = [&](int i) {
-    if (p.body[i] >= 0) return 0.0;
-    if (p.motion[i] == Motion::free) {
-      p.v[i] += (h * p.inv_mass[i]) * p.f[i];
-      p.w[i] += (h * p.inv_inertia[i]) * p.torque[i];
-      return last ? 0.5 * (p.mass[i] * p.v[i].squaredNorm() + p.inertia[i] * Space<D>::dot_spin(p.w[i], p.w[i])) : 0.0;
-    }
-    return last ? 0.5 * p.mass[i] * p.v[i].squaredNorm() : 0.0;
-  };
-  if (options.threads <= 1) {  // see parallel_for.h
-    for (int i = 0; i < n; ++i) ke += kick_one(i);
-  } else {
-#pragma omp parallel for schedule(static) num_threads(options.threads) reduction(+ : ke)
-    for (int i = 0; i < n; ++i) ke += kick_one(i);
-  }
+void Simulation<D>::kick_clumps(double h, bool energy, double& ke) {
   for (auto& c : clumps) {
     if (c.motion == Motion::free) {
       c.v += h * c.inv_mass * c.force;
       c.angular_momentum += h * c.torque;
       c.w = clump_angular_velocity(c);
     }
-    if (last) ke += 0.5 * (c.mass * c.v.squaredNorm() + Space<D>::dot_spin(c.w, c.angular_momentum));
-    place_members(c, p);
+    if (energy) ke += 0.5 * (c.mass * c.v.squaredNorm() + Space<D>::dot_spin(c.w, c.angular_momentum));
+    place_members(c, particles);
   }
   place_attached_walls();
-  if (last) kinetic_ = ke;
 }
 
 template <int D>
-void Simulation<D>::drift(double h) {
+void Simulation<D>::drift_clumps(double dt, double& drift2) {
   Particles<D>& p = particles;
-  const int n = p.size();
-  double drift2 = max_drift2_;
-  auto drift_one = [&](int i) {
-    if (p.body[i] >= 0 || p.motion[i] == Motion::fixed) return 0.0;
-    p.x[i] += h * p.v[i];
-    return (p.x[i] - x_at_build_[i]).squaredNorm();
-  };
-  if (options.threads <= 1) {  // see parallel_for.h
-    for (int i = 0; i < n; ++i) drift2 = std::max(drift2, drift_one(i));
-  } else {
-#pragma omp parallel for schedule(static) num_threads(options.threads) reduction(max : drift2)
-    for (int i = 0; i < n; ++i) drift2 = std::max(drift2, drift_one(i));
-  }
   for (auto& c : clumps) {
     if (c.motion == Motion::fixed) continue;
-    c.x += h * c.v;
-    c.q = Space<D>::advance(c.q, c.w, h);
+    c.x += dt * c.v;
+    c.q = Space<D>::advance(c.q, c.w, dt);
     if (c.motion == Motion::free) c.w = clump_angular_velocity(c);
     place_members(c, p);
     for (int m : c.members) drift2 = std::max(drift2, (p.x[m] - x_at_build_[m]).squaredNorm());
   }
-  max_drift2_ = drift2;
-  time_ += h;
+  time_ += dt;
   for (auto& w : walls) w.update(time_);
   place_attached_walls();
+}
+
+template <int D>
+void Simulation<D>::kick_drift(double h, double dt, bool energy) {
+  // Each thread moves the rows of its force share, whose forces it has just computed (they are
+  // in its cache).
+  if (static_cast<int>(shares_.size()) != std::max(1, options.threads)) plan_shares();
+  const int nt = static_cast<int>(shares_.size());
+  double drift2 = max_drift2_, ke = 0;
+  if (nt == 1) {  // see parallel_for.h
+    drift2 = std::max(drift2, integrate_rows(0, particles.size(), h, dt, energy, ke));
+  } else {
+#pragma omp parallel num_threads(nt) reduction(max : drift2) reduction(+ : ke)
+    {
+      const ForceShare& s = shares_[omp_get_thread_num()];
+      drift2 = std::max(drift2, integrate_rows(s.begin, s.end, h, dt, energy, ke));
+    }
+  }
+  if (h > 0) kick_clumps(h, energy, ke);
+  if (dt > 0) {
+    drift_clumps(dt, drift2);
+    max_drift2_ = drift2;
+  }
+  if (energy) kinetic_ = ke;
 }
 
 template <int D>
 void Simulation<D>::step() {
   if (!initialized_) throw std::logic_error("Simulation::initialize() must be called before step()");
   const double dt = options.dt;
+  profiling_ = options.profile;
+  if (profiling_) lap_start_ = clock_seconds();
+  auto rebuild_if_needed = [&] {
+    if (needs_rebuild()) build_neighbors();
+    lap(phases_.neighbor);
+  };
   switch (options.integrator) {
     case Integrator::velocity_verlet:
-      // Forces at x_n are current: kick half, drift, forces at x_{n+1}, kick half.
-      kick(0.5 * dt, false);
-      drift(dt);
-      if (needs_rebuild()) build_neighbors();
-      compute_forces();
-      kick(0.5 * dt, true);
+      // Forces at x_n are current: kick half and drift, forces at x_{n+1}, kick half (done by
+      // each thread on its share right after its forces, in the same parallel region).
+      kick_drift(0.5 * dt, dt, false);
+      lap(phases_.integrate);
+      rebuild_if_needed();
+      compute_forces(true, 0.5 * dt);
       break;
     case Integrator::symplectic_euler:
-      kick(dt, true);
-      drift(dt);
-      if (needs_rebuild()) build_neighbors();
+      kick_drift(dt, dt, true);
+      lap(phases_.integrate);
+      rebuild_if_needed();
       compute_forces();
       break;
     case Integrator::explicit_euler:
       // x_{n+1} = x_n + dt v_n, then v_{n+1} = v_n + dt a_n: the forces of the old positions
       // (computed at the end of the previous step) are still in place, drift does not touch them.
-      drift(dt);
-      kick(dt, true);
-      if (needs_rebuild()) build_neighbors();
+      kick_drift(0, dt, false);
+      kick_drift(dt, 0, true);
+      lap(phases_.integrate);
+      rebuild_if_needed();
       compute_forces();
       break;
   }
   ++counters_.steps;
+  lap(phases_.other);
+  phases_.steps += profiling_;
+  profiling_ = false;
   check_stability();
 }
 

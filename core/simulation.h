@@ -64,6 +64,9 @@ struct SimulationOptions {
   TimeStepCheck dt_check = TimeStepCheck::refuse;
   double characteristic_speed = -1;       // m/s for the Hertz estimate; < 0: from the scene
   bool sort_spatially = true;
+  // Record where the time goes (phase_times()). A clock read costs about 30 ns, a few percent
+  // of a 64-sphere step, so it is off unless asked for.
+  bool profile = false;
   // Refuse a start the first step cannot integrate (overlaps beyond overlap_limit, particles
   // behind walls, non-finite state; core/start_state.h). Off only for tests of the guards.
   bool check_start = true;
@@ -99,6 +102,22 @@ struct RunCounters {
   long contacts_formed = 0;
   double max_overlap_ratio = 0;    // largest overlap / smaller radius seen so far
   long bonds_broken = 0;           // cohesion = bond
+};
+
+// Wall-clock seconds per phase, summed over the steps since initialize() or
+// reset_phase_times(), with options.profile on (LAMMPS' "timing breakdown"). The force phase
+// (pair and wall contacts, gravity, Cundall's damping) includes the adding of the threads'
+// halo copies after its barrier (force_halo) and the time threads wait at that barrier for
+// the slowest one (force_imbalance, the mean over threads).
+struct PhaseTimes {
+  long steps = 0;
+  double integrate = 0;        // kicks and drifts
+  double neighbor = 0;         // neighbour and wall-list builds, with their rebuild checks
+  double force = 0;            // contact forces
+  double force_halo = 0;       // of force: adding the halos (thread 0's time)
+  double force_imbalance = 0;  // of force: waiting for the slowest thread's share
+  double other = 0;            // clumps, stability checks
+  double total() const { return integrate + neighbor + force + other; }
 };
 
 template <int D>
@@ -147,6 +166,8 @@ class Simulation {
 
   double time() const { return time_; }
   const RunCounters& counters() const { return counters_; }
+  const PhaseTimes& phase_times() const { return phases_; }
+  void reset_phase_times() { phases_ = PhaseTimes{}; }
   const TimeStepEstimate& time_step_estimate() const { return estimate_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
   double skin() const { return skin_; }
@@ -157,7 +178,7 @@ class Simulation {
   double gravitational_energy() const;  // -sum m g . x (g at the current time)
   long contact_count() const;
   // Bytes the simulation holds: particle columns, neighbour rows, contact states and flags,
-  // wall contact lists, per-thread force copies and the cell-list work arrays (capacities).
+  // wall contact lists, the threads' halo force copies and the cell-list work arrays (capacities).
   std::size_t memory_bytes() const;
   // Equilibrium measure: sum over free particles of |net force| (with Cundall's damping taken
   // back out) / sum of their weights m |g|. 0 at rest; PFC's "mean unbalanced force ratio"
@@ -190,20 +211,48 @@ class Simulation {
 
   void build_neighbors();
   // Forces at the current state; a re-evaluation in place (advance_history = false) leaves the
-  // tangential and rolling springs where they are, as no time passes.
-  void compute_forces(bool advance_history = true);
-  void pair_forces();
-  void wall_forces();
+  // tangential and rolling springs where they are, as no time passes (simulation_forces.cpp).
+  // final_kick > 0: then kicks the velocities by final_kick s (velocity Verlet's second half)
+  // and sets kinetic_.
+  void compute_forces(bool advance_history = true, double final_kick = 0);
+  struct ShareCounters {
+    double max_ratio = 0;
+    long clamped = 0, formed = 0, broken = 0;
+  };
+  // One thread's part of a force evaluation (see simulation_forces.cpp): the rows
+  // [begin, end), the forces its pairs put on later shares' particles [end, halo_end), its
+  // slice of each wall's contact list and its sums of the forces on each wall.
+  struct ForceShare {
+    int begin = 0, end = 0, halo_end = 0;
+    std::vector<Vec<D>> halo_force;
+    std::vector<Spin<D>> halo_torque;
+    std::vector<size_t> wall_begin, wall_end;
+    std::vector<Vec<D>> wall_force;
+    std::vector<Spin<D>> wall_torque;
+    ShareCounters counts;
+  };
+  void plan_shares();
+  void share_forces(ForceShare& s, const Vec<D>& g);
+  void add_halos(int t);
+  void damp_particles(int begin, int end);
   void reduce_clumps();
-  void apply_local_damping();
-  void kick(double h, bool last);
-  void drift(double h);
+  double integrate_rows(int begin, int end, double h, double dt, bool energy, double& ke);
+  void kick_clumps(double h, bool energy, double& ke);
+  void drift_clumps(double dt, double& drift2);
+  // Kicks by h, then drifts by dt (either may be 0); `energy`: kinetic_ from the new velocities.
+  void kick_drift(double h, double dt, bool energy);
   bool needs_rebuild() const;
   void check_stability();
   double suggested_dt() const;
   ContactConstants new_contact(int i, int j, long& clamped) const;
 
+  // Adds the time since the last lap to `slot` (options.profile only).
+  void lap(double& slot);
+
   double time_ = 0;
+  PhaseTimes phases_;
+  double lap_start_ = 0;  // s, steady clock
+  bool profiling_ = false;  // inside a step with options.profile
   double skin_ = 0;
   bool initialized_ = false;
   RunCounters counters_;
@@ -229,8 +278,9 @@ class Simulation {
   // Per wall: travel before its last restart_translation since the last build, m.
   std::vector<double> wall_travel_banked_;
   double max_drift2_ = 0;  // largest squared displacement since the build
-  std::vector<std::vector<Vec<D>>> thread_force_;
-  std::vector<std::vector<Spin<D>>> thread_torque_;
+  std::vector<ForceShare> shares_;  // one per thread, planned at each neighbour build
+  std::vector<double> share_busy_, share_halo_;  // s, per thread (options.profile)
+  std::vector<double> share_cost_;  // plan_shares' work array
   std::unordered_map<std::int64_t, int> index_of_id_;
 };
 

@@ -1,0 +1,336 @@
+// The force evaluation of Simulation: particle pairs, particle-wall contacts, clumps and
+// Cundall's damping, and how it is shared among threads.
+//
+// Threads: thread t owns the particle rows [begin, end) of its share (ForceShare), chosen at
+// each neighbour build so that the shares hold about equal numbers of particles plus listed
+// pairs. A listed pair (i, j) has j > i, so a thread writes the force on j straight into the
+// particle's column when j is its own, and into its halo (the particles [end, halo_end) of
+// later shares, a band as wide as one row of cells in the spatial order) otherwise. It also
+// takes the wall contacts of its own particles. After one barrier every thread adds the halos
+// that reach into its rows. So a step's forces cost one parallel region and one barrier, and
+// the per-thread copies are halo-sized rather than n-sized: adding them costs O(band) per
+// thread, not O(n x threads), which is what lets more threads pay (docs/benchmarks.md).
+//
+// Same threads, same numbers: the shares and the order of every sum depend only on the
+// neighbour list and the thread count. One thread gives the serial loop's sums exactly.
+#include <algorithm>
+#include <chrono>
+#include <omp.h>
+
+#include "core/simulation.h"
+
+namespace demcal {
+
+namespace {
+double now_seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+}  // namespace
+
+template <int D>
+void Simulation<D>::plan_shares() {
+  const int n = particles.size();
+  const int nt = std::max(1, options.threads);
+  shares_.resize(nt);
+  // Balance the expected cost. Relative costs of a row's parts, from the measured times of
+  // scenes A and C: the particle itself (gravity, integration) 2, a listed pair or wall entry
+  // out of contact 1, one in contact 8. The weights depend only on the neighbour list, never
+  // on timings, so the shares (and the sums) are the same in every run.
+  std::vector<double>& cost = share_cost_;  // cost[i]: of the rows before i
+  cost.assign(n + 1, 0.0);
+  for (int i = 0; i < n; ++i) {
+    cost[i + 1] = 2;
+    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) cost[i + 1] += pair_touching_[k] ? 8 : 1;
+  }
+  for (const WallContacts& list : wall_contacts_)
+    for (size_t k = 0; k < list.particle.size(); ++k) cost[list.particle[k] + 1] += list.touching[k] ? 8 : 1;
+  for (int i = 0; i < n; ++i) cost[i + 1] += cost[i];
+  int begin = 0;
+  for (int t = 0; t < nt; ++t) {
+    ForceShare& s = shares_[t];
+    s.begin = begin;
+    if (t == nt - 1) {
+      s.end = n;
+    } else {
+      const double target = cost[n] * (t + 1) / nt;
+      s.end = static_cast<int>(std::lower_bound(cost.begin() + begin, cost.begin() + n, target) - cost.begin());
+    }
+    begin = s.end;
+    int reach = s.end;
+    for (int i = s.begin; i < s.end; ++i)
+      if (rows_.start[i + 1] > rows_.start[i]) reach = std::max(reach, rows_.partner[rows_.start[i + 1] - 1] + 1);
+    s.halo_end = nt == 1 ? s.end : reach;
+    s.halo_force.assign(s.halo_end - s.end, Vec<D>::Zero());
+    s.halo_torque.assign(s.halo_end - s.end, Space<D>::zero_spin());
+    s.wall_begin.resize(walls.size());
+    s.wall_end.resize(walls.size());
+    s.wall_force.assign(walls.size(), Vec<D>::Zero());
+    s.wall_torque.assign(walls.size(), Space<D>::zero_spin());
+    for (size_t w = 0; w < walls.size(); ++w) {
+      const std::vector<int>& list = wall_contacts_[w].particle;  // ascending
+      s.wall_begin[w] = std::lower_bound(list.begin(), list.end(), s.begin) - list.begin();
+      s.wall_end[w] = std::lower_bound(list.begin(), list.end(), s.end) - list.begin();
+    }
+  }
+}
+
+template <int D>
+void Simulation<D>::share_forces(ForceShare& s, const Vec<D>& g) {
+  using S = Space<D>;
+  Particles<D>& p = particles;
+  const int nm = materials.size();
+  const double dt = history_dt_;
+  const int end = s.end;
+  Vec<D>* const f = p.f.data();
+  Spin<D>* const tq = p.torque.data();
+  Vec<D>* const halo_f = s.halo_force.data();  // particle j at j - end
+  Spin<D>* const halo_t = s.halo_torque.data();
+  ShareCounters& c = s.counts;
+  for (int i = s.begin; i < end; ++i) {
+    f[i] = p.body[i] < 0 ? Vec<D>(p.mass[i] * g) : Vec<D>::Zero();
+    tq[i] = S::zero_spin();
+  }
+  std::fill(s.halo_force.begin(), s.halo_force.end(), Vec<D>::Zero());
+  std::fill(s.halo_torque.begin(), s.halo_torque.end(), S::zero_spin());
+
+  for (int i = s.begin; i < end; ++i) {
+    const Vec<D> xi = p.x[i];
+    const double ri = p.radius[i];
+    Vec<D> fi = Vec<D>::Zero();
+    Spin<D> ti = S::zero_spin();
+    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
+      const int j = rows_.partner[k];
+      const Vec<D> dx = xi - p.x[j];
+      const double rs = ri + p.radius[j];
+      const double d2 = dx.squaredNorm();
+      ContactState& st = pair_state_[k];
+      if (d2 >= rs * rs && !(pair_touching_[k] && st.history.bonded())) {
+        pair_touching_[k] = 0;
+        continue;
+      }
+      if (!pair_touching_[k]) {
+        pair_touching_[k] = 1;
+        st.history = ContactHistory<D>{};
+        st.constants = new_contact(i, j, c.clamped);
+        ++c.formed;
+      }
+      const double d = std::sqrt(d2);
+      const Vec<D> nrm = dx / d;
+      const double overlap = rs - d;
+      const double ai = ri - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
+      const Vec<D> vrel = p.v[i] - p.v[j] - S::cross(Spin<D>(ai * p.w[i] + aj * p.w[j]), nrm);
+      const ContactInput<D> in{overlap, nrm, vrel, p.w[i] - p.w[j], dt};
+      const ContactOutput<D> out = law.force(pair_params_[p.material[i] * nm + p.material[j]], st.constants, in, st.history);
+      if (out.bond_broke) {
+        ++c.broken;
+        if (overlap <= 0) pair_touching_[k] = 0;
+      }
+      const Spin<D> arm = S::cross(nrm, out.force);
+      fi += out.force;
+      ti += -ai * arm + out.rolling_torque;
+      if (j < end) {
+        f[j] -= out.force;
+        tq[j] += -aj * arm - out.rolling_torque;
+      } else {
+        halo_f[j - end] -= out.force;
+        halo_t[j - end] += -aj * arm - out.rolling_torque;
+      }
+      // Divide only when this overlap may set a new maximum.
+      const double r_small = std::min(ri, p.radius[j]);
+      if (overlap > c.max_ratio * r_small) c.max_ratio = overlap / r_small;
+    }
+    f[i] += fi;
+    tq[i] += ti;
+  }
+
+  for (size_t w = 0; w < walls.size(); ++w) {
+    const Wall<D>& wall = walls[w];
+    WallContacts& list = wall_contacts_[w];
+    const Vec<D> pivot = wall.pivot();
+    Vec<D> wall_f = Vec<D>::Zero();
+    Spin<D> wall_t = S::zero_spin();
+    for (size_t k = s.wall_begin[w]; k < s.wall_end[w]; ++k) {
+      const int i = list.particle[k];
+      ContactState& st = list.state[k];
+      double overlap;
+      Vec<D> nrm;
+      if (!wall.contact(p.x[i], p.radius[i], overlap, nrm)) {
+        list.touching[k] = 0;
+        continue;
+      }
+      const int a = p.material[i], b = wall.material();
+      if (!list.touching[k]) {
+        list.touching[k] = 1;
+        st.history = ContactHistory<D>{};
+        const double mu = friction.wall(materials.pair(a, b).friction);
+        const double carrier_inv_mass = wall.attached_clump() >= 0 ? clumps[wall.attached_clump()].inv_mass : 0.0;
+        st.constants = law.constants(pair_params_[a * nm + b], mu, p.radius[i], 1.0 / (p.inv_mass[i] + carrier_inv_mass));
+        ++c.formed;
+      }
+      const double arm_len = p.radius[i] - overlap;  // centre to the wall surface
+      const Vec<D> cp = p.x[i] - arm_len * nrm;
+      const Vec<D> vrel = p.v[i] - arm_len * S::cross(p.w[i], nrm) - wall.surface_velocity(cp);
+      const ContactInput<D> in{overlap, nrm, vrel, p.w[i], dt};
+      const ContactOutput<D> out = law.force(pair_params_[a * nm + b], st.constants, in, st.history);
+      f[i] += out.force;
+      tq[i] += -arm_len * S::cross(nrm, out.force) + out.rolling_torque;
+      wall_f -= out.force;
+      wall_t += S::cross(Vec<D>(cp - pivot), Vec<D>(-out.force)) - out.rolling_torque;
+      c.max_ratio = std::max(c.max_ratio, overlap / p.radius[i]);
+    }
+    s.wall_force[w] = wall_f;
+    s.wall_torque[w] = wall_t;
+  }
+}
+
+template <int D>
+void Simulation<D>::add_halos(int t) {
+  const ForceShare& own = shares_[t];
+  for (int u = 0; u < t; ++u) {
+    const ForceShare& from = shares_[u];
+    const int lo = std::max(own.begin, from.end), hi = std::min(own.end, from.halo_end);
+    for (int i = lo; i < hi; ++i) {
+      particles.f[i] += from.halo_force[i - from.end];
+      particles.torque[i] += from.halo_torque[i - from.end];
+    }
+  }
+}
+
+template <int D>
+void Simulation<D>::damp_particles(int begin, int end) {
+  // Cundall's local damping: each force component is reduced by a |F| against the velocity,
+  // which removes a fixed fraction of the work per cycle without a viscous time scale.
+  const double a = options.local_damping;
+  Particles<D>& p = particles;
+  for (int i = begin; i < end; ++i) {
+    if (p.body[i] >= 0 || p.motion[i] != Motion::free) continue;
+    for (int k = 0; k < D; ++k) p.f[i][k] -= a * std::abs(p.f[i][k]) * (p.v[i][k] > 0 ? 1.0 : (p.v[i][k] < 0 ? -1.0 : 0.0));
+    if constexpr (D == 2) {
+      p.torque[i] -= a * std::abs(p.torque[i]) * (p.w[i] > 0 ? 1.0 : (p.w[i] < 0 ? -1.0 : 0.0));
+    } else {
+      for (int k = 0; k < 3; ++k)
+        p.torque[i][k] -= a * std::abs(p.torque[i][k]) * (p.w[i][k] > 0 ? 1.0 : (p.w[i][k] < 0 ? -1.0 : 0.0));
+    }
+  }
+}
+
+template <int D>
+void Simulation<D>::reduce_clumps() {
+  using S = Space<D>;
+  const Vec<D> g = gravity.at(time_);
+  for (auto& c : clumps) {
+    c.force = c.mass * g;
+    c.torque = S::zero_spin();
+    for (int m : c.members) {
+      c.force += particles.f[m];
+      c.torque += S::cross(Vec<D>(particles.x[m] - c.x), particles.f[m]) + particles.torque[m];
+    }
+  }
+  // A face carried by a clump passes the force on it (and its torque about the clump's centre,
+  // which is the face's pivot) to the clump.
+  for (const auto& w : walls)
+    if (w.attached_clump() >= 0) {
+      clumps[w.attached_clump()].force += w.force;
+      clumps[w.attached_clump()].torque += w.torque;
+    }
+  // Cundall's damping of the clumps as bodies (their members are left undamped).
+  const double a = options.local_damping;
+  if (a <= 0) return;
+  for (auto& c : clumps) {
+    if (c.motion != Motion::free) continue;
+    for (int k = 0; k < D; ++k) c.force[k] -= a * std::abs(c.force[k]) * (c.v[k] > 0 ? 1.0 : (c.v[k] < 0 ? -1.0 : 0.0));
+    if constexpr (D == 2) {
+      c.torque -= a * std::abs(c.torque) * (c.w > 0 ? 1.0 : (c.w < 0 ? -1.0 : 0.0));
+    } else {
+      for (int k = 0; k < 3; ++k) c.torque[k] -= a * std::abs(c.torque[k]) * (c.w[k] > 0 ? 1.0 : (c.w[k] < 0 ? -1.0 : 0.0));
+    }
+  }
+}
+
+template <int D>
+void Simulation<D>::compute_forces(bool advance_history, double final_kick) {
+  history_dt_ = advance_history ? options.dt : 0.0;
+  if (static_cast<int>(shares_.size()) != std::max(1, options.threads)) plan_shares();  // the thread count may change between steps
+  const Vec<D> g = gravity.at(time_);
+  const int nt = static_cast<int>(shares_.size());
+  const bool damp = options.local_damping > 0;
+  // Clumps need all their members' forces before they can be kicked: then the kick waits.
+  const bool kick_here = final_kick > 0 && clumps.empty();
+  double ke = 0, kick_seconds = 0;
+  for (ForceShare& s : shares_) s.counts = ShareCounters{counters_.max_overlap_ratio};
+  if (nt == 1) {  // no OpenMP region for one thread: see parallel_for.h
+    share_forces(shares_[0], g);
+    if (damp) damp_particles(0, particles.size());
+    if (kick_here) {
+      const double k0 = profiling_ ? now_seconds() : 0;
+      integrate_rows(0, particles.size(), final_kick, 0, true, ke);
+      if (profiling_) kick_seconds = now_seconds() - k0;
+    }
+  } else {
+    share_busy_.assign(nt, 0.0);
+    share_halo_.assign(nt, 0.0);
+#pragma omp parallel num_threads(nt) reduction(+ : ke)
+    {
+      const int t = omp_get_thread_num();
+      const ForceShare& own = shares_[t];
+      const double t0 = profiling_ ? now_seconds() : 0;
+      share_forces(shares_[t], g);
+      if (profiling_) share_busy_[t] = now_seconds() - t0;
+#pragma omp barrier
+      const double r0 = profiling_ ? now_seconds() : 0;
+      add_halos(t);
+      if (damp) damp_particles(own.begin, own.end);
+      const double k0 = profiling_ ? now_seconds() : 0;
+      if (profiling_) share_halo_[t] = k0 - r0;
+      // The rows' forces are complete: each thread kicks its own (velocity Verlet's second half).
+      if (kick_here) integrate_rows(own.begin, own.end, final_kick, 0, true, ke);
+      if (profiling_ && t == 0) kick_seconds = now_seconds() - k0;
+    }
+    if (profiling_) {
+      double mean = 0;
+      for (double b : share_busy_) mean += b / nt;
+      phases_.force_imbalance += *std::max_element(share_busy_.begin(), share_busy_.end()) - mean;
+      phases_.force_halo += *std::max_element(share_halo_.begin(), share_halo_.end());
+    }
+  }
+  for (size_t w = 0; w < walls.size(); ++w) {
+    walls[w].force = shares_[0].wall_force[w];
+    walls[w].torque = shares_[0].wall_torque[w];
+    for (int t = 1; t < nt; ++t) {
+      walls[w].force += shares_[t].wall_force[w];
+      walls[w].torque += shares_[t].wall_torque[w];
+    }
+  }
+  for (const ForceShare& s : shares_) {
+    const ShareCounters& c = s.counts;
+    counters_.max_overlap_ratio = std::max(counters_.max_overlap_ratio, c.max_ratio);
+    counters_.clamped_size_lookups += c.clamped;
+    counters_.contacts_formed += c.formed;
+    counters_.bonds_broken += c.broken;
+  }
+  lap(phases_.force);
+  phases_.force -= kick_seconds;
+  phases_.integrate += kick_seconds;
+  reduce_clumps();
+  lap(phases_.other);
+  if (final_kick > 0) {
+    if (kick_here) {
+      kick_clumps(final_kick, true, ke);  // no clumps; the carried walls
+      kinetic_ = ke;
+    } else {
+      kick_drift(final_kick, 0, true);
+    }
+    lap(phases_.integrate);
+  }
+}
+
+#define DEMCAL_FORCES(D)                                                      \
+  template void Simulation<D>::plan_shares();                                 \
+  template void Simulation<D>::share_forces(ForceShare&, const Vec<D>&);      \
+  template void Simulation<D>::add_halos(int);                                \
+  template void Simulation<D>::damp_particles(int, int);                      \
+  template void Simulation<D>::reduce_clumps();                               \
+  template void Simulation<D>::compute_forces(bool, double);
+DEMCAL_FORCES(2)
+DEMCAL_FORCES(3)
+#undef DEMCAL_FORCES
+
+}  // namespace demcal
