@@ -256,6 +256,12 @@ class ContactLaw {
   template <int D>
   ContactOutput<D> force(const PairParameters& p, const ContactConstants& c,
                          const ContactInput<D>& in, ContactHistory<D>& h) const;
+  // The same force with the optional sub-models fixed at compile time (Bonds: cohesion = bond,
+  // Rolling: rolling = epsd; they must match choice()): a loop over many contacts of a law
+  // without bonds or rolling skips their checks. force() chooses at run time.
+  template <int D, bool Bonds, bool Rolling>
+  ContactOutput<D> force_with(const PairParameters& p, const ContactConstants& c,
+                              const ContactInput<D>& in, ContactHistory<D>& h) const;
 
   // Normal force and tangent stiffness dF/dd of the elastic part at overlap d.
   double elastic_normal_force(const PairParameters& p, const ContactConstants& c, double d) const;
@@ -283,6 +289,14 @@ inline double ContactLaw::normal_tangent_stiffness(const PairParameters& p, cons
 template <int D>
 [[gnu::always_inline]] inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const ContactConstants& c,
                                           const ContactInput<D>& in, ContactHistory<D>& h) const {
+  const bool bonds = choice_.cohesion == CohesionModel::bond, rolling = choice_.rolling == RollingModel::epsd;
+  if (bonds) return rolling ? force_with<D, true, true>(p, c, in, h) : force_with<D, true, false>(p, c, in, h);
+  return rolling ? force_with<D, false, true>(p, c, in, h) : force_with<D, false, false>(p, c, in, h);
+}
+
+template <int D, bool Bonds, bool Rolling>
+[[gnu::always_inline]] inline ContactOutput<D> ContactLaw::force_with(const PairParameters& p, const ContactConstants& c,
+                                               const ContactInput<D>& in, ContactHistory<D>& h) const {
   using S = Space<D>;
   const Vec<D>& n = in.normal;
   const double d = in.overlap;
@@ -299,11 +313,13 @@ template <int D>
   out.normal_force = fn;
   out.sliding = false;
   out.rolling_torque = S::zero_spin();
-  if (h.bonded() && -fn > h.bond_tensile) {
+  bool bonded = Bonds && h.bonded();
+  if (bonded && -fn > h.bond_tensile) {
     h.bond_tensile = h.bond_shear = 0;  // pulled apart beyond the bond's tensile strength
     out.bond_broke = true;
+    bonded = false;
   }
-  if (d <= 0 && !h.bonded()) {
+  if (d <= 0 && !bonded) {
     // Separated: only a bond acts across a gap.
     h = ContactHistory<D>{};
     out.force = Vec<D>::Zero();
@@ -329,11 +345,12 @@ template <int D>
     const double kt = TangentialModels::visit(tangential, [&](auto m) { return decltype(m)::stiffness(p, c, d); });
     const double ct = p.tangential_damping_fraction * dashpot;
     Vec<D> ft = -kt * xi - ct * vt;
-    if (h.bonded() && ft.squaredNorm() > h.bond_shear * h.bond_shear) {
+    if (bonded && ft.squaredNorm() > h.bond_shear * h.bond_shear) {
       h.bond_tensile = h.bond_shear = 0;  // a bond holds until its shear strength is exceeded
       out.bond_broke = true;
+      bonded = false;
     }
-    const double cap = h.bonded() ? std::numeric_limits<double>::infinity() : c.friction * (fn > 0 ? fn : 0.0);
+    const double cap = bonded ? std::numeric_limits<double>::infinity() : c.friction * (fn > 0 ? fn : 0.0);
     const double ft2 = ft.squaredNorm();
     if (ft2 > cap * cap) {
       // Gross sliding: the force sits on the Coulomb cone and the spring holds only what the
@@ -347,7 +364,7 @@ template <int D>
     force += ft;
   }
 
-  if (choice_.rolling == RollingModel::epsd && p.rolling_friction > 0) {
+  if (Rolling && p.rolling_friction > 0) {
     const double rr = c.effective_radius;
     const double kr = 2.25 * normal_tangent_stiffness(p, c, d) * p.rolling_friction * p.rolling_friction * rr * rr;
     Spin<D> m = S::tangential_spin(h.rolling_moment, n);  // keep it a rolling (not twisting) moment

@@ -429,6 +429,8 @@ void Simulation<D>::place_attached_walls() {
 // (after the kick) to `ke`. Clump members are left to the clumps.
 template <int D>
 double Simulation<D>::integrate_rows(int begin, int end, double h, double dt, bool energy, double& ke) {
+  // Raw column pointers, so that the stores do not make the compiler reload every column's
+  // address (as in share_pairs).
   Particles<D>& p = particles;
   Vec<D>* const x = p.x.data();
   Vec<D>* const v = p.v.data();
@@ -436,18 +438,24 @@ double Simulation<D>::integrate_rows(int begin, int end, double h, double dt, bo
   const Vec<D>* const f = p.f.data();
   const Spin<D>* const tq = p.torque.data();
   const Vec<D>* const x0 = x_at_build_.data();
+  const int* const body = p.body.data();
+  const Motion* const motion = p.motion.data();
+  const double* const mass = p.mass.data();
+  const double* const inv_mass = p.inv_mass.data();
+  const double* const inertia = p.inertia.data();
+  const double* const inv_inertia = p.inv_inertia.data();
+  const bool kick = h > 0, drift = dt > 0;
   double drift2 = 0, e = 0;
   for (int i = begin; i < end; ++i) {
-    if (p.body[i] >= 0) continue;
-    const Motion motion = p.motion[i];
-    if (motion == Motion::free && h > 0) {
-      v[i] += (h * p.inv_mass[i]) * f[i];
-      w[i] += (h * p.inv_inertia[i]) * tq[i];
+    if (body[i] >= 0) continue;
+    const bool free = motion[i] == Motion::free;
+    if (kick && free) {
+      v[i] += (h * inv_mass[i]) * f[i];
+      w[i] += (h * inv_inertia[i]) * tq[i];
     }
     if (energy)
-      e += motion == Motion::free ? 0.5 * (p.mass[i] * v[i].squaredNorm() + p.inertia[i] * Space<D>::dot_spin(w[i], w[i]))
-                                  : 0.5 * p.mass[i] * v[i].squaredNorm();
-    if (dt > 0 && motion != Motion::fixed) {
+      e += free ? 0.5 * (mass[i] * v[i].squaredNorm() + inertia[i] * Space<D>::dot_spin(w[i], w[i])) : 0.5 * mass[i] * v[i].squaredNorm();
+    if (drift && motion[i] != Motion::fixed) {
       x[i] += dt * v[i];
       drift2 = std::max(drift2, (x[i] - x0[i]).squaredNorm());
     }

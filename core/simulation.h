@@ -233,6 +233,8 @@ class Simulation {
   };
   void plan_shares();
   void share_forces(ForceShare& s, const Vec<D>& g);
+  template <bool Bonds, bool Rolling>
+  void share_pairs(ForceShare& s);
   void add_halos(int t);
   void damp_particles(int begin, int end);
   void reduce_clumps();

@@ -73,6 +73,90 @@ void Simulation<D>::plan_shares() {
 }
 
 template <int D>
+template <bool Bonds, bool Rolling>
+void Simulation<D>::share_pairs(ForceShare& s) {
+  using S = Space<D>;
+  // Raw column pointers: through the vectors every store of a force would make the compiler
+  // reload each column's address (a double store may alias a vector's pointer).
+  const Particles<D>& p = particles;
+  const Vec<D>* const x = p.x.data();
+  const Vec<D>* const v = p.v.data();
+  const Spin<D>* const w = p.w.data();
+  const double* const radius = p.radius.data();
+  const int* const material = p.material.data();
+  const int* const start = rows_.start.data();
+  const int* const partner = rows_.partner.data();
+  std::uint8_t* const touching = pair_touching_.data();
+  ContactState* const state = pair_state_.data();
+  const PairParameters* const params = pair_params_.data();
+  Vec<D>* const f = particles.f.data();
+  Spin<D>* const tq = particles.torque.data();
+  Vec<D>* const halo_f = s.halo_force.data();  // particle j at j - end
+  Spin<D>* const halo_t = s.halo_torque.data();
+  const int nm = materials.size();
+  const double dt = history_dt_;
+  const int end = s.end;
+  ShareCounters c = s.counts;
+  for (int i = s.begin; i < end; ++i) {
+    const Vec<D> xi = x[i];
+    const double ri = radius[i];
+    const int mi = material[i] * nm;
+    Vec<D> fi = Vec<D>::Zero();
+    Spin<D> ti = S::zero_spin();
+    for (int k = start[i]; k < start[i + 1]; ++k) {
+      const int j = partner[k];
+      const Vec<D> dx = xi - x[j];
+      const double rs = ri + radius[j];
+      const double d2 = dx.squaredNorm();
+      ContactState& st = state[k];
+      if (d2 >= rs * rs && !(Bonds && touching[k] && st.history.bonded())) {
+        if (touching[k]) touching[k] = 0;
+        continue;
+      }
+      if (!touching[k]) {
+        touching[k] = 1;
+        st.history = ContactHistory<D>{};
+        st.constants = new_contact(i, j, c.clamped);
+        ++c.formed;
+      }
+      const double d = std::sqrt(d2);
+      const Vec<D> nrm = dx / d;
+      const double overlap = rs - d;
+      const double ai = ri - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
+      const Vec<D> vrel = v[i] - v[j] - S::cross(Spin<D>(ai * w[i] + aj * w[j]), nrm);
+      const ContactInput<D> in{overlap, nrm, vrel, w[i] - w[j], dt};
+      const ContactOutput<D> out = law.force_with<D, Bonds, Rolling>(params[mi + material[j]], st.constants, in, st.history);
+      if (Bonds && out.bond_broke) {
+        ++c.broken;
+        if (overlap <= 0) touching[k] = 0;
+      }
+      const Spin<D> arm = S::cross(nrm, out.force);
+      fi += out.force;
+      Spin<D> tj = -aj * arm;
+      if constexpr (Rolling) {
+        ti += -ai * arm + out.rolling_torque;
+        tj -= out.rolling_torque;
+      } else {
+        ti += -ai * arm;
+      }
+      if (j < end) {
+        f[j] -= out.force;
+        tq[j] += tj;
+      } else {
+        halo_f[j - end] -= out.force;
+        halo_t[j - end] += tj;
+      }
+      // Divide only when this overlap may set a new maximum.
+      const double r_small = std::min(ri, radius[j]);
+      if (overlap > c.max_ratio * r_small) c.max_ratio = overlap / r_small;
+    }
+    f[i] += fi;
+    tq[i] += ti;
+  }
+  s.counts = c;
+}
+
+template <int D>
 void Simulation<D>::share_forces(ForceShare& s, const Vec<D>& g) {
   using S = Space<D>;
   Particles<D>& p = particles;
@@ -81,65 +165,19 @@ void Simulation<D>::share_forces(ForceShare& s, const Vec<D>& g) {
   const int end = s.end;
   Vec<D>* const f = p.f.data();
   Spin<D>* const tq = p.torque.data();
-  Vec<D>* const halo_f = s.halo_force.data();  // particle j at j - end
-  Spin<D>* const halo_t = s.halo_torque.data();
-  ShareCounters& c = s.counts;
   for (int i = s.begin; i < end; ++i) {
     f[i] = p.body[i] < 0 ? Vec<D>(p.mass[i] * g) : Vec<D>::Zero();
     tq[i] = S::zero_spin();
   }
   std::fill(s.halo_force.begin(), s.halo_force.end(), Vec<D>::Zero());
   std::fill(s.halo_torque.begin(), s.halo_torque.end(), S::zero_spin());
-
-  for (int i = s.begin; i < end; ++i) {
-    const Vec<D> xi = p.x[i];
-    const double ri = p.radius[i];
-    Vec<D> fi = Vec<D>::Zero();
-    Spin<D> ti = S::zero_spin();
-    for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
-      const int j = rows_.partner[k];
-      const Vec<D> dx = xi - p.x[j];
-      const double rs = ri + p.radius[j];
-      const double d2 = dx.squaredNorm();
-      ContactState& st = pair_state_[k];
-      if (d2 >= rs * rs && !(pair_touching_[k] && st.history.bonded())) {
-        pair_touching_[k] = 0;
-        continue;
-      }
-      if (!pair_touching_[k]) {
-        pair_touching_[k] = 1;
-        st.history = ContactHistory<D>{};
-        st.constants = new_contact(i, j, c.clamped);
-        ++c.formed;
-      }
-      const double d = std::sqrt(d2);
-      const Vec<D> nrm = dx / d;
-      const double overlap = rs - d;
-      const double ai = ri - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
-      const Vec<D> vrel = p.v[i] - p.v[j] - S::cross(Spin<D>(ai * p.w[i] + aj * p.w[j]), nrm);
-      const ContactInput<D> in{overlap, nrm, vrel, p.w[i] - p.w[j], dt};
-      const ContactOutput<D> out = law.force(pair_params_[p.material[i] * nm + p.material[j]], st.constants, in, st.history);
-      if (out.bond_broke) {
-        ++c.broken;
-        if (overlap <= 0) pair_touching_[k] = 0;
-      }
-      const Spin<D> arm = S::cross(nrm, out.force);
-      fi += out.force;
-      ti += -ai * arm + out.rolling_torque;
-      if (j < end) {
-        f[j] -= out.force;
-        tq[j] += -aj * arm - out.rolling_torque;
-      } else {
-        halo_f[j - end] -= out.force;
-        halo_t[j - end] += -aj * arm - out.rolling_torque;
-      }
-      // Divide only when this overlap may set a new maximum.
-      const double r_small = std::min(ri, p.radius[j]);
-      if (overlap > c.max_ratio * r_small) c.max_ratio = overlap / r_small;
-    }
-    f[i] += fi;
-    tq[i] += ti;
+  const bool bonds = law.choice().cohesion == CohesionModel::bond, rolling = law.choice().rolling == RollingModel::epsd;
+  if (bonds) {
+    rolling ? share_pairs<true, true>(s) : share_pairs<true, false>(s);
+  } else {
+    rolling ? share_pairs<false, true>(s) : share_pairs<false, false>(s);
   }
+  ShareCounters& c = s.counts;
 
   for (size_t w = 0; w < walls.size(); ++w) {
     const Wall<D>& wall = walls[w];
