@@ -167,6 +167,13 @@ class Simulation {
   double time() const { return time_; }
   const RunCounters& counters() const { return counters_; }
   const PhaseTimes& phase_times() const { return phases_; }
+  // How the force loop divides the particle rows among threads (simulation_forces.cpp): thread
+  // t computes the rows [begin, end) and sends the forces on later rows [end, halo_end) through
+  // its halo copy.
+  struct ThreadShare {
+    int begin, end, halo_end;
+  };
+  std::vector<ThreadShare> thread_shares() const;
   void reset_phase_times() { phases_ = PhaseTimes{}; }
   const TimeStepEstimate& time_step_estimate() const { return estimate_; }
   const std::vector<std::string>& warnings() const { return warnings_; }

@@ -360,13 +360,21 @@ void Simulation<D>::compute_forces(bool advance_history, double final_kick) {
   }
 }
 
+template <int D>
+std::vector<typename Simulation<D>::ThreadShare> Simulation<D>::thread_shares() const {
+  std::vector<ThreadShare> out;
+  for (const ForceShare& s : shares_) out.push_back({s.begin, s.end, s.halo_end});
+  return out;
+}
+
 #define DEMCAL_FORCES(D)                                                      \
   template void Simulation<D>::plan_shares();                                 \
   template void Simulation<D>::share_forces(ForceShare&, const Vec<D>&);      \
   template void Simulation<D>::add_halos(int);                                \
   template void Simulation<D>::damp_particles(int, int);                      \
   template void Simulation<D>::reduce_clumps();                               \
-  template void Simulation<D>::compute_forces(bool, double);
+  template void Simulation<D>::compute_forces(bool, double);                   \
+  template std::vector<Simulation<D>::ThreadShare> Simulation<D>::thread_shares() const;
 DEMCAL_FORCES(2)
 DEMCAL_FORCES(3)
 #undef DEMCAL_FORCES
