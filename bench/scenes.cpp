@@ -63,6 +63,7 @@ Simulation<2> make_scene_2d(const SceneOptions& o) {
   sim.gravity.g0 = Vec<2>(0, -9.81);
   sim.options.dt = 1e-4;
   sim.options.threads = o.threads;
+  sim.options.resort_every = 20;  // settling moves the particles far from the start's order
   return sim;
 }
 
@@ -105,6 +106,7 @@ Simulation<3> make_scene_3d(const SceneOptions& o) {
   sim.gravity.g0 = Vec<3>(0, 0, -9.81);
   sim.options.dt = 1e-4;
   sim.options.threads = o.threads;
+  sim.options.resort_every = 20;  // settling moves the particles far from the start's order
   return sim;
 }
 

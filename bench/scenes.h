@@ -8,7 +8,8 @@
 //   C: 3D, N spheres, diameters uniform in 0.1-0.3 m, Hertz-Mindlin (E = 5e7 Pa, nu = 0.3),
 //      mu = 0.58, e = 0.5, tangential dashpot sqrt(2 (1 - nu) / (2 - nu)) = 0.91 of the normal
 //      one (LIGGGHTS' ratio), in a square box under gravity.
-// Each scene is filled on a loose lattice and settled (`settle`) before it is timed.
+// Each scene is filled on a loose lattice and settled (`settle`) before it is timed; the scenes
+// re-sort their particles every 20 neighbour builds (SimulationOptions::resort_every).
 #pragma once
 
 #include <string>

@@ -34,6 +34,7 @@ const char* to_string(Integrator i) {
 std::string SimulationOptions::validate() const {
   if (!(dt > 0) || !std::isfinite(dt)) return fmt::format("dt must be > 0 s, got {}", dt);
   if (threads < 1) return fmt::format("threads must be >= 1, got {}", threads);
+  if (resort_every < 0) return fmt::format("resort_every must be >= 0 neighbour builds, got {}", resort_every);
   if (!(local_damping >= 0 && local_damping < 1)) return fmt::format("local_damping must lie in [0, 1), got {}", local_damping);
   if (!(overlap_limit > 0)) return "overlap_limit must be > 0";
   if (!(energy_growth_limit > 1)) return "energy_growth_limit must be > 1";
@@ -301,6 +302,9 @@ void Simulation<D>::build_neighbors() {
   // The new rows and states go into the spare buffers of the previous build, which keep their
   // capacity: a rebuild then allocates nothing and the stepping takes no page faults (they cost
   // about 10% of a scene-C step on one thread).
+  if (initialized_ && options.sort_spatially && options.resort_every > 0 && clumps.empty() && counters_.neighbor_builds > 0 &&
+      counters_.neighbor_builds % options.resort_every == 0)
+    resort_particles();
   NeighborRows& fresh = spare_rows_;
   builder_.build(particles, skin_, options.threads, fresh);
   // Carry contact history over: both old and new rows are sorted by partner.

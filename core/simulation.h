@@ -64,6 +64,11 @@ struct SimulationOptions {
   TimeStepCheck dt_check = TimeStepCheck::refuse;
   double characteristic_speed = -1;       // m/s for the Hertz estimate; < 0: from the scene
   bool sort_spatially = true;
+  // With sort_spatially, also re-sort every this many neighbour builds (0: only at
+  // initialize()). A flowing scene then keeps neighbours close in memory (faster, and the
+  // threads' shares stay balanced); particle indices change at each re-sort, so callers that
+  // keep particles across steps must hold ids (index_of). Scenes with clumps are never re-sorted.
+  int resort_every = 0;
   // Record where the time goes (phase_times()). A clock read costs about 30 ns, a few percent
   // of a 64-sphere step, so it is off unless asked for.
   bool profile = false;
@@ -102,6 +107,7 @@ struct RunCounters {
   long contacts_formed = 0;
   double max_overlap_ratio = 0;    // largest overlap / smaller radius seen so far
   long bonds_broken = 0;           // cohesion = bond
+  long resorts = 0;                // re-sorts of the particles during the run (options.resort_every)
 };
 
 // Wall-clock seconds per phase, summed over the steps since initialize() or
@@ -217,6 +223,7 @@ class Simulation {
   void derive_pair_parameters();
 
   void build_neighbors();
+  void resort_particles();  // simulation_resort.cpp
   // Forces at the current state; a re-evaluation in place (advance_history = false) leaves the
   // tangential and rolling springs where they are, as no time passes (simulation_forces.cpp).
   // final_kick > 0: then kicks the velocities by final_kick s (velocity Verlet's second half)
@@ -229,7 +236,9 @@ class Simulation {
   // One thread's part of a force evaluation (see simulation_forces.cpp): the rows
   // [begin, end), the forces its pairs put on later shares' particles [end, halo_end), its
   // slice of each wall's contact list and its sums of the forces on each wall.
-  struct ForceShare {
+  // Cache-line aligned: one thread's writes to its share (the counters) must not evict the
+  // line another thread reads its own share's bounds from (false sharing).
+  struct alignas(64) ForceShare {
     int begin = 0, end = 0, halo_end = 0;
     std::vector<Vec<D>> halo_force;
     std::vector<Spin<D>> halo_torque;

@@ -177,15 +177,17 @@ void Simulation<D>::share_forces(ForceShare& s, const Vec<D>& g) {
   } else {
     rolling ? share_pairs<false, true>(s) : share_pairs<false, false>(s);
   }
-  ShareCounters& c = s.counts;
-
+  // Counters and bounds in locals: stores through the byte flags may alias anything, and the
+  // share's own fields are not to be written per contact.
+  ShareCounters c = s.counts;
   for (size_t w = 0; w < walls.size(); ++w) {
     const Wall<D>& wall = walls[w];
     WallContacts& list = wall_contacts_[w];
     const Vec<D> pivot = wall.pivot();
     Vec<D> wall_f = Vec<D>::Zero();
     Spin<D> wall_t = S::zero_spin();
-    for (size_t k = s.wall_begin[w]; k < s.wall_end[w]; ++k) {
+    const size_t k_end = s.wall_end[w];
+    for (size_t k = s.wall_begin[w]; k < k_end; ++k) {
       const int i = list.particle[k];
       ContactState& st = list.state[k];
       double overlap;
@@ -217,6 +219,7 @@ void Simulation<D>::share_forces(ForceShare& s, const Vec<D>& g) {
     s.wall_force[w] = wall_f;
     s.wall_torque[w] = wall_t;
   }
+  s.counts = c;
 }
 
 template <int D>

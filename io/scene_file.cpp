@@ -372,6 +372,7 @@ std::unique_ptr<Simulation<D>> build(Section& root, Section& simsec, Common& c, 
   const std::string check = simsec.text("dt_check", "refuse", {"refuse", "warn", "off"});
   o.dt_check = check == "refuse" ? TimeStepCheck::refuse : check == "warn" ? TimeStepCheck::warn : TimeStepCheck::off;
   o.sort_spatially = simsec.boolean("sort_spatially", true);
+  o.resort_every = static_cast<int>(simsec.integer("resort_every", 0, 0, 1000000000));
   o.check_start = simsec.boolean("check_start", true);
 
   auto mats = tables_of(root, "material");

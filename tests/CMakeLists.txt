@@ -18,6 +18,7 @@ demcal_test(core_unit_tests fast
   ${PROJECT_SOURCE_DIR}/core/restitution_test.cpp
   ${PROJECT_SOURCE_DIR}/core/simulation_diagnostics_test.cpp
   ${PROJECT_SOURCE_DIR}/core/simulation_forces_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/simulation_resort_test.cpp
   ${PROJECT_SOURCE_DIR}/core/simulation_test.cpp
   ${PROJECT_SOURCE_DIR}/core/start_state_test.cpp
   ${PROJECT_SOURCE_DIR}/core/timestep_test.cpp
