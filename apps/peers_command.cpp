@@ -32,7 +32,7 @@ struct PeersOptions {
   double front_tolerance = 1.0;           // m, absolute
   double packing_tolerance = 0.01;        // absolute
   double coordination_tolerance = 0.10;   // relative
-  double floor_force_tolerance = 0.06;    // absolute, in units of the weight (3 SD of a difference of two runs)
+  double floor_force_tolerance = 0.10;    // absolute, in units of the weight (3 SD of a difference of two runs, docs/peers.md)
   double energy_factor = 3.0;             // kinetic energies within this factor
   std::string out = "out/peers";
   bool quiet = false;
