@@ -77,15 +77,7 @@ TEST(SimulationForces, TwoSphereClumpOnAFloorMovesAlikeOnOneAndThreeShares) {
   auto scene = [](int threads) {
     Simulation<3> sim;
     const int id = sim.materials.add(Material{});
-    Clump<3> clump;
-    for (double x : {-0.05, 0.05}) {
-      clump.members.push_back(sim.particles.add(Vec<3>(x, 0, 0.2), 0.05, 1.0, 1.0, id));
-      sim.particles.body.back() = 0;
-    }
-    assemble_clump(clump, member_mass_properties<3>({Vec<3>(-0.05, 0, 0.2), Vec<3>(0.05, 0, 0.2)}, {0.05, 0.05}, 2650, 1.0,
-                                                    ClumpMassMethod::sum_of_members),
-                   sim.particles);
-    sim.clumps.push_back(clump);
+    testing_support::add_two_sphere_clump(sim, 0.2, id);
     for (int k = 0; k < 12; ++k) {
       const double r = 0.03;
       const double m = particle_mass<3>(r, 2650, 1.0);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/test_support.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -157,16 +159,7 @@ TEST(RunRecorder, WritesOnlyTheSeriesWhenHdf5AndVtkAreOff) {
 TEST(RunRecorder, TrackedClumpIn3DHasPositionVelocityAndQuaternion) {
   Simulation<3> sim;
   const int id = sim.materials.add(Material{});
-  Clump<3> clump;
-  clump.name = "rock";
-  for (double x : {-0.05, 0.05}) {
-    clump.members.push_back(sim.particles.add(Vec<3>(x, 0, 0.5), 0.05, 1.0, 1.0, id));
-    sim.particles.body.back() = 0;
-  }
-  assemble_clump(clump, member_mass_properties<3>({Vec<3>(-0.05, 0, 0.5), Vec<3>(0.05, 0, 0.5)}, {0.05, 0.05}, 2650, 1.0,
-                                                  ClumpMassMethod::sum_of_members),
-                 sim.particles);
-  sim.clumps.push_back(clump);
+  testing_support::add_two_sphere_clump(sim, 0.5, id, "rock");
   sim.walls.push_back(Wall<3>::plane({0, 0, 0}, {0, 0, 1}, id));
   sim.walls.back().name = "base";
   OutputSettings o;

@@ -48,4 +48,19 @@ inline Simulation<2> disc_pile(int threads, unsigned seed) {
   return sim;
 }
 
+// A rigid clump of two spheres of radius 0.05 m, 0.1 m apart along x, centred at (0, 0, z), of
+// density 2650 kg/m^3 (mass from its members), added to `sim` with material `material`.
+inline void add_two_sphere_clump(Simulation<3>& sim, double z, int material, const std::string& name = "") {
+  Clump<3> clump;
+  clump.name = name;
+  for (double x : {-0.05, 0.05}) {
+    clump.members.push_back(sim.particles.add(Vec<3>(x, 0, z), 0.05, 1.0, 1.0, material));
+    sim.particles.body.back() = static_cast<int>(sim.clumps.size());
+  }
+  assemble_clump(clump, member_mass_properties<3>({Vec<3>(-0.05, 0, z), Vec<3>(0.05, 0, z)}, {0.05, 0.05}, 2650, 1.0,
+                                                  ClumpMassMethod::sum_of_members),
+                 sim.particles);
+  sim.clumps.push_back(clump);
+}
+
 }  // namespace demcal::testing_support
