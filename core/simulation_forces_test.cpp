@@ -5,10 +5,23 @@
 
 #include <gtest/gtest.h>
 
+#include <iterator>
+
 #include "tests/support/test_support.h"
 
 namespace demcal {
 namespace {
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DEMCAL_TEST_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(DEMCAL_TEST_UNDER_ASAN)
+constexpr int kShareCounts[] = {2};
+#else
+constexpr int kShareCounts[] = {2, 3, 5};
+#endif
 
 // The disc pile after it has come into contact (many contacts, several rebuilds).
 Simulation<2> settled_pile() {
@@ -23,8 +36,11 @@ TEST(SimulationForces, AnyNumberOfThreadSharesGivesTheOneThreadRunToRoundOff) {
   ASSERT_GT(start.contact_count(), 80);
   Simulation<2> one = start;
   one.advance_steps(300);
-  // More shares than cores: set after initialize(), which caps threads at the hardware's.
-  for (int threads : {2, 3, 5}) {
+  // More shares than cores: set after initialize(), which caps threads at the hardware's. Not
+  // under AddressSanitizer: LLVM's libomp keeps the descriptors of a team larger than the
+  // machine's until exit, which LeakSanitizer reports (as in neighbor_list_test.cpp); the
+  // Release tier runs 3 and 5.
+  for (int threads : kShareCounts) {
     Simulation<2> many = start;
     many.options.threads = threads;
     many.advance_steps(300);
@@ -44,10 +60,10 @@ TEST(SimulationForces, AnyNumberOfThreadSharesGivesTheOneThreadRunToRoundOff) {
 
 TEST(SimulationForces, SharesCoverTheRowsAndTheirHalosReachEveryPartner) {
   Simulation<2> sim = settled_pile();
-  sim.options.threads = 4;
+  sim.options.threads = kShareCounts[std::size(kShareCounts) - 1];
   sim.advance_steps(1);
   const auto shares = sim.thread_shares();
-  ASSERT_EQ(shares.size(), 4u);
+  ASSERT_EQ(shares.size(), static_cast<size_t>(sim.options.threads));
   const int n = sim.particles.size();
   EXPECT_EQ(shares.front().begin, 0);
   EXPECT_EQ(shares.back().end, n);
@@ -72,7 +88,7 @@ TEST(SimulationForces, SharesCoverTheRowsAndTheirHalosReachEveryPartner) {
   for (int k : per_share) EXPECT_LT(k, 2.0 * total / shares.size());
 }
 
-TEST(SimulationForces, TwoSphereClumpOnAFloorMovesAlikeOnOneAndThreeShares) {
+TEST(SimulationForces, TwoSphereClumpOnAFloorMovesAlikeOnOneAndManyShares) {
   // Clumps wait for their members' forces, so their kick is not in the force region.
   auto scene = [](int threads) {
     Simulation<3> sim;
@@ -91,7 +107,7 @@ TEST(SimulationForces, TwoSphereClumpOnAFloorMovesAlikeOnOneAndThreeShares) {
     sim.advance(0.15);
     return sim;
   };
-  const Simulation<3> a = scene(1), b = scene(3);
+  const Simulation<3> a = scene(1), b = scene(kShareCounts[std::size(kShareCounts) - 1]);
   EXPECT_LT((a.clumps[0].x - b.clumps[0].x).norm(), 1e-9);
   EXPECT_LT(a.clumps[0].x.z(), 0.1);  // it fell onto the floor
   for (int i = 0; i < a.particles.size(); ++i) EXPECT_LT((a.particles.x[i] - b.particles.x[i]).norm(), 1e-9) << i;
