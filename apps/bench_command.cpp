@@ -92,15 +92,7 @@ ThreadScan scan_threads(Simulation<D>& sim, const std::vector<int>& threads, lon
       sim.advance_steps(block);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       scan.rates[k].push_back(sim.particles.size() * double(block) / s);
-      const PhaseTimes& p = sim.phase_times();
-      PhaseTimes& sum = scan.phases[k];
-      sum.steps += p.steps;
-      sum.integrate += p.integrate;
-      sum.neighbor += p.neighbor;
-      sum.force += p.force;
-      sum.force_halo += p.force_halo;
-      sum.force_imbalance += p.force_imbalance;
-      sum.other += p.other;
+      scan.phases[k] += sim.phase_times();
     }
   sim.options.profile = profile;
   return scan;

@@ -60,9 +60,10 @@ Vec<D> Gravity<D>::at(double t) const {
   }
 }
 
-namespace {
-double clock_seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-}  // namespace
+template <int D>
+double Simulation<D>::clock_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 template <int D>
 void Simulation<D>::lap(double& slot) {
@@ -502,7 +503,7 @@ template <int D>
 void Simulation<D>::kick_drift(double h, double dt, bool energy) {
   // Each thread moves the rows of its force share, whose forces it has just computed (they are
   // in its cache).
-  if (static_cast<int>(shares_.size()) != std::max(1, options.threads)) plan_shares();
+  match_shares_to_threads();
   const int nt = static_cast<int>(shares_.size());
   double drift2 = max_drift2_, ke = 0;
   if (nt == 1) {  // see parallel_for.h

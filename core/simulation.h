@@ -16,6 +16,7 @@
 // runaway kinetic energy) throw SimulationUnstable naming the step, the body and a time step.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
@@ -124,6 +125,16 @@ struct PhaseTimes {
   double force_imbalance = 0;  // of force: waiting for the slowest thread's share
   double other = 0;            // clumps, stability checks
   double total() const { return integrate + neighbor + force + other; }
+  PhaseTimes& operator+=(const PhaseTimes& o) {
+    steps += o.steps;
+    integrate += o.integrate;
+    neighbor += o.neighbor;
+    force += o.force;
+    force_halo += o.force_halo;
+    force_imbalance += o.force_imbalance;
+    other += o.other;
+    return *this;
+  }
 };
 
 template <int D>
@@ -266,6 +277,11 @@ class Simulation {
 
   // Adds the time since the last lap to `slot` (options.profile only).
   void lap(double& slot);
+  static double clock_seconds();  // steady clock, s
+  // Plans the thread shares again when the thread count changed since they were planned.
+  void match_shares_to_threads() {
+    if (static_cast<int>(shares_.size()) != std::max(1, options.threads)) plan_shares();
+  }
 
   double time_ = 0;
   PhaseTimes phases_;

@@ -14,16 +14,11 @@
 // Same threads, same numbers: the shares and the order of every sum depend only on the
 // neighbour list and the thread count. One thread gives the serial loop's sums exactly.
 #include <algorithm>
-#include <chrono>
 #include <omp.h>
 
 #include "core/simulation.h"
 
 namespace demcal {
-
-namespace {
-double now_seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-}  // namespace
 
 template <int D>
 void Simulation<D>::plan_shares() {
@@ -289,7 +284,7 @@ void Simulation<D>::reduce_clumps() {
 template <int D>
 void Simulation<D>::compute_forces(bool advance_history, double final_kick) {
   history_dt_ = advance_history ? options.dt : 0.0;
-  if (static_cast<int>(shares_.size()) != std::max(1, options.threads)) plan_shares();  // the thread count may change between steps
+  match_shares_to_threads();  // the thread count may change between steps
   const Vec<D> g = gravity.at(time_);
   const int nt = static_cast<int>(shares_.size());
   const bool damp = options.local_damping > 0;
@@ -301,9 +296,9 @@ void Simulation<D>::compute_forces(bool advance_history, double final_kick) {
     share_forces(shares_[0], g);
     if (damp) damp_particles(0, particles.size());
     if (kick_here) {
-      const double k0 = profiling_ ? now_seconds() : 0;
+      const double k0 = profiling_ ? clock_seconds() : 0;
       integrate_rows(0, particles.size(), final_kick, 0, true, ke);
-      if (profiling_) kick_seconds = now_seconds() - k0;
+      if (profiling_) kick_seconds = clock_seconds() - k0;
     }
   } else {
     share_busy_.assign(nt, 0.0);
@@ -312,18 +307,18 @@ void Simulation<D>::compute_forces(bool advance_history, double final_kick) {
     {
       const int t = omp_get_thread_num();
       const ForceShare& own = shares_[t];
-      const double t0 = profiling_ ? now_seconds() : 0;
+      const double t0 = profiling_ ? clock_seconds() : 0;
       share_forces(shares_[t], g);
-      if (profiling_) share_busy_[t] = now_seconds() - t0;
+      if (profiling_) share_busy_[t] = clock_seconds() - t0;
 #pragma omp barrier
-      const double r0 = profiling_ ? now_seconds() : 0;
+      const double r0 = profiling_ ? clock_seconds() : 0;
       add_halos(t);
       if (damp) damp_particles(own.begin, own.end);
-      const double k0 = profiling_ ? now_seconds() : 0;
+      const double k0 = profiling_ ? clock_seconds() : 0;
       if (profiling_) share_halo_[t] = k0 - r0;
       // The rows' forces are complete: each thread kicks its own (velocity Verlet's second half).
       if (kick_here) integrate_rows(own.begin, own.end, final_kick, 0, true, ke);
-      if (profiling_ && t == 0) kick_seconds = now_seconds() - k0;
+      if (profiling_ && t == 0) kick_seconds = clock_seconds() - k0;
     }
     if (profiling_) {
       double mean = 0;
