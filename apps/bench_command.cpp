@@ -1,5 +1,6 @@
 // demcal bench: particle-steps per second on the benchmark scenes of docs/benchmarks.md, the
-// cost per particle-step against the particle count, and LAMMPS on scene A side by side.
+// tilt run's steps per second, the cost per particle-step against the particle count, and LAMMPS
+// on scene A and the tilt run side by side.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -7,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
+#include <numbers>
 #include <optional>
 #include <regex>
 #include <unistd.h>
@@ -14,7 +16,11 @@
 #include "apps/commands.h"
 #include "apps/thread_option.h"
 #include "apps/progress.h"
+#include "bench/peers.h"
 #include "bench/scenes.h"
+#include "bench/tilt_peer.h"
+#include "tiltbench/two_body_dem.h"
+#include "io/input_error.h"
 #include "io/output_folder.h"
 #include "io/provenance.h"
 
@@ -23,10 +29,11 @@ namespace demcal::cli {
 namespace {
 
 struct BenchOptions {
-  std::vector<std::string> scenes = {"A", "B", "C"};
+  std::vector<std::string> scenes = {"A", "B", "C", "tilt"};
   std::vector<int> threads = {1, 2};
   std::vector<int> sizes = {2000, 8000, 32000, 128000, 512000};
   long steps = 2000;
+  double tilt_angle = 15;  // deg
   int repeats = 10;
   bool lammps = false;
   bool scaling = true;
@@ -117,6 +124,66 @@ double run_lammps(const std::string& deck, int particles, long steps, std::strin
   return last;
 }
 
+// The tilt run (docs/benchmarks.md, "The tilt run against LAMMPS fix rigid"): the fast turn
+// (20 deg/s) from the settled benchmark scene to `angle_deg`, on the two-body
+// path (the default fidelity), on the general engine and, with `lammps`, in LAMMPS (fix rigid
+// on the same two bodies, bench/tilt_peer.h), each started afresh from the settled state in
+// alternating rounds. Steps per second, medians of the rounds.
+struct TiltTiming {
+  double two_body = 0, engine = 0, lammps = 0;  // steps/s; lammps 0 when not run
+  long steps = 0;
+  int rounds = 0;
+  tilt::TiltScene scene;
+  bench::TiltLammpsDeck deck;
+  std::string lammps_error;
+};
+
+TiltTiming time_tilt(const std::string& classes, double angle_deg, int rounds, bool lammps, const std::string& dir) {
+  TiltTiming t{0, 0, 0, 0, rounds, bench::tilt_bench_scene(classes), {}, {}};
+  bench::TiltDeckOptions o;
+  const double rate = o.rate_deg * std::numbers::pi / 180;
+  const long steps = t.steps = std::max(1L, std::lround(angle_deg / o.rate_deg / t.scene.sim.options.dt));
+  Simulation<3> engine = t.scene.sim;
+  engine.gravity.rate = rate;
+  engine.gravity.rotate_from = engine.time();
+  tilt::TwoBodyDem two_body(t.scene);
+  two_body.dt = engine.options.dt;
+  two_body.gravity = engine.gravity;
+  two_body.initialize();
+  o.steps = steps;
+  o.dump = false;
+  t.deck = bench::lammps_tilt_deck(t.scene, o);
+  if (lammps) bench::write_tilt_deck(t.deck, dir);
+  auto seconds = [](auto&& run) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::vector<double> a, b, c;
+  for (int r = 0; r < rounds; ++r) {
+    tilt::TwoBodyDem d = two_body;
+    a.push_back(steps / seconds([&] { d.advance_steps(steps); }));
+    Simulation<3> e = engine;
+    b.push_back(steps / seconds([&] { e.advance_steps(steps); }));
+    if (lammps && t.lammps_error.empty()) {
+      try {
+        c.push_back(steps / bench::run_peer("lmp", dir, "in.lammps", 1));
+      } catch (const std::exception& ex) {
+        t.lammps_error = ex.what();
+      }
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  t.two_body = median(a);
+  t.engine = median(b);
+  t.lammps = median(c);
+  return t;
+}
+
 // Resident memory of this process, bytes (Linux /proc/self/statm); 0 when unknown.
 double resident_bytes() {
   FILE* f = std::fopen("/proc/self/statm", "r");
@@ -132,19 +199,30 @@ double resident_bytes() {
 void add_bench_command(CLI::App& app, int& exit_code, const std::string& command_line) {
   auto opt = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand("bench", "Measure particle-steps per second on the benchmark scenes");
-  cmd->add_option("--scene", opt->scenes, "Scenes to time: A (2D linear), B (A + size-pair table), C (3D Hertz-Mindlin)")
-      ->check(CLI::IsMember({"A", "B", "C"}))
+  cmd->add_option("--scene", opt->scenes, "Scenes to time: A (2D linear), B (A + size-pair table), C (3D Hertz-Mindlin), tilt (the tilt run: 64 spheres in two rigid samples, one thread)")
+      ->check(CLI::IsMember({"A", "B", "C", "tilt"}))
       ->capture_default_str();
   cmd->add_option("--threads", opt->threads, "Thread counts")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("bench"));
   cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread)")->check(CLI::Range(100, 10000000))->capture_default_str();
   cmd->add_flag("!--no-scaling", opt->scaling, "Skip the particle-count scan");
   cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
+  cmd->add_option("--tilt-angle", opt->tilt_angle, "Tilt run: the timed turn from the settled state, deg at 20 deg/s (below the slip: the samples keep their contacts)")->check(CLI::Range(0.5, 60.0))->capture_default_str();
   cmd->add_option("--repeats", opt->repeats, "Timed blocks per measurement, alternating between the thread counts (the median is reported; the parallel efficiency is the median over pairs of neighbouring blocks)")->check(CLI::Range(1, 100))->capture_default_str();
-  cmd->add_flag("--lammps", opt->lammps, "Also run LAMMPS (Debian package lammps) on the same settled scene A, alternately");
+  cmd->add_flag("--lammps", opt->lammps, "Also run LAMMPS (Debian package lammps) on the same settled scene A and tilt run (fix rigid), alternately");
   cmd->add_option("--out", opt->out, "Output folder for bench.csv and summary.json")->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->footer("Scenes are settled first (not timed). Figures depend on the machine: docs/benchmarks.md states ours.");
   cmd->callback([opt, &exit_code, command_line]() {
+    std::string classes;  // Table 1, for the tilt run's samples: looked up before any work
+    if (std::count(opt->scenes.begin(), opt->scenes.end(), "tilt")) {
+      try {
+        classes = data_file("table1_samples.csv");
+      } catch (const InputError& e) {
+        fmt::print(stderr, "demcal bench: {}\n", e.what());
+        exit_code = kBadInput;
+        return;
+      }
+    }
     std::optional<OutputFolder> held;  // refused before any scene is built
     try {
       held.emplace(opt->out, command_line);
@@ -200,8 +278,32 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         if (std::isfinite(eff)) results.back()["parallel_efficiency"] = eff;
       }
     };
-    nlohmann::json lammps_json;
+    nlohmann::json lammps_json, tilt_json;
     for (const auto& scene : opt->scenes) {
+      if (scene == "tilt") {
+        const TiltTiming t = time_tilt(classes, opt->tilt_angle, 5, opt->lammps, std::filesystem::absolute(folder.path() + "/lammps-tilt").string());
+        const int n = t.scene.sim.particles.size();
+        const long contacts = t.deck.sphere_contacts + t.deck.lower_face_contacts + t.deck.upper_face_contacts;
+        record("tilt/two-body", n, 1, Timing{t.two_body * n, t.two_body * n}, contacts);
+        record("tilt/engine", n, 1, Timing{t.engine * n, t.engine * n}, contacts);
+        fmt::print("tilt run, 1 core, {} steps from rest to {:g} deg at 20 deg/s ({} contacts at the start): two-body path {:.3g} steps/s, "
+                   "engine {:.3g} steps/s",
+                   t.steps, opt->tilt_angle, contacts, t.two_body, t.engine);
+        tilt_json = {{"steps", t.steps}, {"angle_deg", opt->tilt_angle}, {"rounds", t.rounds}, {"particles", n}, {"contacts_at_start", contacts},
+                     {"two_body_steps_per_s", t.two_body}, {"engine_steps_per_s", t.engine}, {"dt_s", t.scene.sim.options.dt}};
+        if (t.lammps > 0) {
+          fmt::print(", LAMMPS fix rigid {:.3g} steps/s: ratios {:.2f} (two-body) and {:.2f} (engine)", t.lammps, t.two_body / t.lammps,
+                     t.engine / t.lammps);
+          tilt_json["lammps_steps_per_s"] = t.lammps;
+          tilt_json["two_body_over_lammps"] = t.two_body / t.lammps;
+          tilt_json["engine_over_lammps"] = t.engine / t.lammps;
+          tilt_json["lammps_notes"] = t.deck.notes;
+          tilt_json["deck"] = "lammps-tilt/in.lammps";
+        }
+        fmt::print(" (medians of {} alternating rounds)\n", t.rounds);
+        if (!t.lammps_error.empty()) fmt::print(stderr, "demcal bench: LAMMPS did not run the tilt deck (is the Debian package lammps installed?)\n{}\n", t.lammps_error);
+        continue;
+      }
       bench::SceneOptions so;
       so.size_pair = scene == "B";
       if (scene == "C") {
@@ -271,6 +373,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
     progress.done();
     nlohmann::json summary = {{"command", "bench"}, {"results", results}, {"provenance", provenance(command_line)}};
     if (!lammps_json.is_null()) summary["lammps_scene_a"] = lammps_json;
+    if (!tilt_json.is_null()) summary["tilt"] = tilt_json;
     write_file_atomically(folder.path() + "/bench.csv", csv);
     write_file_atomically(folder.path() + "/phases.csv", phases_csv);
     write_file_atomically(folder.path() + "/summary.json", summary.dump(2) + "\n");

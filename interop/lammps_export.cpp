@@ -113,9 +113,9 @@ struct TypeInfo {
   std::string label;
 };
 
-// The normal, damping, tangential and rolling part of a `pair_coeff` or `fix wall/gran`
-// granular argument list.
-std::string granular_arguments(const ContactLaw& law, const PairParameters& pp, double mu) {
+}  // namespace
+
+std::string lammps_granular_arguments(const ContactLaw& law, const PairParameters& pp, double mu) {
   const auto& c = law.choice();
   const bool linear = c.normal == NormalModel::linear;
   const bool damped = c.damping == DampingModel::restitution && pp.damping_ratio > 0;
@@ -149,8 +149,6 @@ std::string granular_arguments(const ContactLaw& law, const PairParameters& pp, 
                           g17(pp.rolling_friction));
   return normal + " " + tangential + " " + damping + rolling;
 }
-
-}  // namespace
 
 template <int D>
 LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOptions& o) {
@@ -280,7 +278,7 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
   for (int a = 0; a < out.atom_types; ++a)
     for (int b = a; b < out.atom_types; ++b) {
       const auto& pp = sim.pair_parameters(types[a].material, types[b].material);
-      deck += fmt::format("pair_coeff {} {} {}\n", a + 1, b + 1, granular_arguments(sim.law, pp, type_mu(a, b)));
+      deck += fmt::format("pair_coeff {} {} {}\n", a + 1, b + 1, lammps_granular_arguments(sim.law, pp, type_mu(a, b)));
     }
   deck += fmt::format("neighbor {} bin\nneigh_modify delay 0 every 1 check yes\n", g17(sim.skin()));
   // Static load balance across MPI ranks: without it 2 ranks ran the slope 1.6x faster than 1,
@@ -329,7 +327,7 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
     for (const auto& g : groups) {
       const auto& pp = sim.pair_parameters(g.material, wall.material());
       const double mu = sim.friction.wall(sim.materials.pair(g.material, wall.material()).friction);
-      const std::string args = "granular " + granular_arguments(sim.law, pp, mu);
+      const std::string args = "granular " + lammps_granular_arguments(sim.law, pp, mu);
       deck += fmt::format("fix {}_{} {} wall/gran {} {}plane {}\n", wall_name, g.name, g.name, args, axes[axis], bounds);
     }
   }

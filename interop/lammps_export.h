@@ -63,6 +63,10 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
 // Writes data.lammps and in.lammps into `dir` (created), each through a temporary file.
 void write_lammps_export(const LammpsExport& e, const std::string& dir);
 
+// The normal, damping, tangential and rolling arguments of a `pair_coeff i j granular ...` or
+// `fix wall/gran granular ...` for one pair's parameters and mu, by the mapping above.
+std::string lammps_granular_arguments(const ContactLaw& law, const PairParameters& pp, double mu);
+
 // The restitution e' for which LAMMPS' tsuji polynomial gives `alpha`; throws
 // std::invalid_argument when alpha is outside the polynomial's range (0, 1.2728].
 double lammps_tsuji_restitution_for(double alpha);

@@ -97,6 +97,8 @@ target_link_libraries(replication_tests PRIVATE demcal_replication)
 # Runs exported decks in LAMMPS (the Debian package; scripts/install-deps --peers).
 demcal_test(lammps_export_tests "fast;peers" ${PROJECT_SOURCE_DIR}/interop/lammps_export_test.cpp)
 target_link_libraries(lammps_export_tests PRIVATE demcal_interop)
+demcal_test(tilt_peer_tests "fast;peers" ${PROJECT_SOURCE_DIR}/bench/tilt_peer_test.cpp)
+target_link_libraries(tilt_peer_tests PRIVATE demcal_bench demcal_io)
 
 # Kills, races and a large scene: what --out holds afterwards (io/output_folder.h).
 demcal_test(cli_reliability_tests fast cli_reliability_test.cpp)

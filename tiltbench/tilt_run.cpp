@@ -5,6 +5,7 @@
 #include <deque>
 #include <fmt/format.h>
 #include <numbers>
+#include <stdexcept>
 
 #include "tiltbench/limit_equilibrium.h"
 #include "tiltbench/two_body_dem.h"
@@ -314,6 +315,13 @@ TiltSchedule reference_schedule(const TiltSchedule& s) {
   r.slow_rate_deg = s.slow_rate_deg / 4;
   r.quiet_rate_deg = r.slow_rate_deg;
   return r;
+}
+
+TiltScene settled_scene(TiltScene scene, const TiltSchedule& sch) {
+  if (const auto err = sch.validate(); !err.empty()) throw std::invalid_argument("schedule: " + err);
+  EngineModel m(std::move(scene));
+  settle(m, m.scene().upper, sch);
+  return m.scene();
 }
 
 TiltResult run_tilt(TiltScene scene, Fidelity fidelity, const TiltSchedule& sch) {

@@ -79,6 +79,11 @@ struct TiltResult {
 
 TiltResult run_tilt(TiltScene scene, Fidelity fidelity, const TiltSchedule& schedule);
 
+// The scene after the settling that a dem run starts with (on the general engine), its time
+// step set as there, the upper sample at rest and gravity not turning: the state the tilt
+// benchmark starts from (bench/tilt_peer.h). Throws SimulationUnstable as a run would fail.
+TiltScene settled_scene(TiltScene scene, const TiltSchedule& schedule);
+
 // The reference the cheaper settings are measured against (the studies of `demcal tilt`, the
 // agreement tests): a quarter of the time step and of the measured-phase rate, at a constant
 // rate (no quiet tilt), to be run with Fidelity::dem.
