@@ -1,6 +1,7 @@
 #include "core/neighbor_list.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <omp.h>
@@ -153,8 +154,23 @@ std::vector<int> spatial_order(const Particles<D>& p, double cell) {
   std::iota(order.begin(), order.end(), 0);
   if (p.size() == 0) return order;
   const Grid<D> g = make_grid(p, cell);
+  // Cells in row-major order with the axis of most cells outermost (then the next): the thread
+  // shares are runs of this order (core/simulation_forces.cpp), so their boundaries are planes
+  // across the longest axis, the smallest cuts of the scene, and the rows a share's forces reach
+  // in the next share (its halo) are fewest. Scene C, a bed 8 layers deep and 30 cells wide:
+  // with z outermost a boundary was a whole layer (1/8 of the particles), with x outermost it is
+  // 1/30 of them.
+  // On a tie the later axis stays outermost (y, then x in 2D: the order before this rule).
+  std::array<int, D> axes;
+  for (int a = 0; a < D; ++a) axes[a] = D - 1 - a;
+  std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) { return g.n[a] > g.n[b]; });
   std::vector<long> key(p.size());
-  for (int i = 0; i < p.size(); ++i) key[i] = g.index(g.coord(p.x[i]));
+  for (int i = 0; i < p.size(); ++i) {
+    const auto c = g.coord(p.x[i]);
+    long k = 0;
+    for (int a : axes) k = k * g.n[a] + c[a];
+    key[i] = k;
+  }
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
   return order;
 }

@@ -47,8 +47,9 @@ inline bool may_interact(const Particles<D>& p, int i, int j) {
   return !(p.inv_mass[i] == 0 && p.inv_mass[j] == 0);
 }
 
-// A spatial order of the particles (cells in row-major order), to keep neighbours close in
-// memory; returns the permutation for Particles::permute.
+// A spatial order of the particles (cells in row-major order, the axis with the most cells
+// outermost, on a tie the last axis), to keep neighbours close in memory and the thread shares'
+// boundaries small; returns the permutation for Particles::permute.
 template <int D>
 std::vector<int> spatial_order(const Particles<D>& p, double cell);
 

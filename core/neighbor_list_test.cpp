@@ -142,7 +142,29 @@ TEST(NeighborList, NoParticlesNoRows) {
   EXPECT_EQ(NeighborRows{}.pairs(), 0);
 }
 
-// The spatial order is a permutation that visits the cells in row-major order (x fastest).
+// A scene four times wider than high is ordered with x outermost: a cut between two runs of the
+// order (two thread shares) is then a column of the bed, not a row.
+TEST(NeighborList, SpatialOrderPutsTheLongestAxisOutermost) {
+  Particles<2> p = random_particles<2>(400, 1.0, 0.01, 0.02, 4);
+  for (auto& x : p.x) x.x() *= 4;
+  const double h = 0.1;
+  const auto order = spatial_order(p, h);
+  Vec<2> lo = p.x[0];
+  for (const auto& x : p.x) lo = lo.cwiseMin(x);
+  auto cell = [&](int i) {
+    return std::pair{static_cast<long>((p.x[i].x() - lo.x()) / h), static_cast<long>((p.x[i].y() - lo.y()) / h)};
+  };
+  for (size_t k = 1; k < order.size(); ++k) EXPECT_LE(cell(order[k - 1]), cell(order[k])) << k;
+  // The first half of the order lies left of the second.
+  const size_t half = order.size() / 2;
+  double left_max = -1e9, right_min = 1e9;
+  for (size_t k = 0; k < half; ++k) left_max = std::max(left_max, p.x[order[k]].x());
+  for (size_t k = half; k < order.size(); ++k) right_min = std::min(right_min, p.x[order[k]].x());
+  EXPECT_LE(left_max, right_min + h);
+}
+
+// The spatial order is a permutation that visits the cells in row-major order (x fastest on a square:
+// on a tie the last axis is outermost).
 TEST(NeighborList, SpatialOrderVisitsCellsRowByRow) {
   const Particles<2> p = random_particles<2>(400, 1.0, 0.01, 0.02, 4);
   const double h = 0.1;
