@@ -6,6 +6,17 @@ function(demcal_test name labels)
   target_link_libraries(${name} PRIVATE demcal_core demcal_io GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE DEMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              DEMCAL_BINARY="$<TARGET_FILE:demcal>")
+  # Clang (the sanitized build) takes the test headers precompiled: 83 s less compile time there.
+  # GCC builds each target's header in about 10 s and gained less than that (CMakeLists.txt).
+  if(DEMCAL_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <fmt/format.h> <Eigen/Dense>)
+  endif()
+  # The tests' own code at -O1 in an optimised build: it drives the libraries (which keep their
+  # -O3) and compiles in about 20% less time; results are the same (ISO C++ mode, no FMA
+  # contraction, so floating point does not depend on the level).
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
