@@ -19,9 +19,10 @@ option(DEMCAL_BUILD_TESTS "Build the test suite" ON)
 option(DEMCAL_BUILD_BENCH "Build the Google Benchmark targets" ON)
 # Precompiled third-party headers (CLI11, nlohmann/json, fmt, Eigen) for the command line,
 # apps/, and with clang for the tests. apps/' 16 files took 17.7 s each on average in a clean
-# GCC build; one precompiled header took 50 s of compile time off them (283 -> 233 s), 52 s
-# with clang. For the tests clang gained 83 s, while GCC, which builds each target's header in
-# about 10 s, lost 66 s, so GCC compiles them without (docs/reliability.md, "Timing and the CI").
+# GCC build; one precompiled header took 56 s of compile time off them (283 -> 227 s), 71 s
+# with clang (181 -> 110 s). For the tests clang gained 67 s (328 -> 261 s), while GCC, which
+# builds each target's header in about 10 s, lost 66 s, so GCC compiles them without
+# (docs/reliability.md, "Timing and the CI").
 option(DEMCAL_PCH "Precompile the third-party headers of apps/ (and, with clang, of the tests)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -2,7 +2,6 @@
 // tilt run's steps per second, the cost per particle-step against the particle count, and LAMMPS
 // on scene A and the tilt run side by side.
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,7 +9,6 @@
 #include <fmt/format.h>
 #include <numbers>
 #include <optional>
-#include <regex>
 #include <unistd.h>
 
 #include "apps/commands.h"
@@ -105,55 +103,42 @@ ThreadScan scan_threads(Simulation<D>& sim, const std::vector<int>& threads, lon
   return scan;
 }
 
-// Runs LAMMPS on an exported deck and returns particle-steps per second of its timed run
-// (the second `run`), or a negative value when LAMMPS is missing or failed.
-double run_lammps(const std::string& deck, int particles, long steps, std::string& log) {
-  FILE* pipe = popen(fmt::format("command -v lmp >/dev/null 2>&1 && OMP_NUM_THREADS=1 lmp -in {} -log none 2>&1", deck).c_str(), "r");
-  if (!pipe) return -1;
-  std::array<char, 512> buf;
-  while (fgets(buf.data(), buf.size(), pipe)) log += buf.data();
-  pclose(pipe);
-  std::smatch m;
-  std::string::const_iterator from = log.cbegin();
-  double last = -1;
-  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps)");
-  while (std::regex_search(from, log.cend(), m, loop)) {
-    if (std::stol(m[2]) == steps) last = particles * double(steps) / std::stod(m[1]);
-    from = m.suffix().first;
-  }
-  return last;
-}
-
 // The tilt run (docs/benchmarks.md, "The tilt run against LAMMPS fix rigid"): the fast turn
 // (20 deg/s) from the settled benchmark scene to `angle_deg`, on the two-body
 // path (the default fidelity), on the general engine and, with `lammps`, in LAMMPS (fix rigid
 // on the same two bodies, bench/tilt_peer.h), each started afresh from the settled state in
 // alternating rounds. Steps per second, medians of the rounds.
 struct TiltTiming {
-  double two_body = 0, engine = 0, lammps = 0;  // steps/s; lammps 0 when not run
+  Timing two_body{0, 0}, engine{0, 0}, lammps{0, 0};  // steps/s; lammps 0 when not run
   long steps = 0;
   int rounds = 0;
-  tilt::TiltScene scene;
   bench::TiltLammpsDeck deck;
   std::string lammps_error;
 };
 
-TiltTiming time_tilt(const std::string& classes, double angle_deg, int rounds, bool lammps, const std::string& dir) {
-  TiltTiming t{0, 0, 0, 0, rounds, bench::tilt_bench_scene(classes), {}, {}};
+TiltTiming time_tilt(const tilt::TiltScene& scene, double angle_deg, int rounds, bool lammps, const std::string& dir) {
+  TiltTiming t;
+  t.rounds = rounds;
   bench::TiltDeckOptions o;
   const double rate = o.rate_deg * std::numbers::pi / 180;
-  const long steps = t.steps = std::max(1L, std::lround(angle_deg / o.rate_deg / t.scene.sim.options.dt));
-  Simulation<3> engine = t.scene.sim;
+  const long steps = t.steps = std::max(1L, std::lround(angle_deg / o.rate_deg / scene.sim.options.dt));
+  Simulation<3> engine = scene.sim;
   engine.gravity.rate = rate;
   engine.gravity.rotate_from = engine.time();
-  tilt::TwoBodyDem two_body(t.scene);
+  tilt::TwoBodyDem two_body(scene);
   two_body.dt = engine.options.dt;
   two_body.gravity = engine.gravity;
   two_body.initialize();
   o.steps = steps;
   o.dump = false;
-  t.deck = bench::lammps_tilt_deck(t.scene, o);
-  if (lammps) bench::write_tilt_deck(t.deck, dir);
+  t.deck = bench::lammps_tilt_deck(scene, o);
+  if (lammps) {
+    try {
+      bench::write_tilt_deck(t.deck, dir);
+    } catch (const std::exception& e) {
+      t.lammps_error = e.what();
+    }
+  }
   auto seconds = [](auto&& run) {
     const auto t0 = std::chrono::steady_clock::now();
     run();
@@ -173,14 +158,14 @@ TiltTiming time_tilt(const std::string& classes, double angle_deg, int rounds, b
       }
     }
   }
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
+  auto summary = [](std::vector<double> v) {
+    if (v.empty()) return Timing{0, 0};
     std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
+    return Timing{v[v.size() / 2], v.back()};
   };
-  t.two_body = median(a);
-  t.engine = median(b);
-  t.lammps = median(c);
+  t.two_body = summary(a);
+  t.engine = summary(b);
+  t.lammps = summary(c);
   return t;
 }
 
@@ -206,18 +191,24 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread)")->check(CLI::Range(100, 10000000))->capture_default_str();
   cmd->add_flag("!--no-scaling", opt->scaling, "Skip the particle-count scan");
   cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
-  cmd->add_option("--tilt-angle", opt->tilt_angle, "Tilt run: the timed turn from the settled state, deg at 20 deg/s (below the slip: the samples keep their contacts)")->check(CLI::Range(0.5, 60.0))->capture_default_str();
-  cmd->add_option("--repeats", opt->repeats, "Timed blocks per measurement, alternating between the thread counts (the median is reported; the parallel efficiency is the median over pairs of neighbouring blocks)")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--tilt-angle", opt->tilt_angle, "Tilt run: the timed turn from the settled state, deg at 20 deg/s; at most 16 deg, below the benchmark scene's slip (16.8 deg), so the samples keep their contacts")->check(CLI::Range(0.5, 16.0))->capture_default_str();
+  cmd->add_option("--repeats", opt->repeats, "Timed blocks per measurement, alternating between the thread counts (the median is reported; the parallel efficiency is the median over pairs of neighbouring blocks); for the tilt run, the rounds of each code")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_flag("--lammps", opt->lammps, "Also run LAMMPS (Debian package lammps) on the same settled scene A and tilt run (fix rigid), alternately");
   cmd->add_option("--out", opt->out, "Output folder for bench.csv and summary.json")->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->footer("Scenes are settled first (not timed). Figures depend on the machine: docs/benchmarks.md states ours.");
   cmd->callback([opt, &exit_code, command_line]() {
-    std::string classes;  // Table 1, for the tilt run's samples: looked up before any work
+    // The tilt run's scene from Table 1, built (and settled, a fraction of a second) before any
+    // timing: a missing or bad data file is refused here.
+    std::optional<tilt::TiltScene> tilt_scene;
     if (std::count(opt->scenes.begin(), opt->scenes.end(), "tilt")) {
       try {
-        classes = data_file("table1_samples.csv");
-      } catch (const InputError& e) {
+        tilt_scene = bench::tilt_bench_scene(data_file("table1_samples.csv"));
+      } catch (const SimulationUnstable& e) {
+        fmt::print(stderr, "demcal bench: the tilt scene went unstable while settling: {}\n", e.what());
+        exit_code = kUnstable;
+        return;
+      } catch (const std::exception& e) {
         fmt::print(stderr, "demcal bench: {}\n", e.what());
         exit_code = kBadInput;
         return;
@@ -281,22 +272,26 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
     nlohmann::json lammps_json, tilt_json;
     for (const auto& scene : opt->scenes) {
       if (scene == "tilt") {
-        const TiltTiming t = time_tilt(classes, opt->tilt_angle, 5, opt->lammps, std::filesystem::absolute(folder.path() + "/lammps-tilt").string());
-        const int n = t.scene.sim.particles.size();
+        const TiltTiming t = time_tilt(*tilt_scene, opt->tilt_angle, opt->repeats, opt->lammps,
+                                       std::filesystem::absolute(folder.path() + "/lammps-tilt").string());
+        const int n = tilt_scene->sim.particles.size();
         const long contacts = t.deck.sphere_contacts + t.deck.lower_face_contacts + t.deck.upper_face_contacts;
-        record("tilt/two-body", n, 1, Timing{t.two_body * n, t.two_body * n}, contacts);
-        record("tilt/engine", n, 1, Timing{t.engine * n, t.engine * n}, contacts);
-        fmt::print("tilt run, 1 core, {} steps from rest to {:g} deg at 20 deg/s ({} contacts at the start): two-body path {:.3g} steps/s, "
-                   "engine {:.3g} steps/s",
-                   t.steps, opt->tilt_angle, contacts, t.two_body, t.engine);
-        tilt_json = {{"steps", t.steps}, {"angle_deg", opt->tilt_angle}, {"rounds", t.rounds}, {"particles", n}, {"contacts_at_start", contacts},
-                     {"two_body_steps_per_s", t.two_body}, {"engine_steps_per_s", t.engine}, {"dt_s", t.scene.sim.options.dt}};
-        if (t.lammps > 0) {
-          fmt::print(", LAMMPS fix rigid {:.3g} steps/s: ratios {:.2f} (two-body) and {:.2f} (engine)", t.lammps, t.two_body / t.lammps,
-                     t.engine / t.lammps);
-          tilt_json["lammps_steps_per_s"] = t.lammps;
-          tilt_json["two_body_over_lammps"] = t.two_body / t.lammps;
-          tilt_json["engine_over_lammps"] = t.engine / t.lammps;
+        record("tilt/two-body", n, 1, Timing{t.two_body.median * n, t.two_body.best * n}, contacts);
+        record("tilt/engine", n, 1, Timing{t.engine.median * n, t.engine.best * n}, contacts);
+        const double rate = bench::TiltDeckOptions{}.rate_deg;
+        fmt::print("tilt run, 1 core, {} steps from rest to {:g} deg at {:g} deg/s ({} contacts at the start): two-body path {:.3g} "
+                   "steps/s, engine {:.3g} steps/s",
+                   t.steps, opt->tilt_angle, rate, contacts, t.two_body.median, t.engine.median);
+        tilt_json = {{"steps", t.steps}, {"angle_deg", opt->tilt_angle}, {"rate_deg_per_s", rate}, {"rounds", t.rounds}, {"particles", n},
+                     {"contacts_at_start", contacts}, {"two_body_steps_per_s", t.two_body.median}, {"engine_steps_per_s", t.engine.median},
+                     {"dt_s", tilt_scene->sim.options.dt}};
+        if (t.lammps.median > 0) {
+          const double l = t.lammps.median;
+          fmt::print(", LAMMPS fix rigid {:.3g} steps/s: ratios {:.2f} (two-body) and {:.2f} (engine)", l, t.two_body.median / l,
+                     t.engine.median / l);
+          tilt_json["lammps_steps_per_s"] = l;
+          tilt_json["two_body_over_lammps"] = t.two_body.median / l;
+          tilt_json["engine_over_lammps"] = t.engine.median / l;
           tilt_json["lammps_notes"] = t.deck.notes;
           tilt_json["deck"] = "lammps-tilt/in.lammps";
         }
@@ -321,14 +316,15 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         sim.options.threads = 1;
         const std::string deck = bench::export_lammps_scene_a(sim, std::filesystem::absolute(folder.path() + "/lammps").string(), opt->steps);
         std::vector<double> ours, theirs;
+        const std::filesystem::path deck_path(deck);
         for (int r = 0; r < 3; ++r) {  // alternate, so both see the same machine load
-          std::string log;
-          const double l = run_lammps(deck, sim.particles.size(), opt->steps, log);
-          if (l < 0) {
-            fmt::print(stderr, "demcal bench: LAMMPS did not run (is the Debian package lammps installed?)\n{}\n", log);
+          try {  // the loop time of the deck's last run, the timed one
+            const double loop = bench::run_peer("lmp", deck_path.parent_path().string(), deck_path.filename().string(), 1);
+            theirs.push_back(sim.particles.size() * double(opt->steps) / loop);
+          } catch (const std::exception& e) {
+            fmt::print(stderr, "demcal bench: LAMMPS did not run (is the Debian package lammps installed?)\n{}\n", e.what());
             break;
           }
-          theirs.push_back(l);
           ours.push_back(time_steps(sim, opt->steps, opt->repeats).median);
         }
         if (!theirs.empty()) {

@@ -187,14 +187,14 @@ std::string export_lammps_scene_a(const Simulation<2>& sim, const std::string& d
   const std::string deck = fmt::format(
       "# Scene A (docs/benchmarks.md) for LAMMPS, written by demcal bench\n"
       "units si\ndimension 2\natom_style sphere\nboundary f f p\ncomm_modify vel yes\n"
-      "read_data {dir}/sceneA.data\nset group all density/disc {rho}\n"
+      "read_data sceneA.data\nset group all density/disc {rho}\n"
       "pair_style gran/hooke/history {kn} NULL {gn} NULL {mu} 1\npair_coeff * *\n"
       "neighbor {skin} bin\nneigh_modify delay 0 every 1 check yes\n"
       "fix 1 all nve/sphere disc\nfix 2 all gravity 9.81 vector 0 -1 0\nfix 3 all enforce2d\n"
       "fix wb all wall/gran hooke/history {kn} NULL {gn} NULL {mu} 1 yplane 0 NULL\n"
       "fix wx all wall/gran hooke/history {kn} NULL {gn} NULL {mu} 1 xplane 0 {right}\n"
       "timestep {dt}\nthermo {steps}\nrun 200\nrun {steps}\n",
-      fmt::arg("dir", dir), fmt::arg("rho", density), fmt::arg("kn", mat.normal_stiffness), fmt::arg("gn", gamma_n),
+      fmt::arg("rho", density), fmt::arg("kn", mat.normal_stiffness), fmt::arg("gn", gamma_n),
       fmt::arg("mu", mat.friction), fmt::arg("skin", sim.skin()), fmt::arg("right", right), fmt::arg("dt", sim.options.dt),
       fmt::arg("steps", steps));
   // The same settled packing as a demcal scene, for instruction counts of the timed phase alone.

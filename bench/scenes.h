@@ -42,6 +42,7 @@ namespace demcal::bench {
 Simulation<2> tile_2d(const Simulation<2>& settled, int copies);
 // Writes the particles of a 2D scene as a LAMMPS data file (atom_style sphere) and an input
 // deck that runs scene A's physics (gran/hooke/history, same k_n, mu, dt, skin, walls) for
-// `steps` steps; returns the deck's path.
+// `steps` steps; returns the deck's path. The deck reads its data file by a relative path:
+// run it in `dir` (the folder moves when an output folder is committed).
 std::string export_lammps_scene_a(const Simulation<2>& sim, const std::string& dir, long steps);
 }  // namespace demcal::bench

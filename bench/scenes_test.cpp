@@ -161,6 +161,7 @@ TEST(BenchScenes, LammpsExportOfSceneA) {
   EXPECT_NEAR(std::stod(m[2]), gamma, 1e-5 * gamma);
   EXPECT_DOUBLE_EQ(std::stod(m[3]), 0.58);
   EXPECT_NE(deck.find("\nrun 200\nrun 500\n"), std::string::npos);
+  EXPECT_NE(deck.find("\nread_data sceneA.data\n"), std::string::npos) << "the deck must not name the folder it was written to";
   const std::string data = read_text_file(dir + "/sceneA.data");
   EXPECT_NE(data.find("\n30 atoms\n"), std::string::npos);
   const int i = 7;

@@ -51,8 +51,10 @@ TiltLammpsDeck lammps_tilt_deck(const tilt::TiltScene& scene, const TiltDeckOpti
   for (int i = 0; i < n; ++i) {
     if (p.body[i] == 0) {
       ++upper_count;
+      if (upper_material >= 0 && p.material[i] != upper_material) refuse("the upper sample's spheres must share one material");
       upper_material = p.material[i];
     } else if (p.motion[i] == Motion::fixed) {
+      if (lower_material >= 0 && p.material[i] != lower_material) refuse("the lower sample's spheres must share one material");
       lower_material = p.material[i];
     } else {
       refuse(fmt::format("particle id {} is neither in the upper sample nor fixed", p.id[i]));
@@ -104,8 +106,8 @@ TiltLammpsDeck lammps_tilt_deck(const tilt::TiltScene& scene, const TiltDeckOpti
 
   // Gravity turns from -z toward +x about -y (the tilt scene's): LAMMPS' spherical form with one
   // variable, the polar angle 180 deg - theta. One equal-style variable a step costs LAMMPS
-  // about a third of its loop here; the Rodrigues form with three variables cost six times the
-  // loop of constant gravity (20,000 steps: 0.35 s against 0.045 s).
+  // about a third of its loop here; the Rodrigues form with three variables took 0.24-0.37 s for
+  // 20,000 steps against 0.058-0.080 s (constant gravity: 0.045 s).
   const double g = sim.gravity.g0.norm();
   if (!(g > 0) || (sim.gravity.g0 / g - Eigen::Vector3d(0, 0, -1)).norm() > 1e-12 ||
       (sim.gravity.axis.normalized() - Eigen::Vector3d(0, -1, 0)).norm() > 1e-12)
@@ -113,6 +115,7 @@ TiltLammpsDeck lammps_tilt_deck(const tilt::TiltScene& scene, const TiltDeckOpti
   const double theta0_deg = sim.gravity.angle(sim.time()) * 180 / std::numbers::pi;
 
   const auto& sphere_pair = sim.pair_parameters(upper_material, lower_material);
+  // A constant rule gives every sphere pair the same mu whatever the diameters passed.
   if (sim.friction.kind() != FrictionRuleKind::constant) refuse("the sphere pairs' friction must be one constant mu (the tilt scene's rule)");
   const double mu_sphere = sim.friction.particle_pair(sim.materials.pair(upper_material, lower_material).friction, 2 * p.radius[0],
                                                       2 * p.radius[n - 1]).mu;

@@ -15,6 +15,14 @@ struct Grid {
   Vec<D> lo;
   double h;
   Eigen::Matrix<long, D, 1> n;
+  // Cells in row-major order with the axis of most cells outermost (then the next; on a tie the
+  // later axis, the order before this rule). The spatial order follows the cells, and the
+  // thread shares are runs of it (core/simulation_forces.cpp), so their boundaries are planes
+  // across the longest axis, the smallest cuts of the scene, and the rows a share's forces reach
+  // in the next share (its halo) are fewest. Scene C, a bed about 8 sphere layers deep and 32
+  // wide: with z outermost a share's halo was a whole layer of cells (1,620 rows of 4,000), with
+  // x outermost it is 122 rows.
+  std::array<int, D> outer_first;
   long cells() const {
     long c = 1;
     for (int a = 0; a < D; ++a) c *= n[a];
@@ -26,8 +34,8 @@ struct Grid {
     return c;
   }
   long index(const Eigen::Matrix<long, D, 1>& c) const {
-    long k = c[D - 1];
-    for (int a = D - 2; a >= 0; --a) k = k * n[a] + c[a];
+    long k = 0;
+    for (int a : outer_first) k = k * n[a] + c[a];
     return k;
   }
 };
@@ -54,6 +62,8 @@ Grid<D> make_grid(const Particles<D>& p, double min_cell) {
     if (total <= limit) break;
     g.h *= 1.5;
   }
+  for (int a = 0; a < D; ++a) g.outer_first[a] = D - 1 - a;
+  std::stable_sort(g.outer_first.begin(), g.outer_first.end(), [&](int a, int b) { return g.n[a] > g.n[b]; });
   return g;
 }
 
@@ -154,23 +164,8 @@ std::vector<int> spatial_order(const Particles<D>& p, double cell) {
   std::iota(order.begin(), order.end(), 0);
   if (p.size() == 0) return order;
   const Grid<D> g = make_grid(p, cell);
-  // Cells in row-major order with the axis of most cells outermost (then the next): the thread
-  // shares are runs of this order (core/simulation_forces.cpp), so their boundaries are planes
-  // across the longest axis, the smallest cuts of the scene, and the rows a share's forces reach
-  // in the next share (its halo) are fewest. Scene C, a bed 8 layers deep and 30 cells wide:
-  // with z outermost a boundary was a whole layer (1/8 of the particles), with x outermost it is
-  // 1/30 of them.
-  // On a tie the later axis stays outermost (y, then x in 2D: the order before this rule).
-  std::array<int, D> axes;
-  for (int a = 0; a < D; ++a) axes[a] = D - 1 - a;
-  std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) { return g.n[a] > g.n[b]; });
   std::vector<long> key(p.size());
-  for (int i = 0; i < p.size(); ++i) {
-    const auto c = g.coord(p.x[i]);
-    long k = 0;
-    for (int a : axes) k = k * g.n[a] + c[a];
-    key[i] = k;
-  }
+  for (int i = 0; i < p.size(); ++i) key[i] = g.index(g.coord(p.x[i]));  // the cells' order (Grid)
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key[a] < key[b]; });
   return order;
 }

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -155,12 +157,25 @@ TEST(NeighborList, SpatialOrderPutsTheLongestAxisOutermost) {
     return std::pair{static_cast<long>((p.x[i].x() - lo.x()) / h), static_cast<long>((p.x[i].y() - lo.y()) / h)};
   };
   for (size_t k = 1; k < order.size(); ++k) EXPECT_LE(cell(order[k - 1]), cell(order[k])) << k;
-  // The first half of the order lies left of the second.
-  const size_t half = order.size() / 2;
-  double left_max = -1e9, right_min = 1e9;
-  for (size_t k = 0; k < half; ++k) left_max = std::max(left_max, p.x[order[k]].x());
-  for (size_t k = half; k < order.size(); ++k) right_min = std::min(right_min, p.x[order[k]].x());
-  EXPECT_LE(left_max, right_min + h);
+}
+
+// In 3D the axes go outermost to innermost by their cell counts: a box 3 x 1 x 2 long is
+// ordered x, then z, then y.
+TEST(NeighborList, SpatialOrderRanksTheThreeAxesByTheirCells) {
+  Particles<3> p = random_particles<3>(600, 1.0, 0.01, 0.02, 5);
+  for (auto& x : p.x) {
+    x.x() *= 3;
+    x.z() *= 2;
+  }
+  const double h = 0.25;  // 12 x 4 x 8 cells, few enough that the grid keeps h
+  const auto order = spatial_order(p, h);
+  Vec<3> lo = p.x[0];
+  for (const auto& x : p.x) lo = lo.cwiseMin(x);
+  auto cell = [&](int i) {
+    const Vec<3> c = (p.x[i] - lo) / h;
+    return std::tuple{static_cast<long>(c.x()), static_cast<long>(c.z()), static_cast<long>(c.y())};
+  };
+  for (size_t k = 1; k < order.size(); ++k) EXPECT_LE(cell(order[k - 1]), cell(order[k])) << k;
 }
 
 // The spatial order is a permutation that visits the cells in row-major order (x fastest on a square:

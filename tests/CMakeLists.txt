@@ -6,17 +6,17 @@ function(demcal_test name labels)
   target_link_libraries(${name} PRIVATE demcal_core demcal_io GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE DEMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              DEMCAL_BINARY="$<TARGET_FILE:demcal>")
-  # Clang (the sanitized build) takes the test headers precompiled: 83 s less compile time there.
+  # Clang (the sanitized build) takes the test headers precompiled: 67 s less compile time there.
   # GCC builds each target's header in about 10 s and gained less than that (CMakeLists.txt).
   if(DEMCAL_PCH AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <fmt/format.h> <Eigen/Dense>)
   endif()
-  # The tests' own code at -O1 in an optimised build: it drives the libraries (which keep their
-  # -O3) and compiles in about 20% less time; results are the same (ISO C++ mode, no FMA
-  # contraction, so floating point does not depend on the level).
-  if(CMAKE_BUILD_TYPE STREQUAL "Release")
-    target_compile_options(${name} PRIVATE -O1)
-  endif()
+  # The tests' own code at -O1 in Release: it drives the libraries and compiles in about 20% less
+  # time. The libraries' objects keep -O3, but inline and template code of the headers that a
+  # test file also instantiates may be linked from the test's -O1 copy; the fast tier's wall time
+  # did not grow (125-127 s against 149 s, docs/reliability.md). With GCC the level does not change
+  # a number (ISO C++ mode: no FMA contraction or reassociation).
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
