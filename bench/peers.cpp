@@ -16,7 +16,6 @@ namespace demcal::bench {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-std::string g17(double v) { return fmt::format("{:.17g}", v); }
 }  // namespace
 
 double liggghts_restitution_for_tsuji_alpha(double alpha) {
@@ -59,30 +58,30 @@ LiggghtsDeck liggghts_deck(const Simulation<3>& sim, long steps, long thermo_eve
   LiggghtsDeck d;
   d.data = fmt::format("LIGGGHTS data file written by demcal\n\n{} atoms\n1 atom types\n\n", n);
   const char* axes[3] = {"x", "y", "z"};
-  for (int k = 0; k < 3; ++k) d.data += fmt::format("{} {} {}lo {}hi\n", g17(lo[k] - 2 * r_max), g17(hi[k] + 2 * r_max), axes[k], axes[k]);
+  for (int k = 0; k < 3; ++k) d.data += fmt::format("{} {} {}lo {}hi\n", lammps_number(lo[k] - 2 * r_max), lammps_number(hi[k] + 2 * r_max), axes[k], axes[k]);
   d.data += "\nAtoms\n\n";
   for (int i = 0; i < n; ++i)
-    d.data += fmt::format("{} 1 {} {} {} {} {}\n", p.id[i] + 1, g17(2 * p.radius[i]), g17(p.mass[i] / (4.0 / 3.0 * kPi * std::pow(p.radius[i], 3))),
-                          g17(p.x[i].x()), g17(p.x[i].y()), g17(p.x[i].z()));
+    d.data += fmt::format("{} 1 {} {} {} {} {}\n", p.id[i] + 1, lammps_number(2 * p.radius[i]), lammps_number(p.mass[i] / (4.0 / 3.0 * kPi * std::pow(p.radius[i], 3))),
+                          lammps_number(p.x[i].x()), lammps_number(p.x[i].y()), lammps_number(p.x[i].z()));
   d.data += "\nVelocities\n\n";
   for (int i = 0; i < n; ++i)
-    d.data += fmt::format("{} {} {} {} {} {} {}\n", p.id[i] + 1, g17(p.v[i].x()), g17(p.v[i].y()), g17(p.v[i].z()), g17(p.w[i].x()),
-                          g17(p.w[i].y()), g17(p.w[i].z()));
+    d.data += fmt::format("{} {} {} {} {} {} {}\n", p.id[i] + 1, lammps_number(p.v[i].x()), lammps_number(p.v[i].y()), lammps_number(p.v[i].z()), lammps_number(p.w[i].x()),
+                          lammps_number(p.w[i].y()), lammps_number(p.w[i].z()));
   std::string deck =
       "# LIGGGHTS 3.8 input written by demcal (docs/peers.md): Hertz-Mindlin with the same E, nu, mu, damping, dt, skin\n"
       "atom_style granular\natom_modify map array\nboundary m m m\nnewton off\ncommunicate single vel yes\nunits si\n"
       "read_data data.liggghts\n";
-  deck += fmt::format("neighbor {} bin\nneigh_modify delay 0\n", g17(sim.skin()));
-  deck += fmt::format("fix m1 all property/global youngsModulus peratomtype {}\n", g17(mat.youngs_modulus));
-  deck += fmt::format("fix m2 all property/global poissonsRatio peratomtype {}\n", g17(mat.poisson_ratio));
-  deck += fmt::format("fix m3 all property/global coefficientRestitution peratomtypepair 1 {}\n", g17(e));
-  deck += fmt::format("fix m4 all property/global coefficientFriction peratomtypepair 1 {}\n", g17(mu));
+  deck += fmt::format("neighbor {} bin\nneigh_modify delay 0\n", lammps_number(sim.skin()));
+  deck += fmt::format("fix m1 all property/global youngsModulus peratomtype {}\n", lammps_number(mat.youngs_modulus));
+  deck += fmt::format("fix m2 all property/global poissonsRatio peratomtype {}\n", lammps_number(mat.poisson_ratio));
+  deck += fmt::format("fix m3 all property/global coefficientRestitution peratomtypepair 1 {}\n", lammps_number(e));
+  deck += fmt::format("fix m4 all property/global coefficientFriction peratomtypepair 1 {}\n", lammps_number(mu));
   deck += "pair_style gran model hertz tangential history\npair_coeff * *\n";
-  deck += fmt::format("timestep {}\n", g17(sim.options.dt));
+  deck += fmt::format("timestep {}\n", lammps_number(sim.options.dt));
   const Vec<3> g = sim.gravity.g0;
   if (g.norm() > 0)
-    deck += fmt::format("fix gravity all gravity {} vector {} {} {}\n", g17(g.norm()), g17(g.x() / g.norm()), g17(g.y() / g.norm()),
-                        g17(g.z() / g.norm()));
+    deck += fmt::format("fix gravity all gravity {} vector {} {} {}\n", lammps_number(g.norm()), lammps_number(g.x() / g.norm()), lammps_number(g.y() / g.norm()),
+                        lammps_number(g.z() / g.norm()));
   for (size_t w = 0; w < sim.walls.size(); ++w) {
     const auto& wall = sim.walls[w];
     if (wall.shape() != WallShape::plane || wall.motion().velocity.norm() != 0 || wall.motion().angular_rate != 0)
@@ -92,7 +91,7 @@ LiggghtsDeck liggghts_deck(const Simulation<3>& sim, long steps, long thermo_eve
       if (std::abs(std::abs(wall.normal()[k]) - 1) < 1e-12) axis = k;
     if (axis < 0) throw std::invalid_argument("LIGGGHTS deck: walls must be normal to x, y or z");
     deck += fmt::format("fix wall{} all wall/gran model hertz tangential history primitive type 1 {}plane {}\n", w, axes[axis],
-                        g17(wall.origin()[axis]));
+                        lammps_number(wall.origin()[axis]));
   }
   deck += "fix integrate all nve/sphere\n";
   deck += fmt::format("thermo_style custom step atoms ke\nthermo_modify norm no lost error\nthermo {}\n", thermo_every);

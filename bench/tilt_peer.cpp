@@ -19,12 +19,6 @@ std::string TiltDeckOptions::validate() const {
   return {};
 }
 
-namespace {
-
-std::string g17(double v) { return fmt::format("{:.17g}", v); }
-
-}  // namespace
-
 tilt::TiltScene tilt_bench_scene(const std::string& classes_csv, std::uint64_t seed) {
   const auto classes = tilt::read_size_classes(classes_csv);
   std::mt19937_64 rng(seed);
@@ -87,13 +81,13 @@ TiltLammpsDeck lammps_tilt_deck(const tilt::TiltScene& scene, const TiltDeckOpti
   const double margin = 4 * r_max;
   std::string data = fmt::format("LAMMPS data file written by demcal: the tilt test's two samples\n\n{} atoms\n2 atom types\n\n", n);
   const char* axes[3] = {"x", "y", "z"};
-  for (int k = 0; k < 3; ++k) data += fmt::format("{} {} {}lo {}hi\n", g17(lo[k] - margin), g17(hi[k] + margin), axes[k], axes[k]);
+  for (int k = 0; k < 3; ++k) data += fmt::format("{} {} {}lo {}hi\n", lammps_number(lo[k] - margin), lammps_number(hi[k] + margin), axes[k], axes[k]);
   data += "\nAtoms # sphere\n\n";
   for (int i = 0; i < n; ++i) {
     const double r = p.radius[i];
     const double density = atom_mass / (4.0 / 3.0 * std::numbers::pi * r * r * r);
-    data += fmt::format("{} {} {} {} {} {} {}\n", p.id[i] + 1, p.body[i] == 0 ? 1 : 2, g17(2 * r), g17(density), g17(p.x[i].x()),
-                        g17(p.x[i].y()), g17(p.x[i].z()));
+    data += fmt::format("{} {} {} {} {} {} {}\n", p.id[i] + 1, p.body[i] == 0 ? 1 : 2, lammps_number(2 * r), lammps_number(density), lammps_number(p.x[i].x()),
+                        lammps_number(p.x[i].y()), lammps_number(p.x[i].z()));
   }
   out.data = std::move(data);
 
@@ -101,8 +95,8 @@ TiltLammpsDeck lammps_tilt_deck(const tilt::TiltScene& scene, const TiltDeckOpti
   const Eigen::Matrix3d R = body.q.toRotationMatrix();
   const Eigen::Matrix3d I = R * body.inertia.asDiagonal() * R.transpose();
   out.body = "# the upper sample as demcal's clump: ID mass xcm ycm zcm ixx iyy izz ixy ixz iyz vxcm vycm vzcm lx ly lz ixcm iycm izcm\n1\n";
-  out.body += fmt::format("1 {} {} {} {} {} {} {} {} {} {} 0 0 0 0 0 0 0 0 0\n", g17(body.mass), g17(body.x.x()), g17(body.x.y()),
-                          g17(body.x.z()), g17(I(0, 0)), g17(I(1, 1)), g17(I(2, 2)), g17(I(0, 1)), g17(I(0, 2)), g17(I(1, 2)));
+  out.body += fmt::format("1 {} {} {} {} {} {} {} {} {} {} 0 0 0 0 0 0 0 0 0\n", lammps_number(body.mass), lammps_number(body.x.x()), lammps_number(body.x.y()),
+                          lammps_number(body.x.z()), lammps_number(I(0, 0)), lammps_number(I(1, 1)), lammps_number(I(2, 2)), lammps_number(I(0, 1)), lammps_number(I(0, 2)), lammps_number(I(1, 2)));
 
   // Gravity turns from -z toward +x about -y (the tilt scene's): LAMMPS' spherical form with one
   // variable, the polar angle 180 deg - theta. One equal-style variable a step costs LAMMPS
@@ -137,17 +131,17 @@ TiltLammpsDeck lammps_tilt_deck(const tilt::TiltScene& scene, const TiltDeckOpti
   d += "pair_style granular\n";
   // Pairs inside one sample are excluded below; pair_coeff must still name every type pair.
   for (const char* pair : {"1 1", "1 2", "2 2"}) d += fmt::format("pair_coeff {} {}\n", pair, sphere_args);
-  d += fmt::format("neighbor {} bin\nneigh_modify delay 0 every 1 check yes exclude type 1 1 exclude type 2 2\n\n", g17(sim.skin()));
-  d += fmt::format("variable polar equal 180-({}+{}*time)\n", g17(theta0_deg), g17(o.rate_deg));
+  d += fmt::format("neighbor {} bin\nneigh_modify delay 0 every 1 check yes exclude type 1 1 exclude type 2 2\n\n", lammps_number(sim.skin()));
+  d += fmt::format("variable polar equal 180-({}+{}*time)\n", lammps_number(theta0_deg), lammps_number(o.rate_deg));
   // Gravity on the body at its centre of mass (fix rigid's gravity keyword), not on its atoms:
   // on the atoms it would add a torque M g x (sphere centroid - centre of mass), and the
   // sample slipped at 26.5 deg instead of demcal's 16.8 (tilt_peer_test.cpp).
-  d += fmt::format("fix gravity no_atoms gravity {} spherical 0 v_polar\n", g17(g));
+  d += fmt::format("fix gravity no_atoms gravity {} spherical 0 v_polar\n", lammps_number(g));
   d += "fix body upper rigid single infile body.rigid gravity gravity\n";
   d += "fix lower lower freeze\n";
   d += fmt::format("fix lower_face upper wall/gran granular {} zplane {} NULL\n",
-                   lammps_granular_arguments(sim.law, face_pair, mu_face), g17(lower_face.origin().z()));
-  d += fmt::format("\ntimestep {}\n", g17(sim.options.dt));
+                   lammps_granular_arguments(sim.law, face_pair, mu_face), lammps_number(lower_face.origin().z()));
+  d += fmt::format("\ntimestep {}\n", lammps_number(sim.options.dt));
   d += "compute contacts all contact/atom\ncompute contact_sum all reduce sum c_contacts\n";
   d += "thermo_style custom step time v_polar c_contact_sum\nthermo_modify norm no lost error\n";
   d += fmt::format("thermo {}\n", o.thermo_every);

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
+#include <unistd.h>
 
 #include "interop/lammps_export.h"
 #include "io/text_input.h"
@@ -63,11 +65,24 @@ TEST(TiltPeer, DeckCarriesBothSamplesAndTheClumpsOwnMass) {
   EXPECT_THROW(lammps_tilt_deck(s, bad), std::invalid_argument);
 }
 
-std::string run_lammps(const std::string& dir) {
-  if (std::system("command -v lmp >/dev/null 2>&1") != 0) return "lmp is not installed (scripts/install-deps --peers installs it)";
-  const int rc = std::system(fmt::format("cd '{}' && lmp -in in.lammps -log log.lammps > screen.txt 2>&1", dir).c_str());
-  if (rc != 0) return "LAMMPS failed:\n" + read_text_file(dir + "/screen.txt");
-  return {};
+// The deck written to a fresh temporary folder `name`_<pid> and run there: `why` is empty when
+// LAMMPS ran, `skipped` when lmp is not installed.
+struct DeckRun {
+  std::string dir, why;
+  bool skipped = false;
+};
+DeckRun run_in_lammps(const TiltLammpsDeck& d, const std::string& name) {
+  DeckRun r{(std::filesystem::temp_directory_path() / fmt::format("{}_{}", name, ::getpid())).string(), {}, false};
+  if (std::system("command -v lmp >/dev/null 2>&1") != 0) {
+    r.skipped = true;
+    r.why = "lmp is not installed (scripts/install-deps --peers installs it)";
+    return r;
+  }
+  std::filesystem::remove_all(r.dir);
+  write_tilt_deck(d, r.dir);
+  const int rc = std::system(fmt::format("cd '{}' && lmp -in in.lammps -log log.lammps > screen.txt 2>&1", r.dir).c_str());
+  if (rc != 0) r.why = "LAMMPS failed:\n" + read_text_file(r.dir + "/screen.txt");
+  return r;
 }
 
 // The deck in LAMMPS: at its first step the upper atoms feel the same normal forces as demcal's
@@ -79,13 +94,10 @@ TEST(TiltPeerInLammps, FirstStepForcesOnTheUpperSampleAreDemcals) {
   o.steps = 2000;
   const TiltLammpsDeck d = lammps_tilt_deck(s, o);
   ASSERT_EQ(d.upper_face_contacts, 0) << "the check needs a settled state without upper-face contacts";
-  const std::string dir = (std::filesystem::temp_directory_path() / fmt::format("demcal_tilt_peer_{}", ::getpid())).string();
-  std::filesystem::remove_all(dir);
-  write_tilt_deck(d, dir);
-  if (const std::string why = run_lammps(dir); !why.empty()) {
-    if (why.rfind("lmp is not installed", 0) == 0) GTEST_SKIP() << why;
-    FAIL() << why;
-  }
+  const DeckRun run = run_in_lammps(d, "demcal_tilt_peer");
+  if (run.skipped) GTEST_SKIP() << run.why;
+  ASSERT_TRUE(run.why.empty()) << run.why;
+  const std::string& dir = run.dir;
   const LammpsDump first = read_lammps_dump(fmt::format("{}/dump.{:012d}.lammps", dir, 0));
   const int type = first.column("type"), fx = first.column("fx");
   Eigen::Vector3d lammps = Eigen::Vector3d::Zero();
@@ -121,13 +133,10 @@ TEST(TiltPeerInLammps, BothCodesSlipAtTheSameAngle) {
   TiltLammpsDeck d = lammps_tilt_deck(s, o);
   const std::string thermo = "thermo_style custom step time v_polar c_contact_sum";
   d.deck.replace(d.deck.find(thermo), thermo.size(), thermo + " f_body[1][1]");
-  const std::string dir = (std::filesystem::temp_directory_path() / fmt::format("demcal_tilt_slip_{}", ::getpid())).string();
-  std::filesystem::remove_all(dir);
-  write_tilt_deck(d, dir);
-  if (const std::string why = run_lammps(dir); !why.empty()) {
-    if (why.rfind("lmp is not installed", 0) == 0) GTEST_SKIP() << why;
-    FAIL() << why;
-  }
+  const DeckRun run = run_in_lammps(d, "demcal_tilt_slip");
+  if (run.skipped) GTEST_SKIP() << run.why;
+  ASSERT_TRUE(run.why.empty()) << run.why;
+  const std::string& dir = run.dir;
   // LAMMPS: the thermo lines (step time polar contacts x_body).
   std::istringstream log(read_text_file(dir + "/log.lammps"));
   double x0 = std::nan(""), lammps_angle = std::nan("");

@@ -21,6 +21,8 @@ std::string LammpsExportOptions::validate() const {
   return {};
 }
 
+std::string lammps_number(double v) { return fmt::format("{:.17g}", v); }
+
 double lammps_tsuji_alpha(double e) {
   return 1.2728 - 4.2783 * e + 11.087 * e * e - 22.348 * std::pow(e, 3) + 27.467 * std::pow(e, 4) -
          18.022 * std::pow(e, 5) + 4.8218 * std::pow(e, 6);
@@ -43,7 +45,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string g17(double v) { return fmt::format("{:.17g}", v); }
 
 template <int D>
 void refuse_unexportable(const Simulation<D>& sim, const LammpsExportOptions& o) {
@@ -124,11 +125,11 @@ std::string lammps_granular_arguments(const ContactLaw& law, const PairParameter
   std::string normal;
   std::string damping;
   if (damped) {
-    normal = fmt::format("{} {} {}", linear ? "hooke" : "hertz", g17(linear ? pp.normal_stiffness : 4.0 / 3.0 * pp.effective_youngs),
-                         g17(lammps_tsuji_restitution_for(factor)));
+    normal = fmt::format("{} {} {}", linear ? "hooke" : "hertz", lammps_number(linear ? pp.normal_stiffness : 4.0 / 3.0 * pp.effective_youngs),
+                         lammps_number(lammps_tsuji_restitution_for(factor)));
     damping = "damping tsuji";
   } else {
-    normal = fmt::format("{} {} 0", linear ? "hooke" : "hertz", g17(linear ? pp.normal_stiffness : 4.0 / 3.0 * pp.effective_youngs));
+    normal = fmt::format("{} {} 0", linear ? "hooke" : "hertz", lammps_number(linear ? pp.normal_stiffness : 4.0 / 3.0 * pp.effective_youngs));
     damping = "damping velocity";
   }
   std::string tangential;
@@ -137,16 +138,16 @@ std::string lammps_granular_arguments(const ContactLaw& law, const PairParameter
       tangential = "tangential linear_nohistory 0 0";
       break;
     case TangentialModel::history:
-      tangential = fmt::format("tangential linear_history {} {} {}", g17(pp.tangential_stiffness), g17(pp.tangential_damping_fraction), g17(mu));
+      tangential = fmt::format("tangential linear_history {} {} {}", lammps_number(pp.tangential_stiffness), lammps_number(pp.tangential_damping_fraction), lammps_number(mu));
       break;
     case TangentialModel::mindlin:
-      tangential = fmt::format("tangential mindlin {} {} {}", g17(8.0 * pp.effective_shear), g17(pp.tangential_damping_fraction), g17(mu));
+      tangential = fmt::format("tangential mindlin {} {} {}", lammps_number(8.0 * pp.effective_shear), lammps_number(pp.tangential_damping_fraction), lammps_number(mu));
       break;
   }
   std::string rolling;
   if (c.rolling == RollingModel::epsd && pp.rolling_friction > 0)
-    rolling = fmt::format(" rolling sds {} 0 {}", g17(2.25 * pp.normal_stiffness * pp.rolling_friction * pp.rolling_friction),
-                          g17(pp.rolling_friction));
+    rolling = fmt::format(" rolling sds {} 0 {}", lammps_number(2.25 * pp.normal_stiffness * pp.rolling_friction * pp.rolling_friction),
+                          lammps_number(pp.rolling_friction));
   return normal + " " + tangential + " " + damping + rolling;
 }
 
@@ -235,7 +236,7 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
   const char* axes[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
     if (k < D)
-      data += fmt::format("{} {} {}lo {}hi\n", g17(lo[k] - margin), g17(hi[k] + margin), axes[k], axes[k]);
+      data += fmt::format("{} {} {}lo {}hi\n", lammps_number(lo[k] - margin), lammps_number(hi[k] + margin), axes[k], axes[k]);
     else
       data += "-0.5 0.5 zlo zhi\n";
   }
@@ -246,8 +247,8 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
     const double r = p.radius[i];
     const double density = p.mass[i] / (4.0 / 3.0 * kPi * r * r * r);
     const double z = D == 3 ? p.x[i][D - 1] : 0.0;
-    data += fmt::format("{} {} {} {} {} {} {}\n", p.id[i] + 1, out.type_of_particle[i], g17(2 * r), g17(density), g17(p.x[i][0]),
-                        g17(p.x[i][1]), g17(z));
+    data += fmt::format("{} {} {} {} {} {} {}\n", p.id[i] + 1, out.type_of_particle[i], lammps_number(2 * r), lammps_number(density), lammps_number(p.x[i][0]),
+                        lammps_number(p.x[i][1]), lammps_number(z));
   }
   data += "\nVelocities\n\n";
   for (int i = 0; i < n; ++i) {
@@ -258,7 +259,7 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
     } else {
       w = p.w[i];
     }
-    data += fmt::format("{} {} {} {} {} {} {}\n", p.id[i] + 1, g17(v.x()), g17(v.y()), g17(v.z()), g17(w.x()), g17(w.y()), g17(w.z()));
+    data += fmt::format("{} {} {} {} {} {} {}\n", p.id[i] + 1, lammps_number(v.x()), lammps_number(v.y()), lammps_number(v.z()), lammps_number(w.x()), lammps_number(w.y()), lammps_number(w.z()));
   }
   out.data = std::move(data);
 
@@ -280,7 +281,7 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
       const auto& pp = sim.pair_parameters(types[a].material, types[b].material);
       deck += fmt::format("pair_coeff {} {} {}\n", a + 1, b + 1, lammps_granular_arguments(sim.law, pp, type_mu(a, b)));
     }
-  deck += fmt::format("neighbor {} bin\nneigh_modify delay 0 every 1 check yes\n", g17(sim.skin()));
+  deck += fmt::format("neighbor {} bin\nneigh_modify delay 0 every 1 check yes\n", lammps_number(sim.skin()));
   // Static load balance across MPI ranks: without it 2 ranks ran the slope 1.6x faster than 1,
   // with it 1.9x. It must come before the wall fixes: every init (balance, run) converts a
   // wall's tsuji restitution to alpha again in LAMMPS 20220106.
@@ -290,7 +291,7 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
   if (g.norm() > 0) {
     Eigen::Vector3d gd = Eigen::Vector3d::Zero();
     for (int k = 0; k < D; ++k) gd[k] = g[k] / g.norm();
-    deck += fmt::format("fix gravity all gravity {} vector {} {} {}\n", g17(g.norm()), g17(gd.x()), g17(gd.y()), g17(gd.z()));
+    deck += fmt::format("fix gravity all gravity {} vector {} {} {}\n", lammps_number(g.norm()), lammps_number(gd.x()), lammps_number(gd.y()), lammps_number(gd.z()));
   }
   if (D == 2) deck += "fix plane all enforce2d\n";
   // Walls: one fix per wall and particle material (a wall's coefficients come from the pair
@@ -321,7 +322,7 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
     for (int k = 0; k < D; ++k)
       if (std::abs(wall.normal()[k]) > 0.5) axis = k;
     const bool lower = wall.normal()[axis] > 0;  // the particles lie on the + side of a lower bound
-    const std::string bounds = lower ? fmt::format("{} NULL", g17(wall.origin()[axis])) : fmt::format("NULL {}", g17(wall.origin()[axis]));
+    const std::string bounds = lower ? fmt::format("{} NULL", lammps_number(wall.origin()[axis])) : fmt::format("NULL {}", lammps_number(wall.origin()[axis]));
     std::string wall_name = fmt::format("wall{}", w);
     for (char ch : wall.name) wall_name += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
     for (const auto& g : groups) {
@@ -331,7 +332,7 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
       deck += fmt::format("fix {}_{} {} wall/gran {} {}plane {}\n", wall_name, g.name, g.name, args, axes[axis], bounds);
     }
   }
-  deck += fmt::format("\ntimestep {}\n", g17(sim.options.dt));
+  deck += fmt::format("\ntimestep {}\n", lammps_number(sim.options.dt));
   deck += "compute rotational all erotate/sphere\ncompute contacts all contact/atom\ncompute contact_sum all reduce sum c_contacts\n";
   deck += "thermo_style custom step time atoms ke c_rotational c_contact_sum\nthermo_modify norm no lost error\n";
   deck += fmt::format("thermo {}\n", o.thermo_every);

@@ -63,6 +63,9 @@ LammpsExport export_to_lammps(const Simulation<D>& sim, const LammpsExportOption
 // Writes data.lammps and in.lammps into `dir` (created), each through a temporary file.
 void write_lammps_export(const LammpsExport& e, const std::string& dir);
 
+// A number as LAMMPS input text that reads back to the same double (17 significant digits).
+std::string lammps_number(double v);
+
 // The normal, damping, tangential and rolling arguments of a `pair_coeff i j granular ...` or
 // `fix wall/gran granular ...` for one pair's parameters and mu, by the mapping above.
 std::string lammps_granular_arguments(const ContactLaw& law, const PairParameters& pp, double mu);
