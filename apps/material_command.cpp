@@ -16,6 +16,7 @@ namespace {
 
 struct MaterialCli {
   slope::MaterialCalibrationOptions o;
+  std::string strength_test = slope::to_string(slope::StrengthTest::biaxial);
   double c_kpa = 10, phi_deg = 30, e_mpa = 14, nu = 0.3;
   std::string out = "out/material";
 };
@@ -44,16 +45,29 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
   for (const auto& p : cal.stiffness_design)
     r += fmt::format("| {:.4g} | {:.3f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} |\n", p.normal_stiffness, p.tangential_ratio, p.modulus_per_stiffness.mean,
                      p.modulus_per_stiffness.std_error, p.poisson_ratio.mean, p.poisson_ratio.std_error);
-  r += "\n## Strength: direct shear over (s_b, mu_r)\n\n| s_b (kPa) | mu_r | c (kPa) | SE | phi (deg) |\n|---:|---:|---:|---:|---:|\n";
+  const char* test = slope::label(cal.options.strength_test);
+  const auto& other = cal.check_other;
+  r += fmt::format("\nc and phi by the {} test (the strength test). The other test on the same fresh packings: c = {:.2f} +- {:.2f} kPa, "
+                   "phi = {:.2f} +- {:.2f} deg ({}).\n",
+                   test, other.cohesion / 1e3, other.cohesion_std_error / 1e3, other.friction_deg, other.friction_std_error_deg,
+                   slope::label(cal.options.strength_test == slope::StrengthTest::biaxial ? slope::StrengthTest::direct_shear : slope::StrengthTest::biaxial));
+  for (size_t k = 0; k < cal.corrections.size(); ++k) {
+    const auto& q = cal.corrections[k];
+    r += fmt::format("\nCorrection {}: the check before it read c = {:.2f} +- {:.2f} kPa, phi = {:.2f} +- {:.2f} deg; bias against the surface "
+                     "{:+.2f} kPa in c, {:+.4f} in tan(phi); re-solved at s_b = {:.1f} kPa, mu_r = {:.4f} ({}), checked on new packings.\n",
+                     k + 1, q.before.cohesion / 1e3, q.before.cohesion_std_error / 1e3, q.before.friction_deg, q.before.friction_std_error_deg,
+                     q.cohesion_bias / 1e3, q.tan_phi_bias, q.solution.x / 1e3, q.solution.y, q.solution.reached ? "reached" : "not reached");
+  }
+  r += fmt::format("\n## Strength: {} over (s_b, mu_r)\n\n| s_b (kPa) | mu_r | c (kPa) | SE | phi (deg) | SE |\n|---:|---:|---:|---:|---:|---:|\n", test);
   for (const auto& p : cal.strength_design)
-    r += fmt::format("| {:.1f} | {:.3f} | {:.2f} | {:.2f} | {:.2f} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
-                     p.cohesion_std_error / 1e3, p.friction_deg);
+    r += fmt::format("| {:.1f} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
+                     p.cohesion_std_error / 1e3, p.friction_deg, p.friction_std_error_deg);
   if (cal.reduction) {
-    r += "\n## Strength reduction surface: direct shear over (s_b, lambda), mu = lambda mu*, mu_r = lambda mu_r*\n\n"
-         "| s_b (kPa) | lambda | c (kPa) | SE | phi (deg) |\n|---:|---:|---:|---:|---:|\n";
+    r += fmt::format("\n## Strength reduction surface: {} over (s_b, lambda), mu = lambda mu*, mu_r = lambda mu_r*\n\n"
+                     "| s_b (kPa) | lambda | c (kPa) | SE | phi (deg) | SE |\n|---:|---:|---:|---:|---:|---:|\n", test);
     for (const auto& p : cal.reduction_design)
-      r += fmt::format("| {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
-                       p.cohesion_std_error / 1e3, p.friction_deg);
+      r += fmt::format("| {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
+                       p.cohesion_std_error / 1e3, p.friction_deg, p.friction_std_error_deg);
     r += fmt::format("\nc rms {:.2f} kPa, tan(phi) rms {:.4f}.\n", cal.reduction->cohesion.rms / 1e3, cal.reduction->tan_phi.rms);
   }
   r += fmt::format("\nQuadratic surfaces: c rms {:.2f} kPa, tan(phi) rms {:.4f}. Solution on the surface: c = {:.2f} kPa, phi = {:.2f} deg ({}).\n",
@@ -85,8 +99,13 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
   cmd->add_option("--target-e-mpa", c->e_mpa, "Target Young's modulus (plane stress), MPa (Table 3)")->check(CLI::Range(1e-3, 1e5))->capture_default_str();
   cmd->add_option("--target-nu", c->nu, "Target Poisson's ratio (plane stress) (Table 3)")->check(CLI::Range(0.01, 0.95))->capture_default_str();
   cmd->add_option("--friction", c->o.friction, "Contact friction mu (fixed; the original model's)")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--strength-test", c->strength_test, "Element test whose c and phi are fitted and checked: biaxial (the peaks' Mohr-Coulomb envelope) or direct-shear")
+      ->check(CLI::IsMember({slope::to_string(slope::StrengthTest::biaxial), slope::to_string(slope::StrengthTest::direct_shear)}))
+      ->capture_default_str();
   cmd->add_option("--packings", c->o.design_packings, "Packings of the design tests")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--check-packings", c->o.check_packings, "Fresh packings of the check")->check(CLI::Range(2, 100))->capture_default_str();
+  cmd->add_option("--correction-rounds", c->o.correction_rounds, "Re-solves for a check that misses c or phi, each checked on new fresh packings")
+      ->check(CLI::Range(0, 5))->capture_default_str();
   cmd->add_option("--radius-lo", c->o.r_lo, "Smallest disc radius, m")->check(CLI::Range(1e-3, 10.0))->capture_default_str();
   cmd->add_option("--radius-hi", c->o.r_hi, "Largest disc radius, m")->check(CLI::Range(1e-3, 10.0))->capture_default_str();
   cmd->add_option("--seed", c->o.packing.seed, "Seed of the first packing")->check(CLI::Range(0.0, 9.2e18))->capture_default_str();
@@ -101,6 +120,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
       o.targets.youngs_modulus = c->e_mpa * 1e6;
       o.targets.poisson_ratio = c->nu;
       o.packing.threads = 1;
+      o.strength_test = slope::parse_strength_test(c->strength_test);
       if (const auto err = o.validate(); !err.empty()) throw InputError(err);
       OutputFolder out(c->out, command_line);
       const auto cal = slope::calibrate_material(o, [](const std::string& stage, double f) {
@@ -117,10 +137,10 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
         sd += fmt::format("{:.6g},{:.4f},{:.6f},{:.6f},{:.5f},{:.5f}\n", p.normal_stiffness, p.tangential_ratio, p.modulus_per_stiffness.mean,
                           p.modulus_per_stiffness.std_error, p.poisson_ratio.mean, p.poisson_ratio.std_error);
       write_file_atomically(out.path() + "/stiffness_design.csv", sd);
-      std::string st = "bond_strength_kPa,rolling_friction,cohesion_kPa,cohesion_se_kPa,friction_deg,fit_rms_kPa\n";
+      std::string st = "bond_strength_kPa,rolling_friction,cohesion_kPa,cohesion_se_kPa,friction_deg,friction_se_deg\n";
       for (const auto& p : cal.strength_design)
         st += fmt::format("{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f}\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
-                          p.cohesion_std_error / 1e3, p.friction_deg, p.fit_rms / 1e3);
+                          p.cohesion_std_error / 1e3, p.friction_deg, p.friction_std_error_deg);
       write_file_atomically(out.path() + "/strength_design.csv", st);
       std::string bt = "packing,confining_kPa,youngs_modulus_MPa,poisson_ratio,peak_deviator_kPa,peak_axial_strain,residual_deviator_kPa,bonds_at_start,bonds_broken,discs\n";
       std::string curves = "packing,confining_kPa,axial_strain,lateral_strain,sigma1_kPa,sigma3_kPa\n";
@@ -147,6 +167,11 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
         sl += fmt::format("{},{},{:.3f},{:.3f},{:.3f}\n", l.packing, l.gravity_factor, l.normal_stress / 1e3, l.peak_shear_stress / 1e3,
                           l.residual_shear_stress / 1e3);
       write_file_atomically(out.path() + "/shear_levels.csv", sl);
+      nlohmann::json corrections = nlohmann::json::array();
+      for (const auto& q : cal.corrections)
+        corrections.push_back({{"before_cohesion_kPa", q.before.cohesion / 1e3}, {"before_friction_deg", q.before.friction_deg},
+                               {"cohesion_bias_kPa", q.cohesion_bias / 1e3}, {"tan_phi_bias", q.tan_phi_bias},
+                               {"bond_strength_kPa", q.solution.x / 1e3}, {"rolling_friction", q.solution.y}, {"reached", q.solution.reached}});
       nlohmann::json checks = nlohmann::json::array();
       for (const auto& k : cal.checks)
         checks.push_back({{"quantity", k.name}, {"unit", k.unit}, {"target", k.target}, {"reached", k.reached}, {"std_error", k.std_error},
@@ -159,11 +184,17 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"micro", {{"normal_stiffness_N_per_m", m.normal_stiffness}, {"tangential_ratio", m.tangential_ratio}, {"friction", m.friction},
                      {"rolling_friction", m.rolling_friction}, {"bond_strength_kPa", m.bond_strength / 1e3}}},
           {"checks", checks},
+          {"strength_test", slope::to_string(o.strength_test)},
+          {"corrections", corrections},
+          {"other_test", {{"cohesion_kPa", cal.check_other.cohesion / 1e3}, {"cohesion_se_kPa", cal.check_other.cohesion_std_error / 1e3},
+                          {"friction_deg", cal.check_other.friction_deg}, {"friction_se_deg", cal.check_other.friction_std_error_deg}}},
           {"design_packings", o.design_packings}, {"check_packings", o.check_packings}, {"seed", o.packing.seed},
           {"radius_m", {o.r_lo, o.r_hi}},
           {"biaxial", {{"specimen_m", {o.biaxial.width, o.biaxial.height}}, {"confining_kPa", o.biaxial.confining_stresses},
                        {"strain_rate_per_s", o.biaxial.strain_rate}, {"modulus_strain", o.biaxial.modulus_strain},
-                       {"mohr_coulomb_cohesion_kPa", cal.check_biaxial.cohesion / 1e3}, {"mohr_coulomb_friction_deg", cal.check_biaxial.friction_deg}}},
+                       {"mohr_coulomb_cohesion_kPa", cal.check_biaxial.cohesion / 1e3}, {"mohr_coulomb_friction_deg", cal.check_biaxial.friction_deg},
+                       {"mohr_coulomb_cohesion_se_kPa", cal.check_biaxial.cohesion_std_error / 1e3},
+                       {"mohr_coulomb_friction_se_deg", cal.check_biaxial.friction_std_error_deg}}},
           {"shear", {{"box_m", {o.shear.width, o.shear.height}}, {"gravity_factors", o.shear.gravity_factors}}},
           {"element_tests", cal.element_tests},
           {"seconds", {{"springs", cal.seconds_stiffness}, {"strength", cal.seconds_strength}, {"check", cal.seconds_check}}},

@@ -109,10 +109,12 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
   std::vector<std::string> slope_inputs = with(slope_data, {calibrated});
   if (slope_material == "calibrated") {
     const std::string material = out + "/material/material.toml";
-    // Quick: coarse discs and fewer packings (a smoke test of the stage, not a calibration).
+    // Quick: coarse discs, fewer packings and targets such specimens reach with bonds (a smoke
+    // test of the stage, not a calibration: at Table 3's the coarse surface needs no bonds).
     add("material", "slope material: element tests and calibration to Table 3",
         with({"material-calibrate", "--threads", t},
-             quick ? std::vector<std::string>{"--radius-lo", "0.3", "--radius-hi", "0.6", "--packings", "1", "--check-packings", "2"}
+             quick ? std::vector<std::string>{"--radius-lo", "0.3", "--radius-hi", "0.6", "--packings", "1", "--check-packings", "2",
+                                              "--target-c-kpa", "8", "--target-phi-deg", "38", "--correction-rounds", "0"}
                    : std::vector<std::string>{}),
         {}, quick ? 4 : 60);
     slope_args = with(slope_args, {"--material", material});

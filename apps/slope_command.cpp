@@ -112,6 +112,7 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       if (c->model == "all" || c->model == "paper") default_data_file(cmd, "--paper-table", o.model.paper_table, "table2_sliding_friction.csv");
       o.packing.reading = slope::parse_size_reading(c->reading);
       o.packing.threads = o.model.threads;
+      o.shear.threads = o.biaxial.threads = o.model.threads;  // the element tests spread over them (same numbers)
       o.model.reference = slope::parse_reference(c->reference);
       o.model.lookup = c->lookup == "bilinear" ? SizeLookup::bilinear : SizeLookup::nearest;
       o.model.bond_strength = c->bond_kpa * 1e3;

@@ -218,7 +218,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   const bool calibrated_material = sl.contains("material") && sl["material"].value("source", "").rfind("calibrated", 0) == 0;
   if (calibrated_material && fs::exists(dir + "/material/report.md")) {
     const std::string mat_md = read_text_file(dir + "/material/report.md");
-    md << "### The slope material, calibrated to Table 3 by element tests (material/)\n\n"
+    md << "### The slope material, calibrated by element tests to the targets below (material/)\n\n"
        << section(mat_md, "Targets against the reached values (check on fresh packings)", "material")
        << section(mat_md, "Micro-parameters", "material");
     md << figure(dir, "material/stress_strain.png", "biaxial tests of the calibrated material: deviator (kPa) against axial strain (%)");

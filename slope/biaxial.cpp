@@ -56,6 +56,24 @@ double slope_of(const std::vector<double>& x, const std::vector<double>& y, size
   return d > 0 ? (n * sxy - sx * sy) / d : NAN;
 }
 
+// The Mohr-Coulomb envelope through points (s, t) = ((sigma_1 + sigma_3) / 2, (sigma_1 - sigma_3) / 2):
+// t = c cos(phi) + s sin(phi) by least squares (NaN when the slope is not a sine).
+struct Envelope {
+  double cohesion = NAN, friction_deg = NAN;
+};
+Envelope envelope_of(const std::vector<double>& s, const std::vector<double>& t) {
+  Envelope e;
+  if (s.size() < 2) return e;
+  const double b = slope_of(s, t, s.size());
+  if (!(b > -1 && b < 1)) return e;
+  double a = 0;
+  for (size_t k = 0; k < s.size(); ++k) a += t[k] - b * s[k];
+  a /= s.size();
+  e.friction_deg = std::asin(b) * 180 / M_PI;
+  e.cohesion = a / std::cos(std::asin(b));
+  return e;
+}
+
 // The best-fit affine strain of the tracked discs: eps_l = du_x/dX, eps_a = -du_y/dY.
 struct DiscStrain {
   std::vector<int> index;
@@ -283,6 +301,45 @@ std::vector<BiaxialSpecimen> settle_biaxial_specimens(const PackingOptions& po, 
   return out;
 }
 
+void summarize_biaxial(BiaxialResult& r, const std::vector<double>& confining_stresses) {
+  const int nl = static_cast<int>(confining_stresses.size());
+  int np = 0;
+  for (const auto& t : r.tests) np = std::max(np, t.packing + 1);
+  std::vector<double> e, nu, s, tt;
+  for (const auto& t : r.tests) {
+    e.push_back(t.youngs_modulus);
+    nu.push_back(t.poisson_ratio);
+    const double s1 = t.confining_stress + t.peak_deviator;
+    s.push_back(0.5 * (s1 + t.confining_stress));
+    tt.push_back(0.5 * t.peak_deviator);
+  }
+  r.youngs_modulus = estimate_of(e);
+  r.poisson_ratio = estimate_of(nu);
+  for (int l = 0; l < nl; ++l) {
+    std::vector<double> q;
+    for (const auto& t : r.tests)
+      if (t.confining_stress == confining_stresses[l]) q.push_back(t.peak_deviator);
+    r.peak_deviator.push_back(estimate_of(q));
+  }
+  r.cohesion = r.friction_deg = NAN;  // one level: no envelope
+  if (nl >= 2) {
+    const Envelope all = envelope_of(s, tt);
+    r.cohesion = all.cohesion, r.friction_deg = all.friction_deg;
+    std::vector<double> cs, fs;
+    for (int k = 0; k < np; ++k) {
+      std::vector<double> sk, tk;
+      for (size_t j = 0; j < r.tests.size(); ++j)
+        if (r.tests[j].packing == k) sk.push_back(s[j]), tk.push_back(tt[j]);
+      const Envelope own = envelope_of(sk, tk);
+      if (std::isfinite(own.cohesion)) cs.push_back(own.cohesion), fs.push_back(own.friction_deg);
+    }
+    if (cs.size() >= 2) {
+      r.cohesion_std_error = jobs::sample_statistics(cs).se;
+      r.friction_std_error_deg = jobs::sample_statistics(fs).se;
+    }
+  }
+}
+
 BiaxialResult run_biaxial(const std::vector<BiaxialSpecimen>& specimens, const PackingOptions& po, const BiaxialOptions& o) {
   if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("biaxial test: " + err);
   const auto t0 = std::chrono::steady_clock::now();
@@ -297,35 +354,7 @@ BiaxialResult run_biaxial(const std::vector<BiaxialSpecimen>& specimens, const P
     if (!t.ok()) throw std::runtime_error("biaxial test: a test failed: " + t.error);
     r.tests.push_back(*t.value);
   }
-  std::vector<double> e, nu, s, tt;
-  for (const auto& t : r.tests) {
-    e.push_back(t.youngs_modulus);
-    nu.push_back(t.poisson_ratio);
-    const double s1 = t.confining_stress + t.peak_deviator;
-    s.push_back(0.5 * (s1 + t.confining_stress));
-    tt.push_back(0.5 * t.peak_deviator);
-  }
-  r.youngs_modulus = estimate_of(e);
-  r.poisson_ratio = estimate_of(nu);
-  for (int l = 0; l < nl; ++l) {
-    std::vector<double> q;
-    for (const auto& t : r.tests)
-      if (t.confining_stress == o.confining_stresses[l]) q.push_back(t.peak_deviator);
-    r.peak_deviator.push_back(estimate_of(q));
-  }
-  r.cohesion = r.friction_deg = NAN;  // one level: no envelope
-  if (nl >= 2) {
-    const double b = slope_of(s, tt, s.size());
-    double a = 0;
-    for (size_t k = 0; k < s.size(); ++k) a += tt[k] - b * s[k];
-    a /= s.size();
-    if (b > -1 && b < 1) {
-      r.friction_deg = std::asin(b) * 180 / M_PI;
-      r.cohesion = a / std::cos(std::asin(b));
-    } else {
-      r.friction_deg = r.cohesion = NAN;
-    }
-  }
+  summarize_biaxial(r, o.confining_stresses);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

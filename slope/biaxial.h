@@ -27,6 +27,7 @@
 // answer each change of wall velocity at once.)
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -93,6 +94,10 @@ struct BiaxialResult {
   Estimate youngs_modulus, poisson_ratio;   // over every test
   std::vector<Estimate> peak_deviator;      // per confining level
   double cohesion = 0, friction_deg = 0;    // Mohr-Coulomb envelope of the peaks (NaN: one level)
+  // Standard errors of the envelope: the spread of the specimens' own envelopes / sqrt(n)
+  // (a specimen's levels share its fabric, so its peaks are not independent draws; NaN with
+  // fewer than two specimens with an envelope).
+  double cohesion_std_error = NAN, friction_std_error_deg = NAN;
   double wall_seconds = 0;
 };
 
@@ -103,6 +108,9 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& specimen, const PackingOptio
 // The specimens: settled in a box as the slope packing is (seeds po.seed + k), trimmed at H.
 std::vector<BiaxialSpecimen> settle_biaxial_specimens(const PackingOptions& po, double r_lo, double r_hi,
                                                       const BiaxialOptions& o);
+// The result's estimates from its tests: E, nu, the peak deviator per confining level, the
+// envelope of all peaks and its standard errors from each specimen's (`packing`) own envelope.
+void summarize_biaxial(BiaxialResult& r, const std::vector<double>& confining_stresses);
 // Every (specimen, level), spread over the threads (the same numbers for any thread count).
 BiaxialResult run_biaxial(const std::vector<BiaxialSpecimen>& specimens, const PackingOptions& po, const BiaxialOptions& o);
 

@@ -64,3 +64,50 @@ TEST(Biaxial, HexagonalLatticeGivesTheLatticeClosedFormModuli) {
 
 }  // namespace
 }  // namespace demcal::slope
+
+namespace demcal::slope {
+namespace {
+
+// The envelope of peaks that lie on Mohr-Coulomb lines: sigma_1 = sigma_3 Kp + 2 c sqrt(Kp),
+// Kp = tan^2(45 + phi / 2). Every specimen on the same line gives that line and no spread; a
+// specimen each on its own line gives the spread of their c and phi over sqrt(n) as the SE.
+BiaxialResult on_lines(const std::vector<std::pair<double, double>>& c_phi, const std::vector<double>& levels) {
+  BiaxialResult r;
+  for (size_t k = 0; k < c_phi.size(); ++k)
+    for (double s3 : levels) {
+      const double kp = std::pow(std::tan(M_PI / 4 + c_phi[k].second * M_PI / 360), 2);
+      BiaxialTest t;
+      t.packing = static_cast<int>(k);
+      t.confining_stress = s3;
+      t.peak_deviator = s3 * kp + 2 * c_phi[k].first * std::sqrt(kp) - s3;
+      r.tests.push_back(t);
+    }
+  summarize_biaxial(r, levels);
+  return r;
+}
+
+TEST(Biaxial, EnvelopeOfPeaksOnAMohrCoulombLineIsThatLineWithItsSpreadAsTheError) {
+  const std::vector<double> levels = {10e3, 30e3, 60e3};
+  const BiaxialResult same = on_lines({{10e3, 30}, {10e3, 30}, {10e3, 30}}, levels);
+  EXPECT_NEAR(same.cohesion, 10e3, 1e-6);
+  EXPECT_NEAR(same.friction_deg, 30, 1e-9);
+  EXPECT_NEAR(same.cohesion_std_error, 0, 1e-6);
+  ASSERT_EQ(same.peak_deviator.size(), 3u);
+  EXPECT_EQ(same.peak_deviator[1].n, 3);
+  const BiaxialResult apart = on_lines({{8e3, 28}, {10e3, 30}, {12e3, 32}}, levels);
+  EXPECT_NEAR(apart.cohesion_std_error, 2e3 / std::sqrt(3.0), 1e-6);   // sd 2 kPa over sqrt(3)
+  EXPECT_NEAR(apart.friction_std_error_deg, 2 / std::sqrt(3.0), 1e-9);
+  // The pooled line lies among the three (its least squares leans to the steep line's larger
+  // mean stresses: 31.0 deg).
+  EXPECT_GT(apart.friction_deg, 29.5);
+  EXPECT_LT(apart.friction_deg, 31.5);
+  // One specimen: an envelope, but no spread to state.
+  const BiaxialResult one = on_lines({{10e3, 30}}, levels);
+  EXPECT_NEAR(one.cohesion, 10e3, 1e-6);
+  EXPECT_TRUE(std::isnan(one.cohesion_std_error));
+  // One level: no envelope at all.
+  EXPECT_TRUE(std::isnan(on_lines({{10e3, 30}, {12e3, 32}}, {30e3}).cohesion));
+}
+
+}  // namespace
+}  // namespace demcal::slope

@@ -93,14 +93,29 @@ StrengthSurface::Solution StrengthSurface::solve(double c_target, double t_targe
   s.y = cohesion.y_lo + uv[1] * (cohesion.y_hi - cohesion.y_lo);
   s.cohesion = quadratic(cohesion.a, uv[0], uv[1]);
   s.tan_phi = quadratic(tan_phi.a, uv[0], uv[1]);
-  s.reached = std::abs(s.cohesion - c_target) <= std::max(0.01 * c_target, 100.0) && std::abs(s.tan_phi - t_target) <= 0.01 * t_target;
+  // Reached: within 1% of the target (c: or 0.1 kPa), or within the surface's own rms where
+  // that is larger (a noisy surface cannot place a target closer than its scatter).
+  s.reached = std::abs(s.cohesion - c_target) <= std::max({0.01 * c_target, 100.0, cohesion.rms}) &&
+              std::abs(s.tan_phi - t_target) <= std::max(0.01 * t_target, tan_phi.rms);
   return s;
+}
+
+StrengthTest parse_strength_test(const std::string& name) { return parse_keyword(kStrengthTestKeywords, name, "strength test"); }
+const char* to_string(StrengthTest t) { return to_keyword(kStrengthTestKeywords, t); }
+const char* label(StrengthTest t) { return t == StrengthTest::biaxial ? "biaxial" : "direct shear"; }
+
+BiaxialOptions slope_range_biaxial() {
+  BiaxialOptions b;
+  b.confining_stresses = {10e3, 30e3, 60e3};
+  return b;
 }
 
 std::string MaterialCalibrationOptions::validate() const {
   if (const auto e = packing.validate(); !e.empty()) return "packing: " + e;
   if (!(r_lo > 0 && r_hi >= r_lo)) return "radius range must satisfy 0 < r_lo <= r_hi";
   if (const auto e = biaxial.validate(); !e.empty()) return "biaxial: " + e;
+  if (strength_test == StrengthTest::biaxial && biaxial.confining_stresses.size() < 2)
+    return "biaxial: the strength test needs at least two confining stresses for an envelope";
   if (const auto e = shear.validate(); !e.empty()) return "direct shear: " + e;
   if (!(targets.cohesion >= 0 && targets.cohesion < 1e9)) return "target cohesion must lie in [0, 1e9) Pa";
   if (!(targets.friction_deg > 0 && targets.friction_deg < 80)) return "target friction angle must lie in (0, 80) deg";
@@ -118,9 +133,11 @@ std::string MaterialCalibrationOptions::validate() const {
   if (!spread(rolling_frictions, 0, 10)) return "rolling_frictions: at least 3 values in [0, 10], not all equal";
   if (stiffness_rounds < 1 || stiffness_rounds > 10) return "stiffness_rounds must lie in [1, 10]";
   if (reduction_packings < 1) return "reduction_packings must be >= 1";
-  if (design_packings < 1 || check_packings < 2) return "need >= 1 design packing and >= 2 check packings";
-  if (reduction_surface && (!spread(bond_fractions, 0, 1) || !spread(friction_scales, 0.05, 1)))
-    return "reduction surface: at least 3 bond fractions in [0, 1] and 3 friction scales in [0.05, 1], not all equal";
+  if (correction_rounds < 0 || correction_rounds > 5) return "correction_rounds must lie in [0, 5]";
+  if (design_packings < 1 || check_packings < 2 || other_test_packings < 2)
+    return "need >= 1 design packing, >= 2 check packings and >= 2 packings of the other test";
+  if (reduction_surface && (!spread(bond_fractions, 0, 1) || !spread(friction_scales, 0.05, 2)))
+    return "reduction surface: at least 3 bond fractions in [0, 1] and 3 friction scales in [0.05, 2], not all equal";
   if (threads < 1) return "threads must be >= 1";
   return {};
 }
@@ -141,6 +158,9 @@ ShearResult shear_material(const std::vector<SettledBox>& boxes, const PackingOp
   return run_direct_shear(boxes, with_springs(po, m), r_lo, shear);
 }
 
+MaterialStrength strength_of(const BiaxialResult& r) { return {r.cohesion, r.cohesion_std_error, r.friction_deg, r.friction_std_error_deg}; }
+MaterialStrength strength_of(const ShearResult& r) { return {r.cohesion, r.cohesion_std_error, r.friction_deg, r.friction_std_error_deg}; }
+
 namespace {
 
 BiaxialOptions biaxial_of(BiaxialOptions b, const MicroParameters& m) {
@@ -150,6 +170,15 @@ BiaxialOptions biaxial_of(BiaxialOptions b, const MicroParameters& m) {
   b.bond_gap_fraction = m.bond_gap_fraction;
   return b;
 }
+
+}  // namespace
+
+BiaxialResult biaxial_material(const std::vector<BiaxialSpecimen>& specimens, const PackingOptions& po, const MicroParameters& m,
+                               BiaxialOptions biaxial) {
+  return run_biaxial(specimens, with_springs(po, m), biaxial_of(std::move(biaxial), m));
+}
+
+namespace {
 
 // A 1D quadratic through (x, y) by least squares (exact through 3 points).
 std::array<double, 3> quadratic1(const std::vector<double>& x, const std::vector<double>& y) {
@@ -249,25 +278,41 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   cal.micro.friction = o.friction;
   cal.seconds_stiffness = since(t0);
 
-  // 2. Strength: the (s_b, mu_r) design on one set of shear packings.
+  // 2. Strength: the (s_b, mu_r) design on one set of specimens of the strength test.
   t0 = Clock::now();
   ShearOptions sh = o.shear;
   sh.threads = o.threads;
   sh.packings = o.design_packings;
-  const std::vector<SettledBox> boxes = settle_shear_boxes(po, o.r_lo, o.r_hi, sh);
-  // One design: direct shear at every (x, y) of the grid; c and tan(phi) as quadratics in (x, y).
-  // `micro_at(x, y)` gives the material of a point; its s_b is the surface's first variable.
-  auto shear_design = [&](const std::vector<SettledBox>& on, const std::vector<double>& gx, const std::vector<double>& gy,
-                          const std::function<MicroParameters(double, double)>& micro_at, const std::string& stage,
-                          std::vector<StrengthPoint>& points) {
+  const bool by_biaxial = o.strength_test == StrengthTest::biaxial;
+  const std::vector<SettledBox> boxes = by_biaxial ? std::vector<SettledBox>{} : settle_shear_boxes(po, o.r_lo, o.r_hi, sh);
+  // c and phi of material `m` on the first `n` design specimens (biaxial) or boxes (shear).
+  auto strength = [&](const MicroParameters& m, size_t n) {
+    if (by_biaxial) {
+      const std::vector<BiaxialSpecimen> on(specimens.begin(), specimens.begin() + std::min(n, specimens.size()));
+      const BiaxialResult r = biaxial_material(on, po, m, bx);
+      cal.element_tests += static_cast<long>(r.tests.size());
+      return strength_of(r);
+    }
+    const std::vector<SettledBox> on(boxes.begin(), boxes.begin() + std::min(n, boxes.size()));
+    const ShearResult r = shear_material(on, po, o.r_lo, m, sh);
+    cal.element_tests += static_cast<long>(r.levels.size());
+    return strength_of(r);
+  };
+  // One design: the strength test at every (x, y) of the grid; c and tan(phi) as quadratics in
+  // (x, y). `micro_at(x, y)` gives the material of a point; its s_b is the surface's first variable.
+  auto design = [&](size_t n, const std::vector<double>& gx, const std::vector<double>& gy,
+                    const std::function<MicroParameters(double, double)>& micro_at, const std::string& stage,
+                    std::vector<StrengthPoint>& points) {
     std::vector<double> xs, ys, cs, ts;
     for (double x : gx)
       for (double y : gy) {
         report(stage, double(points.size()) / (gx.size() * gy.size()));
         const MicroParameters m = micro_at(x, y);
-        const ShearResult r = shear_material(on, po, o.r_lo, m, sh);
-        cal.element_tests += static_cast<long>(r.levels.size());
-        points.push_back({m.bond_strength, y, r.cohesion, r.cohesion_std_error, r.friction_deg, r.fit_rms});
+        const MaterialStrength r = strength(m, n);
+        if (!std::isfinite(r.cohesion) || !std::isfinite(r.friction_deg))
+          throw std::runtime_error(fmt::format("material calibration: the {} test gave no envelope at s_b = {:.4g} Pa, {} = {:.4g}",
+                                               to_string(o.strength_test), m.bond_strength, stage == "strength" ? "mu_r" : "lambda", y));
+        points.push_back({m.bond_strength, y, r.cohesion, r.cohesion_std_error, r.friction_deg, r.friction_std_error_deg});
         xs.push_back(m.bond_strength), ys.push_back(y), cs.push_back(r.cohesion), ts.push_back(std::tan(r.friction_deg * M_PI / 180));
       }
     StrengthSurface surface;
@@ -275,7 +320,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     surface.tan_phi = Quadratic2::fit(xs, ys, ts);
     return surface;
   };
-  cal.surface = shear_design(boxes, o.bond_strengths, o.rolling_frictions, [&](double sb, double mr) {
+  cal.surface = design(o.design_packings, o.bond_strengths, o.rolling_frictions, [&](double sb, double mr) {
     MicroParameters m = cal.micro;
     m.bond_strength = sb;
     m.rolling_friction = mr;
@@ -284,12 +329,69 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   cal.solution = cal.surface.solve(tg.cohesion, std::tan(tg.friction_deg * M_PI / 180));
   cal.micro.bond_strength = cal.solution.x;
   cal.micro.rolling_friction = cal.solution.y;
-  // 2b. The reduction surface: (s_b, lambda) around the solution on the same packings (none
-  // when the solution needs no bonds: s_b would not vary).
+  cal.seconds_strength = since(t0);
+
+  // 3. Check on fresh packings: the network's E and nu at the design's confining stress (the
+  // network's moduli move with it; s_b and mu_r do not enter), then the strength test on every
+  // fresh packing and the other one (reported beside) on fewer.
+  t0 = Clock::now();
+  report("check", 0);
+  PackingOptions fresh = po;
+  fresh.seed = po.seed + o.check_seed_offset;
+  BiaxialOptions bc = bx;
+  bc.packings = o.check_packings;
+  {
+    const auto fresh_specimens = settle_biaxial_specimens(fresh, o.r_lo, o.r_hi, bc);
+    MicroParameters network = cal.micro;
+    network.bond_strength = 1e12;
+    network.rolling_friction = 0;
+    BiaxialOptions be = one_level;
+    be.packings = o.check_packings;
+    cal.check_elastic = biaxial_material(fresh_specimens, po, network, be);
+    cal.element_tests += static_cast<long>(cal.check_elastic.tests.size());
+  }
+  auto check_strength = [&](const PackingOptions& on) {
+    const auto specimens_on = settle_biaxial_specimens(on, o.r_lo, o.r_hi, bc);
+    const size_t n_biaxial = by_biaxial ? specimens_on.size() : std::min<size_t>(specimens_on.size(), o.other_test_packings);
+    cal.check_biaxial = biaxial_material({specimens_on.begin(), specimens_on.begin() + n_biaxial}, po, cal.micro, bc);
+    ShearOptions sc = sh;
+    sc.packings = by_biaxial ? o.other_test_packings : o.check_packings;
+    cal.check_shear = shear_material(settle_shear_boxes(on, o.r_lo, o.r_hi, sc), po, o.r_lo, cal.micro, sc);
+    cal.element_tests += static_cast<long>(cal.check_biaxial.tests.size() + cal.check_shear.levels.size());
+    cal.check_strength = by_biaxial ? strength_of(cal.check_biaxial) : strength_of(cal.check_shear);
+    cal.check_other = by_biaxial ? strength_of(cal.check_shear) : strength_of(cal.check_biaxial);
+  };
+  check_strength(fresh);
+  // 4. Correction: a check that misses a strength goal measures the surface's bias at the
+  // solution (the design's few specimens, the quadratic's misfit). The targets are shifted by
+  // it, the surface solved again, and the new solution checked on packings no step has seen.
+  const double tan_target = std::tan(tg.friction_deg * M_PI / 180);
+  for (int round = 1; round <= o.correction_rounds; ++round) {
+    const MaterialStrength& seen = cal.check_strength;
+    if (std::abs(seen.cohesion - tg.cohesion) <= tg.cohesion_tolerance && std::abs(seen.friction_deg - tg.friction_deg) <= tg.friction_tolerance_deg)
+      break;
+    report("correction", double(round - 1) / o.correction_rounds);
+    StrengthCorrection k;
+    k.before = seen;
+    k.cohesion_bias = seen.cohesion - cal.solution.cohesion;
+    k.tan_phi_bias = std::tan(seen.friction_deg * M_PI / 180) - cal.solution.tan_phi;
+    cal.solution = cal.surface.solve(tg.cohesion - k.cohesion_bias, tan_target - k.tan_phi_bias);
+    k.solution = cal.solution;
+    cal.corrections.push_back(k);
+    cal.micro.bond_strength = cal.solution.x;
+    cal.micro.rolling_friction = cal.solution.y;
+    PackingOptions next = po;
+    next.seed = po.seed + (round + 1) * o.check_seed_offset;
+    check_strength(next);
+  }
+  cal.seconds_check = since(t0);
+
+  // 5. The reduction surface: (s_b, lambda) around the final solution on the design's
+  // specimens (none when the solution needs no bonds: s_b would not vary).
+  t0 = Clock::now();
   if (o.reduction_surface && cal.micro.bond_strength > 0) {
-    const std::vector<SettledBox> rboxes(boxes.begin(), boxes.begin() + std::min<size_t>(boxes.size(), o.reduction_packings));
     const MicroParameters solved = cal.micro;
-    cal.reduction = shear_design(rboxes, o.bond_fractions, o.friction_scales, [&](double bf, double lambda) {
+    cal.reduction = design(o.reduction_packings, o.bond_fractions, o.friction_scales, [&](double bf, double lambda) {
       MicroParameters m = solved;
       m.bond_strength = bf * solved.bond_strength;
       m.friction = lambda * solved.friction;
@@ -297,33 +399,9 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
       return m;
     }, "reduction surface", cal.reduction_design);
   }
-  cal.seconds_strength = since(t0);
+  cal.seconds_strength += since(t0);
 
-  // 3. Check on fresh packings.
-  t0 = Clock::now();
-  report("check", 0);
-  PackingOptions fresh = po;
-  fresh.seed = po.seed + o.check_seed_offset;
-  BiaxialOptions bc = biaxial_of(bx, cal.micro);
-  bc.packings = o.check_packings;
-  const auto fresh_specimens = settle_biaxial_specimens(fresh, o.r_lo, o.r_hi, bc);
-  MicroParameters network = cal.micro;
-  network.bond_strength = 1e12;
-  network.rolling_friction = 0;
-  BiaxialOptions be = biaxial_of(one_level, network);
-  be.packings = o.check_packings;
-  be.confining_stresses = bx.confining_stresses;
-  cal.check_elastic = run_biaxial(fresh_specimens, with_springs(po, network), be);
-  cal.check_biaxial = run_biaxial(fresh_specimens, with_springs(po, cal.micro), bc);
-  cal.element_tests += static_cast<long>(cal.check_biaxial.tests.size() + cal.check_elastic.tests.size());
-  report("check", 0.5);
-  ShearOptions sc = sh;
-  sc.packings = o.check_packings;
-  cal.check_shear = shear_material(settle_shear_boxes(fresh, o.r_lo, o.r_hi, sc), po, o.r_lo, cal.micro, sc);
-  cal.element_tests += static_cast<long>(cal.check_shear.levels.size());
-  cal.seconds_check = since(t0);
-
-  const auto& cs_ = cal.check_shear;
+  const auto& cs_ = cal.check_strength;
   auto check = [&](std::string name, std::string unit, double target, double reached, double se, double tol, bool reachable) {
     cal.checks.push_back({std::move(name), std::move(unit), target, reached, se, tol, std::abs(reached - target) <= tol, reachable});
   };

@@ -13,12 +13,19 @@
 //     changes by < 3% (`stiffness_rounds` at most). The
 //     whole material (bonds that break, contacts that slip) is softer from the first 0.1% of
 //     strain: its initial-loading moduli are reported beside, not fitted.
-//  2. Strength. Direct shear on one set of packings (common random numbers) over the design
-//     grid of (s_b, mu_r) with those springs: c and tan(phi) are each a full quadratic in
-//     (s_b, mu_r) fitted by least squares. Ceres solves c = c_target, tan(phi) = tan(phi_target)
-//     within the design box; a target outside the surface's reach is named.
+//  2. Strength. The strength test (`StrengthTest`: the biaxial peaks' Mohr-Coulomb envelope
+//     at the slope's confining stresses by default, or the direct shear's peak line) on one set
+//     of specimens (common random numbers) over the design grid of (s_b, mu_r) with those
+//     springs: c and tan(phi) are each a full quadratic in (s_b, mu_r) fitted by least squares.
+//     Ceres solves c = c_target, tan(phi) = tan(phi_target) within the design box; a target
+//     outside the surface's reach is named.
 //  3. Check. Fresh packings (seeds the design did not use) run both tests at the solution;
-//     every target is reported against its reached value and standard error.
+//     every target is reported against its reached value and standard error, c and phi by the
+//     strength test (the other test's c and phi are reported beside).
+//  4. Correction. A check that misses the c or phi goal measures the surface's bias at the
+//     solution (few design specimens, the quadratic's misfit): the targets are shifted by it, the
+//     surface solved again, and the new solution checked on packings no step has used
+//     (`correction_rounds`). The reduction surface is designed around the final solution.
 // The strength surface is kept: the DEM strength reduction maps (c / F, tan(phi) / F) through
 // it to the micro-parameters of each trial factor (slope_study.h).
 #pragma once
@@ -29,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "core/keywords.h"
 #include "slope/biaxial.h"
 #include "slope/direct_shear.h"
 #include "slope/packing.h"
@@ -61,11 +69,28 @@ struct StrengthSurface {
   struct Solution {
     double x = 0, y = 0;
     double cohesion = 0, tan_phi = 0;  // the surface's values there
-    bool reached = false;              // both within 1% (c: of the target, or 0.1 kPa) inside the box
+    bool reached = false;              // both within 1% (c: or 0.1 kPa) or the surface's rms, inside the box
   };
   // (x, y) within the design box closest to the targets (Ceres, bounded).
   Solution solve(double cohesion_target, double tan_phi_target) const;
 };
+
+// The element test whose c and phi the strength surfaces fit and the targets check. Both are
+// run in the check. The biaxial envelope is the default: at the same cost per specimen its
+// friction angle scatters 1.2 deg between specimens against the direct shear's 4-6 deg (the
+// shear plane of the 8 m box crosses only 20 discs; docs/material.md).
+enum class StrengthTest { biaxial, direct_shear };
+inline constexpr KeywordTable<StrengthTest, 2> kStrengthTestKeywords{{
+    {StrengthTest::biaxial, "biaxial"},
+    {StrengthTest::direct_shear, "direct-shear"}}};
+StrengthTest parse_strength_test(const std::string& name);  // throws std::invalid_argument
+const char* to_string(StrengthTest t);
+const char* label(StrengthTest t);  // in prose: "biaxial", "direct shear"
+
+// The biaxial options of the material calibration: confining stresses over the slope's range
+// (a 21 m slope of 20 kN/m^3 soil: 10-60 kPa on its critical circle), not the 25-100 kPa of a
+// generic test.
+BiaxialOptions slope_range_biaxial();
 
 struct MaterialTargets {
   double cohesion = 10e3;        // Pa (Table 3)
@@ -80,24 +105,36 @@ struct MaterialCalibrationOptions {
   MaterialTargets targets;
   PackingOptions packing;            // the slope's recipe (sizes as radii r_lo..r_hi, density, settling)
   double r_lo = 0.1, r_hi = 0.3;     // m
-  BiaxialOptions biaxial;            // specimen, levels, rates (the material fields are set here)
+  BiaxialOptions biaxial = slope_range_biaxial();  // specimen, levels, rates (the material fields are set here)
   ShearOptions shear;                // box, levels (likewise)
+  StrengthTest strength_test = StrengthTest::biaxial;
   double friction = 0.58;            // contact mu, fixed
   std::vector<double> stiffness_ratios = {0.1, 0.4, 1.0};
   int stiffness_rounds = 3;          // the springs' design, repeated at the solution's k_n
-  std::vector<double> bond_strengths = {0, 40e3, 80e3};     // Pa
+  std::vector<double> bond_strengths = {0, 125e3, 250e3};   // Pa (the biaxial c gains ~1.5 kPa per 40 kPa)
   std::vector<double> rolling_frictions = {0, 0.125, 0.25};
   // The strength reduction's surface: s_b from 0 to the solution's, the friction pair
-  // (mu, mu_r) scaled by lambda over these (F up to ~2 lies inside).
+  // (mu, mu_r) scaled by lambda over these.
   bool reduction_surface = true;
   std::vector<double> bond_fractions = {0, 0.5, 1.0};
-  std::vector<double> friction_scales = {0.4, 0.7, 1.0};
+  // lambda above 1 as well: bonds raise phi with c (biaxial), so c / F at tan(phi) / F can take
+  // fewer bonds and more friction.
+  std::vector<double> friction_scales = {0.4, 0.8, 1.2};
   int reduction_packings = 2;        // of the design's packings (the first ones)
-  int design_packings = 3, check_packings = 4;
+  int design_packings = 3, check_packings = 8;
+  int other_test_packings = 4;       // the check's packings of the test that is not the strength test
+  int correction_rounds = 1;         // re-solves for a check that misses c or phi (each checked on new packings)
   unsigned long check_seed_offset = 1000;  // the check's packings: seed + this + k
   int threads = 1;
   std::string validate() const;
 };
+
+// A material's macroscopic strength from one element test: Pa, deg, with standard errors.
+struct MaterialStrength {
+  double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, friction_std_error_deg = 0;
+};
+MaterialStrength strength_of(const BiaxialResult& r);  // the peaks' Mohr-Coulomb envelope
+MaterialStrength strength_of(const ShearResult& r);    // the peak line
 
 struct StiffnessPoint {
   double normal_stiffness = 0;       // k_n of the design round, N/m
@@ -107,7 +144,17 @@ struct StiffnessPoint {
 };
 struct StrengthPoint {
   double bond_strength = 0, rolling_friction = 0;
-  double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, fit_rms = 0;
+  double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, friction_std_error_deg = 0;  // Pa, deg
+};
+
+// A correction round: the check's miss of the surface's prediction, taken as the surface's bias
+// there, shifts the targets the surface is solved for.
+struct StrengthCorrection {
+  MaterialStrength before;            // the check that missed
+  double cohesion_bias = 0;           // Pa: measured - surface at the solution
+  double tan_phi_bias = 0;
+  StrengthSurface::Solution solution;             // the last solve (after the corrections)
+  std::vector<StrengthCorrection> corrections; // for (c_target - bias, tan(phi_target) - bias)
 };
 
 struct TargetCheck {
@@ -127,10 +174,12 @@ struct MaterialCalibration {
   std::vector<StrengthPoint> reduction_design;  // rolling_friction holds lambda
   std::optional<StrengthSurface> reduction;     // over (s_b, lambda): mu = lambda mu*, mu_r = lambda mu_r*
   bool stiffness_reached = false;
-  StrengthSurface::Solution solution;
+  StrengthSurface::Solution solution;             // the last solve (after the corrections)
+  std::vector<StrengthCorrection> corrections;
   BiaxialResult check_elastic;       // the network (unbreakable bonds): E, nu
-  BiaxialResult check_biaxial;       // the whole material: peaks, initial-loading moduli
+  BiaxialResult check_biaxial;       // the whole material: peaks, initial-loading moduli, envelope
   ShearResult check_shear;
+  MaterialStrength check_strength, check_other;  // the check's c and phi by the strength test, and by the other
   std::vector<TargetCheck> checks;
   long element_tests = 0;            // biaxial tests + direct-shear levels run
   double seconds_stiffness = 0, seconds_strength = 0, seconds_check = 0;
@@ -143,6 +192,11 @@ PackingOptions with_springs(const PackingOptions& po, const MicroParameters& m);
 ShearResult shear_material(const std::vector<SettledBox>& boxes, const PackingOptions& po, double r_lo,
                            const MicroParameters& m, ShearOptions shear);
 
+// Biaxial tests of `m` on settled specimens (the material fields of `biaxial` are replaced; its
+// friction rule is kept).
+BiaxialResult biaxial_material(const std::vector<BiaxialSpecimen>& specimens, const PackingOptions& po, const MicroParameters& m,
+                               BiaxialOptions biaxial);
+
 // `progress(stage, fraction)` may be empty.
 MaterialCalibration calibrate_material(const MaterialCalibrationOptions& options,
                                        const std::function<void(const std::string&, double)>& progress = {});
@@ -152,6 +206,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& options
 // refuses unknown keys and names file:line:key (InputError).
 struct MaterialFile {
   MicroParameters micro;
+  StrengthTest strength_test = StrengthTest::biaxial;  // which test measured c and phi below
   double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, friction_std_error_deg = 0;  // Pa, deg: measured
   double youngs_modulus = 0, poisson_ratio = 0;  // Pa, -: measured (the network)
   std::optional<StrengthSurface> surface, reduction;

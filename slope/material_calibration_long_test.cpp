@@ -49,6 +49,7 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfTheMaterials
   o.model.threads = 2;
   o.packing.threads = 2;
   o.shear.threads = 2;
+  o.biaxial.threads = 2;
   const StudyResult r = run_slope_study(o);
   ASSERT_TRUE(r.reduction.found);
   const LemReference* own = nullptr;

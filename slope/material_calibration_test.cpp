@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace demcal::slope {
 namespace {
@@ -29,42 +30,45 @@ TEST(StrengthSurface, QuadraticFitIsExactAndTheSolveFindsTheKnownPoint) {
 
 // The calibration recovers known micro-parameters from their own element-test targets: the
 // targets are what a known material gives on the design packings, so only the surfaces' fit
-// stands between the two. Small boxes of coarse discs (a fast test, not a calibration).
+// stands between the two. Small specimens of coarse discs (a fast test, not a calibration); the
+// strength test is the default, the biaxial envelope.
 TEST(MaterialCalibration, RecoversKnownMicroParametersFromTheirOwnTargets) {
   MaterialCalibrationOptions o;
+  ASSERT_EQ(o.strength_test, StrengthTest::biaxial);
   o.r_lo = 0.15, o.r_hi = 0.3;
   o.packing.seed = 7;
-  o.biaxial.width = 3, o.biaxial.height = 6;
-  o.biaxial.confining_stresses = {25e3, 50e3};
+  o.biaxial.width = 4, o.biaxial.height = 8;
+  o.biaxial.confining_stresses = {10e3, 30e3, 60e3};
+  o.biaxial.axial_strain = 0.05;  // past these specimens' peaks (1-4%), cheaper than 8%
   o.shear.width = 4, o.shear.height = 4;
   o.shear.gravity_factors = {0.5, 1.0, 2.0};
-  o.design_packings = 1, o.check_packings = 2;
+  o.design_packings = 1, o.check_packings = 2, o.other_test_packings = 2;
   o.reduction_surface = false;
-  o.bond_strengths = {0, 40e3, 80e3};
-  o.rolling_frictions = {0, 0.15, 0.3};
+  o.correction_rounds = 0;  // coarse specimens cannot show the 1 kPa goal: no re-solves
+  o.bond_strengths = {50e3, 125e3, 200e3};
+  o.rolling_frictions = {0.05, 0.15, 0.25};
   o.stiffness_ratios = {0.1, 0.3, 1.0};  // the known ratio is a design point: round 1 lands on it
   o.threads = 2;
   // The known springs at the lattice rule's k_n, where the design's first round runs: the
   // network's E / k_n and nu move with the stiffness level, which later rounds follow.
   const double k0 = lattice_springs_2d(o.packing.youngs_modulus, o.packing.poisson_ratio, o.packing.thickness).normal_stiffness;
-  const MicroParameters known{k0, 0.3, 0.58, 0.15, 40e3, 0.1};
+  const MicroParameters known{k0, 0.3, 0.58, 0.15, 125e3, 0.1};
   // Targets from the known material on the design packings.
   BiaxialOptions b = o.biaxial;
   b.packings = 1;
   b.threads = 2;
-  b.confining_stresses = {50e3};
-  b.axial_strain = 2 * b.modulus_strain;
-  b.bond_strength = 1e12, b.rolling_friction = 0, b.friction = known.friction;
   const auto specimens = settle_biaxial_specimens(o.packing, o.r_lo, o.r_hi, b);
-  const BiaxialResult network = run_biaxial(specimens, with_springs(o.packing, known), b);
-  ShearOptions sh = o.shear;
-  sh.packings = 1;
-  sh.threads = 2;
-  const ShearResult shear = shear_material(settle_shear_boxes(o.packing, o.r_lo, o.r_hi, sh), o.packing, o.r_lo, known, sh);
+  BiaxialOptions e = b;
+  e.confining_stresses = {30e3};  // the springs' design level: the middle one
+  e.axial_strain = 2 * e.modulus_strain;
+  MicroParameters net = known;
+  net.bond_strength = 1e12, net.rolling_friction = 0;
+  const BiaxialResult network = biaxial_material(specimens, o.packing, net, e);
+  const MaterialStrength strength = strength_of(biaxial_material(specimens, o.packing, known, b));
   o.targets.youngs_modulus = network.youngs_modulus.mean;
   o.targets.poisson_ratio = network.poisson_ratio.mean;
-  o.targets.cohesion = shear.cohesion;
-  o.targets.friction_deg = shear.friction_deg;
+  o.targets.cohesion = strength.cohesion;
+  o.targets.friction_deg = strength.friction_deg;
   ASSERT_GT(o.targets.cohesion, 0) << "the known material has no cohesion on these packings";
   const MaterialCalibration cal = calibrate_material(o);
   EXPECT_NEAR(cal.micro.tangential_ratio, known.tangential_ratio, 0.05);
@@ -73,11 +77,15 @@ TEST(MaterialCalibration, RecoversKnownMicroParametersFromTheirOwnTargets) {
   // (s_b, mu_r) are not identifiable to better than the surfaces' noise on one small packing
   // (a band of pairs gives the same c and phi), so the test is that the recovered pair gives
   // the targets back on the same packings, within three times the surfaces' rms.
-  const ShearResult back = shear_material(settle_shear_boxes(o.packing, o.r_lo, o.r_hi, sh), o.packing, o.r_lo, cal.micro, sh);
+  const MaterialStrength back = strength_of(biaxial_material(specimens, o.packing, cal.micro, b));
   EXPECT_NEAR(back.cohesion, o.targets.cohesion, 3 * std::max(cal.surface.cohesion.rms, 500.0));
   EXPECT_NEAR(std::tan(back.friction_deg * M_PI / 180), std::tan(o.targets.friction_deg * M_PI / 180),
               3 * std::max(cal.surface.tan_phi.rms, 0.01));
-  EXPECT_NEAR(cal.micro.bond_strength, known.bond_strength, 40e3);  // inside the design, not at an edge by accident
+  EXPECT_NEAR(cal.micro.bond_strength, known.bond_strength, 50e3);  // inside the design (50-200 kPa), not at an edge by accident
+  // The check runs both tests; c and phi are the biaxial envelope's, the direct shear's beside.
+  EXPECT_DOUBLE_EQ(cal.check_strength.cohesion, cal.check_biaxial.cohesion);
+  EXPECT_DOUBLE_EQ(cal.check_other.friction_deg, cal.check_shear.friction_deg);
+  EXPECT_TRUE(std::isfinite(cal.check_strength.friction_std_error_deg));  // two fresh packings: a spread
   ASSERT_EQ(cal.checks.size(), 4u);
   EXPECT_EQ(cal.checks[0].name, "c");
   EXPECT_GT(cal.element_tests, 30);

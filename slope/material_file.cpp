@@ -31,15 +31,19 @@ MaterialFile material_file_of(const MaterialCalibration& cal) {
   const auto& m = cal.micro;
   if (!(m.normal_stiffness > 0 && m.normal_stiffness < 1e12 && m.tangential_ratio >= 0 && m.tangential_ratio <= 1 && m.bond_strength >= 1))
     throw std::runtime_error("material calibration: the micro-parameters found are outside what a material file holds");
-  if (!std::isfinite(cal.check_shear.cohesion) || !(cal.check_shear.friction_deg >= 0 && cal.check_shear.friction_deg <= 89))
+  const auto& st = cal.check_strength;
+  if (!std::isfinite(st.cohesion) || !(st.friction_deg >= 0 && st.friction_deg <= 89))
     throw std::runtime_error(fmt::format("material calibration: the check measured c = {} Pa, phi = {} deg; not a material strength",
-                                         cal.check_shear.cohesion, cal.check_shear.friction_deg));
+                                         st.cohesion, st.friction_deg));
+  if (!(st.cohesion_std_error >= 0) || !(st.friction_std_error_deg >= 0))
+    throw std::runtime_error("material calibration: the check gave no standard error of c and phi (fewer than two specimens with an envelope)");
   MaterialFile f;
   f.micro = cal.micro;
-  f.cohesion = cal.check_shear.cohesion;
-  f.cohesion_std_error = cal.check_shear.cohesion_std_error;
-  f.friction_deg = cal.check_shear.friction_deg;
-  f.friction_std_error_deg = cal.check_shear.friction_std_error_deg;
+  f.strength_test = cal.options.strength_test;
+  f.cohesion = st.cohesion;
+  f.cohesion_std_error = st.cohesion_std_error;
+  f.friction_deg = st.friction_deg;
+  f.friction_std_error_deg = st.friction_std_error_deg;
   f.youngs_modulus = cal.check_elastic.youngs_modulus.mean;
   f.poisson_ratio = cal.check_elastic.poisson_ratio.mean;
   f.surface = cal.surface;
@@ -51,7 +55,7 @@ namespace {
 
 std::string surface_text(const std::string& table, const std::string& y_key, const std::string& y_meaning, const StrengthSurface& s) {
   return fmt::format(
-      "\n# c (Pa) and tan(phi) of the direct shear: quadratics in u = (s_b - lo) / (hi - lo), v = ({} - lo) / (hi - lo):\n"
+      "\n# c (Pa) and tan(phi) of the strength test ([measured] strength_test): quadratics in u = (s_b - lo) / (hi - lo), v = ({} - lo) / (hi - lo):\n"
       "# a0 + a1 u + a2 v + a3 u^2 + a4 u v + a5 v^2.\n"
       "[{}]\nbond_strength_range_Pa = [{:.10g}, {:.10g}]\n{} = [{:.10g}, {:.10g}]\n"
       "cohesion_Pa = {}\ntan_phi = {}\ncohesion_rms_Pa = {:.6g}\ntan_phi_rms = {:.6g}\n",
@@ -92,10 +96,12 @@ void write_material_file(const std::string& path, const MaterialFile& f, const s
       "rolling_friction = {:.10g}\nbond_strength_Pa = {:.10g}\nbond_gap_fraction = {:.10g}\n",
       m.normal_stiffness, m.tangential_ratio, m.friction, m.rolling_friction, m.bond_strength, m.bond_gap_fraction);
   t += fmt::format(
-      "\n# What the check on fresh packings measured: c, phi by direct shear; E, nu of the contact network.\n"
-      "[measured]\ncohesion_Pa = {:.6g}\ncohesion_std_error_Pa = {:.6g}\nfriction_deg = {:.6g}\nfriction_std_error_deg = {:.6g}\n"
+      "\n# What the check on fresh packings measured: c, phi by the strength test (biaxial: the peaks'\n"
+      "# Mohr-Coulomb envelope; direct-shear: the peak line); E, nu of the contact network.\n"
+      "[measured]\nstrength_test = \"{}\"\ncohesion_Pa = {:.6g}\ncohesion_std_error_Pa = {:.6g}\nfriction_deg = {:.6g}\nfriction_std_error_deg = {:.6g}\n"
       "youngs_modulus_Pa = {:.6g}\npoisson_ratio = {:.6g}\n",
-      f.cohesion, f.cohesion_std_error, f.friction_deg, f.friction_std_error_deg, f.youngs_modulus, f.poisson_ratio);
+      to_string(f.strength_test), f.cohesion, f.cohesion_std_error, f.friction_deg, f.friction_std_error_deg, f.youngs_modulus,
+      f.poisson_ratio);
   if (f.surface) t += surface_text("strength_surface", "rolling_friction_range", "mu_r", *f.surface);
   if (f.reduction) t += surface_text("reduction_surface", "friction_scale_range", "lambda (mu, mu_r times lambda)", *f.reduction);
   write_file_atomically(path, t);
@@ -121,8 +127,12 @@ MaterialFile read_material_file(const std::string& path) {
   f.micro.bond_strength = m.number_required("bond_strength_Pa", 1, 1e12);  // a bonded material
   f.micro.bond_gap_fraction = m.number("bond_gap_fraction", 0.1, 0, 0.999);
   m.finish();
+  f.strength_test = StrengthTest::direct_shear;  // files without the key came before the biaxial strength test
   if (const toml::table* me = root.table("measured")) {
     Section s(*me, "measured", path);
+    std::vector<std::string> tests;
+    for (const auto& k : kStrengthTestKeywords) tests.emplace_back(k.name);
+    f.strength_test = parse_strength_test(s.text("strength_test", to_string(StrengthTest::direct_shear), tests));
     f.cohesion = s.number("cohesion_Pa", 0, -1e9, 1e9);
     f.cohesion_std_error = s.number("cohesion_std_error_Pa", 0, 0, 1e9);
     f.friction_deg = s.number("friction_deg", 0, 0, 89);

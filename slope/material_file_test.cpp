@@ -78,6 +78,7 @@ TEST(MaterialFile, RoundTripsBothSurfacesAndTheMeasuredValues) {
   f.micro = {1.7e7, 0.28, 0.58, 0.12, 42e3, 0.05};
   f.cohesion = 9.4e3, f.cohesion_std_error = 2.4e3, f.friction_deg = 36.1, f.friction_std_error_deg = 1.2;
   f.youngs_modulus = 14.97e6, f.poisson_ratio = 0.302;
+  f.strength_test = StrengthTest::biaxial;
   StrengthSurface red;
   red.cohesion.a = {-1.5e3, 3e4, 2e3, -1e2, 5e3, 7.5};
   red.cohesion.x_lo = 0, red.cohesion.x_hi = 42e3, red.cohesion.y_lo = 0.4, red.cohesion.y_hi = 1.0;
@@ -95,6 +96,7 @@ TEST(MaterialFile, RoundTripsBothSurfacesAndTheMeasuredValues) {
   EXPECT_DOUBLE_EQ(g.micro.tangential_ratio, 0.28);
   EXPECT_DOUBLE_EQ(g.micro.rolling_friction, 0.12);
   EXPECT_DOUBLE_EQ(g.micro.bond_gap_fraction, 0.05);
+  EXPECT_EQ(g.strength_test, StrengthTest::biaxial);
   EXPECT_NEAR(g.cohesion, 9.4e3, 1e-9);
   EXPECT_NEAR(g.cohesion_std_error, 2.4e3, 1e-9);
   EXPECT_NEAR(g.friction_std_error_deg, 1.2, 1e-12);
@@ -122,6 +124,7 @@ TEST(MaterialFile, MaterialTableAloneIsEnough) {
                                      "rolling_friction = 0.1\nbond_strength_Pa = 5e4\n";
   const MaterialFile g = read_material_file((dir / "min.toml").string());
   EXPECT_DOUBLE_EQ(g.micro.bond_gap_fraction, 0.1);
+  EXPECT_EQ(g.strength_test, StrengthTest::direct_shear);  // a file from before the key: its c, phi were the direct shear's
   EXPECT_EQ(g.cohesion, 0.0);
   EXPECT_EQ(g.youngs_modulus, 0.0);
   EXPECT_FALSE(g.surface);
@@ -150,6 +153,10 @@ TEST(MaterialFile, RefusalsNameFileLineAndKey) {
   e = error_of(write("steep.toml", good + "[measured]\nfriction_deg = 95\n"));
   EXPECT_NE(e.find("steep.toml:8"), std::string::npos) << e;
   EXPECT_NE(e.find("friction_deg"), std::string::npos) << e;
+  e = error_of(write("test.toml", good + "[measured]\nstrength_test = \"triaxial\"\n"));
+  EXPECT_NE(e.find("test.toml:8"), std::string::npos) << e;
+  EXPECT_NE(e.find("strength_test"), std::string::npos) << e;
+  EXPECT_NE(e.find("biaxial, direct-shear"), std::string::npos) << e;
   e = error_of(write("box.toml", good + "[strength_surface]\nbond_strength_range_Pa = [5e4, 1e4]\nrolling_friction_range = [0, 0.25]\n"
                                         "cohesion_Pa = [1, 2, 3, 4, 5, 6]\ntan_phi = [1, 2, 3, 4, 5, 6]\n"));
   EXPECT_NE(e.find("expected [lo, hi] with 0 <= lo < hi"), std::string::npos) << e;
@@ -168,15 +175,15 @@ TEST(MaterialFile, RefusalsNameFileLineAndKey) {
 TEST(MaterialFile, OfACalibrationTakesTheChecksValues) {
   MaterialCalibration cal;
   cal.micro = {2e7, 0.3, 0.58, 0.15, 40e3, 0.1};
-  cal.check_shear.cohesion = 10.2e3;
-  cal.check_shear.cohesion_std_error = 1.1e3;
-  cal.check_shear.friction_deg = 30.4;
-  cal.check_shear.friction_std_error_deg = 0.8;
+  cal.options.strength_test = StrengthTest::biaxial;
+  cal.check_strength = {10.2e3, 1.1e3, 30.4, 0.8};
+  cal.check_other = {17e3, 3e3, 33.5, 1.6};  // the direct shear beside: not the file's strength
   cal.check_elastic.youngs_modulus.mean = 13.9e6;
   cal.check_elastic.poisson_ratio.mean = 0.29;
   cal.surface.cohesion.a = {1, 2, 3, 4, 5, 6};
   const MaterialFile f = material_file_of(cal);
   EXPECT_DOUBLE_EQ(f.micro.bond_strength, 40e3);
+  EXPECT_EQ(f.strength_test, StrengthTest::biaxial);
   EXPECT_DOUBLE_EQ(f.cohesion, 10.2e3);
   EXPECT_DOUBLE_EQ(f.cohesion_std_error, 1.1e3);
   EXPECT_DOUBLE_EQ(f.friction_deg, 30.4);
@@ -201,10 +208,13 @@ TEST(MaterialFile, OfACalibrationTakesTheChecksValues) {
   bad.micro.tangential_ratio = 1.5;
   EXPECT_TRUE(refused(bad));
   bad = cal;
-  bad.check_shear.cohesion = NAN;
+  bad.check_strength.cohesion = NAN;
   EXPECT_TRUE(refused(bad));
   bad = cal;
-  bad.check_shear.friction_deg = 90;
+  bad.check_strength.friction_deg = 90;
+  EXPECT_TRUE(refused(bad));
+  bad = cal;
+  bad.check_strength.friction_std_error_deg = NAN;  // fewer than two envelopes: no SE to state
   EXPECT_TRUE(refused(bad));
   EXPECT_FALSE(refused(cal));
 }

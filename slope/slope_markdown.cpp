@@ -160,14 +160,17 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
             "it stopped there, and the factor is not bracketed inside the surface.\n";
     if (by_strength && sr["check"].is_object()) {
       auto& c = sr["check"];
-      md << fmt::format("\nCheck by direct shear at the failing F = {:.3f}: c = {:.2f} +- {:.2f} kPa against c / F = {:.2f} kPa, "
+      md << fmt::format("\nCheck by the material's strength test ({}) at the failing F = {:.3f}: c = {:.2f} +- {:.2f} kPa against c / F = {:.2f} kPa, "
                         "phi = {:.2f} +- {:.2f} deg against atan(tan(phi) / F) = {:.2f} deg.\n",
-                        num(c, "factor"), num(c, "cohesion_kPa"), num(c, "cohesion_std_error_kPa"), num(c, "target_cohesion_kPa"),
+                        c.contains("test") ? text(c, "test") : std::string("direct shear"), num(c, "factor"), num(c, "cohesion_kPa"),
+                        num(c, "cohesion_std_error_kPa"), num(c, "target_cohesion_kPa"),
                         num(c, "friction_deg"), num(c, "friction_std_error_deg"), num(c, "target_friction_deg"));
     }
   }
   if (s.contains("model_strengths") && !s["model_strengths"].empty()) {
-    md << "\n### Each friction model's own strength (direct shear of the slope material)\n\n"
+    md << fmt::format("\n### Each friction model's own strength ({} of the slope material)\n\n",
+                      s.contains("material") && s["material"].contains("strength_test") ? text(s["material"], "strength_test") : std::string("direct shear"));
+    md << ""
           "| model | c (kPa) | SE | phi (deg) | SE |\n|---|---:|---:|---:|---:|\n";
     for (auto& m : s["model_strengths"])
       md << fmt::format("| {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", text(m, "model"), num(m, "cohesion_kPa"), num(m, "cohesion_std_error_kPa"),
@@ -176,11 +179,11 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
   if (s.contains("material")) md << fmt::format("\nMaterial: {}.\n", text(s["material"], "source"));
   md << "\nCheng et al. (2007) publish F = 1.38 (Bishop) for this slope with c = 10 kPa, phi = 30 deg,\n"
         "gamma = 20 kN/m^3. The DEM's own strength differs from Cheng's soil: with contact friction alone\n"
-        "(c = 0) the slope has F ~ 0.6 and cannot stand; the bonded material's strength measured in direct\n"
-        "shear is the fair LEM comparison for the DEM strength-reduction factor. The micro reduction\n"
+        "(c = 0) the slope has F ~ 0.6 and cannot stand; the bonded material's strength measured by its\n"
+        "element test is the fair LEM comparison for the DEM strength-reduction factor. The micro reduction\n"
         "divides mu, mu_r and s_b by F together, while the macroscopic c and tan(phi) of a bonded packing\n"
         "do not scale exactly with them; the strength reduction (mode strength) gives each trial the\n"
-        "micro-parameters whose direct-shear c and tan(phi) are the material's divided by F.\n\n";
+        "micro-parameters whose c and tan(phi) in that element test are the material's divided by F.\n\n";
 
   md << "## Where this model differs from the paper, and why\n\n";
   md << "- The paper reports a few millimetres at every point. Its exact geometry placement, particle-size\n"

@@ -109,7 +109,7 @@ TEST_F(SlopeMarkdown, StrengthModeCheckAndUnbracketedFactor) {
   const std::string md = slope_report_markdown(s, dir);
   EXPECT_NE(md.find("| c / F, tan(phi) / F (reduction surface) | | | | not bracketed | |"), std::string::npos) << md;
   EXPECT_NE(md.find("the factor is not bracketed inside the surface"), std::string::npos);
-  EXPECT_NE(md.find("Check by direct shear at the failing F = 1.500: c = 6.50 +- 0.75 kPa against c / F = 6.25 kPa, phi = 21.25 +- 0.50 "
+  EXPECT_NE(md.find("Check by the material's strength test (direct shear) at the failing F = 1.500: c = 6.50 +- 0.75 kPa against c / F = 6.25 kPa, phi = 21.25 +- 0.50 "
                     "deg against atan(tan(phi) / F) = 21.00 deg."),
             std::string::npos)
       << md;

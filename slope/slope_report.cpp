@@ -294,7 +294,8 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   if (res.reduction.check) {
     const auto& c = *res.reduction.check;
     const double f = res.reduction.factor;
-    check = {{"factor", f}, {"target_cohesion_kPa", res.reduction.cohesion0 / f / 1e3},
+    check = {{"test", label(o.material ? o.material->strength_test : StrengthTest::direct_shear)},
+             {"factor", f}, {"target_cohesion_kPa", res.reduction.cohesion0 / f / 1e3},
              {"target_friction_deg", std::atan(res.reduction.tan_phi0 / f) * 180 / M_PI},
              {"cohesion_kPa", c.cohesion / 1e3}, {"cohesion_std_error_kPa", c.cohesion_std_error / 1e3},
              {"friction_deg", c.friction_deg}, {"friction_std_error_deg", c.friction_std_error_deg}};
@@ -323,6 +324,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
                                                {"friction", o.material->micro.friction},
                                                {"rolling_friction", o.material->micro.rolling_friction},
                                                {"bond_strength_kPa", o.material->micro.bond_strength / 1e3},
+                                               {"strength_test", label(o.material->strength_test)},
                                                {"measured_cohesion_kPa", o.material->cohesion / 1e3},
                                                {"measured_friction_deg", o.material->friction_deg},
                                                {"measured_youngs_modulus_MPa", o.material->youngs_modulus / 1e6},

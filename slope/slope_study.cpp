@@ -53,6 +53,8 @@ std::string StudyOptions::validate() const {
     return "strength reduction mode 'strength' reduces the original model's constant mu (the reduction surface's); "
            "use --reduction-mode micro for a size-pair model";
   if (const auto e = shear.validate(); !e.empty()) return "direct shear: " + e;
+  if (const auto e = biaxial.validate(); !e.empty()) return "biaxial: " + e;
+  if (biaxial.confining_stresses.size() < 2) return "biaxial: at least two confining stresses for an envelope";
   if (r.enabled && !(r.duration > 0 && r.movement > 0 && r.moving_fraction > 0 && r.moving_fraction < 1 && r.first > 0 &&
                      r.step > 1 && r.max_factor > r.first && r.tolerance > 0))
     return "strength reduction: need duration, movement > 0, 0 < moving_fraction < 1, step > 1, max_factor > first, tolerance > 0";
@@ -103,6 +105,10 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
   }
   res.packing_seconds = seconds_since(t0);
 
+  // The element test of the material's strength (the bond rule's is the direct shear).
+  const StrengthTest test = o.material ? o.material->strength_test : StrengthTest::direct_shear;
+  const char* test_name = label(test);
+
   // Limit equilibrium: Cheng's soil, and the DEM's own contact strength (c = 0, phi = atan mu,
   // the packing's unit weight).
   SearchOptions so;
@@ -116,7 +122,7 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
   res.lem.push_back({"DEM contact friction (c = 0)", own, LemMethod::bishop, find_critical_circle(outline, own, so)});
   if (o.dem_cohesion > 0) {
     const Soil measured{o.dem_cohesion, o.dem_friction_deg, res.packing.unit_weight};
-    res.lem.push_back({o.material ? "DEM calibrated material (direct shear)" : "DEM bonded material (direct shear)", measured,
+    res.lem.push_back({fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name), measured,
                        LemMethod::bishop, find_critical_circle(outline, measured, so)});
   }
 
@@ -139,27 +145,40 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
     }
   res.models_seconds = seconds_since(t0);
 
-  // Each friction model's own strength, on one set of shear packings of this recipe.
-  std::vector<SettledBox> boxes;
+  // Each friction model's own strength by the material's strength test, on one set of
+  // specimens of this recipe (settled on first use).
   const PackingOptions& po = res.packing.options;
-  auto shear_boxes = [&]() -> const std::vector<SettledBox>& {
+  std::vector<SettledBox> boxes;
+  std::vector<BiaxialSpecimen> specimens;
+  auto element_strength = [&](const MicroParameters& m, const std::optional<FrictionRule>& rule) {
+    const double r_lo = res.packing.radius_lo, r_hi = res.packing.radius_hi;
+    if (test == StrengthTest::biaxial) {
+      BiaxialOptions b = o.biaxial;
+      b.friction_rule = rule;
+      if (specimens.empty()) {
+        report("biaxial specimens", 0);
+        specimens = settle_biaxial_specimens(po, r_lo, r_hi, b);
+      }
+      return strength_of(biaxial_material(specimens, po, m, b));
+    }
+    ShearOptions sh = o.shear;
+    sh.friction_rule = rule;
     if (boxes.empty()) {
       report("direct shear packings", 0);
-      boxes = settle_shear_boxes(po, res.packing.radius_lo, res.packing.radius_hi, o.shear);
+      boxes = settle_shear_boxes(po, r_lo, r_hi, sh);
     }
-    return boxes;
+    return strength_of(shear_material(boxes, po, r_lo, m, sh));
   };
   if (o.material && o.element_tests) {
     t0 = std::chrono::steady_clock::now();
     for (FrictionModel model : o.models) {
-      report(fmt::format("direct shear {}", to_string(model)), 0);
+      report(fmt::format("{} {}", test_name, to_string(model)), 0);
       ModelOptions mo = o.model;
       mo.model = model;
       mo.strength = Strength::bonded;
-      ShearOptions sh = o.shear;
-      if (model != FrictionModel::original)
-        sh.friction_rule = model_friction_rule(mo, 2 * res.packing.radius_lo, 2 * res.packing.radius_hi);
-      const ShearResult r = shear_material(shear_boxes(), po, res.packing.radius_lo, micro_of(mo, res.packing), sh);
+      std::optional<FrictionRule> rule;
+      if (model != FrictionModel::original) rule = model_friction_rule(mo, 2 * res.packing.radius_lo, 2 * res.packing.radius_hi);
+      const MaterialStrength r = element_strength(micro_of(mo, res.packing), rule);
       res.model_strengths.push_back({model, r.cohesion, r.cohesion_std_error, r.friction_deg, r.friction_std_error_deg});
     }
     res.element_seconds = seconds_since(t0);
@@ -250,9 +269,9 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
     if (hi > 0) {
       if (!failed || std::abs(failed_factor - hi) > 1e-12) failed = run_slope_model(res.packing, res.points, options_at(hi, nullptr));
       if (r.mode == ReductionMode::strength && r.check) {
-        report("direct shear at the failing factor", 0);
+        report(fmt::format("{} at the failing factor", test_name), 0);
         const ModelOptions m = options_at(hi, nullptr);
-        res.reduction.check = shear_material(shear_boxes(), po, res.packing.radius_lo, micro_of(m, res.packing), o.shear);
+        res.reduction.check = element_strength(micro_of(m, res.packing), std::nullopt);
       }
       res.reduction.failed_run = std::move(failed);
       res.failure_surface = extract_sliding_surface(res.reduction.failed_run->xm, res.reduction.failed_run->ym,

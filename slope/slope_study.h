@@ -23,7 +23,7 @@ namespace demcal::slope {
 // of a run of `duration` (a slope that has found equilibrium has stopped by then). F steps up
 // by `step` until a run fails, then bisects to `tolerance`.
 // `micro` divides mu, mu_r and s_b by F (the classical DEM reduction); `strength` gives each
-// trial the micro-parameters whose direct-shear c and tan(phi) are the material's divided by
+// trial the micro-parameters whose c and tan(phi) (the material's strength test) are the material's divided by
 // F, from the calibration's reduction surface (s_b, lambda: mu, mu_r times lambda).
 enum class ReductionMode { micro, strength };
 inline constexpr KeywordTable<ReductionMode, 2> kReductionModeKeywords{{
@@ -35,7 +35,7 @@ const char* to_string(ReductionMode m);
 struct ReductionOptions {
   bool enabled = true;
   ReductionMode mode = ReductionMode::micro;
-  bool check = true;            // strength mode: direct shear at the bracket's failing factor
+  bool check = true;            // strength mode: the strength test at the bracket's failing factor
   FrictionModel model = FrictionModel::original;
   double duration = 8.0;        // s
   double movement = 0.01;       // m
@@ -60,12 +60,13 @@ struct ReductionResult {
   std::optional<ModelRun> failed_run;  // the run at `factor`
   ReductionMode mode = ReductionMode::micro;
   double cohesion0 = 0, tan_phi0 = 0;  // strength mode: the surface's c (Pa), tan(phi) at F = 1
-  std::optional<ShearResult> check;    // strength mode: direct shear at `factor`
+  std::optional<MaterialStrength> check;  // strength mode: the material's strength test at `factor`
   bool outside_surface = false;        // strength mode: the search reached a factor the surface cannot give
 };
 
-// A friction model's own macroscopic strength (direct shear of the slope material with the
-// model's contact friction; the paper's comparison says what size-pair friction does to c, phi).
+// A friction model's own macroscopic strength (the material's strength test, biaxial or direct
+// shear, with the model's contact friction; the paper's comparison says what size-pair friction
+// does to c, phi).
 struct ModelStrength {
   FrictionModel model = FrictionModel::original;
   double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, friction_std_error_deg = 0;  // Pa, deg
@@ -83,8 +84,11 @@ struct StudyOptions {
   // template's, its measured c, phi the DEM-material LEM reference, and its reduction surface
   // the strength reduction's (mode strength).
   std::optional<MaterialFile> material;
-  bool element_tests = true;     // with a material: each friction model's c, phi by direct shear
-  ShearOptions shear;            // of those and of the reduction check
+  bool element_tests = true;     // with a material: each friction model's c, phi by its strength test
+  // The element tests of those and of the reduction check: the material file's strength test
+  // (biaxial or direct shear) runs with these options (the bond rule's with the direct shear).
+  BiaxialOptions biaxial = slope_range_biaxial();
+  ShearOptions shear;
   double frictional_duration = 5.0;  // s, the paper's purely frictional case (it ravels)
   ReductionOptions reduction;
   SurfaceOptions surface;

@@ -367,7 +367,10 @@ TEST(Cli, LemPrintsTheFactorOfSafetyAndWritesTheCircle) {
 // the strength reduction by c, tan(phi) / F and each model's own direct-shear strength.
 TEST(Cli, CoarseMaterialCalibrationFeedsTheSlope) {
   const fs::path mat = fresh_dir("material");
-  const auto m = run("material-calibrate --radius-lo 0.3 --radius-hi 0.6 --packings 1 --check-packings 2 --threads 2 --out " + mat.string());
+  // Targets these coarse specimens reach with bonds (at Table 3's the noisy surface's solution
+  // needs none, and a material file holds a bonded material); no re-solves.
+  const auto m = run("material-calibrate --radius-lo 0.3 --radius-hi 0.6 --packings 1 --check-packings 2 --threads 2 "
+                     "--target-c-kpa 8 --target-phi-deg 38 --correction-rounds 0 --out " + mat.string());
   ASSERT_EQ(m.code, 0) << m.output;
   for (const char* f : {"material.toml", "targets.csv", "stiffness_design.csv", "strength_design.csv", "biaxial_tests.csv",
                         "biaxial_curves.csv", "shear_levels.csv", "report.md", "summary.json"})
@@ -375,6 +378,8 @@ TEST(Cli, CoarseMaterialCalibrationFeedsTheSlope) {
   const auto ms = nlohmann::json::parse(std::ifstream(mat / "summary.json"));
   ASSERT_EQ(ms["checks"].size(), 4u);
   for (const auto& c : ms["checks"]) EXPECT_TRUE(std::isfinite(c["reached"].get<double>())) << c;
+  EXPECT_EQ(ms["strength_test"], "biaxial");
+  EXPECT_TRUE(ms["other_test"]["friction_deg"].is_number());  // the direct shear, reported beside
   EXPECT_GT(ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1e6);
   const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";
   const fs::path out = fresh_dir("slope_material");
@@ -387,12 +392,13 @@ TEST(Cli, CoarseMaterialCalibrationFeedsTheSlope) {
   EXPECT_EQ(s["material"]["source"], "calibrated (demcal material-calibrate)");
   EXPECT_NEAR(s["material"]["normal_stiffness_N_per_m"].get<double>() / ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1.0, 1e-9);
   EXPECT_EQ(s["strength_reduction"]["mode"], "strength");
+  EXPECT_EQ(s["material"]["strength_test"], "biaxial");
   EXPECT_EQ(s["model_strengths"].size(), 3u);
   EXPECT_GE(s["strength_reduction"]["trials"].size(), 2u);
   // The DEM-material LEM reference is the material's measured strength.
   bool found = false;
   for (const auto& l : s["lem"])
-    if (l["reference"] == "DEM calibrated material (direct shear)") {
+    if (l["reference"] == "DEM calibrated material (biaxial)") {  // the material's strength test
       found = true;
       EXPECT_NEAR(l["cohesion_kPa"].get<double>(), std::max(0.0, s["material"]["measured_cohesion_kPa"].get<double>()), 1e-6);
     }
