@@ -340,8 +340,8 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   fresh.seed = po.seed + o.check_seed_offset;
   BiaxialOptions bc = bx;
   bc.packings = o.check_packings;
+  const auto fresh_specimens = settle_biaxial_specimens(fresh, o.r_lo, o.r_hi, bc);
   {
-    const auto fresh_specimens = settle_biaxial_specimens(fresh, o.r_lo, o.r_hi, bc);
     MicroParameters network = cal.micro;
     network.bond_strength = 1e12;
     network.rolling_friction = 0;
@@ -350,8 +350,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     cal.check_elastic = biaxial_material(fresh_specimens, po, network, be);
     cal.element_tests += static_cast<long>(cal.check_elastic.tests.size());
   }
-  auto check_strength = [&](const PackingOptions& on) {
-    const auto specimens_on = settle_biaxial_specimens(on, o.r_lo, o.r_hi, bc);
+  auto check_strength = [&](const PackingOptions& on, const std::vector<BiaxialSpecimen>& specimens_on) {
     const size_t n_biaxial = by_biaxial ? specimens_on.size() : std::min<size_t>(specimens_on.size(), o.other_test_packings);
     cal.check_biaxial = biaxial_material({specimens_on.begin(), specimens_on.begin() + n_biaxial}, po, cal.micro, bc);
     ShearOptions sc = sh;
@@ -361,7 +360,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     cal.check_strength = by_biaxial ? strength_of(cal.check_biaxial) : strength_of(cal.check_shear);
     cal.check_other = by_biaxial ? strength_of(cal.check_shear) : strength_of(cal.check_biaxial);
   };
-  check_strength(fresh);
+  check_strength(fresh, fresh_specimens);
   // 4. Correction: a check that misses a strength goal measures the surface's bias at the
   // solution (the design's few specimens, the quadratic's misfit). The targets are shifted by
   // it, the surface solved again, and the new solution checked on packings no step has seen.
@@ -382,7 +381,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     cal.micro.rolling_friction = cal.solution.y;
     PackingOptions next = po;
     next.seed = po.seed + (round + 1) * o.check_seed_offset;
-    check_strength(next);
+    check_strength(next, settle_biaxial_specimens(next, o.r_lo, o.r_hi, bc));
   }
   cal.seconds_check = since(t0);
 
