@@ -1,5 +1,6 @@
 // demcal material-calibrate: the slope material's micro-parameters from biaxial and direct-shear
 // element tests (slope/material_calibration.h), every target against its reached value.
+#include <cmath>
 #include <fmt/format.h>
 
 #include "apps/commands.h"
@@ -20,6 +21,9 @@ struct MaterialCli {
   double c_kpa = 10, phi_deg = 30, e_mpa = 14, nu = 0.3;
   std::string out = "out/material";
 };
+
+// A standard error in a table: empty where there is none (one specimen: no spread).
+std::string se_cell(double v, double scale, int digits) { return std::isfinite(v) ? fmt::format("{:.{}f}", v / scale, digits) : ""; }
 
 std::string csv_targets(const slope::MaterialCalibration& cal) {
   std::string s = "quantity,unit,target,reached,std_error,tolerance,met,reachable\n";
@@ -60,14 +64,14 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
   }
   r += fmt::format("\n## Strength: {} over (s_b, mu_r)\n\n| s_b (kPa) | mu_r | c (kPa) | SE | phi (deg) | SE |\n|---:|---:|---:|---:|---:|---:|\n", test);
   for (const auto& p : cal.strength_design)
-    r += fmt::format("| {:.1f} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
-                     p.cohesion_std_error / 1e3, p.friction_deg, p.friction_std_error_deg);
+    r += fmt::format("| {:.1f} | {:.3f} | {:.2f} | {} | {:.2f} | {} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
+                     se_cell(p.cohesion_std_error, 1e3, 2), p.friction_deg, se_cell(p.friction_std_error_deg, 1, 2));
   if (cal.reduction) {
     r += fmt::format("\n## Strength reduction surface: {} over (s_b, lambda), mu = lambda mu*, mu_r = lambda mu_r*\n\n"
                      "| s_b (kPa) | lambda | c (kPa) | SE | phi (deg) | SE |\n|---:|---:|---:|---:|---:|---:|\n", test);
     for (const auto& p : cal.reduction_design)
-      r += fmt::format("| {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
-                       p.cohesion_std_error / 1e3, p.friction_deg, p.friction_std_error_deg);
+      r += fmt::format("| {:.1f} | {:.2f} | {:.2f} | {} | {:.2f} | {} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
+                       se_cell(p.cohesion_std_error, 1e3, 2), p.friction_deg, se_cell(p.friction_std_error_deg, 1, 2));
     r += fmt::format("\nc rms {:.2f} kPa, tan(phi) rms {:.4f}.\n", cal.reduction->cohesion.rms / 1e3, cal.reduction->tan_phi.rms);
   }
   r += fmt::format("\nQuadratic surfaces: c rms {:.2f} kPa, tan(phi) rms {:.4f}. Solution on the surface: c = {:.2f} kPa, phi = {:.2f} deg ({}).\n",
@@ -139,8 +143,8 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
       write_file_atomically(out.path() + "/stiffness_design.csv", sd);
       std::string st = "bond_strength_kPa,rolling_friction,cohesion_kPa,cohesion_se_kPa,friction_deg,friction_se_deg\n";
       for (const auto& p : cal.strength_design)
-        st += fmt::format("{:.3f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f}\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
-                          p.cohesion_std_error / 1e3, p.friction_deg, p.friction_std_error_deg);
+        st += fmt::format("{:.3f},{:.4f},{:.3f},{},{:.3f},{}\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
+                          se_cell(p.cohesion_std_error, 1e3, 3), p.friction_deg, se_cell(p.friction_std_error_deg, 1, 3));
       write_file_atomically(out.path() + "/strength_design.csv", st);
       std::string bt = "packing,confining_kPa,youngs_modulus_MPa,poisson_ratio,peak_deviator_kPa,peak_axial_strain,residual_deviator_kPa,bonds_at_start,bonds_broken,discs\n";
       std::string curves = "packing,confining_kPa,axial_strain,lateral_strain,sigma1_kPa,sigma3_kPa\n";

@@ -134,6 +134,8 @@ std::string MaterialCalibrationOptions::validate() const {
   if (stiffness_rounds < 1 || stiffness_rounds > 10) return "stiffness_rounds must lie in [1, 10]";
   if (reduction_packings < 1) return "reduction_packings must be >= 1";
   if (correction_rounds < 0 || correction_rounds > 5) return "correction_rounds must lie in [0, 5]";
+  if (static_cast<unsigned long>(std::max({design_packings, check_packings, other_test_packings})) > check_seed_offset)
+    return "check_seed_offset must exceed every packing count (the design's, the check's and each correction's seeds stay apart)";
   if (design_packings < 1 || check_packings < 2 || other_test_packings < 2)
     return "need >= 1 design packing, >= 2 check packings and >= 2 packings of the other test";
   if (reduction_surface && (!spread(bond_fractions, 0, 1) || !spread(friction_scales, 0.05, 2)))
@@ -360,7 +362,12 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     cal.check_strength = by_biaxial ? strength_of(cal.check_biaxial) : strength_of(cal.check_shear);
     cal.check_other = by_biaxial ? strength_of(cal.check_shear) : strength_of(cal.check_biaxial);
   };
+  auto require_envelope = [&](const char* when) {
+    if (!std::isfinite(cal.check_strength.cohesion) || !std::isfinite(cal.check_strength.friction_deg))
+      throw std::runtime_error(fmt::format("material calibration: the {} test of the {} gave no envelope", to_string(o.strength_test), when));
+  };
   check_strength(fresh, fresh_specimens);
+  require_envelope("check");
   // 4. Correction: a check that misses a strength goal measures the surface's bias at the
   // solution (the design's few specimens, the quadratic's misfit). The targets are shifted by
   // it, the surface solved again, and the new solution checked on packings no step has seen.
@@ -381,7 +388,10 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     cal.micro.rolling_friction = cal.solution.y;
     PackingOptions next = po;
     next.seed = po.seed + (round + 1) * o.check_seed_offset;
-    check_strength(next, settle_biaxial_specimens(next, o.r_lo, o.r_hi, bc));
+    BiaxialOptions bn = bc;  // the biaxial specimens the round uses
+    if (!by_biaxial) bn.packings = std::min(o.check_packings, o.other_test_packings);
+    check_strength(next, settle_biaxial_specimens(next, o.r_lo, o.r_hi, bn));
+    require_envelope("correction's check");
   }
   cal.seconds_check = since(t0);
 

@@ -1,7 +1,8 @@
 // The slope material's micro-parameters from element tests (the second calibration of the
 // workbench, beside the tilt test's): the contact springs (k_n, k_s/k_n) from the biaxial
-// test's E and nu, the bond strength s_b and rolling resistance mu_r from the direct shear's
-// c and phi, at a fixed contact friction mu (the original model's 0.58).
+// test's E and nu, the bond strength s_b and rolling resistance mu_r from the strength test's
+// c and phi (the biaxial envelope by default), at a fixed contact friction mu (the original
+// model's 0.58).
 //
 // Method (the element tests are noisy, so they are fitted through response surfaces):
 //  1. Springs. E and nu of Table 3 are elastic constants; the DEM material's are those of its
@@ -153,15 +154,15 @@ struct StrengthCorrection {
   MaterialStrength before;            // the check that missed
   double cohesion_bias = 0;           // Pa: measured - surface at the solution
   double tan_phi_bias = 0;
-  StrengthSurface::Solution solution;             // the last solve (after the corrections)
-  std::vector<StrengthCorrection> corrections; // for (c_target - bias, tan(phi_target) - bias)
+  StrengthSurface::Solution solution;  // for (c_target - bias, tan(phi_target) - bias)
 };
 
 struct TargetCheck {
   std::string name, unit;            // e.g. "c", "kPa"
   double target = 0, reached = 0, std_error = 0, tolerance = 0;
   bool met = false;                  // |reached - target| <= tolerance
-  bool reachable = true;             // the solve found the target inside the design
+  bool reachable = true;             // the (last) solve found its target inside the design (after a
+                                     // correction: the shifted target)
 };
 
 struct MaterialCalibration {

@@ -132,6 +132,18 @@ TEST(MaterialFile, MaterialTableAloneIsEnough) {
   fs::remove_all(dir);
 }
 
+// A file from before the strength test's key, with its [measured] table: its c and phi were
+// the direct shear's, so the slope's element tests stay the direct shear.
+TEST(MaterialFile, MeasuredWithoutTheStrengthTestIsTheDirectShears) {
+  const fs::path dir = scratch_dir();
+  std::ofstream(dir / "old.toml") << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\n"
+                                     "rolling_friction = 0.1\nbond_strength_Pa = 5e4\n\n[measured]\ncohesion_Pa = 9.4e3\nfriction_deg = 36.1\n";
+  const MaterialFile g = read_material_file((dir / "old.toml").string());
+  EXPECT_EQ(g.strength_test, StrengthTest::direct_shear);
+  EXPECT_NEAR(g.cohesion, 9.4e3, 1e-9);
+  fs::remove_all(dir);
+}
+
 TEST(MaterialFile, RefusalsNameFileLineAndKey) {
   const fs::path dir = scratch_dir();
   const std::string good = "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\n"

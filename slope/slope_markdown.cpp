@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "io/text_input.h"
+#include "slope/material_calibration.h"
 
 namespace demcal::slope {
 
@@ -22,6 +23,12 @@ std::string text(const nlohmann::json& v) {
 // The text of j[key], or "?" where the summary lacks it (const operator[] on a missing key is
 // undefined behaviour in nlohmann::json).
 std::string text(const nlohmann::json& j, const char* key) { return j.is_object() && j.contains(key) ? text(j[key]) : "?"; }
+
+// The strength test's keyword in prose; a summary without one (before the key) was the direct shear's.
+std::string test_label(const std::string& keyword) {
+  const auto t = find_keyword(kStrengthTestKeywords, keyword);
+  return label(t ? *t : StrengthTest::direct_shear);
+}
 
 double num(const nlohmann::json& j, const char* key, double fallback = NAN) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
@@ -162,14 +169,14 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
       auto& c = sr["check"];
       md << fmt::format("\nCheck by the material's strength test ({}) at the failing F = {:.3f}: c = {:.2f} +- {:.2f} kPa against c / F = {:.2f} kPa, "
                         "phi = {:.2f} +- {:.2f} deg against atan(tan(phi) / F) = {:.2f} deg.\n",
-                        c.contains("test") ? text(c, "test") : std::string("direct shear"), num(c, "factor"), num(c, "cohesion_kPa"),
+                        test_label(c.contains("test") ? text(c, "test") : ""), num(c, "factor"), num(c, "cohesion_kPa"),
                         num(c, "cohesion_std_error_kPa"), num(c, "target_cohesion_kPa"),
                         num(c, "friction_deg"), num(c, "friction_std_error_deg"), num(c, "target_friction_deg"));
     }
   }
   if (s.contains("model_strengths") && !s["model_strengths"].empty()) {
     md << fmt::format("\n### Each friction model's own strength ({} of the slope material)\n\n",
-                      s.contains("material") && s["material"].contains("strength_test") ? text(s["material"], "strength_test") : std::string("direct shear"));
+                      test_label(s.contains("material") && s["material"].contains("strength_test") ? text(s["material"], "strength_test") : ""));
     md << ""
           "| model | c (kPa) | SE | phi (deg) | SE |\n|---|---:|---:|---:|---:|\n";
     for (auto& m : s["model_strengths"])

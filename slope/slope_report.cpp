@@ -162,7 +162,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   // Sliding surfaces, circles, distances.
   const LemReference* published = nullptr;
   const LemReference* own_frictional = nullptr;  // c = 0, phi = atan mu
-  const LemReference* own_bonded = nullptr;      // the bonded material's direct-shear strength
+  const LemReference* own_bonded = nullptr;      // the bonded material's measured strength (its element test)
   for (const auto& l : res.lem) {
     if (l.name == "published soil" && l.method == LemMethod::bishop) published = &l;
     if (l.name != "published soil") (l.soil.cohesion > 0 ? own_bonded : own_frictional) = &l;
@@ -294,7 +294,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   if (res.reduction.check) {
     const auto& c = *res.reduction.check;
     const double f = res.reduction.factor;
-    check = {{"test", label(o.material ? o.material->strength_test : StrengthTest::direct_shear)},
+    check = {{"test", to_string(o.material ? o.material->strength_test : StrengthTest::direct_shear)},
              {"factor", f}, {"target_cohesion_kPa", res.reduction.cohesion0 / f / 1e3},
              {"target_friction_deg", std::atan(res.reduction.tan_phi0 / f) * 180 / M_PI},
              {"cohesion_kPa", c.cohesion / 1e3}, {"cohesion_std_error_kPa", c.cohesion_std_error / 1e3},
@@ -324,7 +324,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
                                                {"friction", o.material->micro.friction},
                                                {"rolling_friction", o.material->micro.rolling_friction},
                                                {"bond_strength_kPa", o.material->micro.bond_strength / 1e3},
-                                               {"strength_test", label(o.material->strength_test)},
+                                               {"strength_test", to_string(o.material->strength_test)},
                                                {"measured_cohesion_kPa", o.material->cohesion / 1e3},
                                                {"measured_friction_deg", o.material->friction_deg},
                                                {"measured_youngs_modulus_MPa", o.material->youngs_modulus / 1e6},

@@ -364,7 +364,7 @@ TEST(Cli, LemPrintsTheFactorOfSafetyAndWritesTheCircle) {
 // report names its assumptions, and a bad input is refused before anything is written.
 // material-calibrate at a coarse scale (a smoke test of the command, not a calibration: one
 // design packing of coarse discs) writes a material file that slope --material runs on, with
-// the strength reduction by c, tan(phi) / F and each model's own direct-shear strength.
+// the strength reduction by c, tan(phi) / F and each model's own strength by the material's strength test.
 TEST(Cli, CoarseMaterialCalibrationFeedsTheSlope) {
   const fs::path mat = fresh_dir("material");
   // Targets these coarse specimens reach with bonds (at Table 3's the noisy surface's solution
