@@ -104,7 +104,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
   cmd->add_option("--target-nu", c->nu, "Target Poisson's ratio (plane stress) (Table 3)")->check(CLI::Range(0.01, 0.95))->capture_default_str();
   cmd->add_option("--friction", c->o.friction, "Contact friction mu (fixed; the original model's)")->check(CLI::Range(0.0, 10.0))->capture_default_str();
   cmd->add_option("--strength-test", c->strength_test, "Element test whose c and phi are fitted and checked: biaxial (the peaks' Mohr-Coulomb envelope) or direct-shear")
-      ->check(CLI::IsMember({slope::to_string(slope::StrengthTest::biaxial), slope::to_string(slope::StrengthTest::direct_shear)}))
+      ->check(CLI::IsMember(keyword_names(slope::kStrengthTestKeywords)))
       ->capture_default_str();
   cmd->add_option("--packings", c->o.design_packings, "Packings of the design tests")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--check-packings", c->o.check_packings, "Fresh packings of the check")->check(CLI::Range(2, 100))->capture_default_str();

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace demcal {
 
@@ -50,6 +51,14 @@ std::string keyword_list(const KeywordTable<E, N>& table) {
     if (i > 0) out += i + 1 == N ? " or " : ", ";
     out += table[i].name;
   }
+  return out;
+}
+
+// The table's keywords in order (for a command line's choices or a file reader's allowed values).
+template <class E, std::size_t N>
+std::vector<std::string> keyword_names(const KeywordTable<E, N>& table) {
+  std::vector<std::string> out;
+  for (const auto& k : table) out.emplace_back(k.name);
   return out;
 }
 

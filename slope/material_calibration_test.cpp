@@ -7,6 +7,15 @@
 namespace demcal::slope {
 namespace {
 
+// The strength tests' names come from one table: the command line's choices, the file reader's
+// allowed values, parsing and printing.
+TEST(StrengthTest, KeywordsRoundTripFromOneTable) {
+  EXPECT_EQ(keyword_names(kStrengthTestKeywords), (std::vector<std::string>{"biaxial", "direct-shear"}));
+  for (const auto& k : kStrengthTestKeywords) EXPECT_EQ(to_string(parse_strength_test(k.name)), std::string(k.name));
+  EXPECT_STREQ(label(StrengthTest::direct_shear), "direct shear");
+  EXPECT_THROW(parse_strength_test("triaxial"), std::invalid_argument);
+}
+
 TEST(StrengthSurface, QuadraticFitIsExactAndTheSolveFindsTheKnownPoint) {
   // c and tan(phi) as known quadratics of (s_b, mu_r); the solve must land on (30 kPa, 0.2).
   auto c_of = [](double x, double y) { return 2e3 + 0.2 * x + 8e3 * y + 1e-6 * x * x - 0.05 * x * y; };

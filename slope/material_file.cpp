@@ -130,9 +130,7 @@ MaterialFile read_material_file(const std::string& path) {
   f.strength_test = StrengthTest::direct_shear;  // files without the key came before the biaxial strength test
   if (const toml::table* me = root.table("measured")) {
     Section s(*me, "measured", path);
-    std::vector<std::string> tests;
-    for (const auto& k : kStrengthTestKeywords) tests.emplace_back(k.name);
-    f.strength_test = parse_strength_test(s.text("strength_test", to_string(StrengthTest::direct_shear), tests));
+    f.strength_test = parse_strength_test(s.text("strength_test", to_string(StrengthTest::direct_shear), keyword_names(kStrengthTestKeywords)));
     f.cohesion = s.number("cohesion_Pa", 0, -1e9, 1e9);
     f.cohesion_std_error = s.number("cohesion_std_error_Pa", 0, 0, 1e9);
     f.friction_deg = s.number("friction_deg", 0, 0, 89);
