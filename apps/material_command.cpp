@@ -37,14 +37,16 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
   const auto& m = cal.micro;
   std::string r = "# Slope material calibration\n\n";
   r += "Micro-parameters of the slope's bonded disc material from element tests (docs/material.md). Free: k_n, k_s/k_n, "
-       "bond strength s_b, rolling resistance mu_r; fixed: contact friction mu = " + fmt::format("{:g}", m.friction) + ".\n\n";
+       "bond shear strength s_b, rolling resistance mu_r; fixed: contact friction mu = " + fmt::format("{:g}", m.friction) +
+       ", bond tensile strength = " + fmt::format("{:g}", m.bond_tensile_ratio) + " s_b.\n\n";
   r += "## Targets against the reached values (check on fresh packings)\n\n| quantity | target | reached | SE | goal | met |\n|---|---:|---:|---:|---:|---|\n";
   for (const auto& c : cal.checks)
     r += fmt::format("| {} ({}) | {:.4g} | {:.4g} | {:.2g} | ±{:.3g} | {}{} |\n", c.name, c.unit, c.target, c.reached, c.std_error,
                      c.tolerance, c.met ? "yes" : "**no**", c.reachable ? "" : " (unreachable in the design)");
-  r += fmt::format("\n## Micro-parameters\n\n| k_n (N/m) | k_s/k_n | mu | mu_r | s_b (kPa) |\n|---:|---:|---:|---:|---:|\n"
-                   "| {:.4g} | {:.4f} | {:g} | {:.4f} | {:.3f} |\n\n(lattice rule for E, nu: k_n = {:.4g} N/m)\n",
-                   m.normal_stiffness, m.tangential_ratio, m.friction, m.rolling_friction, m.bond_strength / 1e3, cal.lattice_stiffness);
+  r += fmt::format("\n## Micro-parameters\n\n| k_n (N/m) | k_s/k_n | mu | mu_r | s_b shear (kPa) | tensile / shear |\n|---:|---:|---:|---:|---:|---:|\n"
+                   "| {:.4g} | {:.4f} | {:g} | {:.4f} | {:.3f} | {:g} |\n\n(lattice rule for E, nu: k_n = {:.4g} N/m)\n",
+                   m.normal_stiffness, m.tangential_ratio, m.friction, m.rolling_friction, m.bond_strength / 1e3, m.bond_tensile_ratio,
+                   cal.lattice_stiffness);
   r += "\n## Springs: the elastic network over k_s/k_n (biaxial, unbreakable bonds), by design round\n\n| k_n (N/m) | k_s/k_n | E/k_n (1/m) | SE | nu | SE |\n|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& p : cal.stiffness_design)
     r += fmt::format("| {:.4g} | {:.3f} | {:.4f} | {:.4f} | {:.4f} | {:.4f} |\n", p.normal_stiffness, p.tangential_ratio, p.modulus_per_stiffness.mean,
@@ -79,10 +81,11 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
                    std::atan(cal.solution.tan_phi) * 180 / M_PI, cal.solution.reached ? "reached" : "not reached inside the design");
   r += fmt::format("\nBiaxial check of the whole material: {} tests; initial loading (eps_a <= 0.1%) E = {:.2f} +- {:.2f} MPa, "
                    "nu = {:.3f} +- {:.3f} (bonds that break, contacts that slip: softer than the network's E, nu above); "
-                   "Mohr-Coulomb envelope of the peak deviators c = {:.2f} kPa, phi = {:.2f} deg.\n",
+                   "Mohr-Coulomb envelope of the peak deviators c = {:.2f} kPa, phi = {:.2f} deg; of the residual deviators (last fifth "
+                   "of the strain) c = {:.2f} kPa, phi = {:.2f} deg.\n",
                    cal.check_biaxial.tests.size(), cal.check_biaxial.youngs_modulus.mean / 1e6, cal.check_biaxial.youngs_modulus.std_error / 1e6,
                    cal.check_biaxial.poisson_ratio.mean, cal.check_biaxial.poisson_ratio.std_error, cal.check_biaxial.cohesion / 1e3,
-                   cal.check_biaxial.friction_deg);
+                   cal.check_biaxial.friction_deg, cal.check_biaxial.residual_cohesion / 1e3, cal.check_biaxial.residual_friction_deg);
   r += "\n| sigma_3 (kPa) | peak deviator (kPa) | SE |\n|---:|---:|---:|\n";
   for (size_t l = 0; l < cal.check_biaxial.peak_deviator.size(); ++l)
     r += fmt::format("| {:.0f} | {:.2f} | {:.2f} |\n", cal.options.biaxial.confining_stresses[l] / 1e3, cal.check_biaxial.peak_deviator[l].mean / 1e3,
@@ -103,6 +106,8 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
   cmd->add_option("--target-e-mpa", c->e_mpa, "Target Young's modulus (plane stress), MPa (Table 3)")->check(CLI::Range(1e-3, 1e5))->capture_default_str();
   cmd->add_option("--target-nu", c->nu, "Target Poisson's ratio (plane stress) (Table 3)")->check(CLI::Range(0.01, 0.95))->capture_default_str();
   cmd->add_option("--friction", c->o.friction, "Contact friction mu (fixed; the original model's)")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--bond-tensile-ratio", c->o.bond_tensile_ratio, "Bond tensile strength / bond shear strength s_b (fixed; 2 puts Table 3's c and phi in reach at mu = 0.58)")
+      ->check(CLI::Range(slope::kBondTensileRatioMin, slope::kBondTensileRatioMax))->capture_default_str();
   cmd->add_option("--strength-test", c->strength_test, "Element test whose c and phi are fitted and checked: biaxial (the peaks' Mohr-Coulomb envelope) or direct-shear")
       ->check(CLI::IsMember(keyword_names(slope::kStrengthTestKeywords)))
       ->capture_default_str();
@@ -131,7 +136,8 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
         fmt::print(stderr, "material-calibrate: {} {:.0f}%\n", stage, 100 * f);
       });
       const auto& m = cal.micro;
-      slope::write_material_file(out.path() + "/material.toml", slope::material_file_of(cal),
+      const slope::MaterialFile file = slope::material_file_of(cal);
+      slope::write_material_file(out.path() + "/material.toml", file,
                                  fmt::format("targets c = {} kPa, phi = {} deg, E = {} MPa, nu = {}\n{}", c->c_kpa, c->phi_deg, c->e_mpa,
                                              c->nu, provenance(command_line).dump()));
       const std::string targets = csv_targets(cal);
@@ -184,12 +190,15 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"command", "material-calibrate"},
           {"targets", {{"cohesion_kPa", c->c_kpa}, {"friction_deg", c->phi_deg}, {"youngs_modulus_MPa", c->e_mpa}, {"poisson_ratio", c->nu}}},
           {"free_parameters", {"normal_stiffness", "tangential_ratio", "bond_strength", "rolling_friction"}},
-          {"fixed", {{"friction", o.friction}, {"bond_gap_fraction", m.bond_gap_fraction}}},
+          {"fixed", {{"friction", o.friction}, {"bond_tensile_ratio", o.bond_tensile_ratio}, {"bond_gap_fraction", m.bond_gap_fraction}}},
           {"micro", {{"normal_stiffness_N_per_m", m.normal_stiffness}, {"tangential_ratio", m.tangential_ratio}, {"friction", m.friction},
-                     {"rolling_friction", m.rolling_friction}, {"bond_strength_kPa", m.bond_strength / 1e3}}},
+                     {"rolling_friction", m.rolling_friction}, {"bond_strength_kPa", m.bond_strength / 1e3},
+                     {"bond_tensile_ratio", m.bond_tensile_ratio}}},
           {"checks", checks},
           {"strength_test", slope::to_string(o.strength_test)},
           {"corrections", corrections},
+          {"residual", {{"test", slope::to_string(o.strength_test)}, {"cohesion_kPa", file.residual_cohesion / 1e3},
+                        {"friction_deg", file.residual_friction_deg}}},
           {"other_test", {{"cohesion_kPa", cal.check_other.cohesion / 1e3}, {"cohesion_se_kPa", cal.check_other.cohesion_std_error / 1e3},
                           {"friction_deg", cal.check_other.friction_deg}, {"friction_se_deg", cal.check_other.friction_std_error_deg}}},
           {"design_packings", o.design_packings}, {"check_packings", o.check_packings}, {"seed", o.packing.seed},

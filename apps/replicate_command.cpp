@@ -103,8 +103,8 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
   add("tilt_calibrated", "tilt test, calibrated mu_p",
       with({"tilt", "--fidelity", "two-body", "--micro-friction", calibrated, "--threads", t}, tilt_pairs), with(tilt_data, {calibrated}),
       quick ? 2 : 25);
-  // The slope's material: the bond rule (default, until issue 15's c and phi are shown), or
-  // calibrated to Table 3 by element tests (--slope-material calibrated).
+  // The slope's material: calibrated to Table 3 by element tests (default), or the bond rule
+  // (--slope-material bond-rule: lattice springs, s_b from the direct shear's cohesion gain).
   std::vector<std::string> slope_args = {"slope", "--threads", t, "--calibrated-table", calibrated};
   std::vector<std::string> slope_inputs = with(slope_data, {calibrated});
   if (slope_material == "calibrated") {
@@ -150,7 +150,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
     std::string scale = "default", out = "reports/replication";
     int threads = 0;
     bool force = false;
-    std::string slope_material = "bond-rule";  // calibrated: issue 15 (c and phi not yet shown to their goals)
+    std::string slope_material = "calibrated";  // Table 3's c, phi, E, nu reached on fresh packings (docs/material.md)
   };
   auto c = std::make_shared<ReplicateCli>();
   CLI::App* cmd = app.add_subcommand("replicate", "The paper end to end: tilt -> calibrate -> tilt -> slope -> LEM, speed-accuracy, stability, REPORT.md");

@@ -219,6 +219,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   if (calibrated_material && fs::exists(dir + "/material/report.md")) {
     const std::string mat_md = read_text_file(dir + "/material/report.md");
     md << "### The slope material, calibrated by element tests to the targets below (material/)\n\n"
+       << "The default; `demcal replicate --slope-material bond-rule` runs the slope on the bond rule's material instead.\n\n"
        << section(mat_md, "Targets against the reached values (check on fresh packings)", "material")
        << section(mat_md, "Micro-parameters", "material");
     md << figure(dir, "material/stress_strain.png", "biaxial tests of the calibrated material: deviator (kPa) against axial strain (%)");

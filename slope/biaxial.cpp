@@ -29,6 +29,7 @@ std::string BiaxialOptions::validate() const {
   if (samples < 20 || samples > 100000) return "samples must lie in [20, 100000]";
   if (!(friction >= 0 && rolling_friction >= 0 && bond_strength >= 0)) return "friction, rolling friction and bond strength must be >= 0";
   if (!(bond_gap_fraction >= 0 && bond_gap_fraction < 1)) return "bond_gap_fraction must lie in [0, 1)";
+  if (!valid_bond_tensile_ratio(bond_tensile_ratio)) return "bond_tensile_ratio must lie in [0.1, 10]";
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return "dt_fraction must lie in (0, 0.5]";
   if (!(local_damping >= 0 && local_damping < 1)) return "local_damping must lie in [0, 1)";
   if (!(servo_time > 0 && servo_time <= 100)) return "servo_time must lie in (0, 100] s";
@@ -115,7 +116,7 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
   if (sp.radius.empty()) throw std::invalid_argument("biaxial test: the specimen has no discs");
   const double t = po.thickness;
   Simulation<2> sim;
-  const ElementMaterials em = add_element_materials(sim, po, o.friction, o.rolling_friction, o.bond_strength, o.friction_rule, "frictionless platen");
+  const ElementMaterials em = add_element_materials(sim, po, o.friction, o.rolling_friction, o.bond_strength, o.bond_tensile_ratio, o.friction_rule, "frictionless platen");
   const Material& m = em.disc;
   const int mat = em.disc_id, wall_mat = em.boundary_id;
   double top = 0, r_min = HUGE_VAL, r_max = 0;
@@ -305,13 +306,13 @@ void summarize_biaxial(BiaxialResult& r, const std::vector<double>& confining_st
   const int nl = static_cast<int>(confining_stresses.size());
   int np = 0;
   for (const auto& t : r.tests) np = std::max(np, t.packing + 1);
-  std::vector<double> e, nu, s, tt;
+  std::vector<double> e, nu, s, tt, s_res, t_res;
   for (const auto& t : r.tests) {
     e.push_back(t.youngs_modulus);
     nu.push_back(t.poisson_ratio);
-    const double s1 = t.confining_stress + t.peak_deviator;
-    s.push_back(0.5 * (s1 + t.confining_stress));
+    s.push_back(t.confining_stress + 0.5 * t.peak_deviator);
     tt.push_back(0.5 * t.peak_deviator);
+    if (std::isfinite(t.residual_deviator)) s_res.push_back(t.confining_stress + 0.5 * t.residual_deviator), t_res.push_back(0.5 * t.residual_deviator);
   }
   r.youngs_modulus = estimate_of(e);
   r.poisson_ratio = estimate_of(nu);
@@ -321,10 +322,12 @@ void summarize_biaxial(BiaxialResult& r, const std::vector<double>& confining_st
       if (t.confining_stress == confining_stresses[l]) q.push_back(t.peak_deviator);
     r.peak_deviator.push_back(estimate_of(q));
   }
-  r.cohesion = r.friction_deg = NAN;  // one level: no envelope
+  r.cohesion = r.friction_deg = r.residual_cohesion = r.residual_friction_deg = NAN;  // one level: no envelope
   if (nl >= 2) {
     const Envelope all = envelope_of(s, tt);
     r.cohesion = all.cohesion, r.friction_deg = all.friction_deg;
+    const Envelope residual = envelope_of(s_res, t_res);
+    r.residual_cohesion = residual.cohesion, r.residual_friction_deg = residual.friction_deg;
     std::vector<double> cs, fs;
     for (int k = 0; k < np; ++k) {
       std::vector<double> sk, tk;

@@ -51,7 +51,8 @@ struct BiaxialOptions {
   // The material (as the slope's bonded material; the springs come from PackingOptions).
   double friction = 0.58;
   double rolling_friction = 0.5;
-  double bond_strength = 0;         // Pa, tensile = shear (0: unbonded)
+  double bond_strength = 0;         // Pa, the bonds' shear strength (0: unbonded)
+  double bond_tensile_ratio = 1;    // the bonds' tensile strength / their shear strength
   double bond_gap_fraction = 0.1;
   std::optional<FrictionRule> friction_rule;  // a size-pair rule (else mu = friction)
   double dt_fraction = 0.1;         // of sqrt(m_min / k_n): E moved by 14% between 0.2 and 0.1
@@ -94,6 +95,9 @@ struct BiaxialResult {
   Estimate youngs_modulus, poisson_ratio;   // over every test
   std::vector<Estimate> peak_deviator;      // per confining level
   double cohesion = 0, friction_deg = 0;    // Mohr-Coulomb envelope of the peaks (NaN: one level)
+  // The envelope of the residual deviators (the last fifth of the strain): the strength left
+  // after the bonds of the shear bands have broken (NaN: one level).
+  double residual_cohesion = NAN, residual_friction_deg = NAN;
   // Standard errors of the envelope: the spread of the specimens' own envelopes / sqrt(n)
   // (a specimen's levels share its fabric, so its peaks are not independent draws; NaN with
   // fewer than two specimens with an envelope).

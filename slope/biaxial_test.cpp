@@ -80,6 +80,9 @@ BiaxialResult on_lines(const std::vector<std::pair<double, double>>& c_phi, cons
       t.packing = static_cast<int>(k);
       t.confining_stress = s3;
       t.peak_deviator = s3 * kp + 2 * c_phi[k].first * std::sqrt(kp) - s3;
+      // The residual on the line (c / 2, phi - 6 deg): softened bonds, as a bonded packing's.
+      const double kr = std::pow(std::tan(M_PI / 4 + (c_phi[k].second - 6) * M_PI / 360), 2);
+      t.residual_deviator = s3 * kr + c_phi[k].first * std::sqrt(kr) - s3;
       r.tests.push_back(t);
     }
   summarize_biaxial(r, levels);
@@ -92,6 +95,8 @@ TEST(Biaxial, EnvelopeOfPeaksOnAMohrCoulombLineIsThatLineWithItsSpreadAsTheError
   EXPECT_NEAR(same.cohesion, 10e3, 1e-6);
   EXPECT_NEAR(same.friction_deg, 30, 1e-9);
   EXPECT_NEAR(same.cohesion_std_error, 0, 1e-6);
+  EXPECT_NEAR(same.residual_cohesion, 5e3, 1e-6);  // the residuals' own line
+  EXPECT_NEAR(same.residual_friction_deg, 24, 1e-9);
   ASSERT_EQ(same.peak_deviator.size(), 3u);
   EXPECT_EQ(same.peak_deviator[1].n, 3);
   const BiaxialResult apart = on_lines({{8e3, 28}, {10e3, 30}, {12e3, 32}}, levels);
@@ -107,6 +112,7 @@ TEST(Biaxial, EnvelopeOfPeaksOnAMohrCoulombLineIsThatLineWithItsSpreadAsTheError
   EXPECT_TRUE(std::isnan(one.cohesion_std_error));
   // One level: no envelope at all.
   EXPECT_TRUE(std::isnan(on_lines({{10e3, 30}, {12e3, 32}}, {30e3}).cohesion));
+  EXPECT_TRUE(std::isnan(on_lines({{10e3, 30}, {12e3, 32}}, {30e3}).residual_cohesion));
 }
 
 }  // namespace

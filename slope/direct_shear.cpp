@@ -18,6 +18,7 @@ std::string ShearOptions::validate() const {
   if (!(shear_rate > 0 && shear_distance > 0)) return "shear rate and distance must be > 0";
   if (!(consolidation_time >= 0)) return "consolidation_time must be >= 0";
   if (!(bond_strength >= 0 && friction >= 0 && rolling_friction >= 0)) return "strengths must be >= 0";
+  if (!valid_bond_tensile_ratio(bond_tensile_ratio)) return "bond_tensile_ratio must lie in [0.1, 10]";
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return "dt_fraction must lie in (0, 0.5]";
   if (threads < 1) return "threads must be >= 1";
   if (packings < 1) return "packings must be >= 1";
@@ -52,7 +53,7 @@ Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
 ShearLevel shear_one_level(const SettledBox& box, const PackingOptions& po, double r_lo, const ShearOptions& o, double factor) {
   const double w = o.width, h_half = 0.5 * o.height;
   Simulation<2> sim;
-  const ElementMaterials em = add_element_materials(sim, po, o.friction, o.rolling_friction, o.bond_strength, o.friction_rule, "frictionless box");
+  const ElementMaterials em = add_element_materials(sim, po, o.friction, o.rolling_friction, o.bond_strength, o.bond_tensile_ratio, o.friction_rule, "frictionless box");
   const Material& m = em.disc;
   const int mat = em.disc_id, wall_mat = em.boundary_id;
   for (size_t i = 0; i < box.radius.size(); ++i) {

@@ -33,7 +33,8 @@ struct ShearOptions {
   double consolidation_time = 1.0;      // s at the level's gravity before shearing
   double smoothing = 0.05;              // m: moving-average window of the shear curve for the peak
   int packings = 3;                     // independent packings (seeds seed, seed+1, ...) averaged per level
-  double bond_strength = 0;             // Pa (0: frictional only)
+  double bond_strength = 0;             // Pa, the bonds' shear strength (0: frictional only)
+  double bond_tensile_ratio = 1;        // the bonds' tensile strength / their shear strength
   double bond_gap_fraction = 0.1;       // pairs closer than this x r_min are bonded
   double friction = 0.58;
   double rolling_friction = 0.5;        // as the slope's bonded material

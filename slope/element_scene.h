@@ -17,13 +17,16 @@ struct ElementMaterials {
 };
 
 inline ElementMaterials add_element_materials(Simulation<2>& sim, const PackingOptions& po, double friction, double rolling_friction,
-                                              double bond_strength, const std::optional<FrictionRule>& rule,
-                                              const std::string& boundary_name) {
+                                              double bond_strength, double bond_tensile_ratio,
+                                              const std::optional<FrictionRule>& rule, const std::string& boundary_name) {
   ElementMaterials e;
   e.disc = packing_material(po);
   e.disc.friction = friction;
   e.disc.rolling_friction = rolling_friction;
-  if (bond_strength > 0) e.disc.bond_tensile_strength = e.disc.bond_shear_strength = bond_strength;
+  if (bond_strength > 0) {
+    e.disc.bond_shear_strength = bond_strength;
+    e.disc.bond_tensile_strength = bond_tensile_ratio * bond_strength;
+  }
   e.disc_id = sim.materials.add(e.disc);
   Material smooth = e.disc;
   smooth.name = boundary_name;

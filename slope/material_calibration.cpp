@@ -122,6 +122,7 @@ std::string MaterialCalibrationOptions::validate() const {
   if (!(targets.youngs_modulus > 0 && targets.youngs_modulus < 1e12)) return "target Young's modulus must lie in (0, 1e12) Pa";
   if (!(targets.poisson_ratio > 0 && targets.poisson_ratio < 1)) return "target Poisson's ratio must lie in (0, 1) (2D)";
   if (!(friction >= 0 && friction <= 10)) return "contact friction must lie in [0, 10]";
+  if (!valid_bond_tensile_ratio(bond_tensile_ratio)) return "bond_tensile_ratio must lie in [0.1, 10]";
   auto spread = [](const std::vector<double>& v, double lo, double hi) {
     if (v.size() < 3) return false;
     for (double x : v)
@@ -156,6 +157,7 @@ ShearResult shear_material(const std::vector<SettledBox>& boxes, const PackingOp
   shear.friction = m.friction;
   shear.rolling_friction = m.rolling_friction;
   shear.bond_strength = m.bond_strength;
+  shear.bond_tensile_ratio = m.bond_tensile_ratio;
   shear.bond_gap_fraction = m.bond_gap_fraction;
   return run_direct_shear(boxes, with_springs(po, m), r_lo, shear);
 }
@@ -169,6 +171,7 @@ BiaxialOptions biaxial_of(BiaxialOptions b, const MicroParameters& m) {
   b.friction = m.friction;
   b.rolling_friction = m.rolling_friction;
   b.bond_strength = m.bond_strength;
+  b.bond_tensile_ratio = m.bond_tensile_ratio;
   b.bond_gap_fraction = m.bond_gap_fraction;
   return b;
 }
@@ -278,6 +281,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     if (settled) break;
   }
   cal.micro.friction = o.friction;
+  cal.micro.bond_tensile_ratio = o.bond_tensile_ratio;
   cal.seconds_stiffness = since(t0);
 
   // 2. Strength: the (s_b, mu_r) design on one set of specimens of the strength test.

@@ -50,8 +50,9 @@ struct MicroParameters {
   double tangential_ratio = 0;     // k_s / k_n
   double friction = 0.58;          // contact mu
   double rolling_friction = 0.5;   // mu_r (EPSD)
-  double bond_strength = 0;        // Pa, tensile = shear, over the contact width 2 r_min t
+  double bond_strength = 0;        // Pa, the bonds' shear strength, over the contact width 2 r_min t
   double bond_gap_fraction = 0.1;  // pairs closer than this x r_min are bonded
+  double bond_tensile_ratio = 1;   // the bonds' tensile strength / their shear strength
 };
 
 // z = a0 + a1 x + a2 y + a3 x^2 + a4 x y + a5 y^2 over a box of (x, y), least squares.
@@ -110,9 +111,13 @@ struct MaterialCalibrationOptions {
   ShearOptions shear;                // box, levels (likewise)
   StrengthTest strength_test = StrengthTest::biaxial;
   double friction = 0.58;            // contact mu, fixed
+  // The bonds' tensile / shear strength, fixed. Shear bonds raise phi by ~1.3 deg per kPa of c in
+  // the biaxial test, tensile strength by ~0.6 (measured, docs/material.md): at 1 the target
+  // (10 kPa, 30 deg) lies outside what s_b and mu_r reach at mu = 0.58, at 2 inside.
+  double bond_tensile_ratio = 2;
   std::vector<double> stiffness_ratios = {0.1, 0.4, 1.0};
   int stiffness_rounds = 3;          // the springs' design, repeated at the solution's k_n
-  std::vector<double> bond_strengths = {0, 125e3, 250e3};   // Pa (the biaxial c gains ~1.5 kPa per 40 kPa)
+  std::vector<double> bond_strengths = {0, 100e3, 200e3};   // Pa, shear (at ratio 2 the biaxial c gains ~3 kPa per 40 kPa)
   std::vector<double> rolling_frictions = {0, 0.125, 0.25};
   // The strength reduction's surface: s_b from 0 to the solution's, the friction pair
   // (mu, mu_r) scaled by lambda over these.
@@ -210,6 +215,8 @@ struct MaterialFile {
   StrengthTest strength_test = StrengthTest::biaxial;  // which test measured c and phi below
   double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, friction_std_error_deg = 0;  // Pa, deg: measured
   double youngs_modulus = 0, poisson_ratio = 0;  // Pa, -: measured (the network)
+  // The residual envelope by the same test (NaN: not measured; files from before it).
+  double residual_cohesion = NAN, residual_friction_deg = NAN;  // Pa, deg
   std::optional<StrengthSurface> surface, reduction;
 };
 MaterialFile material_file_of(const MaterialCalibration& cal);

@@ -62,7 +62,11 @@ TEST(MaterialCalibration, RecoversKnownMicroParametersFromTheirOwnTargets) {
   // The known springs at the lattice rule's k_n, where the design's first round runs: the
   // network's E / k_n and nu move with the stiffness level, which later rounds follow.
   const double k0 = lattice_springs_2d(o.packing.youngs_modulus, o.packing.poisson_ratio, o.packing.thickness).normal_stiffness;
-  const MicroParameters known{k0, 0.3, 0.58, 0.15, 125e3, 0.1};
+  // Tensile = shear: at the default ratio 2 one coarse specimen's bonded envelope is too brittle
+  // for these surfaces (c rms 2.9 kPa, the back-check off by 13 kPa); the long tier calibrates
+  // at ratio 2 on slope-size specimens.
+  o.bond_tensile_ratio = 1;
+  const MicroParameters known{k0, 0.3, 0.58, 0.15, 125e3, 0.1, o.bond_tensile_ratio};
   // Targets from the known material on the design packings.
   BiaxialOptions b = o.biaxial;
   b.packings = 1;
@@ -83,7 +87,7 @@ TEST(MaterialCalibration, RecoversKnownMicroParametersFromTheirOwnTargets) {
   const MaterialCalibration cal = calibrate_material(o);
   EXPECT_NEAR(cal.micro.tangential_ratio, known.tangential_ratio, 0.05);
   EXPECT_NEAR(cal.micro.normal_stiffness / known.normal_stiffness, 1.0, 0.08);
-  EXPECT_TRUE(cal.solution.reached);
+  EXPECT_TRUE(cal.solution.reached) << "solution s_b " << cal.solution.x << " Pa, mu_r " << cal.solution.y << "; surface c " << cal.solution.cohesion << " Pa (target " << o.targets.cohesion << "), tan phi " << cal.solution.tan_phi << " (target " << std::tan(o.targets.friction_deg * M_PI / 180) << "), rms " << cal.surface.cohesion.rms << ", " << cal.surface.tan_phi.rms;
   // (s_b, mu_r) are not identifiable to better than the surfaces' noise on one small packing
   // (a band of pairs gives the same c and phi), so the test is that the recovered pair gives
   // the targets back on the same packings, within three times the surfaces' rms.
@@ -99,6 +103,31 @@ TEST(MaterialCalibration, RecoversKnownMicroParametersFromTheirOwnTargets) {
   ASSERT_EQ(cal.checks.size(), 4u);
   EXPECT_EQ(cal.checks[0].name, "c");
   EXPECT_GT(cal.element_tests, 30);
+  EXPECT_DOUBLE_EQ(cal.micro.bond_tensile_ratio, o.bond_tensile_ratio);  // fixed, carried into the material
+}
+
+// The bonds' tensile strength is what the biaxial specimen's low-confinement peak rests on: the
+// specimen widens as it is loaded and pulls its lateral contacts apart. Raising the tensile
+// strength (shear strength, friction and packing equal) raises the peak at sigma_3 = 10 kPa; on
+// 6 x 12 m specimens, six packings, tensile 3 s_b against s_b gave 70.7 +- 5.2 kPa against
+// 40.8 +- 2.5 kPa (docs/material.md). The calibration's third strength parameter rests on this.
+TEST(MaterialCalibration, TensileStrongerBondsRaiseTheLowConfinementPeak) {
+  PackingOptions po;
+  po.seed = 7;
+  BiaxialOptions b = slope_range_biaxial();
+  b.width = 3, b.height = 6;
+  b.confining_stresses = {10e3};
+  b.axial_strain = 0.05;
+  b.packings = 1;
+  b.threads = 2;
+  const auto specimens = settle_biaxial_specimens(po, 0.15, 0.3, b);
+  const double k0 = lattice_springs_2d(po.youngs_modulus, po.poisson_ratio, po.thickness).normal_stiffness;
+  MicroParameters m{k0, 0.3, 0.58, 0.0, 100e3, 0.1, 1.0};
+  const double equal = biaxial_material(specimens, po, m, b).tests.at(0).peak_deviator;
+  m.bond_tensile_ratio = 3;
+  const double tensile = biaxial_material(specimens, po, m, b).tests.at(0).peak_deviator;
+  EXPECT_GT(equal, 5e3);  // bonds that hold something
+  EXPECT_GT(tensile, 1.2 * equal) << "tensile 3 s_b: " << tensile << " Pa, tensile = shear: " << equal << " Pa";
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ Quadratic2 read_quadratic(Section& s, const std::string& key, const Quadratic2& 
 
 MaterialFile material_file_of(const MaterialCalibration& cal) {
   const auto& m = cal.micro;
-  if (!(m.normal_stiffness > 0 && m.normal_stiffness < 1e12 && m.tangential_ratio >= 0 && m.tangential_ratio <= 1 && m.bond_strength >= 1))
+  if (!(m.normal_stiffness > 0 && m.normal_stiffness < 1e12 && m.tangential_ratio >= 0 && m.tangential_ratio <= 1 && m.bond_strength >= 1 &&
+        valid_bond_tensile_ratio(m.bond_tensile_ratio)))
     throw std::runtime_error("material calibration: the micro-parameters found are outside what a material file holds");
   const auto& st = cal.check_strength;
   if (!std::isfinite(st.cohesion) || !(st.friction_deg >= 0 && st.friction_deg <= 89))
@@ -46,6 +47,9 @@ MaterialFile material_file_of(const MaterialCalibration& cal) {
   f.friction_std_error_deg = st.friction_std_error_deg;
   f.youngs_modulus = cal.check_elastic.youngs_modulus.mean;
   f.poisson_ratio = cal.check_elastic.poisson_ratio.mean;
+  const bool by_biaxial = cal.options.strength_test == StrengthTest::biaxial;
+  f.residual_cohesion = by_biaxial ? cal.check_biaxial.residual_cohesion : cal.check_shear.residual_cohesion;
+  f.residual_friction_deg = by_biaxial ? cal.check_biaxial.residual_friction_deg : cal.check_shear.residual_friction_deg;
   f.surface = cal.surface;
   f.reduction = cal.reduction;
   return f;
@@ -93,8 +97,9 @@ void write_material_file(const std::string& path, const MaterialFile& f, const s
   const MicroParameters& m = f.micro;
   t += fmt::format(
       "\n[material]\nnormal_stiffness_N_per_m = {:.10g}\ntangential_ratio = {:.10g}\nfriction = {:.10g}\n"
-      "rolling_friction = {:.10g}\nbond_strength_Pa = {:.10g}\nbond_gap_fraction = {:.10g}\n",
-      m.normal_stiffness, m.tangential_ratio, m.friction, m.rolling_friction, m.bond_strength, m.bond_gap_fraction);
+      "rolling_friction = {:.10g}\nbond_strength_Pa = {:.10g}  # the bonds' shear strength\n"
+      "bond_tensile_ratio = {:.10g}  # their tensile strength / their shear strength\nbond_gap_fraction = {:.10g}\n",
+      m.normal_stiffness, m.tangential_ratio, m.friction, m.rolling_friction, m.bond_strength, m.bond_tensile_ratio, m.bond_gap_fraction);
   t += fmt::format(
       "\n# What the check on fresh packings measured: c, phi by the strength test (biaxial: the peaks'\n"
       "# Mohr-Coulomb envelope; direct-shear: the peak line); E, nu of the contact network.\n"
@@ -102,6 +107,10 @@ void write_material_file(const std::string& path, const MaterialFile& f, const s
       "youngs_modulus_Pa = {:.6g}\npoisson_ratio = {:.6g}\n",
       to_string(f.strength_test), f.cohesion, f.cohesion_std_error, f.friction_deg, f.friction_std_error_deg, f.youngs_modulus,
       f.poisson_ratio);
+  if (std::isfinite(f.residual_cohesion) && std::isfinite(f.residual_friction_deg))
+    t += fmt::format("# The residual envelope by the same test (the strength left after the shear bands form).\n"
+                     "residual_cohesion_Pa = {:.6g}\nresidual_friction_deg = {:.6g}\n",
+                     f.residual_cohesion, f.residual_friction_deg);
   if (f.surface) t += surface_text("strength_surface", "rolling_friction_range", "mu_r", *f.surface);
   if (f.reduction) t += surface_text("reduction_surface", "friction_scale_range", "lambda (mu, mu_r times lambda)", *f.reduction);
   write_file_atomically(path, t);
@@ -125,6 +134,8 @@ MaterialFile read_material_file(const std::string& path) {
   f.micro.friction = m.number_required("friction", 0, 10);
   f.micro.rolling_friction = m.number_required("rolling_friction", 0, 10);
   f.micro.bond_strength = m.number_required("bond_strength_Pa", 1, 1e12);  // a bonded material
+  // Files without the key came before the ratio: tensile = shear.
+  f.micro.bond_tensile_ratio = m.number("bond_tensile_ratio", 1, kBondTensileRatioMin, kBondTensileRatioMax);
   f.micro.bond_gap_fraction = m.number("bond_gap_fraction", 0.1, 0, 0.999);
   m.finish();
   f.strength_test = StrengthTest::direct_shear;  // files without the key came before the biaxial strength test
@@ -137,6 +148,8 @@ MaterialFile read_material_file(const std::string& path) {
     f.friction_std_error_deg = s.number("friction_std_error_deg", 0, 0, 90);
     f.youngs_modulus = s.number("youngs_modulus_Pa", 0, 0, 1e12);
     f.poisson_ratio = s.number("poisson_ratio", 0, -1, 1);
+    f.residual_cohesion = s.number("residual_cohesion_Pa", NAN, -1e9, 1e9);
+    f.residual_friction_deg = s.number("residual_friction_deg", NAN, 0, 89);
     s.finish();
   }
   f.surface = read_surface(root, "strength_surface", "rolling_friction_range", path);

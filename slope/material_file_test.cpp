@@ -47,6 +47,7 @@ TEST(MaterialFile, RoundTripsAndRefusesUnknownKeysWithFileAndLine) {
   const MaterialFile g = read_material_file(path);
   EXPECT_DOUBLE_EQ(g.micro.normal_stiffness, 2.2e7);
   EXPECT_DOUBLE_EQ(g.micro.bond_strength, 55e3);
+  EXPECT_DOUBLE_EQ(g.micro.bond_tensile_ratio, 1);
   ASSERT_TRUE(g.surface);
   EXPECT_FALSE(g.reduction);
   EXPECT_NEAR((*g.surface).cohesion(40e3, 0.1), s.cohesion(40e3, 0.1), 1e-9);
@@ -118,6 +119,36 @@ TEST(MaterialFile, RoundTripsBothSurfacesAndTheMeasuredValues) {
 
 // [material] alone is a whole file: [measured] and the surfaces are optional, bond_gap_fraction
 // has its default.
+// The bonds' tensile / shear ratio and the residual envelope: written and read back; a file from before the key reads as
+// tensile = shear; a ratio outside [0.1, 10] is refused naming file, line and key.
+TEST(MaterialFile, BondTensileRatioAndResidualRoundTripOldFilesReadOneOutOfRangeRefused) {
+  const fs::path dir = scratch_dir();
+  MaterialFile f;
+  f.micro = {2.2e7, 0.35, 0.58, 0.1, 55e3, 0.1, 2.0};
+  const std::string path = (dir / "ratio.toml").string();
+  write_material_file(path, f, "test");
+  EXPECT_DOUBLE_EQ(read_material_file(path).micro.bond_tensile_ratio, 2.0);
+  EXPECT_TRUE(std::isnan(read_material_file(path).residual_cohesion));  // not measured: not written, not invented
+  f.residual_cohesion = 6.2e3, f.residual_friction_deg = 23.4;
+  write_material_file(path, f, "test");
+  EXPECT_NEAR(read_material_file(path).residual_cohesion, 6.2e3, 1e-6);
+  EXPECT_NEAR(read_material_file(path).residual_friction_deg, 23.4, 1e-9);
+  {
+    std::ofstream old(dir / "old.toml");
+    old << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\nrolling_friction = 0.1\nbond_strength_Pa = 5e4\n";
+  }
+  EXPECT_DOUBLE_EQ(read_material_file((dir / "old.toml").string()).micro.bond_tensile_ratio, 1.0);
+  {
+    std::ofstream bad(dir / "ratio_20.toml");
+    bad << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\nrolling_friction = 0.1\n"
+           "bond_strength_Pa = 5e4\nbond_tensile_ratio = 20\n";
+  }
+  const std::string e = error_of((dir / "ratio_20.toml").string());
+  EXPECT_NE(e.find("ratio_20.toml:7"), std::string::npos) << e;
+  EXPECT_NE(e.find("bond_tensile_ratio"), std::string::npos) << e;
+  fs::remove_all(dir);
+}
+
 TEST(MaterialFile, MaterialTableAloneIsEnough) {
   const fs::path dir = scratch_dir();
   std::ofstream(dir / "min.toml") << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\n"

@@ -81,6 +81,12 @@ struct Packing {
 // springs; density; restitution; mu = the settling friction).
 Material packing_material(const PackingOptions& options);
 
+// The bonds' tensile strength over their shear strength, sigma_t / tau_s (the slope's bonded
+// material, its element tests and its calibration). 1 is PFC's contact-bond default; the range
+// is that of published contact- and parallel-bond calibrations (docs/material.md).
+inline constexpr double kBondTensileRatioMin = 0.1, kBondTensileRatioMax = 10;
+inline bool valid_bond_tensile_ratio(double r) { return r >= kBondTensileRatioMin && r <= kBondTensileRatioMax; }
+
 // Discs settled under gravity in the box [x0, x0 + width] x [y0, ...) between fixed walls
 // (bottom, left, right), with enough disc area to stand `height` high at an area fraction of
 // 0.90 (denser than a random disc packing settles, so the fill reaches at least that high). The discs come in id order, velocities zero.

@@ -183,7 +183,15 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
       md << fmt::format("| {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", text(m, "model"), num(m, "cohesion_kPa"), num(m, "cohesion_std_error_kPa"),
                         num(m, "friction_deg"), num(m, "friction_std_error_deg"));
   }
-  if (s.contains("material")) md << fmt::format("\nMaterial: {}.\n", text(s["material"], "source"));
+  if (s.contains("material")) {
+    const auto& mt = s["material"];
+    md << fmt::format("\nMaterial: {}", text(mt, "source"));
+    if (mt.contains("bond_strength_kPa"))
+      md << fmt::format(": k_n = {} N/m, k_s/k_n = {}, mu = {}, mu_r = {}, bond shear strength s_b = {} kPa, tensile = {} s_b",
+                        text(mt, "normal_stiffness_N_per_m"), text(mt, "tangential_ratio"), text(mt, "friction"), text(mt, "rolling_friction"),
+                        text(mt, "bond_strength_kPa"), text(mt, "bond_tensile_ratio"));
+    md << ".\n";
+  }
   md << "\nCheng et al. (2007) publish F = 1.38 (Bishop) for this slope with c = 10 kPa, phi = 30 deg,\n"
         "gamma = 20 kN/m^3. The DEM's own strength differs from Cheng's soil: with contact friction alone\n"
         "(c = 0) the slope has F ~ 0.6 and cannot stand; the bonded material's strength measured by its\n"

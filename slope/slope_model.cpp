@@ -64,6 +64,7 @@ std::string ModelOptions::validate() const {
   if (!(mu_original >= 0)) return "mu_original must be >= 0";
   if (strength == Strength::bonded && !(bond_strength > 0)) return "bonded strength needs bond_strength > 0 Pa";
   if (!(rolling_friction >= 0)) return "rolling_friction must be >= 0";
+  if (!valid_bond_tensile_ratio(bond_tensile_ratio)) return "bond_tensile_ratio must lie in [0.1, 10]";
   if (!(strength_reduction > 0)) return "strength_reduction must be > 0";
   if (!(duration > 0) || !(output_every > 0)) return "duration and output_every must be > 0 s";
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return fmt::format("dt_fraction must lie in (0, 0.5], got {}", dt_fraction);
@@ -115,7 +116,8 @@ Material slope_disc_material(const Packing& pk, const ModelOptions& o) {
   m.friction = o.mu_original / f;
   if (o.strength == Strength::bonded) {
     m.rolling_friction = o.rolling_friction / f;
-    m.bond_tensile_strength = m.bond_shear_strength = o.bond_strength / f;
+    m.bond_shear_strength = o.bond_strength / f;
+    m.bond_tensile_strength = o.bond_tensile_ratio * o.bond_strength / f;
   }
   return m;
 }

@@ -79,7 +79,8 @@ struct ModelOptions {
   std::string calibrated_table = "reports/replication/calibration/micro_friction.csv";
   SizeLookup lookup = SizeLookup::nearest;
   Strength strength = Strength::bonded;
-  double bond_strength = 0;       // Pa, tensile = shear (bonded)
+  double bond_strength = 0;       // Pa, the bonds' shear strength (bonded)
+  double bond_tensile_ratio = 1;  // the bonds' tensile strength / their shear strength
   double bond_gap_fraction = 0.1; // pairs closer than this x r_min are bonded at the start
   double rolling_friction = 0.5;  // mu_r (bonded); 0.5 gives the packing phi ~ 30 deg in direct shear
   double strength_reduction = 1;  // F: every mu, mu_r and s_b divided by F

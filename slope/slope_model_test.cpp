@@ -113,6 +113,22 @@ TEST(SlopeModel, FrictionModelsSetTheContactFriction) {
   EXPECT_THROW(run_slope_model(mini_packing(), mini_points(), o), std::runtime_error);
 }
 
+// The bonds' tensile strength is the ratio times their shear strength, and the micro strength
+// reduction divides both by F (the ratio is a property of the bond, not reduced).
+TEST(SlopeModel, BondTensileStrengthIsTheRatioTimesTheShearStrengthBothDividedByF) {
+  ModelOptions o = mini_model(Strength::bonded, 0.05);
+  o.bond_strength = 60e3;
+  o.bond_tensile_ratio = 2.5;
+  o.strength_reduction = 1.5;
+  const Material m = slope_disc_material(mini_packing(), o);
+  EXPECT_DOUBLE_EQ(m.bond_shear_strength, 60e3 / 1.5);
+  EXPECT_DOUBLE_EQ(m.bond_tensile_strength, 2.5 * 60e3 / 1.5);
+  o.bond_tensile_ratio = 0.05;
+  EXPECT_NE(o.validate().find("bond_tensile_ratio"), std::string::npos);
+  o.bond_tensile_ratio = 1;
+  EXPECT_EQ(o.validate(), "");
+}
+
 // The slope after generation exported to LAMMPS (the scale-out path, docs/scale-out.md): the
 // paper model's 7 size classes as atom types, and LAMMPS starts from the same packing with the
 // same forces on every disc at step 0 (gravity, disc contacts and the box walls).

@@ -324,6 +324,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
                                                {"friction", o.material->micro.friction},
                                                {"rolling_friction", o.material->micro.rolling_friction},
                                                {"bond_strength_kPa", o.material->micro.bond_strength / 1e3},
+                                               {"bond_tensile_ratio", o.material->micro.bond_tensile_ratio},
                                                {"strength_test", to_string(o.material->strength_test)},
                                                {"measured_cohesion_kPa", o.material->cohesion / 1e3},
                                                {"measured_friction_deg", o.material->friction_deg},

@@ -18,6 +18,7 @@ ModelOptions with_material(ModelOptions mo, const MaterialFile& f) {
   mo.mu_original = f.micro.friction;
   mo.rolling_friction = f.micro.rolling_friction;
   mo.bond_strength = f.micro.bond_strength;
+  mo.bond_tensile_ratio = f.micro.bond_tensile_ratio;
   mo.bond_gap_fraction = f.micro.bond_gap_fraction;
   return mo;
 }
@@ -29,7 +30,8 @@ MicroParameters micro_of(const ModelOptions& mo, const Packing& pk) {
   p.tangential_ratio = m.tangential_stiffness_ratio;
   p.friction = m.friction;
   p.rolling_friction = m.rolling_friction;
-  p.bond_strength = m.bond_tensile_strength;
+  p.bond_strength = m.bond_shear_strength;
+  p.bond_tensile_ratio = mo.bond_tensile_ratio;
   p.bond_gap_fraction = mo.bond_gap_fraction;
   return p;
 }
@@ -124,6 +126,13 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
     const Soil measured{o.dem_cohesion, o.dem_friction_deg, res.packing.unit_weight};
     res.lem.push_back({fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name), measured,
                        LemMethod::bishop, find_critical_circle(outline, measured, so)});
+  }
+  // The residual strength: the LEM factor a fully softened slip surface would have. A bonded
+  // material fails progressively, so its DEM factor lies between this one and the peak's.
+  if (o.material && std::isfinite(o.material->residual_cohesion) && std::isfinite(o.material->residual_friction_deg)) {
+    const Soil residual{std::max(0.0, o.material->residual_cohesion), o.material->residual_friction_deg, res.packing.unit_weight};
+    res.lem.push_back({fmt::format("DEM residual strength ({})", test_name), residual, LemMethod::bishop,
+                       find_critical_circle(outline, residual, so)});
   }
 
   t0 = std::chrono::steady_clock::now();

@@ -395,14 +395,23 @@ TEST(Cli, CoarseMaterialCalibrationFeedsTheSlope) {
   EXPECT_EQ(s["material"]["strength_test"], "biaxial");
   EXPECT_EQ(s["model_strengths"].size(), 3u);
   EXPECT_GE(s["strength_reduction"]["trials"].size(), 2u);
-  // The DEM-material LEM reference is the material's measured strength.
-  bool found = false;
-  for (const auto& l : s["lem"])
+  // The bonds' tensile / shear ratio of the calibration (the default, 2) travels with the material.
+  EXPECT_EQ(ms["fixed"]["bond_tensile_ratio"].get<double>(), 2.0);
+  EXPECT_EQ(s["material"]["bond_tensile_ratio"].get<double>(), 2.0);
+  // The DEM-material LEM references are the material's measured strengths, peak and residual.
+  bool found = false, residual = false;
+  for (const auto& l : s["lem"]) {
     if (l["reference"] == "DEM calibrated material (biaxial)") {  // the material's strength test
       found = true;
       EXPECT_NEAR(l["cohesion_kPa"].get<double>(), std::max(0.0, s["material"]["measured_cohesion_kPa"].get<double>()), 1e-6);
     }
+    if (l["reference"] == "DEM residual strength (biaxial)") {
+      residual = true;
+      EXPECT_NEAR(l["friction_deg"].get<double>(), ms["residual"]["friction_deg"].get<double>(), 1e-4);
+    }
+  }
   EXPECT_TRUE(found);
+  EXPECT_EQ(residual, ms["residual"]["friction_deg"].is_number()) << ms["residual"];
 }
 
 TEST(Cli, CoarseSlopeWritesEveryOutputAndRefusesBadInput) {
