@@ -196,6 +196,12 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
         }
         if (!s.cached) {
           fs::remove(key_file);
+          // A stage that failed before left its folder holding only its log (below). That folder
+          // is replicate's own; the stage would refuse it as one demcal did not write, and fail
+          // for that on every later run.
+          if (fs::is_directory(dir) && !fs::exists(dir + "/.demcal-output") &&
+              std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 1 && fs::exists(dir + "/log.txt"))
+            fs::remove_all(dir);
           std::string cmdline = shell_quote(self);
           for (const auto& a : s.args) cmdline += " " + shell_quote(a);
           // The log is kept beside the stage folder while the stage runs, because the stage

@@ -501,6 +501,10 @@ TEST(Cli, QuickReplicationWritesEverySectionAndResumes) {
   EXPECT_EQ(again["stages_unchanged"].get<int>(), static_cast<int>(again["stages"].size()) -
                                                       1 /* the stiffness x0.25 setting fails and is retried */)
       << second.output;
+  // The retry runs the setting again (it fails for its own reason, not for the folder its first
+  // failure left behind).
+  for (const auto& st : again["stages"])
+    if (st["stage"] == "speed_slope/stiffness_x0.25") EXPECT_NE(st["failure"].get<std::string>().find("unstable"), std::string::npos) << st;
 }
 
 TEST(Cli, VerifyQuickPassesAndSpeaksJson) {
