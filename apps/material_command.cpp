@@ -82,10 +82,13 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
   r += fmt::format("\nBiaxial check of the whole material: {} tests; initial loading (eps_a <= 0.1%) E = {:.2f} +- {:.2f} MPa, "
                    "nu = {:.3f} +- {:.3f} (bonds that break, contacts that slip: softer than the network's E, nu above); "
                    "Mohr-Coulomb envelope of the peak deviators c = {:.2f} kPa, phi = {:.2f} deg; of the residual deviators (last fifth "
-                   "of the strain) c = {:.2f} kPa, phi = {:.2f} deg.\n",
+                   "of the strain) {}.\n",
                    cal.check_biaxial.tests.size(), cal.check_biaxial.youngs_modulus.mean / 1e6, cal.check_biaxial.youngs_modulus.std_error / 1e6,
                    cal.check_biaxial.poisson_ratio.mean, cal.check_biaxial.poisson_ratio.std_error, cal.check_biaxial.cohesion / 1e3,
-                   cal.check_biaxial.friction_deg, cal.check_biaxial.residual_cohesion / 1e3, cal.check_biaxial.residual_friction_deg);
+                   cal.check_biaxial.friction_deg,
+                   std::isfinite(cal.check_biaxial.residual_friction_deg)
+                       ? fmt::format("c = {:.2f} kPa, phi = {:.2f} deg", cal.check_biaxial.residual_cohesion / 1e3, cal.check_biaxial.residual_friction_deg)
+                       : std::string("not measured"));
   r += "\n| sigma_3 (kPa) | peak deviator (kPa) | SE |\n|---:|---:|---:|\n";
   for (size_t l = 0; l < cal.check_biaxial.peak_deviator.size(); ++l)
     r += fmt::format("| {:.0f} | {:.2f} | {:.2f} |\n", cal.options.biaxial.confining_stresses[l] / 1e3, cal.check_biaxial.peak_deviator[l].mean / 1e3,

@@ -95,7 +95,7 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--dem-cohesion-kpa", c->dem_cohesion_kpa, "LEM reference for the bonded DEM material: its cohesion from `demcal shear`, kPa (0: skip)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--dem-friction-deg", o.dem_friction_deg, "... and its friction angle from `demcal shear`, deg")->check(CLI::Range(0.0, 89.0))->capture_default_str();
-  cmd->add_option("--material", c->material, "A calibrated material (material.toml from `demcal material-calibrate`): its springs, mu, mu_r and s_b replace the bond rule's");
+  cmd->add_option("--material", c->material, "A calibrated material (material.toml from `demcal material-calibrate`): its springs, mu, mu_r and bond strengths (shear s_b, tensile ratio x s_b) replace the bond rule's");
   cmd->add_option("--reduction-mode", c->reduction_mode, "Strength reduction: strength (c and tan(phi) / F through the material's reduction surface; default with --material) or micro (mu, mu_r, s_b / F)")
       ->check(CLI::IsMember({"strength", "micro"}));
   cmd->add_flag("--no-strength-reduction", c->no_reduction, "Skip the DEM strength reduction search");

@@ -29,7 +29,7 @@ std::string BiaxialOptions::validate() const {
   if (samples < 20 || samples > 100000) return "samples must lie in [20, 100000]";
   if (!(friction >= 0 && rolling_friction >= 0 && bond_strength >= 0)) return "friction, rolling friction and bond strength must be >= 0";
   if (!(bond_gap_fraction >= 0 && bond_gap_fraction < 1)) return "bond_gap_fraction must lie in [0, 1)";
-  if (!valid_bond_tensile_ratio(bond_tensile_ratio)) return "bond_tensile_ratio must lie in [0.1, 10]";
+  if (auto e = bond_tensile_ratio_error(bond_tensile_ratio); !e.empty()) return e;
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return "dt_fraction must lie in (0, 0.5]";
   if (!(local_damping >= 0 && local_damping < 1)) return "local_damping must lie in [0, 1)";
   if (!(servo_time > 0 && servo_time <= 100)) return "servo_time must lie in (0, 100] s";

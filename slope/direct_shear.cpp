@@ -18,7 +18,7 @@ std::string ShearOptions::validate() const {
   if (!(shear_rate > 0 && shear_distance > 0)) return "shear rate and distance must be > 0";
   if (!(consolidation_time >= 0)) return "consolidation_time must be >= 0";
   if (!(bond_strength >= 0 && friction >= 0 && rolling_friction >= 0)) return "strengths must be >= 0";
-  if (!valid_bond_tensile_ratio(bond_tensile_ratio)) return "bond_tensile_ratio must lie in [0.1, 10]";
+  if (auto e = bond_tensile_ratio_error(bond_tensile_ratio); !e.empty()) return e;
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return "dt_fraction must lie in (0, 0.5]";
   if (threads < 1) return "threads must be >= 1";
   if (packings < 1) return "packings must be >= 1";

@@ -122,7 +122,7 @@ std::string MaterialCalibrationOptions::validate() const {
   if (!(targets.youngs_modulus > 0 && targets.youngs_modulus < 1e12)) return "target Young's modulus must lie in (0, 1e12) Pa";
   if (!(targets.poisson_ratio > 0 && targets.poisson_ratio < 1)) return "target Poisson's ratio must lie in (0, 1) (2D)";
   if (!(friction >= 0 && friction <= 10)) return "contact friction must lie in [0, 10]";
-  if (!valid_bond_tensile_ratio(bond_tensile_ratio)) return "bond_tensile_ratio must lie in [0.1, 10]";
+  if (auto e = bond_tensile_ratio_error(bond_tensile_ratio); !e.empty()) return e;
   auto spread = [](const std::vector<double>& v, double lo, double hi) {
     if (v.size() < 3) return false;
     for (double x : v)

@@ -56,8 +56,8 @@ TEST(MaterialCalibrationLong, StrengthReductionLiesBetweenTheLemFactorsOfTheResi
   ASSERT_TRUE(r.reduction.found);
   const LemReference *peak = nullptr, *residual = nullptr;
   for (const auto& l : r.lem) {
-    if (l.name.find("calibrated material") != std::string::npos) peak = &l;
-    if (l.name.find("residual strength") != std::string::npos) residual = &l;
+    if (l.role == LemRole::peak) peak = &l;
+    if (l.role == LemRole::residual) residual = &l;
   }
   ASSERT_NE(peak, nullptr);
   ASSERT_NE(residual, nullptr);

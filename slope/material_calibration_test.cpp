@@ -103,7 +103,6 @@ TEST(MaterialCalibration, RecoversKnownMicroParametersFromTheirOwnTargets) {
   ASSERT_EQ(cal.checks.size(), 4u);
   EXPECT_EQ(cal.checks[0].name, "c");
   EXPECT_GT(cal.element_tests, 30);
-  EXPECT_DOUBLE_EQ(cal.micro.bond_tensile_ratio, o.bond_tensile_ratio);  // fixed, carried into the material
 }
 
 // The bonds' tensile strength is what the biaxial specimen's low-confinement peak rests on: the

@@ -48,8 +48,10 @@ MaterialFile material_file_of(const MaterialCalibration& cal) {
   f.youngs_modulus = cal.check_elastic.youngs_modulus.mean;
   f.poisson_ratio = cal.check_elastic.poisson_ratio.mean;
   const bool by_biaxial = cal.options.strength_test == StrengthTest::biaxial;
-  f.residual_cohesion = by_biaxial ? cal.check_biaxial.residual_cohesion : cal.check_shear.residual_cohesion;
-  f.residual_friction_deg = by_biaxial ? cal.check_biaxial.residual_friction_deg : cal.check_shear.residual_friction_deg;
+  const double rc = by_biaxial ? cal.check_biaxial.residual_cohesion : cal.check_shear.residual_cohesion;
+  const double rf = by_biaxial ? cal.check_biaxial.residual_friction_deg : cal.check_shear.residual_friction_deg;
+  // A residual line steeper than 89 deg or falling with stress is no soil strength: not measured.
+  if (std::isfinite(rc) && std::abs(rc) < 1e9 && rf >= 0 && rf <= 89) f.residual_cohesion = rc, f.residual_friction_deg = rf;
   f.surface = cal.surface;
   f.reduction = cal.reduction;
   return f;
@@ -150,6 +152,9 @@ MaterialFile read_material_file(const std::string& path) {
     f.poisson_ratio = s.number("poisson_ratio", 0, -1, 1);
     f.residual_cohesion = s.number("residual_cohesion_Pa", NAN, -1e9, 1e9);
     f.residual_friction_deg = s.number("residual_friction_deg", NAN, 0, 89);
+    if (std::isnan(f.residual_cohesion) != std::isnan(f.residual_friction_deg))
+      s.fail(std::isnan(f.residual_cohesion) ? "residual_friction_deg" : "residual_cohesion_Pa",
+             "the residual envelope needs both residual_cohesion_Pa and residual_friction_deg");
     s.finish();
   }
   f.surface = read_surface(root, "strength_surface", "rolling_friction_range", path);

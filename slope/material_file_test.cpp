@@ -117,8 +117,6 @@ TEST(MaterialFile, RoundTripsBothSurfacesAndTheMeasuredValues) {
   fs::remove_all(dir);
 }
 
-// [material] alone is a whole file: [measured] and the surfaces are optional, bond_gap_fraction
-// has its default.
 // The bonds' tensile / shear ratio and the residual envelope: written and read back; a file from before the key reads as
 // tensile = shear; a ratio outside [0.1, 10] is refused naming file, line and key.
 TEST(MaterialFile, BondTensileRatioAndResidualRoundTripOldFilesReadOneOutOfRangeRefused) {
@@ -146,9 +144,19 @@ TEST(MaterialFile, BondTensileRatioAndResidualRoundTripOldFilesReadOneOutOfRange
   const std::string e = error_of((dir / "ratio_20.toml").string());
   EXPECT_NE(e.find("ratio_20.toml:7"), std::string::npos) << e;
   EXPECT_NE(e.find("bond_tensile_ratio"), std::string::npos) << e;
+  {
+    std::ofstream half(dir / "residual_half.toml");
+    half << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\nrolling_friction = 0.1\n"
+            "bond_strength_Pa = 5e4\n\n[measured]\nresidual_friction_deg = 23\n";
+  }
+  const std::string h = error_of((dir / "residual_half.toml").string());
+  EXPECT_NE(h.find("residual_half.toml:9"), std::string::npos) << h;
+  EXPECT_NE(h.find("residual_cohesion_Pa"), std::string::npos) << h;
   fs::remove_all(dir);
 }
 
+// [material] alone is a whole file: [measured] and the surfaces are optional, bond_gap_fraction
+// has its default.
 TEST(MaterialFile, MaterialTableAloneIsEnough) {
   const fs::path dir = scratch_dir();
   std::ofstream(dir / "min.toml") << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\n"

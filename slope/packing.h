@@ -10,6 +10,7 @@
 // Units: SI (m, kg, s, Pa); 2D discs of thickness `thickness`.
 #pragma once
 
+#include <fmt/format.h>
 #include <functional>
 #include <string>
 #include <vector>
@@ -86,6 +87,10 @@ Material packing_material(const PackingOptions& options);
 // is that of published contact- and parallel-bond calibrations (docs/material.md).
 inline constexpr double kBondTensileRatioMin = 0.1, kBondTensileRatioMax = 10;
 inline bool valid_bond_tensile_ratio(double r) { return r >= kBondTensileRatioMin && r <= kBondTensileRatioMax; }
+// Empty when valid, else what is wrong (the options' validate() messages).
+inline std::string bond_tensile_ratio_error(double r) {
+  return valid_bond_tensile_ratio(r) ? std::string() : fmt::format("bond_tensile_ratio must lie in [{:g}, {:g}], got {:g}", kBondTensileRatioMin, kBondTensileRatioMax, r);
+}
 
 // Discs settled under gravity in the box [x0, x0 + width] x [y0, ...) between fixed walls
 // (bottom, left, right), with enough disc area to stand `height` high at an area fraction of

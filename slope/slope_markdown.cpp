@@ -101,11 +101,21 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
                     text(set, "reference"), text(set, "equilibrium_ratio"));
   md << fmt::format("| strength: frictional | friction only, {} s | the paper's material; it cannot stand (LEM F ~ 0.6) and ravels |\n",
                     text(set, "frictional_duration_s"));
-  md << fmt::format("| strength: bonded | bonds s_b = {} kPa (tensile = shear, x contact width 2 r_min t) between discs closer than "
-                    "{} r_min, rolling resistance mu_r = {}, {} s | s_b from `demcal shear --target-cohesion-kpa 10` "
-                    "(direct shear: bonded minus unbonded peak strength = 10 kPa); mu_r gives the packing phi ~ 30 deg |\n",
-                    text(set, "bond_strength_kPa"), text(set, "bond_gap_fraction"), text(set, "rolling_friction"),
-                    text(set, "bonded_duration_s"));
+  const nlohmann::json* mt = s.contains("material") && s["material"].contains("bond_strength_kPa") ? &s["material"] : nullptr;
+  if (mt)  // the calibrated material's micro-parameters replace the bond rule's settings
+    md << fmt::format("| strength: bonded | the calibrated material: bonds of shear strength s_b = {} kPa and tensile strength {} s_b "
+                      "(x contact width 2 r_min t) between discs closer than {} r_min, rolling resistance mu_r = {}, mu = {}, springs "
+                      "k_n = {} N/m, k_s/k_n = {}, {} s | `demcal material-calibrate` to Table 3's c, phi, E, nu by element tests "
+                      "(docs/material.md) |\n",
+                      text(*mt, "bond_strength_kPa"), text(*mt, "bond_tensile_ratio"), text(set, "bond_gap_fraction"),
+                      text(*mt, "rolling_friction"), text(*mt, "friction"), text(*mt, "normal_stiffness_N_per_m"), text(*mt, "tangential_ratio"),
+                      text(set, "bonded_duration_s"));
+  else
+    md << fmt::format("| strength: bonded | bonds s_b = {} kPa (tensile = shear, x contact width 2 r_min t) between discs closer than "
+                      "{} r_min, rolling resistance mu_r = {}, {} s | s_b from `demcal shear --target-cohesion-kpa 10` "
+                      "(direct shear: bonded minus unbonded peak strength = 10 kPa); mu_r gives the packing phi ~ 30 deg |\n",
+                      text(set, "bond_strength_kPa"), text(set, "bond_gap_fraction"), text(set, "rolling_friction"),
+                      text(set, "bonded_duration_s"));
   md << "\n**Table 4 is compared with the bonded runs** (the slope stands, as Cheng's soil does, so the\n"
         "displacements have an end value); the frictional runs are shown beside them, but their\n"
         "displacements grow with the run length and have no final value to compare.\n\n";
@@ -183,19 +193,12 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
       md << fmt::format("| {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", text(m, "model"), num(m, "cohesion_kPa"), num(m, "cohesion_std_error_kPa"),
                         num(m, "friction_deg"), num(m, "friction_std_error_deg"));
   }
-  if (s.contains("material")) {
-    const auto& mt = s["material"];
-    md << fmt::format("\nMaterial: {}", text(mt, "source"));
-    if (mt.contains("bond_strength_kPa"))
-      md << fmt::format(": k_n = {} N/m, k_s/k_n = {}, mu = {}, mu_r = {}, bond shear strength s_b = {} kPa, tensile = {} s_b",
-                        text(mt, "normal_stiffness_N_per_m"), text(mt, "tangential_ratio"), text(mt, "friction"), text(mt, "rolling_friction"),
-                        text(mt, "bond_strength_kPa"), text(mt, "bond_tensile_ratio"));
-    md << ".\n";
-  }
+  if (s.contains("material")) md << fmt::format("\nMaterial: {}.\n", text(s["material"], "source"));
   md << "\nCheng et al. (2007) publish F = 1.38 (Bishop) for this slope with c = 10 kPa, phi = 30 deg,\n"
         "gamma = 20 kN/m^3. The DEM's own strength differs from Cheng's soil: with contact friction alone\n"
-        "(c = 0) the slope has F ~ 0.6 and cannot stand; the bonded material's strength measured by its\n"
-        "element test is the fair LEM comparison for the DEM strength-reduction factor. The micro reduction\n"
+        "(c = 0) the slope has F ~ 0.6 and cannot stand; the bonded material's peak strength measured by its\n"
+        "element test is the LEM comparison for the DEM strength-reduction factor, an upper bound for a material\n"
+        "that softens after its peak (its residual strength, where measured, the lower one). The micro reduction\n"
         "divides mu, mu_r and s_b by F together, while the macroscopic c and tan(phi) of a bonded packing\n"
         "do not scale exactly with them; the strength reduction (mode strength) gives each trial the\n"
         "micro-parameters whose c and tan(phi) in that element test are the material's divided by F.\n\n";

@@ -96,6 +96,20 @@ TEST_F(SlopeMarkdown, DistancesAndFiguresThatExist) {
   EXPECT_NE(md.find("(field_strength_reduction.png was not drawn"), std::string::npos);
 }
 
+// With a calibrated material the bonded row states the material's micro-parameters, not the
+// bond rule's settings the command line still carries.
+TEST_F(SlopeMarkdown, CalibratedMaterialRowStatesTheMaterialsBondsNotTheBondRules) {
+  nlohmann::json s = summary();
+  s["material"] = {{"source", "calibrated (demcal material-calibrate)"}, {"bond_strength_kPa", 90.5}, {"bond_tensile_ratio", 2.0},
+                   {"rolling_friction", 0.045}, {"friction", 0.58}, {"normal_stiffness_N_per_m", 2.7e7}, {"tangential_ratio", 0.367}};
+  const std::string md = slope_report_markdown(s, dir);
+  EXPECT_NE(md.find("| strength: bonded | the calibrated material: bonds of shear strength s_b = 90.5 kPa and tensile strength 2 s_b"),
+            std::string::npos) << md;
+  EXPECT_NE(md.find("mu_r = 0.045, mu = 0.58, springs k_n = 2.7e+07 N/m"), std::string::npos) << md;
+  EXPECT_EQ(md.find("s_b = 60 kPa"), std::string::npos) << "the bond rule's setting";
+  EXPECT_NE(slope_report_markdown(summary(), dir).find("bonds s_b = 60 kPa (tensile = shear"), std::string::npos);  // no material
+}
+
 TEST_F(SlopeMarkdown, StrengthModeCheckAndUnbracketedFactor) {
   nlohmann::json s = summary();
   auto& sr = s["strength_reduction"];

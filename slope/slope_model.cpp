@@ -64,7 +64,7 @@ std::string ModelOptions::validate() const {
   if (!(mu_original >= 0)) return "mu_original must be >= 0";
   if (strength == Strength::bonded && !(bond_strength > 0)) return "bonded strength needs bond_strength > 0 Pa";
   if (!(rolling_friction >= 0)) return "rolling_friction must be >= 0";
-  if (!valid_bond_tensile_ratio(bond_tensile_ratio)) return "bond_tensile_ratio must lie in [0.1, 10]";
+  if (auto e = bond_tensile_ratio_error(bond_tensile_ratio); !e.empty()) return e;
   if (!(strength_reduction > 0)) return "strength_reduction must be > 0";
   if (!(duration > 0) || !(output_every > 0)) return "duration and output_every must be > 0 s";
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return fmt::format("dt_fraction must lie in (0, 0.5], got {}", dt_fraction);

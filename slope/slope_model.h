@@ -9,9 +9,9 @@
 //
 // Strength: `frictional` is the paper's material (friction only: this slope's 45 deg face
 // cannot stand on friction alone, it ravels); `bonded` adds contact bonds made at the start
-// between touching discs (tensile = shear strength s_b, per contact width 2 r_min t) and
-// rolling resistance; s_b is set from a target cohesion through the direct-shear ratio
-// (direct_shear.h). Walls: fixed planes left, right and bottom, friction mu_wall.
+// between touching discs (shear strength s_b and tensile strength bond_tensile_ratio x s_b, per
+// contact width 2 r_min t; the bond rule's ratio is 1) and rolling resistance; s_b is set from a
+// target cohesion through the direct-shear ratio (direct_shear.h) or by a calibrated material. Walls: fixed planes left, right and bottom, friction mu_wall.
 //
 // The run: gravity on from the packing's rest state (velocities zero), Cundall local damping,
 // dt = dt_fraction sqrt(m_min / k_n) with k_n from E, nu (lattice_springs_2d).

@@ -162,10 +162,11 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   // Sliding surfaces, circles, distances.
   const LemReference* published = nullptr;
   const LemReference* own_frictional = nullptr;  // c = 0, phi = atan mu
-  const LemReference* own_bonded = nullptr;      // the bonded material's measured strength (its element test)
+  const LemReference* own_bonded = nullptr;      // the bonded material's measured peak strength (its element test)
   for (const auto& l : res.lem) {
-    if (l.name == "published soil" && l.method == LemMethod::bishop) published = &l;
-    if (l.name != "published soil") (l.soil.cohesion > 0 ? own_bonded : own_frictional) = &l;
+    if (l.role == LemRole::published && l.method == LemMethod::bishop) published = &l;
+    if (l.role == LemRole::contact_friction) own_frictional = &l;
+    if (l.role == LemRole::peak) own_bonded = &l;  // the residual's circle is in critical_circles.csv, not in the figures
   }
   {
     std::ostringstream csv;
@@ -329,7 +330,9 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
                                                {"measured_cohesion_kPa", o.material->cohesion / 1e3},
                                                {"measured_friction_deg", o.material->friction_deg},
                                                {"measured_youngs_modulus_MPa", o.material->youngs_modulus / 1e6},
-                                               {"measured_poisson_ratio", o.material->poisson_ratio}}
+                                               {"measured_poisson_ratio", o.material->poisson_ratio},
+                                               {"measured_residual_cohesion_kPa", o.material->residual_cohesion / 1e3},
+                                               {"measured_residual_friction_deg", o.material->residual_friction_deg}}
                               : nlohmann::json{{"source", "bond rule (demcal shear): lattice springs, s_b and mu_r as set"}}},
       {"model_strengths", strengths},
       {"strength_reduction", {{"enabled", o.reduction.enabled}, {"model", to_string(o.reduction.model)},

@@ -117,22 +117,22 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
   so.slices = o.lem_slices;
   for (LemMethod method : {LemMethod::bishop, LemMethod::spencer}) {
     so.method = method;
-    res.lem.push_back({"published soil", o.published_soil, method, find_critical_circle(outline, o.published_soil, so)});
+    res.lem.push_back({"published soil", o.published_soil, method, find_critical_circle(outline, o.published_soil, so), LemRole::published});
   }
   so.method = LemMethod::bishop;
   const Soil own{0.0, std::atan(o.model.mu_original) * 180 / M_PI, res.packing.unit_weight};
-  res.lem.push_back({"DEM contact friction (c = 0)", own, LemMethod::bishop, find_critical_circle(outline, own, so)});
+  res.lem.push_back({"DEM contact friction (c = 0)", own, LemMethod::bishop, find_critical_circle(outline, own, so), LemRole::contact_friction});
   if (o.dem_cohesion > 0) {
     const Soil measured{o.dem_cohesion, o.dem_friction_deg, res.packing.unit_weight};
     res.lem.push_back({fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name), measured,
-                       LemMethod::bishop, find_critical_circle(outline, measured, so)});
+                       LemMethod::bishop, find_critical_circle(outline, measured, so), LemRole::peak});
   }
   // The residual strength: the LEM factor a fully softened slip surface would have. A bonded
   // material fails progressively, so its DEM factor lies between this one and the peak's.
   if (o.material && std::isfinite(o.material->residual_cohesion) && std::isfinite(o.material->residual_friction_deg)) {
     const Soil residual{std::max(0.0, o.material->residual_cohesion), o.material->residual_friction_deg, res.packing.unit_weight};
     res.lem.push_back({fmt::format("DEM residual strength ({})", test_name), residual, LemMethod::bishop,
-                       find_critical_circle(outline, residual, so)});
+                       find_critical_circle(outline, residual, so), LemRole::residual});
   }
 
   t0 = std::chrono::steady_clock::now();

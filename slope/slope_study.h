@@ -80,9 +80,10 @@ struct StudyOptions {
   std::vector<FrictionModel> models = {FrictionModel::original, FrictionModel::paper, FrictionModel::calibrated};
   std::vector<Strength> strengths = {Strength::bonded, Strength::frictional};
   ModelOptions model;            // the template; model and strength are set per run
-  // A calibrated material (demcal material-calibrate): its micro-parameters replace the
-  // template's, its measured c, phi the DEM-material LEM reference, and its reduction surface
-  // the strength reduction's (mode strength).
+  // A calibrated material (demcal material-calibrate): its micro-parameters (bond tensile /
+  // shear ratio included) replace the template's, its measured peak c, phi and residual c, phi
+  // the DEM-material LEM references, and its reduction surface the strength reduction's (mode
+  // strength).
   std::optional<MaterialFile> material;
   bool element_tests = true;     // with a material: each friction model's c, phi by its strength test
   // The element tests of those and of the reduction check: the material file's strength test
@@ -103,11 +104,15 @@ struct StudyOptions {
   std::string validate() const;
 };
 
+// What an LEM reference's strength is: the published soil's, the DEM contact friction alone
+// (c = 0), the DEM material's peak strength (its element test), or its residual strength.
+enum class LemRole { published, contact_friction, peak, residual };
 struct LemReference {
   std::string name;              // e.g. "published soil"
   Soil soil;
   LemMethod method = LemMethod::bishop;
   CriticalCircle critical;
+  LemRole role = LemRole::published;
 };
 
 struct StudyRun {

@@ -411,7 +411,8 @@ TEST(Cli, CoarseMaterialCalibrationFeedsTheSlope) {
     }
   }
   EXPECT_TRUE(found);
-  EXPECT_EQ(residual, ms["residual"]["friction_deg"].is_number()) << ms["residual"];
+  ASSERT_TRUE(ms["residual"]["friction_deg"].is_number()) << ms["residual"];  // three levels: a residual line
+  EXPECT_TRUE(residual);
 }
 
 TEST(Cli, CoarseSlopeWritesEveryOutputAndRefusesBadInput) {
