@@ -43,6 +43,10 @@ TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
 // surface lies within 1 m (mean) of the Bishop critical circle of the peak strength.
 TEST(MaterialCalibrationLong, StrengthReductionLiesBetweenTheLemFactorsOfTheResidualAndPeakStrengths) {
   StudyOptions o;
+  const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";  // the tests run in the build tree
+  o.outline = data + "slope/slope_geometry_cheng2007.csv";
+  o.measuring_points = data + "slope/measuring_points.csv";
+  o.model.paper_table = o.model.calibrated_table = data + "table2_sliding_friction.csv";
   o.material = material_file_of(table3_material());
   o.models = {FrictionModel::original};
   o.strengths = {Strength::bonded};
