@@ -362,59 +362,6 @@ TEST(Cli, LemPrintsTheFactorOfSafetyAndWritesTheCircle) {
 
 // A coarse slope (about 400 discs, count-driven) end to end: every output is there, the
 // report names its assumptions, and a bad input is refused before anything is written.
-// material-calibrate at a coarse scale (a smoke test of the command, not a calibration: one
-// design packing of coarse discs) writes a material file that slope --material runs on, with
-// the strength reduction by c, tan(phi) / F and each model's own strength by the material's strength test.
-TEST(Cli, CoarseMaterialCalibrationFeedsTheSlope) {
-  const fs::path mat = fresh_dir("material");
-  // Targets these coarse specimens reach with bonds (at Table 3's the noisy surface's solution
-  // needs none, and a material file holds a bonded material); no re-solves.
-  const auto m = run("material-calibrate --radius-lo 0.3 --radius-hi 0.6 --packings 1 --check-packings 2 --threads 2 "
-                     "--target-c-kpa 8 --target-phi-deg 38 --correction-rounds 0 --out " + mat.string());
-  ASSERT_EQ(m.code, 0) << m.output;
-  for (const char* f : {"material.toml", "targets.csv", "stiffness_design.csv", "strength_design.csv", "biaxial_tests.csv",
-                        "biaxial_curves.csv", "shear_levels.csv", "report.md", "summary.json"})
-    EXPECT_TRUE(fs::exists(mat / f)) << f;
-  const auto ms = nlohmann::json::parse(std::ifstream(mat / "summary.json"));
-  ASSERT_EQ(ms["checks"].size(), 4u);
-  for (const auto& c : ms["checks"]) EXPECT_TRUE(std::isfinite(c["reached"].get<double>())) << c;
-  EXPECT_EQ(ms["strength_test"], "biaxial");
-  EXPECT_TRUE(ms["other_test"]["friction_deg"].is_number());  // the direct shear, reported beside
-  EXPECT_GT(ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1e6);
-  const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";
-  const fs::path out = fresh_dir("slope_material");
-  const auto r = run("slope --quiet --count 400 --strength bonded --duration 0.5 --reduction-duration 1 --threads 2 --material " +
-                     (mat / "material.toml").string() + " --outline " + data + "slope/slope_geometry_cheng2007.csv --measuring-points " +
-                     data + "slope/measuring_points.csv --table4 " + data + "slope/table4_slope_displacements.csv --paper-table " + data +
-                     "table2_sliding_friction.csv --calibrated-table " + data + "table2_sliding_friction.csv --out " + out.string());
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto s = nlohmann::json::parse(std::ifstream(out / "summary.json"));
-  EXPECT_EQ(s["material"]["source"], "calibrated (demcal material-calibrate)");
-  EXPECT_NEAR(s["material"]["normal_stiffness_N_per_m"].get<double>() / ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1.0, 1e-9);
-  EXPECT_EQ(s["strength_reduction"]["mode"], "strength");
-  EXPECT_EQ(s["material"]["strength_test"], "biaxial");
-  EXPECT_EQ(s["model_strengths"].size(), 3u);
-  EXPECT_GE(s["strength_reduction"]["trials"].size(), 2u);
-  // The bonds' tensile / shear ratio of the calibration (the default, 2) travels with the material.
-  EXPECT_EQ(ms["fixed"]["bond_tensile_ratio"].get<double>(), 2.0);
-  EXPECT_EQ(s["material"]["bond_tensile_ratio"].get<double>(), 2.0);
-  // The DEM-material LEM references are the material's measured strengths, peak and residual.
-  bool found = false, residual = false;
-  for (const auto& l : s["lem"]) {
-    if (l["reference"] == "DEM calibrated material (biaxial)") {  // the material's strength test
-      found = true;
-      EXPECT_NEAR(l["cohesion_kPa"].get<double>(), std::max(0.0, s["material"]["measured_cohesion_kPa"].get<double>()), 1e-6);
-    }
-    if (l["reference"] == "DEM residual strength (biaxial)") {
-      residual = true;
-      EXPECT_NEAR(l["friction_deg"].get<double>(), ms["residual"]["friction_deg"].get<double>(), 1e-4);
-    }
-  }
-  EXPECT_TRUE(found);
-  ASSERT_TRUE(ms["residual"]["friction_deg"].is_number()) << ms["residual"];  // three levels: a residual line
-  EXPECT_TRUE(residual);
-}
-
 TEST(Cli, CoarseSlopeWritesEveryOutputAndRefusesBadInput) {
   const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";
   const std::string inputs = " --outline " + data + "slope/slope_geometry_cheng2007.csv --measuring-points " + data +
@@ -451,6 +398,49 @@ TEST(Cli, CoarseSlopeWritesEveryOutputAndRefusesBadInput) {
   EXPECT_NE(refused.output.find("none.csv"), std::string::npos) << refused.output;
   EXPECT_FALSE(fs::exists(bad / "summary.json"));
 }
+
+// The replication's material stage (material-calibrate at a coarse scale: a smoke test of the
+// command, not a calibration; one design packing of coarse discs, targets such specimens reach
+// with bonds, no re-solves) writes a material file that its slope stage runs on, with the
+// strength reduction by c, tan(phi) / F and each model's own strength by the material's
+// strength test.
+static void expect_material_feeds_the_slope(const fs::path& mat, const fs::path& slope) {
+  for (const char* f : {"material.toml", "targets.csv", "stiffness_design.csv", "strength_design.csv", "biaxial_tests.csv",
+                        "biaxial_curves.csv", "shear_levels.csv", "report.md", "summary.json"})
+    EXPECT_TRUE(fs::exists(mat / f)) << f;
+  const auto ms = nlohmann::json::parse(std::ifstream(mat / "summary.json"));
+  ASSERT_EQ(ms["checks"].size(), 4u);
+  for (const auto& c : ms["checks"]) EXPECT_TRUE(std::isfinite(c["reached"].get<double>())) << c;
+  EXPECT_EQ(ms["strength_test"], "biaxial");
+  EXPECT_TRUE(ms["other_test"]["friction_deg"].is_number());  // the direct shear, reported beside
+  EXPECT_GT(ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1e6);
+  const auto s = nlohmann::json::parse(std::ifstream(slope / "summary.json"));
+  EXPECT_EQ(s["material"]["source"], "calibrated (demcal material-calibrate)");
+  EXPECT_NEAR(s["material"]["normal_stiffness_N_per_m"].get<double>() / ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(s["strength_reduction"]["mode"], "strength");
+  EXPECT_EQ(s["material"]["strength_test"], "biaxial");
+  EXPECT_EQ(s["model_strengths"].size(), 3u);
+  EXPECT_GE(s["strength_reduction"]["trials"].size(), 2u);
+  // The bonds' tensile / shear ratio of the calibration (the default, 2) travels with the material.
+  EXPECT_EQ(ms["fixed"]["bond_tensile_ratio"].get<double>(), 2.0);
+  EXPECT_EQ(s["material"]["bond_tensile_ratio"].get<double>(), 2.0);
+  // The DEM-material LEM references are the material's measured strengths, peak and residual.
+  bool found = false, residual = false;
+  for (const auto& l : s["lem"]) {
+    if (l["reference"] == "DEM calibrated material (biaxial)") {  // the material's strength test
+      found = true;
+      EXPECT_NEAR(l["cohesion_kPa"].get<double>(), std::max(0.0, s["material"]["measured_cohesion_kPa"].get<double>()), 1e-6);
+    }
+    if (l["reference"] == "DEM residual strength (biaxial)") {
+      residual = true;
+      EXPECT_NEAR(l["friction_deg"].get<double>(), ms["residual"]["friction_deg"].get<double>(), 1e-4);
+    }
+  }
+  EXPECT_TRUE(found);
+  ASSERT_TRUE(ms["residual"]["friction_deg"].is_number()) << ms["residual"];  // three levels: a residual line
+  EXPECT_TRUE(residual);
+}
+
 
 // The replication pipeline at its quick scale (about 2 minutes): every report section, every
 // figure it links and every table it writes is there and non-empty, the numbers are the
@@ -495,6 +485,8 @@ TEST(Cli, QuickReplicationWritesEverySectionAndResumes) {
   EXPECT_DOUBLE_EQ(summary["table2_rmse_mu_measured_mu_p"].get<double>(), tilt["rmse_mu"].get<double>());
   // Stability limits: velocity Verlet holds to twice the critical estimate on the undamped linear contact.
   EXPECT_NE(report.find("| velocity_verlet | linear; undamped | 2 |"), std::string::npos);
+  // The slope material: calibrated by the material stage (the default), run by the slope stage.
+  expect_material_feeds_the_slope(out / "material", out / "slope");
 
   const auto second = shell(cd(cmd));
   ASSERT_EQ(second.code, 0) << second.output;
@@ -504,8 +496,11 @@ TEST(Cli, QuickReplicationWritesEverySectionAndResumes) {
       << second.output;
   // The retry runs the setting again (it fails for its own reason, not for the folder its first
   // failure left behind).
-  for (const auto& st : again["stages"])
-    if (st["stage"] == "speed_slope/stiffness_x0.25") EXPECT_NE(st["failure"].get<std::string>().find("unstable"), std::string::npos) << st;
+  for (const auto& st : again["stages"]) {
+    if (st["stage"] == "speed_slope/stiffness_x0.25") {
+      EXPECT_NE(st["failure"].get<std::string>().find("unstable"), std::string::npos) << st;
+    }
+  }
 }
 
 TEST(Cli, VerifyQuickPassesAndSpeaksJson) {
