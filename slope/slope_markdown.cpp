@@ -173,8 +173,9 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
                                               : std::string("not bracketed"));
     md << fmt::format("\nStrength-reduction criterion: {}. Trials in strength_reduction.csv.\n", text(sr, "criterion"));
     if (sr.value("outside_surface", false))
-      md << "\nThe search reached a factor whose c / F, tan(phi) / F the reduction surface does not reach (its design box): "
-            "it stopped there, and the factor is not bracketed inside the surface.\n";
+      md << fmt::format("\nThe slope stood at every factor whose c / F, tan(phi) / F the reduction surface reaches (its design box; "
+                        "largest standing F = {:.3f}): the factor is not bracketed inside the surface.\n",
+                        num(sr, "largest_standing_factor"));
     if (by_strength && sr["check"].is_object()) {
       auto& c = sr["check"];
       md << fmt::format("\nCheck by the material's strength test ({}) at the failing F = {:.3f}: c = {:.2f} +- {:.2f} kPa against c / F = {:.2f} kPa, "

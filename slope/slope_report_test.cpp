@@ -155,7 +155,7 @@ TEST_F(SlopeOutputs, SummaryHdf5AndVtk) {
   EXPECT_DOUBLE_EQ(sr["factor"].get<double>(), 1.25);
   EXPECT_DOUBLE_EQ(sr["largest_standing_factor"].get<double>(), 1.0);
   EXPECT_EQ(sr["trials"].size(), 2u);
-  EXPECT_EQ(sr["criterion"], "more than 5% of the discs move more than 10 mm in the second half of a 8 s run");
+  EXPECT_EQ(sr["criterion"], "more than 5% of the discs move more than 10 mm in the second half of a 16 s run");
   EXPECT_DOUBLE_EQ(s["lem"][0]["factor_of_safety"].get<double>(), 1.38);
   EXPECT_DOUBLE_EQ(s["lem"][0]["cohesion_kPa"].get<double>(), 10.0);
   EXPECT_DOUBLE_EQ(s["timing"]["total_s"].get<double>(), 13.0);

@@ -84,6 +84,70 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+FactorBracket search_failing_factor(const ReductionOptions& r, const std::function<TrialOutcome(double)>& trial) {
+  FactorBracket b;
+  double f = r.first;
+  TrialOutcome t = trial(f);
+  // Every loop is bounded whatever the options: a step of 1 + 1e-12 would otherwise bracket for ever.
+  if (t == TrialOutcome::fails) {
+    // Fails as it is: search below.
+    b.failing = f;
+    for (int it = 0; it < 200 && f > 1.0 / r.max_factor; ++it) {
+      f /= r.step;
+      t = trial(f);
+      if (t == TrialOutcome::fails) {
+        b.failing = f;
+        continue;
+      }
+      // A factor too strong for the surface stands for none inside it.
+      if (t == TrialOutcome::stands) b.standing = f;
+      else b.outside = true;
+      break;
+    }
+  } else if (t == TrialOutcome::stands) {
+    b.standing = f;
+    double cap = 0;  // the smallest factor found outside the surface
+    for (int it = 0; it < 200 && f < r.max_factor; ++it) {
+      f *= r.step;
+      t = trial(f);
+      if (t == TrialOutcome::fails) {
+        b.failing = f;
+        break;
+      }
+      if (t == TrialOutcome::outside) {
+        cap = f;
+        break;
+      }
+      b.standing = f;
+    }
+    for (int it = 0; it < 60 && cap > 0 && b.failing == 0 && cap - b.standing > r.tolerance; ++it) {
+      const double mid = 0.5 * (b.standing + cap);
+      t = trial(mid);
+      if (t == TrialOutcome::fails) b.failing = mid;
+      else if (t == TrialOutcome::outside) cap = mid;
+      else b.standing = mid;
+    }
+    b.outside = cap > 0 && b.failing == 0;
+  } else {
+    b.outside = true;
+  }
+  if (b.standing > 0 && b.failing > 0) {
+    for (int it = 0; it < 60 && b.failing - b.standing > r.tolerance; ++it) {  // 60 halvings reach round-off
+      const double mid = 0.5 * (b.standing + b.failing);
+      t = trial(mid);
+      if (t == TrialOutcome::outside) {
+        // Between two factors the surface reaches, c / F and tan(phi) / F lie between theirs;
+        // a surface that does not reach them there is not monotonic: keep the bracket so far.
+        b.outside = true;
+        break;
+      }
+      (t == TrialOutcome::fails ? b.failing : b.standing) = mid;
+    }
+    b.found = true;
+  }
+  return b;
+}
+
 StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(const std::string&, double)>& progress) {
   if (const auto e = so_in.validate(); !e.empty()) throw std::invalid_argument("slope study: " + e);
   StudyOptions o = so_in;
@@ -223,57 +287,30 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
       return m;
     };
     double failed_factor = 0;
-    bool outside = false;  // strength mode: a factor whose (c / F, tan(phi) / F) the surface does not reach
-    auto trial = [&](double f, std::optional<ModelRun>* keep) {
+    std::optional<ModelRun> failed;  // the latest failing trial's run: the bracket's failing end
+    auto trial = [&](double f) {
       ReductionTrial t;
       t.factor = f;
       const ModelOptions m = options_at(f, &t);
       if (!t.reached) {
-        // The surface's corner would stand in for every such factor: stop the search here.
         t.moving_fraction = NAN;
         res.reduction.trials.push_back(t);
-        outside = true;
-        return false;
+        return TrialOutcome::outside;
       }
       ModelRun run = run_slope_model(res.packing, res.points, m, [&](double x) { report(fmt::format("strength reduction F = {:.3f}", f), x); });
       t.moving_fraction = late_moving_fraction(run, r.movement);
       t.failed = t.moving_fraction > r.moving_fraction;
       res.reduction.trials.push_back(t);
-      if (keep && t.failed) *keep = std::move(run), failed_factor = f;
-      return t.failed;
+      if (!t.failed) return TrialOutcome::stands;
+      failed = std::move(run), failed_factor = f;
+      return TrialOutcome::fails;
     };
-    std::optional<ModelRun> failed;
-    double lo = 0, hi = 0;
-    double f = r.first;
-    if (trial(f, &failed)) {
-      // Fails as it is: search below.
-      hi = f;
-      // Bounded whatever the options: a step of 1 + 1e-12 would otherwise bracket for ever.
-      for (int it = 0; it < 200 && f > 1.0 / r.max_factor; ++it) {
-        f /= r.step;
-        if (!trial(f, &failed)) { lo = outside ? 0 : f; break; }
-        hi = f;
-      }
-    } else {
-      lo = outside ? 0 : f;
-      for (int it = 0; it < 200 && f < r.max_factor && !outside; ++it) {
-        f *= r.step;
-        if (trial(f, &failed)) { hi = f; break; }
-        if (!outside) lo = f;
-      }
-    }
-    if (lo > 0 && hi > 0) {
-      for (int it = 0; it < 60 && hi - lo > r.tolerance; ++it) {  // 60 halvings reach round-off
-        const double mid = 0.5 * (lo + hi);
-        if (trial(mid, &failed)) hi = mid;
-        else lo = mid;
-      }
-      // (Inside a bracket whose ends the surface reaches, every factor is reached.)
-      res.reduction.found = true;
-    }
+    const FactorBracket b = search_failing_factor(r, trial);
+    const double hi = b.failing;
+    res.reduction.found = b.found;
     res.reduction.factor = hi;
-    res.reduction.standing = lo;
-    res.reduction.outside_surface = outside;
+    res.reduction.standing = b.standing;
+    res.reduction.outside_surface = b.outside;
     // Keep the run at the bracket's failing end.
     if (hi > 0) {
       if (!failed || std::abs(failed_factor - hi) > 1e-12) failed = run_slope_model(res.packing, res.points, options_at(hi, nullptr));

@@ -20,8 +20,10 @@ namespace demcal::slope {
 
 // DEM strength reduction: every strength parameter (mu, mu_r, s_b) divided by F. A run fails
 // when more than `moving_fraction` of the discs move more than `movement` in the second half
-// of a run of `duration` (a slope that has found equilibrium has stopped by then). F steps up
-// by `step` until a run fails, then bisects to `tolerance`.
+// of a run of `duration` (a slope that has found equilibrium has stopped by then: the drop to
+// the trial's strength sets the bonded slope moving for several seconds, and an 8 s run counted
+// that settling as failure, F 1.219 where 16 s and 24 s runs agree on 1.349: docs/slope.md).
+// F steps up by `step` until a run fails, then bisects to `tolerance` (search_failing_factor).
 // `micro` divides mu, mu_r and s_b by F (the classical DEM reduction); `strength` gives each
 // trial the micro-parameters whose c and tan(phi) (the material's strength test) are the material's divided by
 // F, from the calibration's reduction surface (s_b, lambda: mu, mu_r times lambda).
@@ -37,7 +39,7 @@ struct ReductionOptions {
   ReductionMode mode = ReductionMode::micro;
   bool check = true;            // strength mode: the strength test at the bracket's failing factor
   FrictionModel model = FrictionModel::original;
-  double duration = 8.0;        // s
+  double duration = 16.0;       // s
   double movement = 0.01;       // m
   double moving_fraction = 0.05;
   double first = 1.0, step = 1.25, max_factor = 4.0, tolerance = 0.02;
@@ -52,6 +54,20 @@ struct ReductionTrial {
   bool failed = false;
 };
 
+// The search for the failing factor, on any trial (a slope run, or a closed form in a test):
+// from r.first up by r.step until a trial fails (down by it while the first fails), then
+// bisection to r.tolerance. A factor whose strength the reduction surface does not reach caps
+// the search from above: it bisects between the last standing factor and the cap for a failing
+// factor below the surface's edge (a step of 1.25 from 1.25 would otherwise skip the bracket
+// 1.3-1.49 of the default material, whose surface ends at F = 1.49).
+enum class TrialOutcome { stands, fails, outside };
+struct FactorBracket {
+  double standing = 0, failing = 0;  // the largest standing and smallest failing factor tried
+  bool found = false;                // both, within r.tolerance of each other
+  bool outside = false;              // stopped at the surface's edge without a failing factor
+};
+FactorBracket search_failing_factor(const ReductionOptions& r, const std::function<TrialOutcome(double)>& trial);
+
 struct ReductionResult {
   bool found = false;            // a failing and a standing factor bracket F
   double factor = 0;             // the smallest failing factor found (upper end of the bracket)
@@ -61,7 +77,7 @@ struct ReductionResult {
   ReductionMode mode = ReductionMode::micro;
   double cohesion0 = 0, tan_phi0 = 0;  // strength mode: the surface's c (Pa), tan(phi) at F = 1
   std::optional<MaterialStrength> check;  // strength mode: the material's strength test at `factor`
-  bool outside_surface = false;        // strength mode: the search reached a factor the surface cannot give
+  bool outside_surface = false;        // strength mode: the slope stood at every factor the surface reaches
 };
 
 // A friction model's own macroscopic strength (the material's strength test, biaxial or direct

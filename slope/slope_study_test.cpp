@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <vector>
 
 namespace demcal::slope {
 namespace {
@@ -90,6 +92,73 @@ TEST(SlopeStudy, LateMovingFractionCountsDiscsThatMovedInTheSecondHalf) {
   EXPECT_DOUBLE_EQ(late_moving_fraction(r, 0.0100001), 0.0);
   EXPECT_DOUBLE_EQ(late_moving_fraction(r, 0.0099999), 0.25);
   EXPECT_EQ(late_moving_fraction(ModelRun{}, 0.01), 0.0);  // no half-way state recorded
+}
+
+
+// The failing-factor search on closed-form slopes: a slope that fails above F_c, and a reduction
+// surface that ends at F_edge. The bracket holds F_c within the tolerance wherever it lies.
+struct ClosedFormSlope {
+  explicit ClosedFormSlope(double limit_, double edge_ = 1e9) : limit(limit_), edge(edge_) {}
+  double limit, edge;
+  std::vector<double> tried;
+  TrialOutcome operator()(double f) {
+    tried.push_back(f);
+    if (f > edge) return TrialOutcome::outside;
+    return f > limit ? TrialOutcome::fails : TrialOutcome::stands;
+  }
+};
+
+TEST(SlopeStudy, FailingFactorSearchBracketsTheLimitAboveAndBelowTheFirstTrial) {
+  ReductionOptions r;
+  for (double limit : {0.43, 0.97, 1.0, 1.13, 1.37, 2.9}) {
+    ClosedFormSlope slope{limit};
+    const FactorBracket b = search_failing_factor(r, std::ref(slope));
+    ASSERT_TRUE(b.found) << limit;
+    EXPECT_FALSE(b.outside);
+    EXPECT_LE(b.standing, limit);
+    EXPECT_GT(b.failing, limit);
+    EXPECT_LE(b.failing - b.standing, r.tolerance);
+    EXPECT_LT(slope.tried.size(), 16u) << limit;
+  }
+}
+
+// The default material's reduction surface ends at F = 1.49 and its slope fails at ~1.35: steps
+// of 1.25 go 1, 1.25, 1.5625 (outside). The search bisects below the edge and finds the bracket.
+TEST(SlopeStudy, FailingFactorSearchFindsALimitBelowTheSurfacesEdge) {
+  ReductionOptions r;
+  ClosedFormSlope slope{1.35, 1.49};
+  const FactorBracket b = search_failing_factor(r, std::ref(slope));
+  ASSERT_TRUE(b.found);
+  EXPECT_FALSE(b.outside);
+  EXPECT_LE(b.standing, 1.35);
+  EXPECT_GT(b.failing, 1.35);
+  EXPECT_LE(b.failing - b.standing, r.tolerance);
+  for (double f : slope.tried) EXPECT_LE(f, 1.5625 + 1e-12);
+}
+
+// A slope that stands at every factor the surface reaches: not found, outside, the largest
+// standing factor within the tolerance of the edge; one too strong for the surface at the first
+// trial: outside at once.
+TEST(SlopeStudy, FailingFactorSearchStopsAtTheSurfacesEdge) {
+  ReductionOptions r;
+  ClosedFormSlope standing{2.0, 1.3};
+  FactorBracket b = search_failing_factor(r, std::ref(standing));
+  EXPECT_FALSE(b.found);
+  EXPECT_TRUE(b.outside);
+  EXPECT_EQ(b.failing, 0.0);
+  EXPECT_LE(b.standing, 1.3);
+  EXPECT_GT(b.standing, 1.3 - r.tolerance);
+  ClosedFormSlope none{2.0, 0.5};
+  b = search_failing_factor(r, std::ref(none));
+  EXPECT_FALSE(b.found);
+  EXPECT_TRUE(b.outside);
+  EXPECT_EQ(none.tried.size(), 1u);
+  // Fails down to 1 / max_factor: the failing end without a standing one.
+  ClosedFormSlope weak{0.01};
+  b = search_failing_factor(r, std::ref(weak));
+  EXPECT_FALSE(b.found);
+  EXPECT_LT(b.failing, 1.0 / r.max_factor * r.step + 1e-12);
+  EXPECT_EQ(b.standing, 0.0);
 }
 
 }  // namespace
