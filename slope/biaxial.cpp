@@ -159,6 +159,9 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
   double mean_stress[4] = {0, 0, 0, 0};
   double integral[4] = {0, 0, 0, 0};  // the integral term's velocity, m/s
   int averaged = 0;
+  // The speed whose impact on the specimen makes a stress wave of half the target: rho c v with
+  // c = sqrt(E_s / rho) of the disc material (an upper bound of the packing's wave speed).
+  auto close_speed = [&](double target) { return 0.5 * target / std::sqrt(po.density * modulus_scale); };
   auto servo = [&](std::initializer_list<int> servoed, double target) {
     for (int w = 0; w < 4; ++w) mean_stress[w] += stress(w);
     if (++averaged < kServoEvery) return;
@@ -169,7 +172,16 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
       // specimen needs, so sigma_3 does not lag behind its target while the specimen shears.
       const double p = across * (sigma - target) / (modulus_scale * o.servo_time);
       integral[w] = std::clamp(integral[w] + p * kServoEvery * dt / (4 * o.servo_time), -o.servo_max_speed, o.servo_max_speed);
-      const double v = std::clamp(p + integral[w], -o.servo_max_speed, o.servo_max_speed);
+      double v = std::clamp(p + integral[w], -o.servo_max_speed, o.servo_max_speed);
+      // A wall that has (nearly) lost the specimen closes in at least at the speed whose impact
+      // stress is half the target: the proportional term alone, small at a small target, left
+      // gaps of centimetres open through a 3 s consolidation at 10 kPa (docs/material.md).
+      // Its integral is held at zero meanwhile, or the speed wound up while closing would press
+      // the specimen past its target on contact.
+      if (sigma < 0.5 * target) {
+        integral[w] = 0;
+        v = std::min(v, -std::min(close_speed(target), o.servo_max_speed));
+      }
       sim.set_wall_velocity(w, v * outward[w]);
     }
     for (double& x : mean_stress) x = 0;

@@ -44,7 +44,7 @@ struct BiaxialOptions {
   double modulus_strain = 0.001;    // E and nu are fitted over eps_a in [0, this] (initial loading)
   double modulus_slowdown = 20;     // ... loaded this many times slower than strain_rate
   bool strain_from_discs = false;   // true: from the interior discs (noisier on random packings)
-  double consolidation_time = 3.0;  // s, the most the isotropic stage runs
+  double consolidation_time = 6.0;  // s, the most the isotropic stage runs (3 s left 10 kPa unreached)
   double consolidation_tolerance = 0.01;  // |sigma / sigma_3 - 1| on every servo wall ends it
   int packings = 3;                 // independent specimens (seeds seed, seed+1, ...)
   int samples = 200;                // points on each curve

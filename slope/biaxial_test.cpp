@@ -115,5 +115,37 @@ TEST(Biaxial, EnvelopeOfPeaksOnAMohrCoulombLineIsThatLineWithItsSpreadAsTheError
   EXPECT_TRUE(std::isnan(on_lines({{10e3, 30}, {12e3, 32}}, {30e3}).residual_cohesion));
 }
 
+
+// A settled specimen of the slope's recipe (the calibrated material's springs, softer than the
+// settling's) has centimetre gaps at its walls: the consolidation closes them and reaches even
+// the lowest confining stress of the strength test, 10 kPa, within its tolerance. (With the
+// proportional-integral servo alone and 3 s the stress at a wall stayed near zero, 0.95 off,
+// and E at 10 kPa was 0.46 MPa against 9 MPa at 30 kPa.)
+TEST(Biaxial, ConsolidationReachesTheLowestConfiningStressOfTheStrengthTest) {
+  PackingOptions po;
+  po.seed = 1001;
+  BiaxialOptions o;
+  o.packings = 1;
+  const auto specimens = settle_biaxial_specimens(po, 0.1, 0.3, o);
+  ASSERT_EQ(specimens.size(), 1u);
+  PackingOptions springs = po;
+  springs.normal_stiffness = 2.707e7;  // the default calibration's
+  springs.tangential_ratio = 0.367;
+  o.friction = 0.58;
+  o.rolling_friction = 0.045;
+  o.bond_strength = 90e3;
+  o.bond_tensile_ratio = 2;
+  o.axial_strain = 2 * o.modulus_strain;  // only the initial loading: E, not the peak
+  double modulus[2];
+  int k = 0;
+  for (double sigma3 : {10e3, 30e3}) {
+    const BiaxialTest t = run_biaxial_test(specimens[0], springs, o, sigma3);
+    EXPECT_LT(t.consolidation_error, o.consolidation_tolerance) << sigma3;
+    EXPECT_GT(t.bonds_at_start, 800) << sigma3;
+    modulus[k++] = t.youngs_modulus;
+  }
+  EXPECT_GT(modulus[0], 0.5 * modulus[1]) << modulus[0] << " Pa at 10 kPa, " << modulus[1] << " Pa at 30 kPa";
+}
+
 }  // namespace
 }  // namespace demcal::slope

@@ -36,12 +36,11 @@ TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
   ASSERT_TRUE(cal.reduction);
 }
 
-// The strength reduction that divides the material's c and tan(phi) by F fails between the LEM
-// factors (Bishop) of the material's residual and peak strengths: a softening material fails
-// progressively, and LEM on its peak is an upper bound (on the default material 0.963 < 1.219 <
-// 1.357; the goal, within 5% of the peak's, is not met: docs/material.md). Its failure
-// surface lies within 1 m (mean) of the Bishop critical circle of the peak strength.
-TEST(MaterialCalibrationLong, StrengthReductionLiesBetweenTheLemFactorsOfTheResidualAndPeakStrengths) {
+// The strength reduction that divides the material's c and tan(phi) by F fails within 5% of the
+// LEM factor (Bishop) of the material's peak strength (the goal; on the default material
+// 1.349 against 1.357), above that of its residual strength, and its failure surface lies within
+// 1 m (mean) of the Bishop critical circle of the peak strength.
+TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStrength) {
   StudyOptions o;
   const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";  // the tests run in the build tree
   o.outline = data + "slope/slope_geometry_cheng2007.csv";
@@ -68,9 +67,8 @@ TEST(MaterialCalibrationLong, StrengthReductionLiesBetweenTheLemFactorsOfTheResi
   const double lem = peak->critical.result.factor_of_safety, lem_residual = residual->critical.result.factor_of_safety;
   std::printf("DEM strength reduction F = %.3f (stands at %.3f); LEM of the material's peak strength %.3f, residual %.3f\n",
               r.reduction.factor, r.reduction.standing, lem, lem_residual);
-  EXPECT_LT(r.reduction.factor, lem);
+  EXPECT_NEAR(r.reduction.factor / lem, 1.0, 0.05);
   EXPECT_GT(r.reduction.standing, lem_residual);
-  EXPECT_GT(r.reduction.factor / lem, 0.85);  // not far below the peak's: the bonds carry the slope
   ASSERT_FALSE(r.failure_surface.points.empty());
   const auto d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
   EXPECT_LT(d.mean, 1.0);

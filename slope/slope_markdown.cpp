@@ -198,8 +198,8 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
   md << "\nCheng et al. (2007) publish F = 1.38 (Bishop) for this slope with c = 10 kPa, phi = 30 deg,\n"
         "gamma = 20 kN/m^3. The DEM's own strength differs from Cheng's soil: with contact friction alone\n"
         "(c = 0) the slope has F ~ 0.6 and cannot stand; the bonded material's peak strength measured by its\n"
-        "element test is the LEM comparison for the DEM strength-reduction factor, an upper bound for a material\n"
-        "that softens after its peak (its residual strength, where measured, the lower one). The micro reduction\n"
+        "element test is the LEM comparison for the DEM strength-reduction factor (its residual strength, where\n"
+        "measured, gives the factor of a fully softened slip surface, a lower bound). The micro reduction\n"
         "divides mu, mu_r and s_b by F together, while the macroscopic c and tan(phi) of a bonded packing\n"
         "do not scale exactly with them; the strength reduction (mode strength) gives each trial the\n"
         "micro-parameters whose c and tan(phi) in that element test are the material's divided by F.\n\n";

@@ -191,8 +191,8 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
     res.lem.push_back({fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name), measured,
                        LemMethod::bishop, find_critical_circle(outline, measured, so), LemRole::peak});
   }
-  // The residual strength: the LEM factor a fully softened slip surface would have. A bonded
-  // material fails progressively, so its DEM factor lies between this one and the peak's.
+  // The residual strength: the LEM factor a fully softened slip surface would have, a lower
+  // bound of the DEM factor of a material that softens after its peak.
   if (o.material && std::isfinite(o.material->residual_cohesion) && std::isfinite(o.material->residual_friction_deg)) {
     const Soil residual{std::max(0.0, o.material->residual_cohesion), o.material->residual_friction_deg, res.packing.unit_weight};
     res.lem.push_back({fmt::format("DEM residual strength ({})", test_name), residual, LemMethod::bishop,
