@@ -129,7 +129,7 @@ TEST(Biaxial, ConsolidationReachesTheLowestConfiningStressOfTheStrengthTest) {
   const auto specimens = settle_biaxial_specimens(po, 0.1, 0.3, o);
   ASSERT_EQ(specimens.size(), 1u);
   PackingOptions springs = po;
-  springs.normal_stiffness = 2.707e7;  // the default calibration's
+  springs.normal_stiffness = 2.707e7;  // the default calibration before the fix (its springs showed the fault)
   springs.tangential_ratio = 0.367;
   o.friction = 0.58;
   o.rolling_friction = 0.045;

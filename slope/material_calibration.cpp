@@ -167,6 +167,11 @@ MaterialStrength strength_of(const ShearResult& r) { return {r.cohesion, r.cohes
 
 namespace {
 
+// A solution on the design's s_b = 0 edge (a target cohesion the unbonded packing already
+// exceeds, as coarse discs do) is still a bonded material: material files and the slope's bonded
+// model need s_b > 0, and 1 Pa holds nothing (the slope's strength reduction uses the same floor).
+double bonded_strength(double s_b) { return std::max(s_b, 1.0); }
+
 BiaxialOptions biaxial_of(BiaxialOptions b, const MicroParameters& m) {
   b.friction = m.friction;
   b.rolling_friction = m.rolling_friction;
@@ -333,7 +338,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     return m;
   }, "strength", cal.strength_design);
   cal.solution = cal.surface.solve(tg.cohesion, std::tan(tg.friction_deg * M_PI / 180));
-  cal.micro.bond_strength = cal.solution.x;
+  cal.micro.bond_strength = bonded_strength(cal.solution.x);
   cal.micro.rolling_friction = cal.solution.y;
   cal.seconds_strength = since(t0);
 
@@ -388,7 +393,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     cal.solution = cal.surface.solve(tg.cohesion - k.cohesion_bias, tan_target - k.tan_phi_bias);
     k.solution = cal.solution;
     cal.corrections.push_back(k);
-    cal.micro.bond_strength = cal.solution.x;
+    cal.micro.bond_strength = bonded_strength(cal.solution.x);
     cal.micro.rolling_friction = cal.solution.y;
     PackingOptions next = po;
     next.seed = po.seed + (round + 1) * o.check_seed_offset;
