@@ -154,7 +154,7 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
   };
   auto c = std::make_shared<ReplicateCli>();
   CLI::App* cmd = app.add_subcommand("replicate", "The paper end to end: tilt -> calibrate -> tilt -> slope -> LEM, speed-accuracy, stability, REPORT.md");
-  cmd->add_option("--scale", c->scale, "quick (CI, a few minutes), default (make replicate, ~10 min) or paper (the paper's 8000 slope discs)")
+  cmd->add_option("--scale", c->scale, "quick (CI, a few minutes), default (make replicate, ~13 min) or paper (the paper's 8000 slope discs)")
       ->check(CLI::IsMember({"quick", "default", "paper"}))->capture_default_str();
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->add_option("--threads", c->threads, "Threads per stage (0: every hardware thread)")->check(CLI::Range(0, 256))->capture_default_str()->transform(cap_to_hardware_threads("replicate"));

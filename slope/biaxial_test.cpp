@@ -119,7 +119,7 @@ TEST(Biaxial, EnvelopeOfPeaksOnAMohrCoulombLineIsThatLineWithItsSpreadAsTheError
 // A settled specimen of the slope's recipe (the calibrated material's springs, softer than the
 // settling's) has centimetre gaps at its walls: the consolidation closes them and reaches even
 // the lowest confining stress of the strength test, 10 kPa, within its tolerance. (With the
-// proportional-integral servo alone and 3 s the stress at a wall stayed near zero, 0.95 off,
+// proportional-integral servo alone and 3 s the stress at a wall stayed near zero, 0.93 off,
 // and E at 10 kPa was 0.46 MPa against 9 MPa at 30 kPa.)
 TEST(Biaxial, ConsolidationReachesTheLowestConfiningStressOfTheStrengthTest) {
   PackingOptions po;

@@ -405,7 +405,8 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   cal.seconds_check = since(t0);
 
   // 5. The reduction surface: (s_b, lambda) around the final solution on the design's
-  // specimens (none when the solution needs no bonds: s_b would not vary).
+  // specimens (a solution on the s_b = 0 edge has s_b = 1 Pa: its surface varies s_b over
+  // 0-1 Pa, where only lambda acts).
   t0 = Clock::now();
   if (o.reduction_surface && cal.micro.bond_strength > 0) {
     const MicroParameters solved = cal.micro;

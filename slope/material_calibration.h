@@ -117,7 +117,7 @@ struct MaterialCalibrationOptions {
   double bond_tensile_ratio = 2;
   std::vector<double> stiffness_ratios = {0.1, 0.4, 1.0};
   int stiffness_rounds = 3;          // the springs' design, repeated at the solution's k_n
-  std::vector<double> bond_strengths = {0, 40e3, 80e3};     // Pa, shear (consolidated biaxial, ratio 2: c 4-7 kPa unbonded, ~26 kPa at 100 kPa)
+  std::vector<double> bond_strengths = {0, 40e3, 80e3};     // Pa, shear (consolidated biaxial, ratio 2: c 4-7 kPa unbonded, 18-22 kPa at 80 kPa)
   std::vector<double> rolling_frictions = {0, 0.125, 0.25};
   // The strength reduction's surface: s_b from 0 to the solution's, the friction pair
   // (mu, mu_r) scaled by lambda over these.

@@ -147,7 +147,7 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
     md << figure(s, name, "disc displacement (mm) of the " + name.substr(6, name.size() - 10) +
                               " run, with the LEM critical circles and the measuring points");
   md << figure(s, "field_strength_reduction.png",
-               "movement in the second half of the first failing strength-reduction run, its sliding surface and the LEM circles");
+               "movement in the second half of the strength-reduction run at the bracket's failing end, its sliding surface and the LEM circles");
   md << "| surface | LEM circle | points | mean distance (m) | max distance (m) |\n|---|---|---:|---:|---:|\n";
   auto distance_rows = [&](const std::string& name, const nlohmann::json& d, size_t points) {
     for (const auto& [circle, v] : d.items())
@@ -173,9 +173,12 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
                                               : std::string("not bracketed"));
     md << fmt::format("\nStrength-reduction criterion: {}. Trials in strength_reduction.csv.\n", text(sr, "criterion"));
     if (sr.value("outside_surface", false))
-      md << fmt::format("\nThe slope stood at every factor whose c / F, tan(phi) / F the reduction surface reaches (its design box; "
-                        "largest standing F = {:.3f}): the factor is not bracketed inside the surface.\n",
-                        num(sr, "largest_standing_factor"));
+      md << (num(sr, "largest_standing_factor") > 0
+                 ? fmt::format("\nThe slope stood at every factor whose c / F, tan(phi) / F the reduction surface reaches (its design box; "
+                               "largest standing F = {:.3f}): the factor is not bracketed inside the surface.\n",
+                               num(sr, "largest_standing_factor"))
+                 : std::string("\nThe first trial factor lies outside the reduction surface (its design box): nothing was run, "
+                               "and the factor is not bracketed.\n"));
     if (by_strength && sr["check"].is_object()) {
       auto& c = sr["check"];
       md << fmt::format("\nCheck by the material's strength test ({}) at the failing F = {:.3f}: c = {:.2f} +- {:.2f} kPa against c / F = {:.2f} kPa, "

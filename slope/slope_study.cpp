@@ -99,9 +99,9 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
         b.failing = f;
         continue;
       }
-      // A factor too strong for the surface stands for none inside it.
+      // A factor too strong for the surface: no standing factor inside it, not found (the
+      // slope fails at every factor the surface reaches below r.first).
       if (t == TrialOutcome::stands) b.standing = f;
-      else b.outside = true;
       break;
     }
   } else if (t == TrialOutcome::stands) {
@@ -129,7 +129,7 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
     }
     b.outside = cap > 0 && b.failing == 0;
   } else {
-    b.outside = true;
+    b.outside = true;  // r.first itself lies beyond the surface: nothing was run
   }
   if (b.standing > 0 && b.failing > 0) {
     for (int it = 0; it < 60 && b.failing - b.standing > r.tolerance; ++it) {  // 60 halvings reach round-off
@@ -137,8 +137,8 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
       t = trial(mid);
       if (t == TrialOutcome::outside) {
         // Between two factors the surface reaches, c / F and tan(phi) / F lie between theirs;
-        // a surface that does not reach them there is not monotonic: keep the bracket so far.
-        b.outside = true;
+        // a surface that does not reach them there is not monotonic: keep the bracket so far
+        // (wider than the tolerance).
         break;
       }
       (t == TrialOutcome::fails ? b.failing : b.standing) = mid;

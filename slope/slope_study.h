@@ -63,8 +63,9 @@ struct ReductionTrial {
 enum class TrialOutcome { stands, fails, outside };
 struct FactorBracket {
   double standing = 0, failing = 0;  // the largest standing and smallest failing factor tried
-  bool found = false;                // both, within r.tolerance of each other
-  bool outside = false;              // stopped at the surface's edge without a failing factor
+  bool found = false;                // both (within r.tolerance of each other, unless the surface
+                                     // left a gap inside the bracket)
+  bool outside = false;              // the slope stood at every factor the surface reaches
 };
 FactorBracket search_failing_factor(const ReductionOptions& r, const std::function<TrialOutcome(double)>& trial);
 

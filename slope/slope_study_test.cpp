@@ -119,6 +119,11 @@ TEST(SlopeStudy, FailingFactorSearchBracketsTheLimitAboveAndBelowTheFirstTrial) 
     EXPECT_GT(b.failing, limit);
     EXPECT_LE(b.failing - b.standing, r.tolerance);
     EXPECT_LT(slope.tried.size(), 16u) << limit;
+    // The bracket's failing end is the last failing trial (the run the study keeps).
+    double last_failing = 0;
+    for (double f : slope.tried)
+      if (f > limit) last_failing = f;
+    EXPECT_EQ(last_failing, b.failing) << limit;
   }
 }
 
@@ -157,6 +162,7 @@ TEST(SlopeStudy, FailingFactorSearchStopsAtTheSurfacesEdge) {
   ClosedFormSlope weak{0.01};
   b = search_failing_factor(r, std::ref(weak));
   EXPECT_FALSE(b.found);
+  EXPECT_FALSE(b.outside);
   EXPECT_LT(b.failing, 1.0 / r.max_factor * r.step + 1e-12);
   EXPECT_EQ(b.standing, 0.0);
 }
