@@ -208,6 +208,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"radius_m", {o.r_lo, o.r_hi}},
           {"biaxial", {{"specimen_m", {o.biaxial.width, o.biaxial.height}}, {"confining_kPa", o.biaxial.confining_stresses},
                        {"strain_rate_per_s", o.biaxial.strain_rate}, {"modulus_strain", o.biaxial.modulus_strain},
+                       {"axial_strain", o.biaxial.axial_strain},
                        {"mohr_coulomb_cohesion_kPa", cal.check_biaxial.cohesion / 1e3}, {"mohr_coulomb_friction_deg", cal.check_biaxial.friction_deg},
                        {"mohr_coulomb_cohesion_se_kPa", cal.check_biaxial.cohesion_std_error / 1e3},
                        {"mohr_coulomb_friction_se_deg", cal.check_biaxial.friction_std_error_deg}}},

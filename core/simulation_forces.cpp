@@ -91,6 +91,9 @@ void Simulation<D>::share_pairs(ForceShare& s) {
   const int nm = materials.size();
   const double dt = history_dt_;
   const int end = s.end;
+  // The law in a local: through `law` the sub-model choices would be reloaded for every contact
+  // (a force store may alias the member).
+  const ContactLaw lw = law;
   ShareCounters c = s.counts;
   for (int i = s.begin; i < end; ++i) {
     const Vec<D> xi = x[i];
@@ -120,7 +123,7 @@ void Simulation<D>::share_pairs(ForceShare& s) {
       const double ai = ri - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
       const Vec<D> vrel = v[i] - v[j] - S::cross(Spin<D>(ai * w[i] + aj * w[j]), nrm);
       const ContactInput<D> in{overlap, nrm, vrel, w[i] - w[j], dt};
-      const ContactOutput<D> out = law.force_with<D, Bonds, Rolling>(params[mi + material[j]], st.constants, in, st.history);
+      const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling>(params[mi + material[j]], st.constants, in, st.history);
       if (Bonds && out.bond_broke) {
         ++c.broken;
         if (overlap <= 0) touching[k] = 0;

@@ -167,11 +167,6 @@ MaterialStrength strength_of(const ShearResult& r) { return {r.cohesion, r.cohes
 
 namespace {
 
-// A solution on the design's s_b = 0 edge (a target cohesion the unbonded packing already
-// exceeds, as coarse discs do) is still a bonded material: material files and the slope's bonded
-// model need s_b > 0, and 1 Pa holds nothing (the slope's strength reduction uses the same floor).
-double bonded_strength(double s_b) { return std::max(s_b, 1.0); }
-
 BiaxialOptions biaxial_of(BiaxialOptions b, const MicroParameters& m) {
   b.friction = m.friction;
   b.rolling_friction = m.rolling_friction;
@@ -361,15 +356,26 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     cal.check_elastic = biaxial_material(fresh_specimens, po, network, be);
     cal.element_tests += static_cast<long>(cal.check_elastic.tests.size());
   }
-  auto check_strength = [&](const PackingOptions& on, const std::vector<BiaxialSpecimen>& specimens_on) {
-    const size_t n_biaxial = by_biaxial ? specimens_on.size() : std::min<size_t>(specimens_on.size(), o.other_test_packings);
-    cal.check_biaxial = biaxial_material({specimens_on.begin(), specimens_on.begin() + n_biaxial}, po, cal.micro, bc);
+  // The strength test of a check, and (once, on the final check's packings) the other test.
+  auto run_check_test = [&](bool biaxial, const PackingOptions& on, const std::vector<BiaxialSpecimen>& specimens_on) {
+    if (biaxial) {
+      const size_t n = by_biaxial ? specimens_on.size() : std::min<size_t>(specimens_on.size(), o.other_test_packings);
+      cal.check_biaxial = biaxial_material({specimens_on.begin(), specimens_on.begin() + n}, po, cal.micro, bc);
+      cal.element_tests += static_cast<long>(cal.check_biaxial.tests.size());
+      return strength_of(cal.check_biaxial);
+    }
     ShearOptions sc = sh;
     sc.packings = by_biaxial ? o.other_test_packings : o.check_packings;
     cal.check_shear = shear_material(settle_shear_boxes(on, o.r_lo, o.r_hi, sc), po, o.r_lo, cal.micro, sc);
-    cal.element_tests += static_cast<long>(cal.check_biaxial.tests.size() + cal.check_shear.levels.size());
-    cal.check_strength = by_biaxial ? strength_of(cal.check_biaxial) : strength_of(cal.check_shear);
-    cal.check_other = by_biaxial ? strength_of(cal.check_shear) : strength_of(cal.check_biaxial);
+    cal.element_tests += static_cast<long>(cal.check_shear.levels.size());
+    return strength_of(cal.check_shear);
+  };
+  PackingOptions final_on = fresh;
+  std::vector<BiaxialSpecimen> final_specimens = fresh_specimens;
+  auto check_strength = [&](const PackingOptions& on, std::vector<BiaxialSpecimen> specimens_on) {
+    cal.check_strength = run_check_test(by_biaxial, on, specimens_on);
+    final_on = on;
+    final_specimens = std::move(specimens_on);
   };
   auto require_envelope = [&](const char* when) {
     if (!std::isfinite(cal.check_strength.cohesion) || !std::isfinite(cal.check_strength.friction_deg))
@@ -402,6 +408,9 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     check_strength(next, settle_biaxial_specimens(next, o.r_lo, o.r_hi, bn));
     require_envelope("correction's check");
   }
+  // The other test, reported beside, on the packings of the check that stands (a round's
+  // correction makes the earlier check's void).
+  cal.check_other = run_check_test(!by_biaxial, final_on, final_specimens);
   cal.seconds_check = since(t0);
 
   // 5. The reduction surface: (s_b, lambda) around the final solution on the design's

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "slope/material_calibration.h"
 #include "slope/slope_study.h"
@@ -11,13 +12,47 @@
 namespace demcal::slope {
 namespace {
 
+MaterialCalibration calibrated(double cohesion_kpa, double friction_deg) {
+  MaterialCalibrationOptions o;
+  o.targets.cohesion = cohesion_kpa * 1e3;
+  o.targets.friction_deg = friction_deg;
+  o.threads = 2;
+  return calibrate_material(o);
+}
+
 MaterialCalibration& table3_material() {
-  static MaterialCalibration cal = [] {
-    MaterialCalibrationOptions o;
-    o.threads = 2;
-    return calibrate_material(o);
-  }();
+  static MaterialCalibration cal = calibrated(10, 30);
   return cal;
+}
+
+// The slope's strength reduction on a material (Table 3's slope, the original friction model,
+// bonded), by the material's strength.
+StudyResult reduced_on(const MaterialCalibration& cal) {
+  StudyOptions o;
+  const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";  // the tests run in the build tree
+  o.outline = data + "slope/slope_geometry_cheng2007.csv";
+  o.measuring_points = data + "slope/measuring_points.csv";
+  o.model.paper_table = o.model.calibrated_table = data + "table2_sliding_friction.csv";
+  o.material = material_file_of(cal);
+  o.models = {FrictionModel::original};
+  o.strengths = {Strength::bonded};
+  o.element_tests = false;
+  o.reduction.mode = ReductionMode::strength;
+  o.model.threads = 2;
+  o.packing.threads = 2;
+  o.shear.threads = 2;
+  o.biaxial.threads = 2;
+  return run_slope_study(o);
+}
+
+// The LEM (Bishop) references of the material's measured peak and residual strengths.
+std::pair<const LemReference*, const LemReference*> lem_of(const StudyResult& r) {
+  const LemReference *peak = nullptr, *residual = nullptr;
+  for (const auto& l : r.lem) {
+    if (l.role == LemRole::peak) peak = &l;
+    if (l.role == LemRole::residual) residual = &l;
+  }
+  return {peak, residual};
 }
 
 // Table 3's targets at the slope's disc sizes: E and nu within the goals (10%, 0.05); c and phi
@@ -42,27 +77,9 @@ TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
 // shallower slab of the face than the Bishop circle (docs/slope.md): the surface's points lie
 // inside the circle, and the goal of 1 m (mean distance) is not met (1.21 m, 1.12 m).
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStrength) {
-  StudyOptions o;
-  const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";  // the tests run in the build tree
-  o.outline = data + "slope/slope_geometry_cheng2007.csv";
-  o.measuring_points = data + "slope/measuring_points.csv";
-  o.model.paper_table = o.model.calibrated_table = data + "table2_sliding_friction.csv";
-  o.material = material_file_of(table3_material());
-  o.models = {FrictionModel::original};
-  o.strengths = {Strength::bonded};
-  o.element_tests = false;
-  o.reduction.mode = ReductionMode::strength;
-  o.model.threads = 2;
-  o.packing.threads = 2;
-  o.shear.threads = 2;
-  o.biaxial.threads = 2;
-  const StudyResult r = run_slope_study(o);
+  const StudyResult r = reduced_on(table3_material());
   ASSERT_TRUE(r.reduction.found);
-  const LemReference *peak = nullptr, *residual = nullptr;
-  for (const auto& l : r.lem) {
-    if (l.role == LemRole::peak) peak = &l;
-    if (l.role == LemRole::residual) residual = &l;
-  }
+  const auto [peak, residual] = lem_of(r);
   ASSERT_NE(peak, nullptr);
   ASSERT_NE(residual, nullptr);
   const double lem = peak->critical.result.factor_of_safety, lem_residual = residual->critical.result.factor_of_safety;
@@ -71,16 +88,39 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
   EXPECT_NEAR(r.reduction.factor / lem, 1.0, 0.05);
   EXPECT_GT(r.reduction.standing, lem_residual);
   ASSERT_FALSE(r.failure_surface.points.empty());
-  const Circle& c = peak->critical.circle;
-  const auto d = distance_to_circle(r.failure_surface, c, peak->critical.result.x_entry, peak->critical.result.x_exit);
-  double inside = 0;
-  int n = 0;
-  for (const auto& p : r.failure_surface.points)
-    if (p.x >= peak->critical.result.x_entry && p.x <= peak->critical.result.x_exit) inside += std::hypot(p.x - c.xc, p.y - c.yc) - c.radius, ++n;
-  ASSERT_GT(n, 0);
-  std::printf("failure surface: %d points, %.2f m (mean) from the Bishop circle, %.2f m inside it on average\n", n, d.mean, -inside / n);
-  EXPECT_LT(inside / n, 0.0);  // shallower than the circle
+  const auto d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
+  ASSERT_GT(d.points, 0);
+  std::printf("failure surface: %d points, %.2f m (mean) from the Bishop circle, %.2f m inside it on average\n", d.points, d.mean, -d.signed_mean);
+  EXPECT_LT(d.signed_mean, 0.0);  // shallower than the circle
   EXPECT_LT(d.mean, 1.5);
+}
+
+// The same on a second material, calibrated to c = 15 kPa, phi = 30 deg (LEM 1.59 at those
+// values against 1.38-1.42 at Table 3's): the strength reduction finds the LEM factor of
+// whatever strength the material measures, not one tuned to Table 3's soil. Measured: c 16.02 +-
+// 0.99 kPa, phi 29.52 +- 1.05 deg, F 1.636 against LEM 1.613 (+1.4%); ~10 min on 2 cores.
+TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMaterial) {
+  const MaterialCalibration cal = calibrated(15, 30);
+  for (const auto& c : cal.checks) std::printf("%s: target %.4g reached %.4g +- %.3g %s\n", c.name.c_str(), c.target, c.reached, c.std_error, c.unit.c_str());
+  ASSERT_TRUE(cal.reduction);
+  const StudyResult r = reduced_on(cal);
+  ASSERT_TRUE(r.reduction.found);
+  const auto [peak, residual] = lem_of(r);
+  ASSERT_NE(peak, nullptr);
+  ASSERT_NE(residual, nullptr);
+  const double lem = peak->critical.result.factor_of_safety, lem_residual = residual->critical.result.factor_of_safety;
+  std::printf("measured c = %.2f kPa, phi = %.2f deg; DEM strength reduction F = %.3f (stands at %.3f); LEM %.3f, residual %.3f\n",
+              cal.check_strength.cohesion / 1e3, cal.check_strength.friction_deg, r.reduction.factor, r.reduction.standing, lem,
+              lem_residual);
+  EXPECT_NEAR(r.reduction.factor / lem, 1.0, 0.05);
+  EXPECT_GT(r.reduction.standing, lem_residual);
+  ASSERT_FALSE(r.failure_surface.points.empty());
+  const auto d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
+  ASSERT_GT(d.points, 0);
+  std::printf("failure surface: %d points, %.2f m (mean) from the Bishop circle, signed mean %.2f m\n", d.points, d.mean, d.signed_mean);
+  // On this stronger material the DEM fails on the Bishop circle (the 1 m goal holds:
+  // 0.44 m), where on Table 3's it fails in a shallower face slab (1.21 m; docs/slope.md).
+  EXPECT_LT(d.mean, 1.0);
 }
 
 }  // namespace

@@ -135,7 +135,7 @@ MaterialFile read_material_file(const std::string& path) {
   f.micro.tangential_ratio = m.number_required("tangential_ratio", 0, 1);
   f.micro.friction = m.number_required("friction", 0, 10);
   f.micro.rolling_friction = m.number_required("rolling_friction", 0, 10);
-  f.micro.bond_strength = m.number_required("bond_strength_Pa", 1, 1e12);  // a bonded material
+  f.micro.bond_strength = m.number_required("bond_strength_Pa", kLeastBondStrength, 1e12);  // a bonded material
   // Files without the key came before the ratio: tensile = shear.
   f.micro.bond_tensile_ratio = m.number("bond_tensile_ratio", 1, kBondTensileRatioMin, kBondTensileRatioMax);
   f.micro.bond_gap_fraction = m.number("bond_gap_fraction", 0.1, 0, 0.999);

@@ -92,6 +92,13 @@ inline std::string bond_tensile_ratio_error(double r) {
   return valid_bond_tensile_ratio(r) ? std::string() : fmt::format("bond_tensile_ratio must lie in [{:g}, {:g}], got {:g}", kBondTensileRatioMin, kBondTensileRatioMax, r);
 }
 
+// The bond strength s_b (Pa) of a bonded material whose solution lies on the s_b = 0 edge of a
+// calibration's design (a target cohesion the unbonded packing already reaches, as coarse discs
+// do, or a strength reduction's trial below it): material files and the slope's bonded model need
+// s_b > 0, and 1 Pa holds nothing. The material calibration and the strength reduction both use it.
+inline constexpr double kLeastBondStrength = 1.0;  // Pa
+inline double bonded_strength(double s_b) { return s_b > kLeastBondStrength ? s_b : kLeastBondStrength; }
+
 // Discs settled under gravity in the box [x0, x0 + width] x [y0, ...) between fixed walls
 // (bottom, left, right), with enough disc area to stand `height` high at an area fraction of
 // 0.90 (denser than a random disc packing settles, so the fill reaches at least that high). The discs come in id order, velocities zero.

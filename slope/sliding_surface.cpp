@@ -37,16 +37,19 @@ SlidingSurface extract_sliding_surface(const std::vector<double>& x, const std::
 SurfaceDistance distance_to_circle(const SlidingSurface& s, const Circle& c, double x_entry, double x_exit) {
   SurfaceDistance d;
   const double lo = std::min(x_entry, x_exit), hi = std::max(x_entry, x_exit);
-  double sum = 0;
+  double sum = 0, signed_sum = 0;
   for (const auto& p : s.points) {
     if (p.x < lo || p.x > hi) continue;
-    const double e = std::abs(std::hypot(p.x - c.xc, p.y - c.yc) - c.radius);
-    sum += e;
-    d.max = std::max(d.max, e);
+    const double e = std::hypot(p.x - c.xc, p.y - c.yc) - c.radius;
+    sum += std::abs(e);
+    signed_sum += e;
+    d.max = std::max(d.max, std::abs(e));
     ++d.points;
   }
-  d.mean = d.points ? sum / d.points : std::numeric_limits<double>::quiet_NaN();
-  if (!d.points) d.max = d.mean;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  d.mean = d.points ? sum / d.points : nan;
+  d.signed_mean = d.points ? signed_sum / d.points : nan;
+  if (!d.points) d.max = nan;
   return d;
 }
 

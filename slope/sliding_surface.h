@@ -35,9 +35,11 @@ SlidingSurface extract_sliding_surface(const std::vector<double>& x, const std::
                                        const std::vector<double>& displacement, const SurfaceOptions& options = {});
 
 // Mean and largest | |p - centre| - radius | over the surface points within the circle's
-// entry-exit span; NaN when none lies there.
+// entry-exit span, and the signed mean of |p - centre| - radius (negative: the surface lies
+// inside the circle, shallower than it); NaN when no point lies there.
 struct SurfaceDistance {
   double mean = 0, max = 0;  // m
+  double signed_mean = 0;    // m
   int points = 0;
 };
 SurfaceDistance distance_to_circle(const SlidingSurface& s, const Circle& c, double x_entry, double x_exit);

@@ -34,6 +34,8 @@ TEST(SlidingSurface, DistanceToACircleIsZeroOnItAndTheOffsetOffIt) {
   const SurfaceDistance off = distance_to_circle(s, {5, 10, 7.5}, 0, 20);
   EXPECT_NEAR(off.mean, 0.5, 1e-9);
   EXPECT_NEAR(off.max, 0.5, 1e-9);
+  EXPECT_NEAR(off.signed_mean, 0.5, 1e-9);  // the points lie outside the smaller circle
+  EXPECT_NEAR(distance_to_circle(s, {5, 10, 8.5}, 0, 20).signed_mean, -0.5, 1e-9);  // inside the larger
   EXPECT_EQ(distance_to_circle(s, c, 100, 200).points, 0);
 }
 
@@ -132,10 +134,15 @@ TEST(SlidingSurface, DistanceToACircleInClosedForm) {
   const double e4 = std::abs(std::hypot(4.0, 3.5) - 5);
   EXPECT_NEAR(d.mean, (0 + 0 + 1.5 + e4) / 4, 1e-12);
   EXPECT_NEAR(d.max, 1.5, 1e-12);
+  EXPECT_NEAR(d.signed_mean, d.mean, 1e-12);  // every point lies on or outside the circle
+  s.points.push_back({1, -3});                  // 5 - sqrt(10) inside
+  const double inside = std::sqrt(10.0) - 5;
+  EXPECT_NEAR(distance_to_circle(s, c, 4, -4.5).signed_mean, (0 + 0 + 1.5 + e4 + inside) / 5, 1e-12);
   const SurfaceDistance none = distance_to_circle(s, c, 20, 30);
   EXPECT_EQ(none.points, 0);
   EXPECT_TRUE(std::isnan(none.mean));
   EXPECT_TRUE(std::isnan(none.max));
+  EXPECT_TRUE(std::isnan(none.signed_mean));
 }
 
 }  // namespace

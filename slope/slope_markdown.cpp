@@ -148,11 +148,13 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
                               " run, with the LEM critical circles and the measuring points");
   md << figure(s, "field_strength_reduction.png",
                "movement in the second half of the strength-reduction run at the bracket's failing end, its sliding surface and the LEM circles");
-  md << "| surface | LEM circle | points | mean distance (m) | max distance (m) |\n|---|---|---:|---:|---:|\n";
+  md << "| surface | LEM circle | points | mean distance (m) | max distance (m) | signed mean (m; < 0 inside the circle) |\n"
+        "|---|---|---:|---:|---:|---:|\n";
   auto distance_rows = [&](const std::string& name, const nlohmann::json& d, size_t points) {
     for (const auto& [circle, v] : d.items())
       if (points > 0 && v["mean_m"].is_number())
-        md << fmt::format("| {} | {} | {} | {:.2f} | {:.2f} |\n", name, circle, text(v, "points"), num(v, "mean_m"), num(v, "max_m"));
+        md << fmt::format("| {} | {} | {} | {:.2f} | {:.2f} | {} |\n", name, circle, text(v, "points"), num(v, "mean_m"), num(v, "max_m"),
+                          v.contains("signed_mean_m") && v["signed_mean_m"].is_number() ? fmt::format("{:.2f}", num(v, "signed_mean_m")) : "?");
   };
   distance_rows("strength reduction", sr["sliding_surface_distance"], sr["sliding_surface_points"].get<size_t>());
   for (auto& r : s["runs"]) distance_rows(text(r, "name"), r["sliding_surface_distance"], r["sliding_surface_points"].get<size_t>());

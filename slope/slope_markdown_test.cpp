@@ -27,7 +27,7 @@ nlohmann::json summary() {
                    "started_utc": "2024-01-01T00:00:00Z", "libraries": {"eigen": "3.4.0", "fmt": "9.1.0"}},
     "runs": [{"name": "original_bonded", "mean_contact_friction": 0.58, "bonds_at_start": 12000, "bonds_broken": 31,
               "late_moving_fraction": 0.014, "wall_seconds": 42.3, "sliding_surface_points": 2,
-              "sliding_surface_distance": {"published soil (bishop)": {"mean_m": 0.25, "max_m": 0.5, "points": 2},
+              "sliding_surface_distance": {"published soil (bishop)": {"mean_m": 0.25, "max_m": 0.5, "signed_mean_m": -0.25, "points": 2},
                                            "DEM contact friction (c = 0) (bishop)": {"mean_m": null, "max_m": null, "points": 0}}}],
     "lem": [{"reference": "published soil", "method": "bishop", "cohesion_kPa": 10, "friction_deg": 30, "unit_weight_kN_m3": 20,
              "factor_of_safety": 1.3812, "circle": {"xc_m": 8.5, "yc_m": 28.25, "radius_m": 18.75}}],
@@ -87,7 +87,7 @@ TEST_F(SlopeMarkdown, TablesFromTheSummaryAndTheCsv) {
 // Only the distances that exist are listed; figures that were not drawn are named as such.
 TEST_F(SlopeMarkdown, DistancesAndFiguresThatExist) {
   const std::string md = slope_report_markdown(summary(), dir);
-  EXPECT_NE(md.find("| original_bonded | published soil (bishop) | 2 | 0.25 | 0.50 |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| original_bonded | published soil (bishop) | 2 | 0.25 | 0.50 | -0.25 |\n"), std::string::npos) << md;
   EXPECT_EQ(md.find("DEM contact friction (c = 0) (bishop) |"), std::string::npos);  // no points there
   EXPECT_NE(md.find("![measuring point 1, horizontal displacement (mm) against time (s), every model and strength](fig_point1_horizontal.png)"),
             std::string::npos);

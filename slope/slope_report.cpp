@@ -96,6 +96,7 @@ std::vector<FieldLabel> point_labels(const std::vector<MeasuringPoint>& pts) {
 nlohmann::json distance_json(const SurfaceDistance& d) {
   return {{"mean_m", std::isfinite(d.mean) ? nlohmann::json(d.mean) : nlohmann::json()},
           {"max_m", std::isfinite(d.max) ? nlohmann::json(d.max) : nlohmann::json()},
+          {"signed_mean_m", std::isfinite(d.signed_mean) ? nlohmann::json(d.signed_mean) : nlohmann::json()},
           {"points", d.points}};
 }
 

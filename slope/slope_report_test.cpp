@@ -149,6 +149,7 @@ TEST_F(SlopeOutputs, SummaryHdf5AndVtk) {
   const auto& dj = run["sliding_surface_distance"]["published soil (bishop)"];
   EXPECT_DOUBLE_EQ(dj["mean_m"].get<double>(), d.mean);
   EXPECT_DOUBLE_EQ(dj["max_m"].get<double>(), d.max);
+  EXPECT_DOUBLE_EQ(dj["signed_mean_m"].get<double>(), d.signed_mean);
   EXPECT_EQ(dj["points"], 2);
   const auto& sr = s["strength_reduction"];
   EXPECT_TRUE(sr["found"].get<bool>());

@@ -88,6 +88,7 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
   FactorBracket b;
   double f = r.first;
   TrialOutcome t = trial(f);
+  double cap = 0;  // the smallest factor found beyond the surface's reach
   // Every loop is bounded whatever the options: a step of 1 + 1e-12 would otherwise bracket for ever.
   if (t == TrialOutcome::fails) {
     // Fails as it is: search below.
@@ -106,7 +107,6 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
     }
   } else if (t == TrialOutcome::stands) {
     b.standing = f;
-    double cap = 0;  // the smallest factor found outside the surface
     for (int it = 0; it < 200 && f < r.max_factor; ++it) {
       f *= r.step;
       t = trial(f);
@@ -120,31 +120,32 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
       }
       b.standing = f;
     }
-    for (int it = 0; it < 60 && cap > 0 && b.failing == 0 && cap - b.standing > r.tolerance; ++it) {
-      const double mid = 0.5 * (b.standing + cap);
-      t = trial(mid);
-      if (t == TrialOutcome::fails) b.failing = mid;
-      else if (t == TrialOutcome::outside) cap = mid;
-      else b.standing = mid;
-    }
-    b.outside = cap > 0 && b.failing == 0;
   } else {
     b.outside = true;  // r.first itself lies beyond the surface: nothing was run
+    return b;
   }
-  if (b.standing > 0 && b.failing > 0) {
-    for (int it = 0; it < 60 && b.failing - b.standing > r.tolerance; ++it) {  // 60 halvings reach round-off
-      const double mid = 0.5 * (b.standing + b.failing);
-      t = trial(mid);
-      if (t == TrialOutcome::outside) {
-        // Between two factors the surface reaches, c / F and tan(phi) / F lie between theirs;
-        // a surface that does not reach them there is not monotonic: keep the bracket so far
-        // (wider than the tolerance).
-        break;
-      }
-      (t == TrialOutcome::fails ? b.failing : b.standing) = mid;
+  // Bisect between the largest standing factor and the failing one, or, while none fails, the
+  // surface's edge (cap). 60 halvings reach round-off.
+  for (int it = 0; it < 60 && b.standing > 0; ++it) {
+    const double upper = b.failing > 0 ? b.failing : cap;
+    if (upper == 0 || upper - b.standing <= r.tolerance) break;
+    const double mid = 0.5 * (b.standing + upper);
+    t = trial(mid);
+    if (t == TrialOutcome::stands) {
+      b.standing = mid;
+    } else if (t == TrialOutcome::fails) {
+      b.failing = mid;
+    } else if (b.failing == 0) {
+      cap = mid;
+    } else {
+      // Between two factors the surface reaches, c / F and tan(phi) / F lie between theirs; a
+      // surface that does not reach them there is not monotonic: keep the bracket so far (wider
+      // than the tolerance).
+      break;
     }
-    b.found = true;
   }
+  b.outside = cap > 0 && b.failing == 0;
+  b.found = b.standing > 0 && b.failing > 0;
   return b;
 }
 
@@ -280,7 +281,7 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
         return m;
       }
       const auto sol = red->solve(res.reduction.cohesion0 / f, res.reduction.tan_phi0 / f);
-      m.bond_strength = std::max(sol.x, 1.0);  // bonded needs s_b > 0; 1 Pa holds nothing
+      m.bond_strength = bonded_strength(sol.x);
       m.mu_original = sol.y * base.mu_original;
       m.rolling_friction = sol.y * base.rolling_friction;
       if (t) t->bond_strength = sol.x, t->friction_scale = sol.y, t->cohesion = sol.cohesion, t->tan_phi = sol.tan_phi, t->reached = sol.reached;
