@@ -10,6 +10,7 @@ add_library(demcal_core
   simulation.cpp
   simulation_diagnostics.cpp
   simulation_forces.cpp
+  simulation_integrate.cpp
   simulation_resort.cpp
   start_state.cpp
   timestep.cpp

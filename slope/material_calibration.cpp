@@ -370,8 +370,8 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     cal.element_tests += static_cast<long>(cal.check_shear.levels.size());
     return strength_of(cal.check_shear);
   };
-  PackingOptions final_on = fresh;
-  std::vector<BiaxialSpecimen> final_specimens = fresh_specimens;
+  PackingOptions final_on = fresh;  // the packings of the latest check (set by check_strength)
+  std::vector<BiaxialSpecimen> final_specimens;
   auto check_strength = [&](const PackingOptions& on, std::vector<BiaxialSpecimen> specimens_on) {
     cal.check_strength = run_check_test(by_biaxial, on, specimens_on);
     final_on = on;

@@ -101,7 +101,11 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
 // 0.99 kPa, phi 29.52 +- 1.05 deg, F 1.636 against LEM 1.613 (+1.4%); ~10 min on 2 cores.
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMaterial) {
   const MaterialCalibration cal = calibrated(15, 30);
-  for (const auto& c : cal.checks) std::printf("%s: target %.4g reached %.4g +- %.3g %s\n", c.name.c_str(), c.target, c.reached, c.std_error, c.unit.c_str());
+  for (const auto& c : cal.checks) {
+    std::printf("%s: target %.4g reached %.4g +- %.3g %s\n", c.name.c_str(), c.target, c.reached, c.std_error, c.unit.c_str());
+    EXPECT_TRUE(c.reachable) << c.name;
+    EXPECT_LE(std::abs(c.reached - c.target), std::max(c.tolerance, 2 * c.std_error)) << c.name;
+  }
   ASSERT_TRUE(cal.reduction);
   const StudyResult r = reduced_on(cal);
   ASSERT_TRUE(r.reduction.found);

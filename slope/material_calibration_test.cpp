@@ -104,7 +104,12 @@ TEST(MaterialCalibration, RecoversKnownMicroParametersFromTheirOwnTargets) {
   EXPECT_TRUE(std::isfinite(cal.check_strength.friction_std_error_deg));  // two fresh packings: a spread
   ASSERT_EQ(cal.checks.size(), 4u);
   EXPECT_EQ(cal.checks[0].name, "c");
-  EXPECT_GT(cal.element_tests, 30);
+  // Every test counted once: the springs' design (one specimen, one level a point), the strength
+  // design (9 points x 3 levels), the check's network (2 packings) and strength test (2 x 3), and
+  // the other test once (2 boxes x 3 levels).
+  EXPECT_EQ(cal.check_biaxial.tests.size(), 6u);
+  EXPECT_EQ(cal.check_shear.levels.size(), 6u);
+  EXPECT_EQ(cal.element_tests, static_cast<long>(cal.stiffness_design.size()) + 27 + 2 + 6 + 6);
 }
 
 // The bonds' tensile strength is what the biaxial specimen's low-confinement peak rests on: the

@@ -10,8 +10,10 @@
 // Units: SI (m, kg, s, Pa); 2D discs of thickness `thickness`.
 #pragma once
 
+#include <cmath>
 #include <fmt/format.h>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -97,7 +99,11 @@ inline std::string bond_tensile_ratio_error(double r) {
 // do, or a strength reduction's trial below it): material files and the slope's bonded model need
 // s_b > 0, and 1 Pa holds nothing. The material calibration and the strength reduction both use it.
 inline constexpr double kLeastBondStrength = 1.0;  // Pa
-inline double bonded_strength(double s_b) { return s_b > kLeastBondStrength ? s_b : kLeastBondStrength; }
+// A non-finite s_b (a failed solve) is refused, not floored.
+inline double bonded_strength(double s_b) {
+  if (!std::isfinite(s_b)) throw std::invalid_argument(fmt::format("bond strength must be finite, got {}", s_b));
+  return s_b > kLeastBondStrength ? s_b : kLeastBondStrength;
+}
 
 // Discs settled under gravity in the box [x0, x0 + width] x [y0, ...) between fixed walls
 // (bottom, left, right), with enough disc area to stand `height` high at an area fraction of

@@ -89,6 +89,10 @@ TEST_F(SlopeMarkdown, DistancesAndFiguresThatExist) {
   const std::string md = slope_report_markdown(summary(), dir);
   EXPECT_NE(md.find("| original_bonded | published soil (bishop) | 2 | 0.25 | 0.50 | -0.25 |\n"), std::string::npos) << md;
   EXPECT_EQ(md.find("DEM contact friction (c = 0) (bishop) |"), std::string::npos);  // no points there
+  // A summary from before the signed mean (2026-12-17) shows "?" in its column.
+  nlohmann::json old = summary();
+  old["runs"][0]["sliding_surface_distance"]["published soil (bishop)"].erase("signed_mean_m");
+  EXPECT_NE(slope_report_markdown(old, dir).find("| original_bonded | published soil (bishop) | 2 | 0.25 | 0.50 | ? |\n"), std::string::npos);
   EXPECT_NE(md.find("![measuring point 1, horizontal displacement (mm) against time (s), every model and strength](fig_point1_horizontal.png)"),
             std::string::npos);
   EXPECT_NE(md.find("(fig_point2_vertical.png was not drawn: gnuplot missing or no data.)"), std::string::npos);

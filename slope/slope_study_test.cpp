@@ -167,5 +167,23 @@ TEST(SlopeStudy, FailingFactorSearchStopsAtTheSurfacesEdge) {
   EXPECT_EQ(b.standing, 0.0);
 }
 
+// A surface that does not reach some factor inside a stands-fails bracket (not monotonic): the
+// bisection stops there and keeps the bracket so far, found but wider than the tolerance.
+TEST(SlopeStudy, FailingFactorSearchKeepsTheBracketWhereTheSurfaceHasAHole) {
+  ReductionOptions r;
+  std::vector<double> tried;
+  auto holed = [&](double f) {
+    tried.push_back(f);
+    if (f > 1.1 && f < 1.2) return TrialOutcome::outside;  // the first midpoint of (1, 1.25)
+    return f > 1.15 ? TrialOutcome::fails : TrialOutcome::stands;
+  };
+  const FactorBracket b = search_failing_factor(r, holed);
+  ASSERT_TRUE(b.found);
+  EXPECT_FALSE(b.outside);
+  EXPECT_EQ(b.standing, 1.0);
+  EXPECT_EQ(b.failing, 1.25);
+  EXPECT_EQ(tried, (std::vector<double>{1.0, 1.25, 1.125}));
+}
+
 }  // namespace
 }  // namespace demcal::slope
