@@ -55,17 +55,42 @@ std::pair<const LemReference*, const LemReference*> lem_of(const StudyResult& r)
   return {peak, residual};
 }
 
-// Table 3's targets at the slope's disc sizes: E and nu within the goals (10%, 0.05); c and phi
-// within their goals or, where the check's standard error is larger than the goal, within two
-// standard errors (the check can show no more); every target inside the design (reachable).
-TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
-  const auto& cal = table3_material();
-  ASSERT_EQ(cal.checks.size(), 4u);
+// Every target inside the design (reachable) and reached within its goal or, where the check's
+// standard error is larger than the goal, within two standard errors (the check can show no more).
+void expect_targets_reached(const MaterialCalibration& cal) {
   for (const auto& c : cal.checks) {
     std::printf("%s: target %.4g reached %.4g +- %.3g %s\n", c.name.c_str(), c.target, c.reached, c.std_error, c.unit.c_str());
     EXPECT_TRUE(c.reachable) << c.name;
     EXPECT_LE(std::abs(c.reached - c.target), std::max(c.tolerance, 2 * c.std_error)) << c.name;
   }
+}
+
+// The reduction's F within 5% of the LEM factor (Bishop) of the material's peak strength, its
+// largest standing factor above that of the residual strength; `d`: the failure surface's
+// distance to the peak strength's circle.
+void expect_factor_at_lem(const StudyResult& r, SurfaceDistance& d) {
+  ASSERT_TRUE(r.reduction.found);
+  const auto [peak, residual] = lem_of(r);
+  ASSERT_NE(peak, nullptr);
+  ASSERT_NE(residual, nullptr);
+  const double lem = peak->critical.result.factor_of_safety, lem_residual = residual->critical.result.factor_of_safety;
+  std::printf("DEM strength reduction F = %.3f (stands at %.3f); LEM of the material's peak strength %.3f, residual %.3f\n",
+              r.reduction.factor, r.reduction.standing, lem, lem_residual);
+  EXPECT_NEAR(r.reduction.factor / lem, 1.0, 0.05);
+  EXPECT_GT(r.reduction.standing, lem_residual);
+  ASSERT_FALSE(r.failure_surface.points.empty());
+  d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
+  ASSERT_GT(d.points, 0);
+  std::printf("failure surface: %d points, %.2f m (mean) from the Bishop circle, signed mean %.2f m (< 0: inside)\n", d.points, d.mean,
+              d.signed_mean);
+}
+
+// Table 3's targets at the slope's disc sizes, reached as expect_targets_reached says; E and nu
+// within their goals (10%, 0.05).
+TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
+  const auto& cal = table3_material();
+  ASSERT_EQ(cal.checks.size(), 4u);
+  expect_targets_reached(cal);
   EXPECT_TRUE(cal.checks[2].met) << "E";
   EXPECT_TRUE(cal.checks[3].met) << "nu";
   ASSERT_TRUE(cal.reduction);
@@ -78,19 +103,8 @@ TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
 // inside the circle, and the goal of 1 m (mean distance) is not met (1.21 m, 1.12 m).
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStrength) {
   const StudyResult r = reduced_on(table3_material());
-  ASSERT_TRUE(r.reduction.found);
-  const auto [peak, residual] = lem_of(r);
-  ASSERT_NE(peak, nullptr);
-  ASSERT_NE(residual, nullptr);
-  const double lem = peak->critical.result.factor_of_safety, lem_residual = residual->critical.result.factor_of_safety;
-  std::printf("DEM strength reduction F = %.3f (stands at %.3f); LEM of the material's peak strength %.3f, residual %.3f\n",
-              r.reduction.factor, r.reduction.standing, lem, lem_residual);
-  EXPECT_NEAR(r.reduction.factor / lem, 1.0, 0.05);
-  EXPECT_GT(r.reduction.standing, lem_residual);
-  ASSERT_FALSE(r.failure_surface.points.empty());
-  const auto d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
-  ASSERT_GT(d.points, 0);
-  std::printf("failure surface: %d points, %.2f m (mean) from the Bishop circle, %.2f m inside it on average\n", d.points, d.mean, -d.signed_mean);
+  SurfaceDistance d;
+  ASSERT_NO_FATAL_FAILURE(expect_factor_at_lem(r, d));
   EXPECT_LT(d.signed_mean, 0.0);  // shallower than the circle
   EXPECT_LT(d.mean, 1.5);
 }
@@ -101,27 +115,12 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
 // 0.99 kPa, phi 29.52 +- 1.05 deg, F 1.636 against LEM 1.613 (+1.4%); ~10 min on 2 cores.
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMaterial) {
   const MaterialCalibration cal = calibrated(15, 30);
-  for (const auto& c : cal.checks) {
-    std::printf("%s: target %.4g reached %.4g +- %.3g %s\n", c.name.c_str(), c.target, c.reached, c.std_error, c.unit.c_str());
-    EXPECT_TRUE(c.reachable) << c.name;
-    EXPECT_LE(std::abs(c.reached - c.target), std::max(c.tolerance, 2 * c.std_error)) << c.name;
-  }
+  expect_targets_reached(cal);
   ASSERT_TRUE(cal.reduction);
+  std::printf("measured c = %.2f kPa, phi = %.2f deg\n", cal.check_strength.cohesion / 1e3, cal.check_strength.friction_deg);
   const StudyResult r = reduced_on(cal);
-  ASSERT_TRUE(r.reduction.found);
-  const auto [peak, residual] = lem_of(r);
-  ASSERT_NE(peak, nullptr);
-  ASSERT_NE(residual, nullptr);
-  const double lem = peak->critical.result.factor_of_safety, lem_residual = residual->critical.result.factor_of_safety;
-  std::printf("measured c = %.2f kPa, phi = %.2f deg; DEM strength reduction F = %.3f (stands at %.3f); LEM %.3f, residual %.3f\n",
-              cal.check_strength.cohesion / 1e3, cal.check_strength.friction_deg, r.reduction.factor, r.reduction.standing, lem,
-              lem_residual);
-  EXPECT_NEAR(r.reduction.factor / lem, 1.0, 0.05);
-  EXPECT_GT(r.reduction.standing, lem_residual);
-  ASSERT_FALSE(r.failure_surface.points.empty());
-  const auto d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
-  ASSERT_GT(d.points, 0);
-  std::printf("failure surface: %d points, %.2f m (mean) from the Bishop circle, signed mean %.2f m\n", d.points, d.mean, d.signed_mean);
+  SurfaceDistance d;
+  ASSERT_NO_FATAL_FAILURE(expect_factor_at_lem(r, d));
   // On this stronger material the DEM fails on the Bishop circle (the 1 m goal holds:
   // 0.44 m), where on Table 3's it fails in a shallower face slab (1.21 m; docs/slope.md).
   EXPECT_LT(d.mean, 1.0);
