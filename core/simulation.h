@@ -99,6 +99,11 @@ struct ContactRecord {
   double overlap = 0;  // m
   double elastic_normal_force = 0;  // N (the dashpot is left out)
   double friction = 0;              // mu of this contact
+  // The law's force on i at rest: the springs as they stand (normal, the tangential spring within
+  // its Coulomb cap, a bond's tension across a gap), no dashpots, N. For stress averages
+  // (sum of force x branch) the normal force alone misses the tangential springs and the bonds.
+  Vec<D> force = Vec<D>::Zero();
+  bool bonded = false;              // the pair holds a bond
 };
 
 struct RunCounters {
@@ -208,7 +213,9 @@ class Simulation {
   // back out) / sum of their weights m |g|. 0 at rest; PFC's "mean unbalanced force ratio"
   // normalises by the mean contact force instead.
   double unbalanced_force_ratio() const;
-  std::vector<ContactRecord<D>> contacts() const;
+  // Every touching contact (overlap > 0); with `bonded_gaps`, also the bonded pairs across a
+  // gap, which carry tension (overlap < 0).
+  std::vector<ContactRecord<D>> contacts(bool bonded_gaps = false) const;
   // Index of the particle with user id `id`, -1 if none.
   int index_of(std::int64_t id) const;
   const PairParameters& pair_parameters(int a, int b) const { return pair_params_[a * materials.size() + b]; }

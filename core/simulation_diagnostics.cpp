@@ -72,25 +72,36 @@ long Simulation<D>::contact_count() const {
 }
 
 template <int D>
-std::vector<ContactRecord<D>> Simulation<D>::contacts() const {
+std::vector<ContactRecord<D>> Simulation<D>::contacts(bool bonded_gaps) const {
   std::vector<ContactRecord<D>> out;
   const Particles<D>& p = particles;
   const int nm = materials.size();
+  // The law's force at rest, on a copy of the contact's history (a bond over its strength breaks
+  // only in the copy).
+  auto at_rest = [&](const PairParameters& pp, const ContactState& st, double overlap, const Vec<D>& normal) {
+    ContactHistory<D> h = st.history;
+    const ContactInput<D> in{overlap, normal, Vec<D>::Zero(), Space<D>::zero_spin(), 0.0};
+    return law.force(pp, st.constants, in, h).force;
+  };
   for (int i = 0; i < p.size(); ++i)
     for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
       if (!pair_touching_[k]) continue;
       const int j = rows_.partner[k];
       const Vec<D> dx = p.x[i] - p.x[j];
       const double d = dx.norm(), ov = p.radius[i] + p.radius[j] - d;
-      if (ov <= 0) continue;
+      const bool bonded = pair_state_[k].history.bonded();
+      if (ov <= 0 && !(bonded_gaps && bonded)) continue;
+      const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
       ContactRecord<D> c;
       c.i = i;
       c.j = j;
       c.normal = dx / d;
       c.point = p.x[i] - (p.radius[i] - 0.5 * ov) * c.normal;
       c.overlap = ov;
-      c.elastic_normal_force = law.elastic_normal_force(pair_params_[p.material[i] * nm + p.material[j]], pair_state_[k].constants, ov);
+      c.elastic_normal_force = law.elastic_normal_force(pp, pair_state_[k].constants, ov);
       c.friction = pair_state_[k].constants.friction;
+      c.force = at_rest(pp, pair_state_[k], ov, c.normal);
+      c.bonded = bonded;
       out.push_back(c);
     }
   for (size_t w = 0; w < walls.size(); ++w)
@@ -103,8 +114,10 @@ std::vector<ContactRecord<D>> Simulation<D>::contacts() const {
       c.wall = static_cast<int>(w);
       c.point = p.x[i] - (p.radius[i] - c.overlap) * c.normal;
       const auto& st = wall_contacts_[w].state[k];
-      c.elastic_normal_force = law.elastic_normal_force(pair_params_[p.material[i] * nm + walls[w].material()], st.constants, c.overlap);
+      const PairParameters& pp = pair_params_[p.material[i] * nm + walls[w].material()];
+      c.elastic_normal_force = law.elastic_normal_force(pp, st.constants, c.overlap);
       c.friction = st.constants.friction;
+      c.force = at_rest(pp, st, c.overlap, c.normal);
       out.push_back(c);
     }
   return out;
@@ -168,7 +181,7 @@ std::size_t Simulation<D>::memory_bytes() const {
   template double Simulation<D>::gravitational_energy() const;                    \
   template long Simulation<D>::contact_count() const;                             \
   template double Simulation<D>::unbalanced_force_ratio() const;                  \
-  template std::vector<ContactRecord<D>> Simulation<D>::contacts() const;        \
+  template std::vector<ContactRecord<D>> Simulation<D>::contacts(bool) const;        \
   template int Simulation<D>::index_of(std::int64_t) const;                       \
   template std::size_t Simulation<D>::memory_bytes() const;
 DEMCAL_DIAGNOSTICS(2)

@@ -74,6 +74,9 @@ TEST(SimulationDiagnostics, ElasticEnergyAndContactsOfTheLinearSprings) {
       // The normal points from j into i; the point is the middle of the overlap.
       EXPECT_NEAR((c.normal - (p.x[c.i] - p.x[c.j]).normalized()).norm(), 0.0, 1e-12);
       EXPECT_NEAR((c.point - 0.5 * (p.x[c.i] + p.x[c.j])).norm(), 0.0, 1e-12);
+      // At rest with no tangential spring yet: the force is the normal spring's, on i.
+      EXPECT_NEAR((c.force - kK * d_pair * c.normal).norm(), 0.0, 1e-9);
+      EXPECT_FALSE(c.bonded);
     } else {
       ++walls;
       EXPECT_EQ(c.wall, 0);
@@ -82,10 +85,58 @@ TEST(SimulationDiagnostics, ElasticEnergyAndContactsOfTheLinearSprings) {
       EXPECT_NEAR(c.normal.y(), 1.0, 1e-15);
       EXPECT_NEAR(c.point.y(), 0.0, 1e-12);  // on the floor
       EXPECT_NEAR(c.point.x(), p.x[c.i].x(), 1e-15);
+      EXPECT_NEAR((c.force - kK * d_wall * c.normal).norm(), 0.0, 1e-9);
     }
   }
   EXPECT_EQ(pairs, 1);
   EXPECT_EQ(walls, 2);
+}
+
+// A bond across a gap carries tension: contacts() lists touching pairs only, contacts(true) also
+// the bonded gap, with the linear spring's pull k d (d < 0) on i toward j; a sheared bonded pair
+// carries its tangential spring, -k_t xi, in the record's force.
+TEST(SimulationDiagnostics, ContactRecordsCarryTheBondsAcrossGapsAndTheTangentialSprings) {
+  Simulation<2> sim;
+  Material mat;
+  mat.normal_stiffness = kK;
+  mat.tangential_stiffness_ratio = 0.5;
+  mat.friction = 0.4;
+  mat.bond_tensile_strength = mat.bond_shear_strength = 1e9;
+  const int id = sim.materials.add(mat);
+  const double m = particle_mass<2>(kR, mat.density, 1.0), inertia = particle_inertia<2>(kR, m);
+  sim.particles.add({0, 0}, kR, m, inertia, id, Motion::free, Vec<2>::Zero(), 0.0, 1);
+  sim.particles.add({2 * kR - 0.001, 0}, kR, m, inertia, id, Motion::free, Vec<2>::Zero(), 0.0, 2);
+  ContactModelChoice choice;
+  choice.cohesion = CohesionModel::bond;
+  sim.law = ContactLaw(choice);
+  sim.options.dt = 1e-4;
+  sim.gravity.g0 = Vec<2>(0, -kG);  // the stability check's energy scale (both discs fall alike)
+  sim.initialize();
+  ASSERT_EQ(sim.bond_contacts(0.1), 1);
+  // The velocity only now: moving at initialize() the contact would start with a stored spring
+  // (the DISABLED test below).
+  sim.particles.v[sim.index_of(2)] = Vec<2>(0, 0.5);
+  sim.step();  // disc 2 moves up by 5e-5 m against disc 1: the pair's tangential spring stretches
+  {
+    const auto c = sim.contacts(true);
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_TRUE(c[0].bonded);
+    const Vec<2> t(-c[0].normal.y(), c[0].normal.x());
+    const double kt = 0.5 * kK, xi = 0.5 * 1e-4;  // i's partner moved +y past it: the spring on i pulls it along +y
+    const double ft = c[0].force.dot(t), fn = c[0].force.dot(c[0].normal);
+    EXPECT_NEAR(fn, c[0].elastic_normal_force, 1e-9);
+    EXPECT_NEAR(std::abs(ft), kt * xi, 1e-3 * kt * xi);
+    EXPECT_GT(c[0].force.y() * (c[0].i == sim.index_of(1) ? 1.0 : -1.0), 0.0);  // disc 1 is pulled up with its partner
+  }
+  // Pull the pair 1 mm apart (positions set by hand): a bonded gap.
+  const int k2 = sim.index_of(2), k1 = sim.index_of(1);
+  sim.particles.x[k2] = sim.particles.x[k1] + Vec<2>(2 * kR + 0.001, 0);
+  EXPECT_TRUE(sim.contacts().empty());
+  const auto gap = sim.contacts(true);
+  ASSERT_EQ(gap.size(), 1u);
+  EXPECT_NEAR(gap[0].overlap, -0.001, 1e-12);
+  const double fn = gap[0].force.dot(gap[0].normal);
+  EXPECT_NEAR(fn, -kK * 0.001, 1e-6);  // tension: on i toward j
 }
 
 // BUG (reported, not fixed here): a contact that exists at the start with a tangential velocity
