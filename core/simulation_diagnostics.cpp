@@ -77,11 +77,12 @@ std::vector<ContactRecord<D>> Simulation<D>::contacts(bool bonded_gaps) const {
   const Particles<D>& p = particles;
   const int nm = materials.size();
   // The law's force at rest, on a copy of the contact's history (a bond over its strength breaks
-  // only in the copy).
-  auto at_rest = [&](const PairParameters& pp, const ContactState& st, double overlap, const Vec<D>& normal) {
+  // only in the copy, and the record says so).
+  auto at_rest = [&](const PairParameters& pp, const ContactState& st, double overlap, const Vec<D>& normal, ContactRecord<D>& c) {
     ContactHistory<D> h = st.history;
     const ContactInput<D> in{overlap, normal, Vec<D>::Zero(), Space<D>::zero_spin(), 0.0};
-    return law.force(pp, st.constants, in, h).force;
+    c.force = law.force(pp, st.constants, in, h).force;
+    c.bonded = h.bonded();
   };
   for (int i = 0; i < p.size(); ++i)
     for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
@@ -89,8 +90,7 @@ std::vector<ContactRecord<D>> Simulation<D>::contacts(bool bonded_gaps) const {
       const int j = rows_.partner[k];
       const Vec<D> dx = p.x[i] - p.x[j];
       const double d = dx.norm(), ov = p.radius[i] + p.radius[j] - d;
-      const bool bonded = pair_state_[k].history.bonded();
-      if (ov <= 0 && !(bonded_gaps && bonded)) continue;
+      if (ov <= 0 && !(bonded_gaps && pair_state_[k].history.bonded())) continue;
       const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
       ContactRecord<D> c;
       c.i = i;
@@ -100,8 +100,7 @@ std::vector<ContactRecord<D>> Simulation<D>::contacts(bool bonded_gaps) const {
       c.overlap = ov;
       c.elastic_normal_force = law.elastic_normal_force(pp, pair_state_[k].constants, ov);
       c.friction = pair_state_[k].constants.friction;
-      c.force = at_rest(pp, pair_state_[k], ov, c.normal);
-      c.bonded = bonded;
+      at_rest(pp, pair_state_[k], ov, c.normal, c);
       out.push_back(c);
     }
   for (size_t w = 0; w < walls.size(); ++w)
@@ -117,7 +116,7 @@ std::vector<ContactRecord<D>> Simulation<D>::contacts(bool bonded_gaps) const {
       const PairParameters& pp = pair_params_[p.material[i] * nm + walls[w].material()];
       c.elastic_normal_force = law.elastic_normal_force(pp, st.constants, c.overlap);
       c.friction = st.constants.friction;
-      c.force = at_rest(pp, st, c.overlap, c.normal);
+      at_rest(pp, st, c.overlap, c.normal, c);
       out.push_back(c);
     }
   return out;
