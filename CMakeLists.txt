@@ -24,6 +24,19 @@ option(DEMCAL_BUILD_BENCH "Build the Google Benchmark targets" ON)
 # builds each target's header in about 10 s, lost 66 s, so GCC compiles them without
 # (docs/reliability.md, "Timing and the CI").
 option(DEMCAL_PCH "Precompile the third-party headers of apps/ (and, with clang, of the tests)" ON)
+# Unity builds: each target's sources compiled in batches of DEMCAL_UNITY_BATCH as one translation
+# unit, so the third-party headers (GoogleTest, CLI11, Eigen, fmt, nlohmann/json) are parsed
+# once per batch rather than once per file. A clean GCC Release build on the 2-core CI machine
+# took 508 s without and about 290 s with batches of 8 (docs/reliability.md, "Timing and the
+# CI"). The engine (core/) keeps one object per file, so its code generation, which the
+# benchmarks measure, does not depend on the option. Editing one file recompiles its batch: turn
+# it off for a tight edit-compile loop (-DDEMCAL_UNITY=OFF).
+option(DEMCAL_UNITY "Compile every target but the engine as unity batches" ON)
+set(DEMCAL_UNITY_BATCH 8 CACHE STRING "Sources per unity translation unit")
+if(DEMCAL_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${DEMCAL_UNITY_BATCH})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

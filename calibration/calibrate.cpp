@@ -467,8 +467,8 @@ UnknownResult solve_pair(TiltModel& model, const PairProblem& p, Method method, 
                                  : method == Method::nlopt_sbplx ? nlopt::LN_SBPLX
                                                                  : nlopt::LN_COBYLA;
     nlopt::opt opt(alg, 1);
-    opt.set_lower_bounds({o.mu_lo});
-    opt.set_upper_bounds({o.mu_hi});
+    opt.set_lower_bounds(o.mu_lo);
+    opt.set_upper_bounds(o.mu_hi);
     opt.set_xtol_abs(o.mu_tol);
     opt.set_maxeval(std::max(3, o.max_evals - 2));
     opt.set_initial_step(0.1);

@@ -1,4 +1,5 @@
 #include "calibration/calibration_report.h"
+#include "tests/test_data.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/" + name; }
 
 UnknownResult unknown(const std::string& a, const std::string& b, double mu, const std::string& status, const std::string& detail = "") {
   UnknownResult u;
@@ -65,7 +65,7 @@ struct Fixture {
 TiltModel model() {
   tilt::TiltTableOptions o;
   o.fidelity = tilt::Fidelity::quasistatic;
-  return TiltModel(tilt::read_size_classes(data("table1_samples.csv")), o);
+  return TiltModel(tilt::read_size_classes(test::data_path("table1_samples.csv")), o);
 }
 
 // The best method has the most converged unknowns, then the smallest RMSE; the first on a tie.

@@ -1,4 +1,6 @@
 #include "calibration/tilt_model.h"
+#include "core/units.h"
+#include "tests/test_data.h"
 
 #include <gtest/gtest.h>
 
@@ -11,15 +13,13 @@
 namespace demcal::cal {
 namespace {
 
-std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/" + name; }
-constexpr double kDeg = std::numbers::pi / 180;
 
 // The groove apparatus (rows of upper spheres in the grooves of lower rows, every contact
 // inclined 30 deg, set down without offset), quasi-static: every draw slips at
 // theta = atan(mu_p) + 30 deg, a closed form (as in calibrate_test.cpp's Recovery).
 tilt::TiltTableOptions groove_options(int draws) { return testing_support::groove_tilt_options(draws); }
 
-TiltModel groove_model(int draws) { return TiltModel(tilt::read_size_classes(data("table1_samples.csv")), groove_options(draws)); }
+TiltModel groove_model(int draws) { return TiltModel(tilt::read_size_classes(test::data_path("table1_samples.csv")), groove_options(draws)); }
 
 TEST(TiltModel, MeanOverDrawsFollowsTheGrooveClosedForm) {
   TiltModel model = groove_model(2);
@@ -27,7 +27,7 @@ TEST(TiltModel, MeanOverDrawsFollowsTheGrooveClosedForm) {
     const CellEvaluation ev = model.cell("S4", "S4", mu);
     ASSERT_EQ(ev.repeats.size(), 2u);
     EXPECT_EQ(ev.not_slid, 0);
-    const double expected = std::tan(std::atan(mu) + 30 * kDeg);
+    const double expected = std::tan(std::atan(mu) + to_radians(30));
     for (double r : ev.repeats) EXPECT_NEAR(r, expected, 0.01) << "mu_p " << mu;
     EXPECT_NEAR(ev.mean, 0.5 * (ev.repeats[0] + ev.repeats[1]), 1e-15);
   }
@@ -40,8 +40,8 @@ TEST(TiltModel, DrawsThatDoNotSlipCountAtTheLargestTilt) {
   const double cap = model.options().apparatus.schedule.max_angle_deg;
   const CellEvaluation ev = model.cell("S4", "S4", 0.8);
   EXPECT_EQ(ev.not_slid, 2);
-  for (double r : ev.repeats) EXPECT_NEAR(r, std::tan(cap * kDeg), 1e-12);
-  EXPECT_NEAR(ev.mean, std::tan(cap * kDeg), 1e-12);
+  for (double r : ev.repeats) EXPECT_NEAR(r, std::tan(to_radians(cap)), 1e-12);
+  EXPECT_NEAR(ev.mean, std::tan(to_radians(cap)), 1e-12);
 }
 
 // A draw that cannot be made (a class that is not in the table) counts as failed, at the cap.
@@ -50,7 +50,7 @@ TEST(TiltModel, DrawsThatCannotBeMadeCountAsFailedAtTheCap) {
   const CellEvaluation ev = model.cell("S9", "S4", 0.5);
   EXPECT_EQ(ev.not_slid, 3);
   ASSERT_EQ(ev.repeats.size(), 3u);
-  for (double r : ev.repeats) EXPECT_NEAR(r, std::tan(60 * kDeg), 1e-12);
+  for (double r : ev.repeats) EXPECT_NEAR(r, std::tan(to_radians(60)), 1e-12);
   EXPECT_EQ(model.runs(), 3);
 }
 

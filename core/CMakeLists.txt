@@ -17,5 +17,8 @@ add_library(demcal_core
   wall.cpp
 )
 add_library(demcal::core ALIAS demcal_core)
+# One object per source whatever DEMCAL_UNITY says: the engine's code generation is what the
+# benchmarks and callgrind counts measure, and its files are few (CMakeLists.txt).
+set_target_properties(demcal_core PROPERTIES UNITY_BUILD OFF)
 target_include_directories(demcal_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(demcal_core PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)

@@ -69,7 +69,9 @@ TEST(SimulationForces, SharesCoverTheRowsAndTheirHalosReachEveryPartner) {
   EXPECT_EQ(shares.back().end, n);
   for (size_t t = 0; t < shares.size(); ++t) {
     EXPECT_LT(shares[t].begin, shares[t].end) << "share " << t << " is empty";
-    if (t > 0) EXPECT_EQ(shares[t].begin, shares[t - 1].end);
+    if (t > 0) {
+      EXPECT_EQ(shares[t].begin, shares[t - 1].end);
+    }
     EXPECT_GE(shares[t].halo_end, shares[t].end);
     EXPECT_LE(shares[t].halo_end, n);
     // Every contact partner of the share's rows lies in the share or in its halo.

@@ -477,7 +477,7 @@ Scene parse_scene(const std::string& text, const std::string& origin, const std:
   Scene scene;
   scene.path = origin;
   scene.text = text;
-  Common c{origin, base_dir, 1.0, {}};
+  Common c{origin, base_dir, 1.0, {}, {}, {}};
   Section root(root_table, "top level", c.origin);
   const toml::table* simt = root.table("simulation");
   if (!simt) root.fail_here("missing [simulation] table (dimension, dt, duration)");

@@ -1,4 +1,5 @@
 #include "slope/lem.h"
+#include "tests/test_data.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +10,6 @@
 namespace demcal::slope {
 namespace {
 
-std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/slope/" + name; }
 
 // Cheng, Lansivaara & Wei (2007) / RS2 verification 63: c = 10 kPa, phi = 30 deg, 20 kN/m^3.
 // Published: 1.383 (Cheng), 1.380 (Slide2), 1.38 (RS2 strength reduction); independent re-runs
@@ -18,7 +18,7 @@ std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR
 // 1.5% of Cheng's own 1.383; against 1.38 it is +1.54%, as the re-run is. Spencer's meets 1.5%
 // of 1.38 (next test).
 TEST(Lem, ChengSlopeBishopFactorOfSafetyMatchesTheIndependentRerun) {
-  const SlopeOutline slope = SlopeOutline::from_csv(data("slope_geometry_cheng2007.csv"));
+  const SlopeOutline slope = SlopeOutline::from_csv(test::data_path("slope/slope_geometry_cheng2007.csv"));
   const Soil soil{10e3, 30, 20e3};
   const CriticalCircle c = find_critical_circle(slope, soil);
   ASSERT_TRUE(c.result.valid);
@@ -45,7 +45,7 @@ TEST(Lem, CohesionlessSlopeTendsToTheInfiniteSlopeFactor) {
 }
 
 TEST(Lem, SpencerOnChengsSlopeIsCloseToBishopAndToItsIndependentRerun) {
-  const SlopeOutline slope = SlopeOutline::from_csv(data("slope_geometry_cheng2007.csv"));
+  const SlopeOutline slope = SlopeOutline::from_csv(test::data_path("slope/slope_geometry_cheng2007.csv"));
   const Soil soil{10e3, 30, 20e3};
   SearchOptions o;
   o.method = LemMethod::spencer;
@@ -63,7 +63,7 @@ TEST(Lem, SpencerOnChengsSlopeIsCloseToBishopAndToItsIndependentRerun) {
 }
 
 TEST(Lem, RejectsCirclesThatCutTheBaseOrMissTheGround) {
-  const SlopeOutline slope = SlopeOutline::from_csv(data("slope_geometry_cheng2007.csv"));
+  const SlopeOutline slope = SlopeOutline::from_csv(test::data_path("slope/slope_geometry_cheng2007.csv"));
   const Soil soil{10e3, 30, 20e3};
   EXPECT_TRUE(analyse_circle(slope, soil, {7, 27, 17.3}).valid);
   EXPECT_FALSE(analyse_circle(slope, soil, {12, 30, 35}).valid);  // dips below the base

@@ -216,7 +216,7 @@ TEST(Cli, BadLayoutAndApparatusFilesAreRefusedWithFileLineAndNothingWritten) {
       {"--pitch 0", "--pitch 0: expected a length > 0"},
       {"--apparatus " + dir.string(), "not a regular file"}};
   const std::string target = " --target " + std::string(DEMCAL_SOURCE_DIR) + "/data/table2_sliding_friction.csv";
-  for (const std::string command : {std::string("tilt --upper S3 --lower S4 --micro-friction 0.5"), "calibrate --fit-cells S3:S4 --max-evals 3" + target}) {
+  for (const std::string& command : {std::string("tilt --upper S3 --lower S4 --micro-friction 0.5"), "calibrate --fit-cells S3:S4 --max-evals 3" + target}) {
     for (const auto& [args, expected] : cases) {
       const fs::path out = dir / "out";
       const auto r = run(command + classes + " " + args + " --quiet --out " + out.string());

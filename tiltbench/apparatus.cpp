@@ -15,7 +15,6 @@ std::string Apparatus::validate(const std::vector<SizeClass>& classes) const {
   if (auto e = lower.validate(classes); !e.empty()) return "lower sample: " + e;
   if (auto e = placement.validate(); !e.empty()) return "placement: " + e;
   if (auto e = schedule.validate(); !e.empty()) return "tilt: " + e;
-  auto pos = [](double v) { return std::isfinite(v) && v > 0; };
   if (!(contact.normal_stiffness >= 1 && contact.normal_stiffness <= 1e12)) return "contact: normal_stiffness must lie in [1, 1e12] N/m";
   if (!(contact.tangential_stiffness_ratio >= 0 && contact.tangential_stiffness_ratio <= 10)) return "contact: tangential_stiffness_ratio must lie in [0, 10]";
   if (!(contact.restitution > 0 && contact.restitution <= 1)) return "contact: restitution must lie in (0, 1]";

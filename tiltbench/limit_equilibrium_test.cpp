@@ -1,4 +1,5 @@
 #include "tiltbench/limit_equilibrium.h"
+#include "core/units.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +9,6 @@
 namespace demcal::tilt {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180;
 
 // A rectangular block 2a long (downslope x) and 2b wide on four corner contacts at z = 0,
 // centre of mass h above them.
@@ -27,7 +27,7 @@ TEST(LimitEquilibrium, BlockOnAnInclineSlidesAtTanEqualsMu) {
     ASSERT_TRUE(le.solved) << le.message;
     EXPECT_FALSE(le.capped);
     EXPECT_NEAR(le.lambda, mu, 1e-9) << "mu " << mu;
-    EXPECT_NEAR(std::atan(le.lambda) / kDeg, std::atan(mu) / kDeg, 1e-7);
+    EXPECT_NEAR(to_degrees(std::atan(le.lambda)), to_degrees(std::atan(mu)), 1e-7);
     EXPECT_GE(le.active_contacts, 2);
   }
 }
@@ -80,7 +80,7 @@ TEST(LimitEquilibrium, TallBlockTopplesAtHalfLengthOverHeight) {
 // theta = atan(mu) + alpha (the groove apparatus's closed form).
 TEST(LimitEquilibrium, InclinedSeatClimbsOutAtFrictionAnglePlusInclination) {
   for (double alpha_deg : {10.0, 30.0}) {
-    const double alpha = alpha_deg * kDeg, mu = 0.3;
+    const double alpha = to_radians(alpha_deg), mu = 0.3;
     const Eigen::Vector3d n(-std::sin(alpha), 0, std::cos(alpha));  // into the body, facing downslope-back
     std::vector<PointContact> c = {{Eigen::Vector3d(0, -0.05, 0), n, mu}, {Eigen::Vector3d(0, 0.05, 0), n, mu}};
     const auto le = limit_tilt(c, Eigen::Vector3d::Zero(), 10.0);
@@ -91,7 +91,7 @@ TEST(LimitEquilibrium, InclinedSeatClimbsOutAtFrictionAnglePlusInclination) {
 
 // lambda_max caps the search: a block that holds at every angle up to it is reported capped.
 TEST(LimitEquilibrium, HoldsEverywhereUpToTheCap) {
-  const double cap = std::tan(60 * kDeg);
+  const double cap = std::tan(to_radians(60));
   const auto le = limit_tilt(block(0.1, 0.1, 5.0), Eigen::Vector3d(0, 0, 0.01), cap);
   ASSERT_TRUE(le.solved) << le.message;
   EXPECT_TRUE(le.capped);

@@ -1,4 +1,5 @@
 #include "tiltbench/tilt_report.h"
+#include "core/units.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,6 @@ namespace demcal::tilt {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = 180 / 3.14159265358979323846;
 
 TiltRecord record(Fidelity f, const std::string& u, const std::string& l, int draw, Outcome o, double mu_app = 0) {
   TiltRecord r;
@@ -28,7 +28,7 @@ TiltRecord record(Fidelity f, const std::string& u, const std::string& l, int dr
   r.mu_p = 0.4;
   r.result.outcome = o;
   r.result.mu_app = o == Outcome::slid ? mu_app : 0;
-  r.result.angle_deg = o == Outcome::slid ? std::atan(mu_app) * kDeg : 60;
+  r.result.angle_deg = o == Outcome::slid ? to_degrees(std::atan(mu_app)) : 60;
   r.result.wall_seconds = 0.5;
   r.result.steps = 1000;
   return r;
@@ -162,7 +162,7 @@ TEST_F(TiltOutputs, SeriesAndSpheresOfTheFirstDraws) {
   EXPECT_EQ(read_hdf5_doubles(h5, "/runs/two-body_S3_S3_0/tilt_deg"), (std::vector<double>{20, 21, 22}));
   EXPECT_EQ(read_hdf5_doubles(h5, "/runs/two-body_S3_S3_0/displacement_m")[2], 1e-3);
   EXPECT_EQ(read_hdf5_string_attribute(h5, "/runs/two-body_S3_S3_0", "outcome"), "slid");
-  EXPECT_NEAR(read_hdf5_double_attribute(h5, "/runs/two-body_S3_S3_0", "slip_angle_deg"), std::atan(0.45) * kDeg, 1e-12);
+  EXPECT_NEAR(read_hdf5_double_attribute(h5, "/runs/two-body_S3_S3_0", "slip_angle_deg"), to_degrees(std::atan(0.45)), 1e-12);
   EXPECT_EQ(nlohmann::json::parse(read_hdf5_string_attribute(h5, "/", "settings_json"))["seed"], 7);
   EXPECT_THROW((void)read_hdf5_doubles(h5, "/runs/two-body_S3_S3_1/time_s"), std::runtime_error);  // no series: not written
   const std::string vtp = read_text_file(dir + "/vtk/S3_S3_rest.vtp");

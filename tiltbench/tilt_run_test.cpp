@@ -1,4 +1,6 @@
 #include "tiltbench/tilt_run.h"
+#include "core/units.h"
+#include "tests/test_data.h"
 
 #include <gtest/gtest.h>
 
@@ -9,11 +11,9 @@
 namespace demcal::tilt {
 namespace {
 
-constexpr double kDeg = 180 / std::numbers::pi;
 
-std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/" + name; }
 
-SizeClass s4() { return find_class(read_size_classes(data("table1_samples.csv")), "S4"); }
+SizeClass s4() { return find_class(read_size_classes(test::data_path("table1_samples.csv")), "S4"); }
 
 TEST(TiltBench, SampleOnAFlatMortarFaceSlidesAtArcTanMuM) {
   std::mt19937_64 rng(5);
@@ -24,8 +24,8 @@ TEST(TiltBench, SampleOnAFlatMortarFaceSlidesAtArcTanMuM) {
   for (Fidelity f : {Fidelity::dem, Fidelity::two_body, Fidelity::quasistatic}) {
     const TiltResult r = run_tilt(build_tilt_scene(upper, lower, 0.3, cs, Placement{}), f, TiltSchedule{});
     ASSERT_EQ(r.outcome, Outcome::slid) << to_string(f) << " " << r.message;
-    EXPECT_NEAR(r.angle_deg, std::atan(0.45) * kDeg, 0.1) << to_string(f);
-    std::printf("flat face, %s: %.4f deg (closed form %.4f), %d contacts\n", to_string(f), r.angle_deg, std::atan(0.45) * kDeg, r.contacts_at_rest);
+    EXPECT_NEAR(r.angle_deg, to_degrees(std::atan(0.45)), 0.1) << to_string(f);
+    std::printf("flat face, %s: %.4f deg (closed form %.4f), %d contacts\n", to_string(f), r.angle_deg, to_degrees(std::atan(0.45)), r.contacts_at_rest);
     EXPECT_GE(r.contacts_at_rest, 3);
   }
 }
@@ -39,11 +39,11 @@ TEST(TiltBench, GrooveLayoutSlipsAtFrictionAnglePlusContactInclination) {
   g.thickness = ClassLength::diameters(0.5);
   SizeClass c = s4();
   std::mt19937_64 rng(1);
-  g.layout_spheres = read_layout_file(data("tilt/groove_upper.csv"));
+  g.layout_spheres = read_layout_file(test::data_path("tilt/groove_upper.csv"));
   const Sample upper = make_sample(c, g, rng);
-  g.layout_spheres = read_layout_file(data("tilt/groove_lower.csv"));
+  g.layout_spheres = read_layout_file(test::data_path("tilt/groove_lower.csv"));
   const Sample lower = make_sample(c, g, rng);
-  const double mu_p = 0.3, expected = std::atan(mu_p) * kDeg + 30.0;
+  const double mu_p = 0.3, expected = to_degrees(std::atan(mu_p)) + 30.0;
   for (Fidelity f : {Fidelity::dem, Fidelity::two_body, Fidelity::quasistatic}) {
     const TiltResult r = run_tilt(build_tilt_scene(upper, lower, mu_p, ContactSettings{}, Placement{}), f, TiltSchedule{});
     ASSERT_EQ(r.outcome, Outcome::slid) << to_string(f) << " " << r.message;
@@ -53,7 +53,7 @@ TEST(TiltBench, GrooveLayoutSlipsAtFrictionAnglePlusContactInclination) {
 }
 
 TEST(TiltBench, ApparentFrictionRisesWithMicroFriction) {
-  const auto classes = read_size_classes(data("table1_samples.csv"));
+  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
   std::mt19937_64 rng(11);
   const Sample upper = make_sample(find_class(classes, "S4"), SampleGeometry{}, rng);
   const Sample lower = make_sample(find_class(classes, "S5"), SampleGeometry{}, rng);
@@ -98,7 +98,7 @@ namespace {
 // (docs/tiltbench.md has the full study: `demcal tilt --convergence`); the default schedule
 // (quiet tilt at 4 deg/s while the sample is still) against a constant 1/2 deg/s at dt / 2.
 TEST(TiltBench, DefaultsAreConvergedInTimeStepAndTiltRate) {
-  const auto classes = read_size_classes(data("table1_samples.csv"));
+  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
   TiltTableOptions o;
   o.micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   TiltTableOptions fine = o;

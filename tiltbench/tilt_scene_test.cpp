@@ -1,4 +1,5 @@
 #include "tiltbench/tilt_scene.h"
+#include "tests/test_data.h"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +9,8 @@
 namespace demcal::tilt {
 namespace {
 
-std::string data(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/" + name; }
 
-SizeClass cls(const std::string& label) { return find_class(read_size_classes(data("table1_samples.csv")), label); }
+SizeClass cls(const std::string& label) { return find_class(read_size_classes(test::data_path("table1_samples.csv")), label); }
 
 Sample sample(const std::string& label, Layout layout, unsigned seed) {
   SampleGeometry g;
