@@ -212,12 +212,17 @@ std::string describe(const ContactModelChoice& choice);
 
 template <int D>
 struct ContactHistory {
-  Vec<D> tangential_spring = Vec<D>::Zero();  // accumulated tangential displacement, m
+  // Accumulated tangential displacement, m: in 3D a vector in the tangent plane, in 2D its
+  // signed length along Space<2>::tangent(n) (spring_vector() gives the vector in both).
+  typename Space<D>::Tangential tangential_spring = Space<D>::zero_tangential();
   Spin<D> rolling_moment = Space<D>::zero_spin();  // elastic-plastic rolling moment, N m
   // Strengths of this contact's bond, N; both zero when it is not bonded (or has broken).
   double bond_tensile = 0;
   double bond_shear = 0;
   bool bonded() const { return bond_tensile > 0 || bond_shear > 0; }
+  // The spring as a vector, for a contact of normal n.
+  Vec<D> spring_vector(const Vec<D>& n) const { return Space<D>::tangential_vector(tangential_spring, n); }
+  double spring_length2() const { return Space<D>::tangential_norm2(tangential_spring); }
 };
 
 template <int D>
@@ -330,38 +335,64 @@ template <int D, bool Bonds, bool Rolling>
 
   const std::size_t tangential = static_cast<std::size_t>(choice_.tangential);
   if (TangentialModels::visit(tangential, [](auto m) { return decltype(m)::active; })) {
-    const Vec<D> vt = in.relative_velocity - vn * n;
-    // Keep the spring in the current tangent plane (the contact frame turns with the bodies):
-    // drop its normal component and restore its length.
-    Vec<D>& xi = h.tangential_spring;
-    const double xi_n = xi.dot(n);
-    if (xi_n != 0.0) {
-      const double len2 = xi.squaredNorm();
-      xi -= xi_n * n;
-      const double new2 = xi.squaredNorm();
-      if (new2 > 0) xi *= std::sqrt(len2 / new2);
-    }
-    xi += vt * in.dt;
-    const double kt = TangentialModels::visit(tangential, [&](auto m) { return decltype(m)::stiffness(p, c, d); });
-    const double ct = p.tangential_damping_fraction * dashpot;
-    Vec<D> ft = -kt * xi - ct * vt;
-    if (bonded && ft.squaredNorm() > h.bond_shear * h.bond_shear) {
-      h.bond_tensile = h.bond_shear = 0;  // a bond holds until its shear strength is exceeded
-      out.bond_broke = true;
-      bonded = false;
-    }
-    const double cap = bonded ? std::numeric_limits<double>::infinity() : c.friction * (fn > 0 ? fn : 0.0);
-    const double ft2 = ft.squaredNorm();
-    if (ft2 > cap * cap) {
-      // Gross sliding: the force sits on the Coulomb cone and the spring holds only what the
-      // cone allows (LAMMPS convention: the dashpot part is taken out of the stored spring).
-      out.sliding = true;
-      if (ft2 > 0) {
-        ft *= cap / std::sqrt(ft2);
-        xi = kt > 0 ? Vec<D>(-(ft + ct * vt) / kt) : Vec<D>::Zero();
+    if constexpr (D == 2) {
+      // The tangent is a line: the spring is a signed length along t, which turns with n, so
+      // it needs no projection back into the tangent plane (the 3D branch's, in exact
+      // arithmetic the same for turns below 90 degrees a step) and the law works on the
+      // tangential components as scalars (ContactLaw.PlanarSpringIsTheSpatialLawInThePlane).
+      const Vec<2> t = S::tangent(n);
+      const double vt = in.relative_velocity.dot(t);
+      double& xi = h.tangential_spring;
+      xi += vt * in.dt;
+      const double kt = TangentialModels::visit(tangential, [&](auto m) { return decltype(m)::stiffness(p, c, d); });
+      const double ct = p.tangential_damping_fraction * dashpot;
+      double ft = -kt * xi - ct * vt;
+      if (bonded && ft * ft > h.bond_shear * h.bond_shear) {
+        h.bond_tensile = h.bond_shear = 0;
+        out.bond_broke = true;
+        bonded = false;
       }
+      const double cap = bonded ? std::numeric_limits<double>::infinity() : c.friction * (fn > 0 ? fn : 0.0);
+      if (ft * ft > cap * cap) {
+        out.sliding = true;
+        ft = ft > 0 ? cap : -cap;
+        xi = kt > 0 ? -(ft + ct * vt) / kt : 0.0;
+      }
+      force += ft * t;
+    } else {
+      const Vec<D> vt = in.relative_velocity - vn * n;
+      // Keep the spring in the current tangent plane (the contact frame turns with the bodies):
+      // drop its normal component and restore its length.
+      Vec<D>& xi = h.tangential_spring;
+      const double xi_n = xi.dot(n);
+      if (xi_n != 0.0) {
+        const double len2 = xi.squaredNorm();
+        xi -= xi_n * n;
+        const double new2 = xi.squaredNorm();
+        if (new2 > 0) xi *= std::sqrt(len2 / new2);
+      }
+      xi += vt * in.dt;
+      const double kt = TangentialModels::visit(tangential, [&](auto m) { return decltype(m)::stiffness(p, c, d); });
+      const double ct = p.tangential_damping_fraction * dashpot;
+      Vec<D> ft = -kt * xi - ct * vt;
+      if (bonded && ft.squaredNorm() > h.bond_shear * h.bond_shear) {
+        h.bond_tensile = h.bond_shear = 0;  // a bond holds until its shear strength is exceeded
+        out.bond_broke = true;
+        bonded = false;
+      }
+      const double cap = bonded ? std::numeric_limits<double>::infinity() : c.friction * (fn > 0 ? fn : 0.0);
+      const double ft2 = ft.squaredNorm();
+      if (ft2 > cap * cap) {
+        // Gross sliding: the force sits on the Coulomb cone and the spring holds only what the
+        // cone allows (LAMMPS convention: the dashpot part is taken out of the stored spring).
+        out.sliding = true;
+        if (ft2 > 0) {
+          ft *= cap / std::sqrt(ft2);
+          xi = kt > 0 ? Vec<D>(-(ft + ct * vt) / kt) : Vec<D>::Zero();
+        }
+      }
+      force += ft;
     }
-    force += ft;
   }
 
   if (Rolling && p.rolling_friction > 0) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/restitution.h"
 
 namespace demcal {
@@ -65,7 +67,7 @@ TEST(ContactLaw, TangentialForceIsCappedAtMuTimesNormalForce) {
   EXPECT_TRUE(out.sliding);
   EXPECT_NEAR(out.force.x(), -0.3 * 100.0, 1e-9);
   // The stored spring holds exactly what the cone allows.
-  EXPECT_NEAR(-p.tangential_stiffness * h.tangential_spring.x(), -30.0, 1e-9);
+  EXPECT_NEAR(-p.tangential_stiffness * h.spring_vector(Vec<2>(0, 1)).x(), -30.0, 1e-9);
 }
 
 TEST(ContactLaw, SpringIsTurnedIntoTheNewTangentPlaneKeepingItsLength) {
@@ -80,6 +82,52 @@ TEST(ContactLaw, SpringIsTurnedIntoTheNewTangentPlaneKeepingItsLength) {
   law.force<3>(p, c, {1e-4, n, Vec<3>::Zero(), Vec<3>::Zero(), 1e-5}, h);
   EXPECT_NEAR(h.tangential_spring.dot(n), 0.0, 1e-18);
   EXPECT_NEAR(h.tangential_spring.norm(), 1e-5, 1e-18);
+}
+
+// The 2D law keeps the spring as a signed length along the tangent; the 3D law keeps a vector
+// that it turns into each new tangent plane. On a contact in the plane z = 0 whose normal turns
+// by up to 6 degrees a step, with the overlap, the sliding velocity and its sign changing (the
+// spring loads, slides on the cone, unloads and reverses), the two must give the same forces
+// and springs to round-off, with and without the tangential dashpot, linear and Hertz-Mindlin.
+TEST(ContactLaw, PlanarSpringIsTheSpatialLawInThePlane) {
+  for (const bool hertz : {false, true})
+    for (const double damping_fraction : {0.0, 0.5}) {
+      ContactModelChoice choice;
+      if (hertz) {
+        choice.normal = NormalModel::hertz;
+        choice.tangential = TangentialModel::mindlin;
+      }
+      ContactLaw law(choice);
+      auto p = linear_pair();
+      p.tangential_damping_fraction = damping_fraction;
+      const auto c = law.constants(p, 0.3, 0.05, 1.0);
+      ContactHistory<2> h2;
+      ContactHistory<3> h3;
+      int sliding = 0, sticking = 0;
+      for (int k = 0; k < 400; ++k) {
+        const double angle = 0.3 * std::sin(0.05 * k) + 0.1 * std::sin(0.31 * k);  // rad, turns <= 0.046 a step
+        const double overlap = 1e-4 * (1.5 + std::sin(0.07 * k));
+        const double slip = 0.4 * std::sin(0.023 * k) + 0.05 * std::cos(0.9 * k);  // m/s along the tangent
+        const Vec<2> n2(std::cos(angle), std::sin(angle));
+        const Vec<2> v2 = slip * Vec<2>(-n2.y(), n2.x()) + 0.01 * std::cos(0.2 * k) * n2;
+        const Vec<3> n3(n2.x(), n2.y(), 0), v3(v2.x(), v2.y(), 0);
+        const auto o2 = law.force<2>(p, c, {overlap, n2, v2, 0.0, 1e-5}, h2);
+        const auto o3 = law.force<3>(p, c, {overlap, n3, v3, Vec<3>::Zero(), 1e-5}, h3);
+        ASSERT_EQ(o2.sliding, o3.sliding) << "step " << k;
+        const double scale = std::abs(o3.normal_force) + 1e-12;
+        EXPECT_NEAR(o2.force.x(), o3.force.x(), 1e-11 * scale) << "step " << k;
+        EXPECT_NEAR(o2.force.y(), o3.force.y(), 1e-11 * scale) << "step " << k;
+        EXPECT_EQ(o3.force.z(), 0.0);
+        const Vec<2> xi = h2.spring_vector(n2);
+        EXPECT_NEAR(xi.x(), h3.tangential_spring.x(), 1e-12 * overlap) << "step " << k;
+        EXPECT_NEAR(xi.y(), h3.tangential_spring.y(), 1e-12 * overlap) << "step " << k;
+        EXPECT_NEAR(h2.spring_length2(), h3.spring_length2(), 1e-12 * overlap * overlap);
+        (o2.sliding ? sliding : sticking) += 1;
+      }
+      // Both regimes were crossed, more than once.
+      EXPECT_GT(sliding, 40);
+      EXPECT_GT(sticking, 40);
+    }
 }
 
 TEST(ContactLaw, RollingMomentIsLimitedAtMuRTimesRadiusTimesNormalForce) {

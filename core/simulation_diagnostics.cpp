@@ -30,7 +30,7 @@ double Simulation<D>::elastic_energy() const {
     double e = law.choice().normal == NormalModel::linear ? 0.5 * pp.normal_stiffness * overlap * overlap
                                                           : 0.4 * s.constants.hertz_stiffness * std::pow(overlap, 2.5);
     if (law.choice().tangential == TangentialModel::history)
-      e += 0.5 * pp.tangential_stiffness * s.history.tangential_spring.squaredNorm();
+      e += 0.5 * pp.tangential_stiffness * s.history.spring_length2();
     return e;
   };
   double e = 0;

@@ -34,6 +34,13 @@ struct Space<2> {
   // Removes the component of s along n: in 2D the spin is always normal to the plane, so
   // nothing is removed.
   static Spin tangential_spin(Spin s, const Vec&) { return s; }
+  // A contact's tangent plane is a line: a tangential quantity is its signed length along
+  // tangent(n), the normal turned by +90 degrees, and turns with the contact frame by itself.
+  using Tangential = double;
+  static Vec tangent(const Vec& n) { return Vec(-n.y(), n.x()); }
+  static Tangential zero_tangential() { return 0.0; }
+  static Vec tangential_vector(Tangential s, const Vec& n) { return s * tangent(n); }
+  static double tangential_norm2(Tangential s) { return s * s; }
 };
 
 template <>
@@ -58,6 +65,11 @@ struct Space<3> {
   }
   static Vec rotate(const Orientation& q, const Vec& v) { return q * v; }
   static Spin tangential_spin(const Spin& s, const Vec& n) { return s - n * n.dot(s); }
+  // A tangential quantity is a vector in the tangent plane.
+  using Tangential = Vec;
+  static Tangential zero_tangential() { return Vec::Zero(); }
+  static Vec tangential_vector(const Tangential& s, const Vec&) { return s; }
+  static double tangential_norm2(const Tangential& s) { return s.squaredNorm(); }
 };
 
 template <int D>
