@@ -27,7 +27,7 @@ option(DEMCAL_PCH "Precompile the third-party headers of apps/ (and, with clang,
 # Unity builds: each target's sources compiled in batches of DEMCAL_UNITY_BATCH as one translation
 # unit, so the third-party headers (GoogleTest, CLI11, Eigen, fmt, nlohmann/json) are parsed
 # once per batch rather than once per file. A clean GCC Release build on the 2-core CI machine
-# took 508 s without and about 290 s with batches of 8 (docs/reliability.md, "Timing and the
+# took 508 s without and 250 s with batches of 8 (docs/reliability.md, "Timing and the
 # CI"). The engine (core/) keeps one object per file, so its code generation, which the
 # benchmarks measure, does not depend on the option. Editing one file recompiles its batch: turn
 # it off for a tight edit-compile loop (-DDEMCAL_UNITY=OFF).

@@ -223,6 +223,13 @@ struct ContactHistory {
   // The spring as a vector, for a contact of normal n.
   Vec<D> spring_vector(const Vec<D>& n) const { return Space<D>::tangential_vector(tangential_spring, n); }
   double spring_length2() const { return Space<D>::tangential_norm2(tangential_spring); }
+  // The same contact seen from its other body (a re-sort that puts j before i): what is stored
+  // as acting on i turns over. The 2D spring is a length along tangent(n), and n turns over
+  // itself, so only the vector quantities change sign.
+  void swap_bodies() {
+    if constexpr (D == 3) tangential_spring = -tangential_spring;
+    rolling_moment = -rolling_moment;
+  }
 };
 
 template <int D>

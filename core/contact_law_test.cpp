@@ -86,48 +86,67 @@ TEST(ContactLaw, SpringIsTurnedIntoTheNewTangentPlaneKeepingItsLength) {
 
 // The 2D law keeps the spring as a signed length along the tangent; the 3D law keeps a vector
 // that it turns into each new tangent plane. On a contact in the plane z = 0 whose normal turns
-// by up to 6 degrees a step, with the overlap, the sliding velocity and its sign changing (the
+// by up to 2.6 degrees a step, with the overlap, the sliding velocity and its sign changing (the
 // spring loads, slides on the cone, unloads and reverses), the two must give the same forces
-// and springs to round-off, with and without the tangential dashpot, linear and Hertz-Mindlin.
+// and springs to round-off: linear and Hertz-Mindlin, with and without the tangential dashpot,
+// with a bond whose shear strength gives way during the run, and with no tangential spring
+// (k_t = 0, the dashpot alone).
 TEST(ContactLaw, PlanarSpringIsTheSpatialLawInThePlane) {
-  for (const bool hertz : {false, true})
-    for (const double damping_fraction : {0.0, 0.5}) {
-      ContactModelChoice choice;
-      if (hertz) {
-        choice.normal = NormalModel::hertz;
-        choice.tangential = TangentialModel::mindlin;
-      }
-      ContactLaw law(choice);
-      auto p = linear_pair();
-      p.tangential_damping_fraction = damping_fraction;
-      const auto c = law.constants(p, 0.3, 0.05, 1.0);
-      ContactHistory<2> h2;
-      ContactHistory<3> h3;
-      int sliding = 0, sticking = 0;
-      for (int k = 0; k < 400; ++k) {
-        const double angle = 0.3 * std::sin(0.05 * k) + 0.1 * std::sin(0.31 * k);  // rad, turns <= 0.046 a step
-        const double overlap = 1e-4 * (1.5 + std::sin(0.07 * k));
-        const double slip = 0.4 * std::sin(0.023 * k) + 0.05 * std::cos(0.9 * k);  // m/s along the tangent
-        const Vec<2> n2(std::cos(angle), std::sin(angle));
-        const Vec<2> v2 = slip * Vec<2>(-n2.y(), n2.x()) + 0.01 * std::cos(0.2 * k) * n2;
-        const Vec<3> n3(n2.x(), n2.y(), 0), v3(v2.x(), v2.y(), 0);
-        const auto o2 = law.force<2>(p, c, {overlap, n2, v2, 0.0, 1e-5}, h2);
-        const auto o3 = law.force<3>(p, c, {overlap, n3, v3, Vec<3>::Zero(), 1e-5}, h3);
-        ASSERT_EQ(o2.sliding, o3.sliding) << "step " << k;
-        const double scale = std::abs(o3.normal_force) + 1e-12;
-        EXPECT_NEAR(o2.force.x(), o3.force.x(), 1e-11 * scale) << "step " << k;
-        EXPECT_NEAR(o2.force.y(), o3.force.y(), 1e-11 * scale) << "step " << k;
-        EXPECT_EQ(o3.force.z(), 0.0);
-        const Vec<2> xi = h2.spring_vector(n2);
-        EXPECT_NEAR(xi.x(), h3.tangential_spring.x(), 1e-12 * overlap) << "step " << k;
-        EXPECT_NEAR(xi.y(), h3.tangential_spring.y(), 1e-12 * overlap) << "step " << k;
-        EXPECT_NEAR(h2.spring_length2(), h3.spring_length2(), 1e-12 * overlap * overlap);
-        (o2.sliding ? sliding : sticking) += 1;
-      }
-      // Both regimes were crossed, more than once.
-      EXPECT_GT(sliding, 40);
-      EXPECT_GT(sticking, 40);
+  struct Case {
+    bool hertz;
+    double damping_fraction;
+    double bond_shear;  // N; 0: unbonded
+    double tangential_stiffness;
+  };
+  const Case cases[] = {{false, 0.0, 0, 2e5}, {false, 0.5, 0, 2e5}, {true, 0.0, 0, 2e5},
+                        {true, 0.5, 0, 2e5},  {false, 0.5, 100, 2e5}, {false, 0.5, 0, 0}};
+  for (const Case& cs : cases) {
+    SCOPED_TRACE(::testing::Message() << "hertz " << cs.hertz << ", dashpot fraction " << cs.damping_fraction
+                                      << ", bond shear " << cs.bond_shear << " N, k_t " << cs.tangential_stiffness);
+    ContactModelChoice choice;
+    if (cs.hertz) {
+      choice.normal = NormalModel::hertz;
+      choice.tangential = TangentialModel::mindlin;
     }
+    if (cs.bond_shear > 0) choice.cohesion = CohesionModel::bond;
+    ContactLaw law(choice);
+    auto p = linear_pair();
+    p.tangential_damping_fraction = cs.damping_fraction;
+    p.damping_ratio = cs.damping_fraction > 0 ? 0.3 : 0.0;  // the normal dashpot the tangential one is a fraction of
+    p.tangential_stiffness = cs.tangential_stiffness;
+    const auto c = law.constants(p, 0.3, 0.05, 1.0);
+    ContactHistory<2> h2;
+    ContactHistory<3> h3;
+    h2.bond_tensile = h3.bond_tensile = cs.bond_shear > 0 ? 1e9 : 0;
+    h2.bond_shear = h3.bond_shear = cs.bond_shear;
+    int sliding = 0, sticking = 0, broke_at = -1;
+    for (int k = 0; k < 400; ++k) {
+      const double angle = 0.3 * std::sin(0.05 * k) + 0.1 * std::sin(0.31 * k);  // rad, turns <= 0.046 a step
+      const double overlap = 1e-4 * (1.5 + std::sin(0.07 * k));
+      const double slip = 0.4 * std::sin(0.023 * k) + 0.05 * std::cos(0.9 * k);  // m/s along the tangent
+      const Vec<2> n2(std::cos(angle), std::sin(angle));
+      const Vec<2> v2 = slip * Vec<2>(-n2.y(), n2.x()) + 0.01 * std::cos(0.2 * k) * n2;
+      const Vec<3> n3(n2.x(), n2.y(), 0), v3(v2.x(), v2.y(), 0);
+      const auto o2 = law.force<2>(p, c, {overlap, n2, v2, 0.0, 1e-5}, h2);
+      const auto o3 = law.force<3>(p, c, {overlap, n3, v3, Vec<3>::Zero(), 1e-5}, h3);
+      ASSERT_EQ(o2.sliding, o3.sliding) << "step " << k;
+      ASSERT_EQ(o2.bond_broke, o3.bond_broke) << "step " << k;
+      if (o3.bond_broke) broke_at = k;
+      const double scale = std::abs(o3.normal_force) + 1e-12;
+      EXPECT_NEAR(o2.force.x(), o3.force.x(), 1e-11 * scale) << "step " << k;
+      EXPECT_NEAR(o2.force.y(), o3.force.y(), 1e-11 * scale) << "step " << k;
+      EXPECT_EQ(o3.force.z(), 0.0);
+      const Vec<2> xi = h2.spring_vector(n2);
+      EXPECT_NEAR(xi.x(), h3.tangential_spring.x(), 1e-12 * overlap) << "step " << k;
+      EXPECT_NEAR(xi.y(), h3.tangential_spring.y(), 1e-12 * overlap) << "step " << k;
+      EXPECT_NEAR(h2.spring_length2(), h3.spring_length2(), 1e-12 * overlap * overlap);
+      (o2.sliding ? sliding : sticking) += 1;
+    }
+    // Both regimes were crossed, more than once; a bond gave way after holding for a while.
+    EXPECT_GT(sliding, 40);
+    EXPECT_GT(sticking, 40);
+    if (cs.bond_shear > 0) EXPECT_GT(broke_at, 10);
+  }
 }
 
 TEST(ContactLaw, RollingMomentIsLimitedAtMuRTimesRadiusTimesNormalForce) {

@@ -207,10 +207,9 @@ TEST(SimulationDiagnostics, IndexOfFindsParticlesByIdAfterSorting) {
   EXPECT_NEAR(s.sim.particles.x[s.sim.index_of(3)].x(), 5.0, 1e-15);
 }
 
-Simulation<2> pile(int threads, unsigned seed) { return testing_support::disc_pile(threads, seed); }
 
 TEST(SimulationDiagnostics, MemoryBytesCountsTheColumnsAndTheContactState) {
-  auto sim = pile(1, 5);
+  auto sim = testing_support::disc_pile(1, 5);
   sim.initialize();
   const std::size_t n = sim.particles.size();
   // At least the particle columns (x, v, f, w, torque and seven scalar columns) ...

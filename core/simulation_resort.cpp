@@ -32,14 +32,15 @@ void Simulation<D>::resort_particles() {
   // The touching pairs under their new numbers, as rows of partners in increasing order.
   struct Entry {
     int i, j;
-    long k;  // old position in pair_state_
+    long k;        // old position in pair_state_
+    bool swapped;  // the old i is the new j: the history turns over (ContactHistory::swap_bodies)
   };
   std::vector<Entry> touching;
   for (int i = 0; i < n; ++i)
     for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k)
       if (pair_touching_[k]) {
         const int a = renumber[i], b = renumber[rows_.partner[k]];
-        touching.push_back({std::min(a, b), std::max(a, b), k});
+        touching.push_back({std::min(a, b), std::max(a, b), k, a > b});
       }
   std::sort(touching.begin(), touching.end(), [](const Entry& x, const Entry& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
   NeighborRows& rows = spare_rows_;
@@ -51,6 +52,7 @@ void Simulation<D>::resort_particles() {
     ++rows.start[touching[e].i + 1];
     rows.partner[e] = touching[e].j;
     spare_state_[e] = pair_state_[touching[e].k];
+    if (touching[e].swapped) spare_state_[e].history.swap_bodies();
   }
   std::partial_sum(rows.start.begin(), rows.start.end(), rows.start.begin());
   std::swap(rows_, spare_rows_);

@@ -9,11 +9,10 @@
 namespace demcal {
 namespace {
 
-Simulation<2> pile(int threads, unsigned seed) { return testing_support::disc_pile(threads, seed); }
 
 TEST(Simulation, SameSeedAndThreadsGiveIdenticalNumbers) {
   for (int threads : {1, 2}) {
-    auto a = pile(threads, 3), b = pile(threads, 3);
+    auto a = testing_support::disc_pile(threads, 3), b = testing_support::disc_pile(threads, 3);
     a.initialize();
     b.initialize();
     a.advance_steps(3000);
@@ -26,7 +25,7 @@ TEST(Simulation, SameSeedAndThreadsGiveIdenticalNumbers) {
 }
 
 TEST(Simulation, OneAndTwoThreadsAgreeToRoundOff) {
-  auto a = pile(1, 4), b = pile(2, 4);
+  auto a = testing_support::disc_pile(1, 4), b = testing_support::disc_pile(2, 4);
   a.initialize();
   b.initialize();
   a.advance_steps(200);
@@ -35,7 +34,7 @@ TEST(Simulation, OneAndTwoThreadsAgreeToRoundOff) {
 }
 
 TEST(Simulation, RefusesATimeStepAboveTheStabilityLimit) {
-  auto sim = pile(1, 1);
+  auto sim = testing_support::disc_pile(1, 1);
   sim.options.dt = 1.0;
   try {
     sim.initialize();
@@ -46,7 +45,7 @@ TEST(Simulation, RefusesATimeStepAboveTheStabilityLimit) {
 }
 
 TEST(Simulation, UnstableRunStopsNamingTheStepAndATimeStep) {
-  auto sim = pile(1, 2);
+  auto sim = testing_support::disc_pile(1, 2);
   sim.options.dt_check = TimeStepCheck::off;
   sim.options.dt = 0.2 * sim.options.dt * 200;  // far too large
   sim.initialize();
@@ -63,7 +62,7 @@ TEST(Simulation, UnstableRunStopsNamingTheStepAndATimeStep) {
 }
 
 TEST(Simulation, LinearCriticalTimeStepIsRootOfLightestMassOverStiffness) {
-  auto sim = pile(1, 5);
+  auto sim = testing_support::disc_pile(1, 5);
   sim.initialize();
   double m_min = 1e300;
   for (double m : sim.particles.mass) m_min = std::min(m_min, m);
@@ -71,7 +70,7 @@ TEST(Simulation, LinearCriticalTimeStepIsRootOfLightestMassOverStiffness) {
 }
 
 TEST(Simulation, PileComesToRestAndWallsCarryItsWeight) {
-  auto sim = pile(1, 6);  // one thread: ctest runs two tests at once on two cores
+  auto sim = testing_support::disc_pile(1, 6);  // one thread: ctest runs two tests at once on two cores
   sim.options.local_damping = 0.3;
   sim.initialize();
   sim.advance(3.0);

@@ -35,7 +35,7 @@ Simulation<2> falling_discs() {
   return sim;
 }
 
-fs::path scratch(const std::string& name) {
+fs::path recorder_scratch(const std::string& name) {
   return fs::temp_directory_path() / fmt::format("demcal_run_recorder_{}_{}", getpid(), name);
 }
 
@@ -93,7 +93,7 @@ TEST(RunRecorder, WritesTheSampledValuesToCsvHdf5AndVtk) {
   take();
   rec.snapshot(sim);
   EXPECT_EQ(rec.rows(), 3u);
-  const fs::path dir = scratch("all");
+  const fs::path dir = recorder_scratch("all");
   const nlohmann::json meta = {{"command", "run"}, {"steps", 4000}};
   rec.write(dir.string(), meta, "[simulation]\ndimension = 2\n");
 
@@ -147,7 +147,7 @@ TEST(RunRecorder, WritesOnlyTheSeriesWhenHdf5AndVtkAreOff) {
   RunRecorder<2> rec(sim, o);
   rec.sample(sim);
   rec.snapshot(sim);
-  const fs::path dir = scratch("series_only");
+  const fs::path dir = recorder_scratch("series_only");
   rec.write(dir.string(), nlohmann::json::object(), "");
   EXPECT_TRUE(fs::exists(dir / "series.csv"));
   EXPECT_FALSE(fs::exists(dir / "run.h5"));
@@ -174,7 +174,7 @@ TEST(RunRecorder, TrackedClumpIn3DHasPositionVelocityAndQuaternion) {
   ASSERT_EQ(c.size(), 5 + tail.size());
   EXPECT_EQ(std::vector<std::string>(c.begin() + 5, c.end()), tail);
   rec.sample(sim);
-  const fs::path dir = scratch("clump");
+  const fs::path dir = recorder_scratch("clump");
   rec.write(dir.string(), {}, "");
   const std::string h5 = (dir / "run.h5").string();
   EXPECT_DOUBLE_EQ(read_hdf5_doubles(h5, "/series/rock_z_m")[0], 0.5);

@@ -15,7 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
+fs::path input_scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("demcal_text_input_test_" + std::to_string(getpid()));
   fs::create_directories(dir);
   return dir / name;
@@ -64,7 +64,7 @@ TEST(TextInput, CsvRowsSkipBlanksAndCommentsAndKeepLineNumbers) {
 }
 
 TEST(TextInput, InputFileIsReadBinaryExact) {
-  const fs::path p = scratch("exact.bin");
+  const fs::path p = input_scratch("exact.bin");
   const std::string text("line 1\r\nwith\0nul\n", 17);
   std::ofstream(p, std::ios::binary) << text;
   EXPECT_EQ(read_input_file(p.string(), "test file"), text);
@@ -74,7 +74,7 @@ TEST(TextInput, InputFileIsReadBinaryExact) {
 
 // What is not an input is refused naming the path and what it should have been.
 TEST(TextInput, InputFileRefusesFoldersDevicesMissingAndHugeFiles) {
-  const fs::path missing = scratch("missing.csv");
+  const fs::path missing = input_scratch("missing.csv");
   std::string e = message_of([&] { (void)read_input_file(missing.string(), "size table"); });
   EXPECT_NE(e.find(missing.string()), std::string::npos) << e;
   EXPECT_NE(e.find("size table"), std::string::npos) << e;
@@ -83,7 +83,7 @@ TEST(TextInput, InputFileRefusesFoldersDevicesMissingAndHugeFiles) {
   EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
   e = message_of([] { (void)read_input_file("/dev/zero", "scene file"); });
   EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
-  const fs::path big = scratch("big.csv");
+  const fs::path big = input_scratch("big.csv");
   std::ofstream(big) << "123456789";
   e = message_of([&] { (void)read_input_file(big.string(), "layout", 8); });
   EXPECT_NE(e.find("9 bytes, more than the 8 bytes a layout may have"), std::string::npos) << e;

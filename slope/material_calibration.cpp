@@ -210,6 +210,17 @@ struct RatioResidual {
 
 }  // namespace
 
+CorrectionNeed correction_need(const MaterialStrength& check, const MaterialTargets& targets) {
+  auto significant = [](double miss, double tolerance, double std_error) {
+    const double se = std::isfinite(std_error) ? std_error : 0.0;
+    return std::abs(miss) > tolerance && std::abs(miss) > 2 * se;
+  };
+  CorrectionNeed need;
+  need.cohesion = significant(check.cohesion - targets.cohesion, targets.cohesion_tolerance, check.cohesion_std_error);
+  need.friction = significant(check.friction_deg - targets.friction_deg, targets.friction_tolerance_deg, check.friction_std_error_deg);
+  return need;
+}
+
 MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, const std::function<void(const std::string&, double)>& progress) {
   if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("material calibration: " + err);
   auto report = [&](const std::string& stage, double f) {
@@ -389,13 +400,13 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   const double tan_target = std::tan(tg.friction_deg * M_PI / 180);
   for (int round = 1; round <= o.correction_rounds; ++round) {
     const MaterialStrength& seen = cal.check_strength;
-    if (std::abs(seen.cohesion - tg.cohesion) <= tg.cohesion_tolerance && std::abs(seen.friction_deg - tg.friction_deg) <= tg.friction_tolerance_deg)
-      break;
+    const CorrectionNeed need = correction_need(seen, tg);
+    if (!need.any()) break;
     report("correction", double(round - 1) / o.correction_rounds);
     StrengthCorrection k;
     k.before = seen;
-    k.cohesion_bias = seen.cohesion - cal.solution.cohesion;
-    k.tan_phi_bias = std::tan(seen.friction_deg * M_PI / 180) - cal.solution.tan_phi;
+    k.cohesion_bias = need.cohesion ? seen.cohesion - cal.solution.cohesion : 0.0;
+    k.tan_phi_bias = need.friction ? std::tan(seen.friction_deg * M_PI / 180) - cal.solution.tan_phi : 0.0;
     cal.solution = cal.surface.solve(tg.cohesion - k.cohesion_bias, tan_target - k.tan_phi_bias);
     k.solution = cal.solution;
     cal.corrections.push_back(k);

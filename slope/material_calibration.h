@@ -162,6 +162,16 @@ struct StrengthCorrection {
   StrengthSurface::Solution solution;  // for (c_target - bias, tan(phi_target) - bias)
 };
 
+// Which of c and phi a correction round shifts: a quantity whose check misses its goal by more
+// than the tolerance and by more than twice the check's standard error (a non-finite SE counts
+// as 0). A smaller miss is mostly the check's own noise, and shifting the target by it would add
+// that noise to the next solve. Neither: no round.
+struct CorrectionNeed {
+  bool cohesion = false, friction = false;
+  bool any() const { return cohesion || friction; }
+};
+CorrectionNeed correction_need(const MaterialStrength& check, const MaterialTargets& targets);
+
 struct TargetCheck {
   std::string name, unit;            // e.g. "c", "kPa"
   double target = 0, reached = 0, std_error = 0, tolerance = 0;

@@ -36,6 +36,25 @@ TEST(StrengthSurface, QuadraticFitIsExactAndTheSolveFindsTheKnownPoint) {
   EXPECT_FALSE(s.solve(1e6, 0.5).reached);
 }
 
+// A correction round shifts only what the check can tell from its noise: a miss beyond the
+// goal and beyond twice the check's SE.
+TEST(MaterialCalibration, ACorrectionShiftsOnlyMissesLargerThanTheGoalAndTwiceTheirError) {
+  const MaterialTargets tg;  // c 10 +- 1 kPa, phi 30 +- 1 deg
+  auto need = [&](double c_kpa, double c_se_kpa, double phi, double phi_se) {
+    return correction_need(MaterialStrength{c_kpa * 1e3, c_se_kpa * 1e3, phi, phi_se}, tg);
+  };
+  EXPECT_FALSE(need(10.5, 0.9, 30.5, 0.8).any());  // both within the goals
+  const CorrectionNeed c_only = need(12.5, 0.9, 30.5, 0.8);
+  EXPECT_TRUE(c_only.cohesion);
+  EXPECT_FALSE(c_only.friction);
+  const CorrectionNeed noisy_c = need(11.05, 0.93, 28.24, 0.86);  // c misses by 1.05 < 2 SE; phi by 1.76 > 2 SE
+  EXPECT_FALSE(noisy_c.cohesion);
+  EXPECT_TRUE(noisy_c.friction);
+  EXPECT_FALSE(need(12.5, 1.5, 32.5, 1.3).any());  // beyond the goals, within twice the SE
+  EXPECT_TRUE(need(7.0, std::nan(""), 30, std::nan("")).cohesion);  // no SE (one packing): the goal alone
+  EXPECT_FALSE(need(7.0, std::nan(""), 30, std::nan("")).friction);
+}
+
 // The calibration recovers known micro-parameters from their own element-test targets: the
 // targets are what a known material gives on the design packings, so only the surfaces' fit
 // stands between the two. Small specimens of coarse discs (a fast test, not a calibration); the
