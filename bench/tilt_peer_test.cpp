@@ -1,5 +1,5 @@
 #include "bench/tilt_peer.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@ namespace demcal::bench {
 namespace {
 
 
-tilt::TiltScene settled_s4_on_s5() { return tilt_bench_scene(test::data_path("table1_samples.csv")); }
+tilt::TiltScene settled_s4_on_s5() { return tilt_bench_scene(testing_support::data_path("table1_samples.csv")); }
 
 // The elastic normal forces on the upper sample's spheres (from the lower spheres and the lower
 // face): what LAMMPS' first step sums to on the upper atoms, whose contacts start without

@@ -1,5 +1,5 @@
 #include "calibration/calibrate.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -37,7 +37,7 @@ TEST(Law, IsTheEngineSizeLawAtTheClassesNominalDiameters) {
 class Recovery : public ::testing::Test {
  protected:
   void SetUp() override {
-    classes = tilt::read_size_classes(test::data_path("table1_samples.csv"));
+    classes = tilt::read_size_classes(testing_support::data_path("table1_samples.csv"));
     const tilt::TiltTableOptions o = testing_support::groove_tilt_options(2);
     model = std::make_unique<TiltModel>(classes, o);
     targets.source = "synthetic";
@@ -99,7 +99,7 @@ TEST_F(Recovery, LawFittedOnTheDiagonalAndFirstRowPredictsTheRest) {
 }
 
 TEST(Calibration, UnreachableTargetsAreReportedWithTheInterval) {
-  auto classes = tilt::read_size_classes(test::data_path("table1_samples.csv"));
+  auto classes = tilt::read_size_classes(testing_support::data_path("table1_samples.csv"));
   tilt::TiltTableOptions o;
   o.fidelity = tilt::Fidelity::quasistatic;
   o.draws.draws = 2;
@@ -116,14 +116,14 @@ TEST(Calibration, UnreachableTargetsAreReportedWithTheInterval) {
 }
 
 TEST(Calibration, ReportNamesEveryCellItCannotMatch) {
-  auto classes = tilt::read_size_classes(test::data_path("table1_samples.csv"));
+  auto classes = tilt::read_size_classes(testing_support::data_path("table1_samples.csv"));
   tilt::TiltTableOptions o;
   o.fidelity = tilt::Fidelity::quasistatic;
   o.draws.draws = 2;
   TiltModel model(classes, o);
   std::vector<std::string> labels;
   for (const auto& c : classes) labels.push_back(c.label);
-  const TargetData t = read_targets(test::data_path("table2_sliding_friction.csv"), labels);
+  const TargetData t = read_targets(testing_support::data_path("table2_sliding_friction.csv"), labels);
   CalibrationOptions co;
   co.bootstrap = 0;
   TargetData sub;

@@ -1,5 +1,4 @@
 #include "calibration/calibration_report.h"
-#include "tests/test_data.h"
 
 #include <gtest/gtest.h>
 
@@ -65,7 +64,7 @@ struct Fixture {
 TiltModel model() {
   tilt::TiltTableOptions o;
   o.fidelity = tilt::Fidelity::quasistatic;
-  return TiltModel(tilt::read_size_classes(test::data_path("table1_samples.csv")), o);
+  return TiltModel(tilt::read_size_classes(testing_support::data_path("table1_samples.csv")), o);
 }
 
 // The best method has the most converged unknowns, then the smallest RMSE; the first on a tie.

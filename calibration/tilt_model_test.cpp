@@ -1,6 +1,6 @@
 #include "calibration/tilt_model.h"
 #include "core/units.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +19,7 @@ namespace {
 // theta = atan(mu_p) + 30 deg, a closed form (as in calibrate_test.cpp's Recovery).
 tilt::TiltTableOptions groove_options(int draws) { return testing_support::groove_tilt_options(draws); }
 
-TiltModel groove_model(int draws) { return TiltModel(tilt::read_size_classes(test::data_path("table1_samples.csv")), groove_options(draws)); }
+TiltModel groove_model(int draws) { return TiltModel(tilt::read_size_classes(testing_support::data_path("table1_samples.csv")), groove_options(draws)); }
 
 TEST(TiltModel, MeanOverDrawsFollowsTheGrooveClosedForm) {
   TiltModel model = groove_model(2);

@@ -1,5 +1,5 @@
 #include "slope/lem.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +18,7 @@ namespace {
 // 1.5% of Cheng's own 1.383; against 1.38 it is +1.54%, as the re-run is. Spencer's meets 1.5%
 // of 1.38 (next test).
 TEST(Lem, ChengSlopeBishopFactorOfSafetyMatchesTheIndependentRerun) {
-  const SlopeOutline slope = SlopeOutline::from_csv(test::data_path("slope/slope_geometry_cheng2007.csv"));
+  const SlopeOutline slope = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
   const Soil soil{10e3, 30, 20e3};
   const CriticalCircle c = find_critical_circle(slope, soil);
   ASSERT_TRUE(c.result.valid);
@@ -45,7 +45,7 @@ TEST(Lem, CohesionlessSlopeTendsToTheInfiniteSlopeFactor) {
 }
 
 TEST(Lem, SpencerOnChengsSlopeIsCloseToBishopAndToItsIndependentRerun) {
-  const SlopeOutline slope = SlopeOutline::from_csv(test::data_path("slope/slope_geometry_cheng2007.csv"));
+  const SlopeOutline slope = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
   const Soil soil{10e3, 30, 20e3};
   SearchOptions o;
   o.method = LemMethod::spencer;
@@ -63,7 +63,7 @@ TEST(Lem, SpencerOnChengsSlopeIsCloseToBishopAndToItsIndependentRerun) {
 }
 
 TEST(Lem, RejectsCirclesThatCutTheBaseOrMissTheGround) {
-  const SlopeOutline slope = SlopeOutline::from_csv(test::data_path("slope/slope_geometry_cheng2007.csv"));
+  const SlopeOutline slope = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
   const Soil soil{10e3, 30, 20e3};
   EXPECT_TRUE(analyse_circle(slope, soil, {7, 27, 17.3}).valid);
   EXPECT_FALSE(analyse_circle(slope, soil, {12, 30, 35}).valid);  // dips below the base

@@ -1,5 +1,5 @@
 #include "tiltbench/apparatus.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -59,13 +59,13 @@ slip_distance_mm = 2
   EXPECT_DOUBLE_EQ(a.contact.mortar_friction, 0.4);
   EXPECT_DOUBLE_EQ(a.schedule.slow_rate_deg, 0.5);
   EXPECT_DOUBLE_EQ(a.schedule.slip_distance, 2e-3);
-  EXPECT_EQ(a.validate(read_size_classes(test::data_path("table1_samples.csv"))), "");
+  EXPECT_EQ(a.validate(read_size_classes(testing_support::data_path("table1_samples.csv"))), "");
   EXPECT_EQ(a.to_json()["upper"]["pitch"]["mm"], 70.0);
 }
 
 TEST(Apparatus, TheExampleFileIsValid) {
-  const auto a = load_apparatus(test::data_path("tilt/apparatus_example.toml"));
-  EXPECT_EQ(a.validate(read_size_classes(test::data_path("table1_samples.csv"))), "");
+  const auto a = load_apparatus(testing_support::data_path("tilt/apparatus_example.toml"));
+  EXPECT_EQ(a.validate(read_size_classes(testing_support::data_path("table1_samples.csv"))), "");
 }
 
 TEST(Apparatus, RefusesBadInputNamingFileLineAndKey) {
@@ -135,7 +135,7 @@ TEST(Apparatus, AFolderOrAPocketWithAnyTurnIsRefused) {
 
 // With the classes, a sample some class cannot have is named at the table whose keys made it.
 TEST(Apparatus, AGeometryErrorNamesItsTable) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   try {
     parse_apparatus("[contact]\nrestitution = 0.5\n[lower]\n\npitch_mm = 50\n", "app.toml", ".", classes);
     FAIL();
@@ -146,7 +146,7 @@ TEST(Apparatus, AGeometryErrorNamesItsTable) {
 }
 
 TEST(Apparatus, RefusesAGeometryAClassCannotHave) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   Apparatus a;
   a.upper.setting = {SetBy::embedment, ClassLength::metres(0.035)};  // S3 spheres would sink below the face
   EXPECT_NE(a.validate(classes).find("upper sample: embedment 35 mm gives S3 spheres"), std::string::npos) << a.validate(classes);

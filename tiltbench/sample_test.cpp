@@ -1,5 +1,5 @@
 #include "tiltbench/sample.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@ namespace {
 
 
 TEST(Sample, ReadsTable1) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   ASSERT_EQ(classes.size(), 7u);
   EXPECT_EQ(classes[2].label, "S4");
   EXPECT_NEAR(classes[2].mean_diameter, 0.04008, 1e-12);
@@ -35,7 +35,7 @@ TEST(Sample, RefusesAMalformedClassTableWithLine) {
 class Layouts : public ::testing::TestWithParam<Layout> {};
 
 TEST_P(Layouts, ThirtyTwoSpheresWithoutOverlapInsideTheSlab) {
-  const auto cls = find_class(read_size_classes(test::data_path("table1_samples.csv")), "S5");
+  const auto cls = find_class(read_size_classes(testing_support::data_path("table1_samples.csv")), "S5");
   SampleGeometry g;
   g.layout = GetParam();
   std::mt19937_64 rng(3);
@@ -66,7 +66,7 @@ TEST(Sample, LengthsInDiametersOrMillimetres) {
 // One mortar level: every sphere embedded to the same depth, so each stands out by its own
 // drawn diameter minus that depth; one silicone sheet: every tip in one plane.
 TEST(Sample, EmbedmentAndProtrusionInMillimetres) {
-  const auto cls = find_class(read_size_classes(test::data_path("table1_samples.csv")), "S6");
+  const auto cls = find_class(read_size_classes(testing_support::data_path("table1_samples.csv")), "S6");
   SampleGeometry g;
   g.setting = {SetBy::embedment, ClassLength::metres(0.02)};
   std::mt19937_64 rng(4);
@@ -83,7 +83,7 @@ TEST(Sample, EmbedmentAndProtrusionInMillimetres) {
 }
 
 TEST(Sample, AFixedSlabIsTheSameForEveryClass) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   SampleGeometry g;
   g.pitch = ClassLength::metres(0.07);
   g.slab_length = 0.5;

@@ -1,6 +1,6 @@
 #include "tiltbench/tilt_run.h"
 #include "core/units.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@ namespace {
 
 
 
-SizeClass s4() { return find_class(read_size_classes(test::data_path("table1_samples.csv")), "S4"); }
+SizeClass s4() { return find_class(read_size_classes(testing_support::data_path("table1_samples.csv")), "S4"); }
 
 TEST(TiltBench, SampleOnAFlatMortarFaceSlidesAtArcTanMuM) {
   std::mt19937_64 rng(5);
@@ -39,9 +39,9 @@ TEST(TiltBench, GrooveLayoutSlipsAtFrictionAnglePlusContactInclination) {
   g.thickness = ClassLength::diameters(0.5);
   SizeClass c = s4();
   std::mt19937_64 rng(1);
-  g.layout_spheres = read_layout_file(test::data_path("tilt/groove_upper.csv"));
+  g.layout_spheres = read_layout_file(testing_support::data_path("tilt/groove_upper.csv"));
   const Sample upper = make_sample(c, g, rng);
-  g.layout_spheres = read_layout_file(test::data_path("tilt/groove_lower.csv"));
+  g.layout_spheres = read_layout_file(testing_support::data_path("tilt/groove_lower.csv"));
   const Sample lower = make_sample(c, g, rng);
   const double mu_p = 0.3, expected = to_degrees(std::atan(mu_p)) + 30.0;
   for (Fidelity f : {Fidelity::dem, Fidelity::two_body, Fidelity::quasistatic}) {
@@ -53,7 +53,7 @@ TEST(TiltBench, GrooveLayoutSlipsAtFrictionAnglePlusContactInclination) {
 }
 
 TEST(TiltBench, ApparentFrictionRisesWithMicroFriction) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   std::mt19937_64 rng(11);
   const Sample upper = make_sample(find_class(classes, "S4"), SampleGeometry{}, rng);
   const Sample lower = make_sample(find_class(classes, "S5"), SampleGeometry{}, rng);
@@ -98,7 +98,7 @@ namespace {
 // (docs/tiltbench.md has the full study: `demcal tilt --convergence`); the default schedule
 // (quiet tilt at 4 deg/s while the sample is still) against a constant 1/2 deg/s at dt / 2.
 TEST(TiltBench, DefaultsAreConvergedInTimeStepAndTiltRate) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   TiltTableOptions o;
   o.micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   TiltTableOptions fine = o;

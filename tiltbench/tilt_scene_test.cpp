@@ -1,5 +1,5 @@
 #include "tiltbench/tilt_scene.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@ namespace demcal::tilt {
 namespace {
 
 
-SizeClass cls(const std::string& label) { return find_class(read_size_classes(test::data_path("table1_samples.csv")), label); }
+SizeClass cls(const std::string& label) { return find_class(read_size_classes(testing_support::data_path("table1_samples.csv")), label); }
 
 Sample sample(const std::string& label, Layout layout, unsigned seed) {
   SampleGeometry g;

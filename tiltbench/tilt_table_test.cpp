@@ -1,7 +1,7 @@
 // Cells as distributions: adaptive draws, the role test on a geometry that is the same either
 // way up, and scale invariance broken by lengths in mm (tiltbench/tilt_table.h).
 #include "tiltbench/tilt_table.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -25,7 +25,7 @@ std::vector<SizeClass> exact_classes() {
 
 
 TEST(TiltTable, ContactFrictionIsTheEngineRuleAtTheClassesNominalDiameters) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   // Table 2 as the engine's size-pair rule at the classes' diameters gives each cell its value.
   const SizePairTable t2 = SizePairTable::from_values({"S3", "S5"}, {find_class(classes, "S3").nominal_diameter, find_class(classes, "S5").nominal_diameter},
                                                       {0.46, 0.51, 0.51, 0.55});
@@ -50,7 +50,7 @@ TEST(TiltTable, ContactFrictionIsTheEngineRuleAtTheClassesNominalDiameters) {
 }
 
 TEST(TiltTable, StandardErrorIsTheSpreadOverTheSquareRootOfTheDraws) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   TiltTableOptions o;
   o.pairs = {{"S4", "S5"}};
   o.draws.draws = 6;
@@ -75,7 +75,7 @@ TEST(TiltTable, StandardErrorIsTheSpreadOverTheSquareRootOfTheDraws) {
 // draws on until its SE reaches the target, and both keep their first draws (common random
 // numbers: seeds of the cell and the draw only).
 TEST(TiltTable, AdaptiveDrawsStopAtTheTarget) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   TiltTableOptions narrow;
   narrow.pairs = {{"S4", "S4"}};
   narrow.micro = FrictionRule::constant(0.3, WallFriction::material_pair);
@@ -111,7 +111,7 @@ TEST(TiltTable, AdaptiveDrawsStopAtTheTarget) {
 // placement drawn over a whole period with any turn: exchanging the samples leaves the
 // statistics of the test unchanged, so a on b equals b on a within 3 SE.
 TEST(TiltTable, MirrorSymmetricGeometryGivesBothOrientationsTheSameMean) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   TiltTableOptions o;
   SampleGeometry g;
   g.pitch = ClassLength::metres(0.07);
@@ -170,7 +170,7 @@ TEST(TiltTable, LengthsInMillimetresBreakScaleInvariance) {
 // The quiet tilt (4 deg/s while the sample is still) against the constant slow rate: the same
 // slip angles within 0.2 deg at a fraction of the steps.
 TEST(TiltTable, QuietTiltKeepsTheAnglesAtFewerSteps) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   TiltTableOptions o;
   o.pairs = {{"S3", "S4"}, {"S6", "S6"}};
   o.draws.draws = 2;

@@ -1,7 +1,7 @@
 // The two-body path against the general engine on the same scene: the same physics, so the same
 // trajectory to round-off, and the same slip angles (tiltbench/two_body_dem.h).
 #include "tiltbench/two_body_dem.h"
-#include "tests/test_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@ namespace {
 
 
 TiltScene scene_of(const std::string& upper, const std::string& lower, int seed) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   std::mt19937_64 rng(seed);
   const Sample up = make_sample(find_class(classes, upper), SampleGeometry{}, rng);
   const Sample lo = make_sample(find_class(classes, lower), SampleGeometry{}, rng);
@@ -55,7 +55,7 @@ TEST(TwoBodyDem, FollowsTheEngineStepByStep) {
 }
 
 TEST(TwoBodyDem, SlipAnglesMatchTheEngine) {
-  const auto classes = read_size_classes(test::data_path("table1_samples.csv"));
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   TiltTableOptions o;
   o.micro = FrictionRule::constant(0.5, WallFriction::material_pair);
   for (const auto& [u, l] : {std::pair{"S3", "S4"}, std::pair{"S5", "S5"}}) {

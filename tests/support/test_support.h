@@ -9,6 +9,10 @@
 
 namespace demcal::testing_support {
 
+// The repository's data/ files for the tests, which run in the build tree (DEMCAL_SOURCE_DIR is
+// set for every test target by tests/CMakeLists.txt).
+inline std::string data_path(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/" + name; }
+
 // Hides gnuplot (PATH emptied) for the life of the object: the report writers' tests check the
 // tables and the text, quickly, and that a report without figures says so; drawing figures is
 // io/plot_test.cpp's concern.
