@@ -52,7 +52,7 @@ ASAN_BUILD ?= build-asan
 #   the quick replication      235 s under ASan (130 s in Release), longer than the rest of the tier;
 #                              its stages run in their own tests
 #   *_NOT_BUILT                the long tier's executables, not built here
-SANITIZE_EXCLUDE ?= ^Cli\.QuickReplicationWritesEverySectionAndResumes$$|^MaterialCalibration\.RecoversKnownMicroParametersFromTheirOwnTargets$$|_NOT_BUILT$$
+SANITIZE_EXCLUDE ?= ^Cli\.QuickReplicationWritesEverySectionAndResumes$$|^MaterialCalibration\.RecoversKnownSpringsAndSolvesItsSurfaceFromTheirOwnTargets$$|_NOT_BUILT$$
 SANITIZE_OPTIONS := halt_on_error=1:check_initialization_order=1:strict_init_order=1
 # Leaks are checked everywhere but in the processes that mpirun starts (mca_base_env_list sets
 # their environment): OpenMPI 4.1 leaves what MPI_Init allocated in components it unloads at

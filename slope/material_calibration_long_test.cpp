@@ -8,6 +8,8 @@
 
 #include "slope/material_calibration.h"
 #include "slope/slope_study.h"
+#include "tests/support/material_support.h"
+#include "tests/support/test_support.h"
 
 namespace demcal::slope {
 namespace {
@@ -29,10 +31,9 @@ MaterialCalibration& table3_material() {
 // bonded), by the material's strength.
 StudyResult reduced_on(const MaterialCalibration& cal) {
   StudyOptions o;
-  const std::string data = std::string(DEMCAL_SOURCE_DIR) + "/data/";  // the tests run in the build tree
-  o.outline = data + "slope/slope_geometry_cheng2007.csv";
-  o.measuring_points = data + "slope/measuring_points.csv";
-  o.model.paper_table = o.model.calibrated_table = data + "table2_sliding_friction.csv";
+  o.outline = testing_support::data_path("slope/slope_geometry_cheng2007.csv");
+  o.measuring_points = testing_support::data_path("slope/measuring_points.csv");
+  o.model.paper_table = o.model.calibrated_table = testing_support::data_path("table2_sliding_friction.csv");
   o.material = material_file_of(cal);
   o.models = {FrictionModel::original};
   o.strengths = {Strength::bonded};
@@ -112,7 +113,9 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
 // The same on a second material, calibrated to c = 15 kPa, phi = 30 deg (LEM 1.59 at those
 // values against 1.38-1.42 at Table 3's): the strength reduction finds the LEM factor of
 // whatever strength the material measures, not one tuned to Table 3's soil. Measured: c 16.02 +-
-// 0.99 kPa, phi 29.52 +- 1.05 deg, F 1.636 against LEM 1.613 (+1.4%); ~10 min on 2 cores.
+// 0.99 kPa, phi 29.52 +- 1.05 deg, F 1.636 against LEM 1.613 (+1.4%) on a542dfc; c 16.1 +- 0.89,
+// phi 29.2 +- 0.96, F 1.484 against 1.603 (-7.4%: fails) on the round-off-different d43f71f. The
+// factor of one packing moves by about its goal between such draws (docs/slope.md); ~10 min.
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMaterial) {
   const MaterialCalibration cal = calibrated(15, 30);
   expect_targets_reached(cal);
@@ -124,6 +127,38 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMater
   // On this stronger material the DEM fails on the Bishop circle (the 1 m goal holds:
   // 0.44 m), where on Table 3's it fails in a shallower face slab (1.21 m; docs/slope.md).
   EXPECT_LT(d.mean, 1.0);
+}
+
+// The fast tier's recovery case (tests/support/material_support.h) as a distribution over
+// specimens. The springs are recovered on every specimen (the network's response is smooth in
+// them). The strength is recovered without bias: over specimens, the mean back-check miss of c
+// and of tan(phi) (the recovered material against the targets, on the same specimens) lies within
+// 3 standard errors of zero. The pair (s_b, mu_r) itself is not identified by c and phi on ~140
+// coarse discs: both raise c and phi, and one specimen's chaos (kPa between nearby
+// micro-parameters) moves the root along that valley. Measured on seeds 21-26: mu_r 0.127-0.250
+// for a known 0.15, four of six at the design's edge (0.25), s_b 82-128 kPa for 125; c back
+// +0.8 +- 1.7 kPa, tan(phi) -0.017 +- 0.015 (docs/material.md). Printed, not asserted: a mean of
+// truncated draws is no test of the solve. Six seeds none of the other tests use, ~90 s.
+TEST(MaterialCalibrationLong, RecoversKnownSpringsAndUnbiasedStrengthOverSpecimens) {
+  std::vector<double> c_miss, t_miss;
+  for (unsigned seed = 21; seed <= 26; ++seed) {
+    const testing_support::MaterialRecovery r = testing_support::recover_known_material(seed);
+    const MaterialCalibration& cal = r.calibration;
+    EXPECT_NEAR(cal.micro.tangential_ratio, r.known.tangential_ratio, 0.05) << "seed " << seed;
+    EXPECT_NEAR(cal.micro.normal_stiffness / r.known.normal_stiffness, 1.0, 0.08) << "seed " << seed;
+    c_miss.push_back(r.cohesion_miss());
+    t_miss.push_back(r.tan_phi_miss());
+    std::printf("seed %u: targets c %.2f kPa, phi %.2f deg; recovered s_b %.1f kPa (known %.1f), mu_r %.3f (%.3f), %s; "
+                "back-check c %+.2f kPa, tan(phi) %+.4f\n",
+                seed, r.options.targets.cohesion / 1e3, r.options.targets.friction_deg, cal.micro.bond_strength / 1e3,
+                r.known.bond_strength / 1e3, cal.micro.rolling_friction, r.known.rolling_friction,
+                cal.solution.reached ? "reached" : "not reached", c_miss.back() / 1e3, t_miss.back());
+  }
+  for (const auto& [name, x] : {std::pair{"back-check c miss (Pa)", c_miss}, std::pair{"back-check tan(phi) miss", t_miss}}) {
+    const Estimate e = estimate_of(x);
+    std::printf("%s: mean %.4g +- %.2g (SE, %zu specimens)\n", name, e.mean, e.std_error, x.size());
+    EXPECT_NEAR(e.mean, 0.0, 3 * e.std_error) << name;
+  }
 }
 
 }  // namespace

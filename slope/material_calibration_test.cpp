@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include "core/units.h"
+#include "tests/support/material_support.h"
+
 namespace demcal::slope {
 namespace {
 
@@ -55,72 +58,35 @@ TEST(MaterialCalibration, ACorrectionShiftsOnlyMissesLargerThanTheGoalAndTwiceTh
   EXPECT_FALSE(need(7.0, std::nan(""), 30, std::nan("")).friction);
 }
 
-// The calibration recovers known micro-parameters from their own element-test targets: the
-// targets are what a known material gives on the design packings, so only the surfaces' fit
-// stands between the two. Small specimens of coarse discs (a fast test, not a calibration); the
-// strength test is the default, the biaxial envelope.
-TEST(MaterialCalibration, RecoversKnownMicroParametersFromTheirOwnTargets) {
-  MaterialCalibrationOptions o;
+// The calibration recovers known micro-parameters from their own element-test targets
+// (tests/support/material_support.h): one coarse specimen, so only what does not rest on that
+// specimen's chaos is asserted here. The springs are recovered exactly (the known ratio is a
+// design point, and the network's response is smooth in it); the solve lands at least as close
+// to the targets on the surface as the known point does (which lies in the box, on the solve's
+// starting grid); every test is counted once. Whether the recovered (s_b, mu_r) gives the
+// targets back is a distribution over specimens: on one of them it gave c within 27 Pa or 4.1
+// kPa, tan(phi) within 0.002 or 0.038 (seeds 5-11), and the solve missed the targets on one of
+// seven, so that is the long tier's (MaterialCalibrationLong.RecoversKnownSpringsAndUnbiasedStrengthOverSpecimens).
+TEST(MaterialCalibration, RecoversKnownSpringsAndSolvesItsSurfaceFromTheirOwnTargets) {
+  const testing_support::MaterialRecovery r = testing_support::recover_known_material(9);
+  const MaterialCalibrationOptions& o = r.options;
+  const MaterialCalibration& cal = r.calibration;
   ASSERT_EQ(o.strength_test, StrengthTest::biaxial);
-  o.r_lo = 0.15, o.r_hi = 0.3;
-  o.packing.seed = 9;
-  // 4 x 8 m of coarse discs (~140). With the biaxial consolidation that reaches 10 kPa (6 s,
-  // the closing servo) 3 x 6 m specimens passed one seed of 7, 8, 9; at 4 x 8 m seeds 8 and 9
-  // passed and seed 7's phi back-check missed by 0.012 in tan(phi) beyond 3 rms (a single small
-  // specimen's surface is rough; 22 s instead of 13). Since the 2D law keeps its spring as a
-  // scalar (round-off changes, then chaos) seeds 5, 6, 9, 10, 11 pass and 7 (the solve misses
-  // the targets) and 8 (phi back-check 0.038 off, against 0.03) do not: this small test shows
-  // the machinery on one coarse specimen, about 70% of such specimens are smooth enough, and
-  // the slope-size calibration is the long tier's.
-  o.biaxial.width = 4, o.biaxial.height = 8;
-  o.biaxial.confining_stresses = {10e3, 30e3, 60e3};
-  o.biaxial.axial_strain = 0.05;  // past these specimens' peaks (1-4%), cheaper than 8%
-  o.shear.width = 4, o.shear.height = 4;
-  o.shear.gravity_factors = {0.5, 1.0, 2.0};
-  o.design_packings = 1, o.check_packings = 2, o.other_test_packings = 2;
-  o.reduction_surface = false;
-  o.correction_rounds = 0;  // coarse specimens cannot show the 1 kPa goal: no re-solves
-  o.bond_strengths = {50e3, 125e3, 200e3};
-  o.rolling_frictions = {0.05, 0.15, 0.25};
-  o.stiffness_ratios = {0.1, 0.3, 1.0};  // the known ratio is a design point: round 1 lands on it
-  o.threads = 2;
-  // The known springs at the lattice rule's k_n, where the design's first round runs: the
-  // network's E / k_n and nu move with the stiffness level, which later rounds follow.
-  const double k0 = lattice_springs_2d(o.packing.youngs_modulus, o.packing.poisson_ratio, o.packing.thickness).normal_stiffness;
-  // Tensile = shear: at the default ratio 2 one coarse specimen's bonded envelope is too brittle
-  // for these surfaces (c rms 2.9 kPa, the back-check off by 13 kPa); the long tier calibrates
-  // at ratio 2 on slope-size specimens.
-  o.bond_tensile_ratio = 1;
-  const MicroParameters known{k0, 0.3, 0.58, 0.15, 125e3, 0.1, o.bond_tensile_ratio};
-  // Targets from the known material on the design packings.
-  BiaxialOptions b = o.biaxial;
-  b.packings = 1;
-  b.threads = 2;
-  const auto specimens = settle_biaxial_specimens(o.packing, o.r_lo, o.r_hi, b);
-  BiaxialOptions e = b;
-  e.confining_stresses = {30e3};  // the springs' design level: the middle one
-  e.axial_strain = 2 * e.modulus_strain;
-  MicroParameters net = known;
-  net.bond_strength = 1e12, net.rolling_friction = 0;
-  const BiaxialResult network = biaxial_material(specimens, o.packing, net, e);
-  const MaterialStrength strength = strength_of(biaxial_material(specimens, o.packing, known, b));
-  o.targets.youngs_modulus = network.youngs_modulus.mean;
-  o.targets.poisson_ratio = network.poisson_ratio.mean;
-  o.targets.cohesion = strength.cohesion;
-  o.targets.friction_deg = strength.friction_deg;
   ASSERT_GT(o.targets.cohesion, 0) << "the known material has no cohesion on these packings";
-  const MaterialCalibration cal = calibrate_material(o);
-  EXPECT_NEAR(cal.micro.tangential_ratio, known.tangential_ratio, 0.05);
-  EXPECT_NEAR(cal.micro.normal_stiffness / known.normal_stiffness, 1.0, 0.08);
-  EXPECT_TRUE(cal.solution.reached) << "solution s_b " << cal.solution.x << " Pa, mu_r " << cal.solution.y << "; surface c " << cal.solution.cohesion << " Pa (target " << o.targets.cohesion << "), tan phi " << cal.solution.tan_phi << " (target " << std::tan(o.targets.friction_deg * M_PI / 180) << "), rms " << cal.surface.cohesion.rms << ", " << cal.surface.tan_phi.rms;
-  // (s_b, mu_r) are not identifiable to better than the surfaces' noise on one small packing
-  // (a band of pairs gives the same c and phi), so the test is that the recovered pair gives
-  // the targets back on the same packings, within three times the surfaces' rms.
-  const MaterialStrength back = strength_of(biaxial_material(specimens, o.packing, cal.micro, b));
-  EXPECT_NEAR(back.cohesion, o.targets.cohesion, 3 * std::max(cal.surface.cohesion.rms, 500.0));
-  EXPECT_NEAR(std::tan(back.friction_deg * M_PI / 180), std::tan(o.targets.friction_deg * M_PI / 180),
-              3 * std::max(cal.surface.tan_phi.rms, 0.01));
-  EXPECT_NEAR(cal.micro.bond_strength, known.bond_strength, 50e3);  // inside the design (50-200 kPa), not at an edge by accident
+  EXPECT_NEAR(cal.micro.tangential_ratio, r.known.tangential_ratio, 0.05);
+  EXPECT_NEAR(cal.micro.normal_stiffness / r.known.normal_stiffness, 1.0, 0.08);
+  // The solve's own measure of the distance to the targets (1 kPa and 0.01 in tan(phi) a unit).
+  const double t_target = std::tan(to_radians(o.targets.friction_deg));
+  auto miss = [&](double c, double t) { return std::pow((c - o.targets.cohesion) / 1e3, 2) + std::pow((t - t_target) / 0.01, 2); };
+  const double at_known = miss(cal.surface.cohesion(r.known.bond_strength, r.known.rolling_friction),
+                               cal.surface.tan_phi(r.known.bond_strength, r.known.rolling_friction));
+  EXPECT_DOUBLE_EQ(cal.solution.cohesion, cal.surface.cohesion(cal.solution.x, cal.solution.y));
+  EXPECT_LE(miss(cal.solution.cohesion, cal.solution.tan_phi), at_known * (1 + 1e-9) + 1e-12)
+      << "solution s_b " << cal.solution.x << " Pa, mu_r " << cal.solution.y;
+  EXPECT_EQ(cal.micro.bond_strength, cal.solution.x);
+  EXPECT_EQ(cal.micro.rolling_friction, cal.solution.y);
+  EXPECT_GE(cal.solution.x, o.bond_strengths.front());
+  EXPECT_LE(cal.solution.x, o.bond_strengths.back());
   // The check runs both tests; c and phi are the biaxial envelope's, the direct shear's beside.
   EXPECT_DOUBLE_EQ(cal.check_strength.cohesion, cal.check_biaxial.cohesion);
   EXPECT_DOUBLE_EQ(cal.check_other.friction_deg, cal.check_shear.friction_deg);
