@@ -189,6 +189,8 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
       for (const auto& k : cal.checks)
         checks.push_back({{"quantity", k.name}, {"unit", k.unit}, {"target", k.target}, {"reached", k.reached}, {"std_error", k.std_error},
                           {"tolerance", k.tolerance}, {"met", k.met}, {"reachable", k.reachable}});
+      std::vector<double> confining_kpa;  // the options hold Pa
+      for (double sigma : o.biaxial.confining_stresses) confining_kpa.push_back(sigma / 1e3);
       nlohmann::json summary = {
           {"command", "material-calibrate"},
           {"targets", {{"cohesion_kPa", c->c_kpa}, {"friction_deg", c->phi_deg}, {"youngs_modulus_MPa", c->e_mpa}, {"poisson_ratio", c->nu}}},
@@ -206,7 +208,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
                           {"friction_deg", cal.check_other.friction_deg}, {"friction_se_deg", cal.check_other.friction_std_error_deg}}},
           {"design_packings", o.design_packings}, {"check_packings", o.check_packings}, {"seed", o.packing.seed},
           {"radius_m", {o.r_lo, o.r_hi}},
-          {"biaxial", {{"specimen_m", {o.biaxial.width, o.biaxial.height}}, {"confining_kPa", o.biaxial.confining_stresses},
+          {"biaxial", {{"specimen_m", {o.biaxial.width, o.biaxial.height}}, {"confining_kPa", confining_kpa},
                        {"strain_rate_per_s", o.biaxial.strain_rate}, {"modulus_strain", o.biaxial.modulus_strain},
                        {"axial_strain", o.biaxial.axial_strain},
                        {"mohr_coulomb_cohesion_kPa", cal.check_biaxial.cohesion / 1e3}, {"mohr_coulomb_friction_deg", cal.check_biaxial.friction_deg},

@@ -172,6 +172,16 @@ struct SubModels {
   }
 };
 
+// f(Fixed{}), or with Fixed = void f(Model{}) for the model at `index` of Models (visit).
+template <class Fixed, class Models, class F>
+[[gnu::always_inline]] inline decltype(auto) visit_or_fixed(std::size_t index, F&& f) {
+  if constexpr (std::is_void_v<Fixed>) {
+    return Models::visit(index, f);
+  } else {
+    return f(Fixed{});
+  }
+}
+
 // Position of Model in List (its enum value).
 template <class List, class Model>
 constexpr std::size_t submodel_index() {
@@ -268,10 +278,12 @@ class ContactLaw {
   template <int D>
   ContactOutput<D> force(const PairParameters& p, const ContactConstants& c,
                          const ContactInput<D>& in, ContactHistory<D>& h) const;
-  // The same force with the optional sub-models fixed at compile time (Bonds: cohesion = bond,
-  // Rolling: rolling = epsd; they must match choice()): a loop over many contacts of a law
-  // without bonds or rolling skips their checks. force() chooses at run time.
-  template <int D, bool Bonds, bool Rolling>
+  // The same force with sub-models fixed at compile time (Bonds: cohesion = bond, Rolling:
+  // rolling = epsd; Normal, Tangential: a model type of NormalModels, TangentialModels, or void
+  // for the choice at run time; all must match choice()): a loop over many contacts of one law
+  // skips the checks of what it does not use and the sub-models' dispatch (about 8-10
+  // instructions a contact, callgrind). force() chooses everything at run time.
+  template <int D, bool Bonds, bool Rolling, class Normal = void, class Tangential = void>
   ContactOutput<D> force_with(const PairParameters& p, const ContactConstants& c,
                               const ContactInput<D>& in, ContactHistory<D>& h) const;
 
@@ -306,7 +318,7 @@ template <int D>
   return rolling ? force_with<D, false, true>(p, c, in, h) : force_with<D, false, false>(p, c, in, h);
 }
 
-template <int D, bool Bonds, bool Rolling>
+template <int D, bool Bonds, bool Rolling, class Normal, class Tangential>
 [[gnu::always_inline]] inline ContactOutput<D> ContactLaw::force_with(const PairParameters& p, const ContactConstants& c,
                                                const ContactInput<D>& in, ContactHistory<D>& h) const {
   using S = Space<D>;
@@ -315,7 +327,8 @@ template <int D, bool Bonds, bool Rolling>
   const double vn = in.relative_velocity.dot(n);
 
   double fn_elastic, dashpot;  // dashpot: the normal damping coefficient at this overlap, N s/m
-  NormalModels::visit(static_cast<std::size_t>(choice_.normal), [&](auto m) {
+  const std::size_t normal = static_cast<std::size_t>(choice_.normal);
+  visit_or_fixed<Normal, NormalModels>(normal, [&](auto m) {
     fn_elastic = decltype(m)::elastic_force(p, c, d);
     dashpot = decltype(m)::dashpot(c, d);
   });
@@ -341,7 +354,7 @@ template <int D, bool Bonds, bool Rolling>
   Vec<D> force = fn * n;
 
   const std::size_t tangential = static_cast<std::size_t>(choice_.tangential);
-  if (TangentialModels::visit(tangential, [](auto m) { return decltype(m)::active; })) {
+  if (visit_or_fixed<Tangential, TangentialModels>(tangential, [](auto m) { return decltype(m)::active; })) {
     if constexpr (D == 2) {
       // The tangent is a line: the spring is a signed length along t, which turns with n, so
       // it needs no projection back into the tangent plane (the 3D branch's, in exact
@@ -351,7 +364,7 @@ template <int D, bool Bonds, bool Rolling>
       const double vt = in.relative_velocity.dot(t);
       double& xi = h.tangential_spring;
       xi += vt * in.dt;
-      const double kt = TangentialModels::visit(tangential, [&](auto m) { return decltype(m)::stiffness(p, c, d); });
+      const double kt = visit_or_fixed<Tangential, TangentialModels>(tangential, [&](auto m) { return decltype(m)::stiffness(p, c, d); });
       const double ct = p.tangential_damping_fraction * dashpot;
       double ft = -kt * xi - ct * vt;
       if (bonded && ft * ft > h.bond_shear * h.bond_shear) {
@@ -379,7 +392,7 @@ template <int D, bool Bonds, bool Rolling>
         if (new2 > 0) xi *= std::sqrt(len2 / new2);
       }
       xi += vt * in.dt;
-      const double kt = TangentialModels::visit(tangential, [&](auto m) { return decltype(m)::stiffness(p, c, d); });
+      const double kt = visit_or_fixed<Tangential, TangentialModels>(tangential, [&](auto m) { return decltype(m)::stiffness(p, c, d); });
       const double ct = p.tangential_damping_fraction * dashpot;
       Vec<D> ft = -kt * xi - ct * vt;
       if (bonded && ft.squaredNorm() > h.bond_shear * h.bond_shear) {
@@ -404,7 +417,8 @@ template <int D, bool Bonds, bool Rolling>
 
   if (Rolling && p.rolling_friction > 0) {
     const double rr = c.effective_radius;
-    const double kr = 2.25 * normal_tangent_stiffness(p, c, d) * p.rolling_friction * p.rolling_friction * rr * rr;
+    const double kn = visit_or_fixed<Normal, NormalModels>(normal, [&](auto m) { return decltype(m)::tangent_stiffness(p, c, d); });
+    const double kr = 2.25 * kn * p.rolling_friction * p.rolling_friction * rr * rr;
     Spin<D> m = S::tangential_spin(h.rolling_moment, n);  // keep it a rolling (not twisting) moment
     const Spin<D> w_roll = S::tangential_spin(in.relative_spin, n);
     m = m - kr * in.dt * w_roll;

@@ -145,7 +145,9 @@ TEST(ContactLaw, PlanarSpringIsTheSpatialLawInThePlane) {
     // Both regimes were crossed, more than once; a bond gave way after holding for a while.
     EXPECT_GT(sliding, 40);
     EXPECT_GT(sticking, 40);
-    if (cs.bond_shear > 0) EXPECT_GT(broke_at, 10);
+    if (cs.bond_shear > 0) {
+      EXPECT_GT(broke_at, 10);
+    }
   }
 }
 

@@ -431,6 +431,13 @@ void Simulation<D>::step() {
   const double dt = options.dt;
   profiling_ = options.profile;
   if (profiling_) lap_start_ = clock_seconds();
+  // One scan of the rows' bodies and motions for the step's integration and damping (they
+  // scanned their rows each, six scans a step: 3% of a bonded biaxial test's instructions).
+  struct RowsSimpleForTheStep {
+    int& flag;
+    ~RowsSimpleForTheStep() { flag = -1; }  // also when the step throws
+  } rows_simple_for_the_step{step_rows_simple_};
+  step_rows_simple_ = rows_simple(0, particles.size()) ? 1 : 0;
   auto rebuild_if_needed = [&] {
     if (needs_rebuild()) build_neighbors();
     lap(phases_.neighbor);

@@ -267,10 +267,19 @@ class Simulation {
   };
   void plan_shares();
   void share_forces(ForceShare& s, const Vec<D>& g);
-  template <bool Bonds, bool Rolling>
+  // The pair loop with the law's optional sub-models and, for the two common laws (linear with
+  // history, Hertz-Mindlin), its normal and tangential models fixed (ContactLaw::force_with).
+  template <bool Bonds, bool Rolling, class Normal, class Tangential>
   void share_pairs(ForceShare& s);
+  template <bool Bonds, bool Rolling>
+  void share_pairs_of_law(ForceShare& s);
   void add_halos(int t);
   void damp_particles(int begin, int end);
+  // Whether every one of the rows [begin, end) is a free particle outside any clump: the
+  // integration's and the damping's fast path. Known for all rows from one scan at the start
+  // of a step (`step_rows_simple_`; nothing in a step changes a body or a motion, a re-sort
+  // only permutes them); otherwise the rows asked for are scanned.
+  bool rows_simple(int begin, int end) const;
   void reduce_clumps();
   double integrate_rows(int begin, int end, double h, double dt, bool energy, double& ke);
   void kick_clumps(double h, bool energy, double& ke);
@@ -294,6 +303,8 @@ class Simulation {
   PhaseTimes phases_;
   double lap_start_ = 0;  // s, steady clock
   bool profiling_ = false;  // inside a step with options.profile
+  // Inside a step: 1 if every row is simple (rows_simple), 0 if not; -1 outside a step.
+  int step_rows_simple_ = -1;
   double skin_ = 0;
   bool initialized_ = false;
   RunCounters counters_;

@@ -14,7 +14,9 @@
 // Same threads, same numbers: the shares and the order of every sum depend only on the
 // neighbour list and the thread count. One thread gives the serial loop's sums exactly.
 #include <algorithm>
+#include <cstddef>
 #include <omp.h>
+#include <type_traits>
 
 #include "core/simulation.h"
 
@@ -69,6 +71,19 @@ void Simulation<D>::plan_shares() {
 
 template <int D>
 template <bool Bonds, bool Rolling>
+void Simulation<D>::share_pairs_of_law(ForceShare& s) {
+  const ContactModelChoice& ch = law.choice();
+  if (ch.normal == NormalModel::linear && ch.tangential == TangentialModel::history) {
+    share_pairs<Bonds, Rolling, LinearNormal, HistoryTangential>(s);
+  } else if (ch.normal == NormalModel::hertz && ch.tangential == TangentialModel::mindlin) {
+    share_pairs<Bonds, Rolling, HertzNormal, MindlinTangential>(s);
+  } else {
+    share_pairs<Bonds, Rolling, void, void>(s);
+  }
+}
+
+template <int D>
+template <bool Bonds, bool Rolling, class Normal, class Tangential>
 void Simulation<D>::share_pairs(ForceShare& s) {
   using S = Space<D>;
   // Raw column pointers: through the vectors every store of a force would make the compiler
@@ -123,7 +138,7 @@ void Simulation<D>::share_pairs(ForceShare& s) {
       const double ai = ri - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
       const Vec<D> vrel = v[i] - v[j] - S::cross(Spin<D>(ai * w[i] + aj * w[j]), nrm);
       const ContactInput<D> in{overlap, nrm, vrel, w[i] - w[j], dt};
-      const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling>(params[mi + material[j]], st.constants, in, st.history);
+      const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling, Normal, Tangential>(params[mi + material[j]], st.constants, in, st.history);
       if (Bonds && out.bond_broke) {
         ++c.broken;
         if (overlap <= 0) touching[k] = 0;
@@ -163,17 +178,19 @@ void Simulation<D>::share_forces(ForceShare& s, const Vec<D>& g) {
   const int end = s.end;
   Vec<D>* const f = p.f.data();
   Spin<D>* const tq = p.torque.data();
+  const int* const body = p.body.data();
+  const double* const mass = p.mass.data();
   for (int i = s.begin; i < end; ++i) {
-    f[i] = p.body[i] < 0 ? Vec<D>(p.mass[i] * g) : Vec<D>::Zero();
+    f[i] = body[i] < 0 ? Vec<D>(mass[i] * g) : Vec<D>::Zero();
     tq[i] = S::zero_spin();
   }
   std::fill(s.halo_force.begin(), s.halo_force.end(), Vec<D>::Zero());
   std::fill(s.halo_torque.begin(), s.halo_torque.end(), S::zero_spin());
   const bool bonds = law.choice().cohesion == CohesionModel::bond, rolling = law.choice().rolling == RollingModel::epsd;
   if (bonds) {
-    rolling ? share_pairs<true, true>(s) : share_pairs<true, false>(s);
+    rolling ? share_pairs_of_law<true, true>(s) : share_pairs_of_law<true, false>(s);
   } else {
-    rolling ? share_pairs<false, true>(s) : share_pairs<false, false>(s);
+    rolling ? share_pairs_of_law<false, true>(s) : share_pairs_of_law<false, false>(s);
   }
   // Counters and bounds in locals: stores through the byte flags may alias anything, and the
   // share's own fields are not to be written per contact.
@@ -233,21 +250,58 @@ void Simulation<D>::add_halos(int t) {
   }
 }
 
+namespace {
+// Cundall's damping of n force components against their velocities: f -= a |f| sign(v), the
+// sign as a select (0 for v = 0 and NaN), which vectorises over a flat column.
+inline void damp_components(double a, double* f, const double* v, std::size_t n) {
+  for (std::size_t m = 0; m < n; ++m) {
+    const double d = a * std::abs(f[m]);
+    double against = v[m] > 0 ? d : 0.0;  // two selects, not a nested one: GCC vectorises these
+    against = v[m] < 0 ? -d : against;
+    f[m] -= against;
+  }
+}
+// A column of vectors (or of 2D spins, which are doubles) as its doubles.
+template <class T>
+auto flat(T* x) {
+  if constexpr (std::is_same_v<std::remove_const_t<T>, double>) {
+    return x;
+  } else {
+    return x->data();
+  }
+}
+}  // namespace
+
 template <int D>
 void Simulation<D>::damp_particles(int begin, int end) {
   // Cundall's local damping: each force component is reduced by a |F| against the velocity,
   // which removes a fixed fraction of the work per cycle without a viscous time scale.
+  // Where every row is a free particle outside any clump (the common case: rows_simple) the
+  // force and torque columns are damped as flat arrays: a branch per component and row cost
+  // about 50 instructions a particle, 9.6% of a bonded biaxial test's instructions (callgrind).
+  // The arithmetic is the same: a |f| times a sign of +-1 or 0 is +-a |f| or 0 exactly, so are
+  // the numbers.
   const double a = options.local_damping;
   Particles<D>& p = particles;
+  if (begin >= end) return;
+  const int* const body = p.body.data();
+  const Motion* const motion = p.motion.data();
+  const bool simple = rows_simple(begin, end);
+  constexpr int spin_dim = D == 2 ? 1 : 3;
+  static_assert(sizeof(Vec<D>) == D * sizeof(double) && sizeof(Spin<D>) == spin_dim * sizeof(double), "flat columns");
+  double* const f = flat(p.f.data());
+  const double* const v = flat(static_cast<const Vec<D>*>(p.v.data()));
+  double* const tq = flat(p.torque.data());
+  const double* const w = flat(static_cast<const Spin<D>*>(p.w.data()));
+  if (simple) {
+    damp_components(a, f + D * begin, v + D * begin, static_cast<std::size_t>(D) * (end - begin));
+    damp_components(a, tq + spin_dim * begin, w + spin_dim * begin, static_cast<std::size_t>(spin_dim) * (end - begin));
+    return;
+  }
   for (int i = begin; i < end; ++i) {
-    if (p.body[i] >= 0 || p.motion[i] != Motion::free) continue;
-    for (int k = 0; k < D; ++k) p.f[i][k] -= a * std::abs(p.f[i][k]) * (p.v[i][k] > 0 ? 1.0 : (p.v[i][k] < 0 ? -1.0 : 0.0));
-    if constexpr (D == 2) {
-      p.torque[i] -= a * std::abs(p.torque[i]) * (p.w[i] > 0 ? 1.0 : (p.w[i] < 0 ? -1.0 : 0.0));
-    } else {
-      for (int k = 0; k < 3; ++k)
-        p.torque[i][k] -= a * std::abs(p.torque[i][k]) * (p.w[i][k] > 0 ? 1.0 : (p.w[i][k] < 0 ? -1.0 : 0.0));
-    }
+    if (body[i] >= 0 || motion[i] != Motion::free) continue;
+    damp_components(a, f + D * i, v + D * i, D);
+    damp_components(a, tq + spin_dim * i, w + spin_dim * i, spin_dim);
   }
 }
 

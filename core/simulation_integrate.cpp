@@ -76,13 +76,25 @@ double Simulation<D>::integrate_rows(int begin, int end, double h, double dt, bo
   Particles<D>& p = particles;
   const RowColumns<D> c{p.x.data(), p.v.data(), p.w.data(), p.f.data(), p.torque.data(), x_at_build_.data(), p.body.data(),
                         p.motion.data(), p.mass.data(), p.inv_mass.data(), p.inertia.data(), p.inv_inertia.data()};
-  // Two scans of byte and int columns, which vectorise, instead of two tests per row.
-  const bool simple = std::all_of(c.body + begin, c.body + end, [](int b) { return b < 0; }) &&
-                      std::all_of(c.motion + begin, c.motion + end, [](Motion m) { return m == Motion::free; });
+  // One flag for the rows (a scan a step) instead of two tests per row.
+  const bool simple = rows_simple(begin, end);
   return with_flags([&](auto simple_c, auto kick_c, auto drift_c, auto energy_c) {
     return integrate_columns<D, decltype(simple_c)::value, decltype(kick_c)::value, decltype(drift_c)::value, decltype(energy_c)::value>(
         c, begin, end, h, dt, ke);
   }, std::array<bool, 4>{simple, h > 0, dt > 0, energy});
+}
+
+template <int D>
+bool Simulation<D>::rows_simple(int begin, int end) const {
+  if (step_rows_simple_ == 1) return true;
+  // Also within a step whose rows are not all simple: a thread's share may still be. An OR over
+  // the rows without an early exit, which vectorises (std::all_of's search does not: 6.5
+  // instructions a row against about 1).
+  const int* const body = particles.body.data();
+  const Motion* const motion = particles.motion.data();
+  unsigned other = 0;
+  for (int i = begin; i < end; ++i) other |= static_cast<unsigned>(body[i] >= 0) | static_cast<unsigned>(motion[i] != Motion::free);
+  return other == 0;
 }
 
 template <int D>
@@ -141,6 +153,7 @@ void Simulation<D>::kick_drift(double h, double dt, bool energy) {
 
 #define DEMCAL_INTEGRATE(D)                                                                        \
   template double Simulation<D>::integrate_rows(int, int, double, double, bool, double&);           \
+  template bool Simulation<D>::rows_simple(int, int) const;                                         \
   template void Simulation<D>::kick_clumps(double, bool, double&);                                  \
   template void Simulation<D>::drift_clumps(double, double&);                                       \
   template void Simulation<D>::kick_drift(double, double, bool);

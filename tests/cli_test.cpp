@@ -414,6 +414,16 @@ static void expect_material_feeds_the_slope(const fs::path& mat, const fs::path&
   EXPECT_EQ(ms["strength_test"], "biaxial");
   EXPECT_TRUE(ms["other_test"]["friction_deg"].is_number());  // the direct shear, reported beside
   EXPECT_GT(ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1e6);
+  // The confining stresses in kPa, as the tests' table has them (the summary once held Pa).
+  const std::vector<double> confining = ms["biaxial"]["confining_kPa"].get<std::vector<double>>();
+  EXPECT_EQ(confining, (std::vector<double>{10, 30, 60}));
+  {
+    std::ifstream tests(mat / "biaxial_tests.csv");
+    std::string header, row;
+    std::getline(tests, header);
+    std::getline(tests, row);
+    EXPECT_DOUBLE_EQ(std::stod(row.substr(row.find(',') + 1)), confining.front()) << row;
+  }
   const auto s = nlohmann::json::parse(std::ifstream(slope / "summary.json"));
   EXPECT_EQ(s["material"]["source"], "calibrated (demcal material-calibrate)");
   EXPECT_NEAR(s["material"]["normal_stiffness_N_per_m"].get<double>() / ms["micro"]["normal_stiffness_N_per_m"].get<double>(), 1.0, 1e-9);
