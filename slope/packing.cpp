@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <memory>
 #include <random>
 
 #include "io/hdf5_file.h"
@@ -146,15 +147,13 @@ Material packing_material(const PackingOptions& o) {
   return m;
 }
 
-SettledBox settle_in_box(double x0, double y0, double w, double height, double r_lo, double r_hi, const PackingOptions& o,
-                         const std::function<void(double)>& progress) {
-  if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("packing: " + err);
-  const double needed = w * height * kDensestAreaFraction;
-  std::mt19937_64 rng(o.seed);
-  std::vector<double> bx, by, br;
-  random_fill(w, needed, o.fill_fraction, r_lo, r_hi, rng, bx, by, br);
-
-  Simulation<2> sim;
+namespace {
+// Settles the fill (bx, by, br) in a box of width w at (x0, y0), the walls of the bottom and the
+// sides, under gravity with Cundall's damping, until the unbalanced-force criterion holds after
+// min_settle_time or max_settle_time has passed; throws SimulationUnstable.
+void settle_fill(Simulation<2>& sim, SettledBox& out, double x0, double y0, double w, const std::vector<double>& bx,
+                 const std::vector<double>& by, const std::vector<double>& br, double r_lo, const PackingOptions& o,
+                 double dt_fraction, const std::function<void(double)>& progress) {
   const Material m = packing_material(o);
   const int mat = sim.materials.add(m);
   for (size_t k = 0; k < br.size(); ++k) {
@@ -169,11 +168,10 @@ SettledBox settle_in_box(double x0, double y0, double w, double height, double r
   sim.options.local_damping = o.local_damping;
   sim.options.threads = o.threads;
   const double m_min = particle_mass<2>(r_lo, o.density, o.thickness);
-  sim.options.dt = o.dt_fraction * std::sqrt(m_min / m.normal_stiffness);
+  sim.options.dt = dt_fraction * std::sqrt(m_min / m.normal_stiffness);
   sim.initialize();
 
   const double chunk = 0.1;  // s between equilibrium checks
-  SettledBox out;
   while (sim.time() < o.max_settle_time - 1e-12) {
     sim.advance(chunk);
     out.final_unbalanced_ratio = sim.unbalanced_force_ratio();
@@ -183,6 +181,35 @@ SettledBox settle_in_box(double x0, double y0, double w, double height, double r
       break;
     }
   }
+}
+}  // namespace
+
+SettledBox settle_in_box(double x0, double y0, double w, double height, double r_lo, double r_hi, const PackingOptions& o,
+                         const std::function<void(double)>& progress) {
+  if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("packing: " + err);
+  const double needed = w * height * kDensestAreaFraction;
+  std::mt19937_64 rng(o.seed);
+  std::vector<double> bx, by, br;
+  random_fill(w, needed, o.fill_fraction, r_lo, r_hi, rng, bx, by, br);
+
+  // A fill that goes unstable (seed 2 of the default slope: an overlap of 0.3 of the smaller
+  // radius after 6 s at dt_fraction 0.2) settles again from the same fill at half the time step,
+  // twice at most; a fill that is stable is settled once, so its packing is what it always was.
+  // The dt_fraction used is the box's (and so the packing's options').
+  SettledBox out;
+  std::unique_ptr<Simulation<2>> settled;
+  for (double dt_fraction = o.dt_fraction;; dt_fraction *= 0.5) {
+    try {
+      settled = std::make_unique<Simulation<2>>();
+      out = SettledBox{};
+      out.dt_fraction = dt_fraction;
+      settle_fill(*settled, out, x0, y0, w, bx, by, br, r_lo, o, dt_fraction, progress);
+      break;
+    } catch (const SimulationUnstable&) {
+      if (dt_fraction <= 0.25 * o.dt_fraction * (1 + 1e-9)) throw;  // halved twice already
+    }
+  }
+  const Simulation<2>& sim = *settled;
   out.settle_time = sim.time();
   // In id order, independent of the engine's spatial sort.
   for (std::int64_t id = 0; id < sim.particles.size(); ++id) {
@@ -219,6 +246,7 @@ Packing generate_once(const SlopeOutline& outline, const PackingOptions& o, doub
   out.radius_lo = r_lo;
   out.radius_hi = r_hi;
   out.options = o;
+  out.options.dt_fraction = box.dt_fraction;  // as settled (settle_in_box may halve it)
   // The settled fill must reach the ground surface everywhere, or the slope would have holes.
   const int bins = static_cast<int>(box.column_top.size());
   double short_by = 0;

@@ -112,6 +112,8 @@ struct SettledBox {
   std::vector<double> x, y, radius;
   double settle_time = 0, final_unbalanced_ratio = 0;
   bool settled = false;
+  double dt_fraction = 0;  // the time step's fraction used: the options', or half or a quarter of it
+                           // where a fill went unstable (settle_in_box)
   double top_lowest = 0;  // m, the lowest of the column tops (columns 4 r_hi wide)
   std::vector<double> column_top;  // m, per column
 };

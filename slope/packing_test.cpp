@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <numbers>
 
+#include "tests/support/test_support.h"
+
 namespace demcal::slope {
 namespace {
 
@@ -102,6 +104,25 @@ TEST(Packing, SameSeedSamePackingOtherSeedAnother) {
   ASSERT_EQ(a.size(), b.size());
   for (int i = 0; i < a.size(); ++i) ASSERT_EQ(a.x[i], b.x[i]);
   EXPECT_TRUE(c.size() != a.size() || c.x != a.x);
+}
+
+// A fill that goes unstable settles again at half the time step. Seed 2 of the default slope
+// (Cheng's outline, radii 0.1-0.3 m, one thread) reached an overlap of 0.3 of the smaller radius
+// after 6 s at dt_fraction 0.2, and `demcal slope --seed 2` stopped there (its --dt-fraction is the
+// model runs', not the packing's). The packing records the time step it was settled with; a stable
+// fill keeps the options' (seed 1's packing is what it was). ~16 s.
+TEST(Packing, AFillThatGoesUnstableSettlesAtHalfTheTimeStep) {
+  const SlopeOutline cheng = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
+  PackingOptions o;
+  o.seed = 2;
+  o.threads = 1;
+  ASSERT_EQ(o.dt_fraction, 0.2);
+  const Packing p = generate_packing(cheng, o);
+  EXPECT_TRUE(p.settled);
+  EXPECT_GT(p.size(), 4500);
+  EXPECT_EQ(p.options.dt_fraction, 0.1) << "seed 2 no longer goes unstable at 0.2: pick a seed that does, to keep this test's point";
+  PackingOptions small = mini_options();
+  EXPECT_EQ(generate_packing(mini_slope(), small).options.dt_fraction, small.dt_fraction);
 }
 
 TEST(Packing, BadOptionsAreRefused) {

@@ -316,6 +316,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
       {"packing", {{"generated_here", res.packing_generated}, {"discs", pk.size()}, {"discs_in_box", pk.generated},
                    {"radius_lo_m", pk.radius_lo}, {"radius_hi_m", pk.radius_hi}, {"size_reading", to_string(pk.options.reading)},
                    {"target_count", pk.options.target_count}, {"settle_time_s", pk.settle_time}, {"settled", pk.settled},
+                   {"settle_dt_fraction", pk.options.dt_fraction},
                    {"final_unbalanced_ratio", pk.final_unbalanced_ratio}, {"area_fraction", pk.area_fraction},
                    {"unit_weight_kN_m3", pk.unit_weight / 1e3}, {"seed", pk.options.seed}, {"seconds", res.packing_seconds}}},
       {"runs", runs},
