@@ -51,6 +51,8 @@ ASAN_BUILD ?= build-asan
 # Left out of the sanitized tier (docs/reliability.md says why, with the times):
 #   the quick replication      235 s under ASan (130 s in Release), longer than the rest of the tier;
 #                              its stages run in their own tests
+#   the material recovery      64 s under ASan (16 s in Release); the calibration's code stays
+#                              under the sanitizers through the material-file, biaxial, shear tests
 #   *_NOT_BUILT                the long tier's executables, not built here
 SANITIZE_EXCLUDE ?= ^Cli\.QuickReplicationWritesEverySectionAndResumes$$|^MaterialCalibration\.RecoversKnownSpringsAndSolvesItsSurfaceFromTheirOwnTargets$$|_NOT_BUILT$$
 SANITIZE_OPTIONS := halt_on_error=1:check_initialization_order=1:strict_init_order=1

@@ -10,6 +10,7 @@
 
 #include "io/scene_file.h"
 #include "io/text_input.h"
+#include "tests/support/test_support.h"
 
 namespace demcal::bench {
 namespace {
@@ -64,7 +65,7 @@ TEST(BenchScenes, SceneBUsesTable2BySizePair) {
   EXPECT_NEAR(b.friction.particle_pair(0.58, 0.3, 0.3).mu, 0.58, 1e-12);  // S6 on S6
   EXPECT_NEAR(b.friction.particle_pair(0.58, 0.1, 0.3).mu, 0.51, 1e-12);  // S3 on S6
   EXPECT_NEAR(b.friction.to_table_diameter(0.2), 0.045, 1e-12);
-  o.table_path = std::string(DEMCAL_SOURCE_DIR) + "/data/table2_sliding_friction.csv";
+  o.table_path = testing_support::data_path("table2_sliding_friction.csv");
   const Simulation<2> from_file = make_scene_2d(o);
   const auto& t = b.friction.table();
   const auto& f = from_file.friction.table();

@@ -2,12 +2,13 @@
 #include <gtest/gtest.h>
 
 #include "calibration/calibrate.h"
+#include "tests/support/test_support.h"
 
 namespace demcal::cal {
 namespace {
 
 TEST(RecoveryDem, ConvergedMethodsRecoverAKnownLaw) {
-  const auto classes = tilt::read_size_classes(std::string(DEMCAL_SOURCE_DIR) + "/data/table1_samples.csv");
+  const auto classes = tilt::read_size_classes(testing_support::data_path("table1_samples.csv"));
   tilt::TiltTableOptions o;
   o.draws.draws = 2;
   TiltModel model(classes, o);

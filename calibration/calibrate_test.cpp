@@ -15,7 +15,7 @@ namespace {
 
 
 TEST(Law, IsTheEngineSizeLawAtTheClassesNominalDiameters) {
-  const auto classes = tilt::read_size_classes(std::string(DEMCAL_SOURCE_DIR) + "/data/table1_samples.csv");
+  const auto classes = tilt::read_size_classes(testing_support::data_path("table1_samples.csv"));
   TiltModel model(classes, tilt::TiltTableOptions{});
   const std::vector<double> c{0.45, 0.1, 0.05};
   // mu = c0 + c1 (d_mean - d0)/d0 + c2 |du - dl|/d0 with d0 = 45 mm

@@ -1,4 +1,5 @@
 #include "calibration/target_data.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +19,7 @@ std::string write(const std::string& name, const std::string& text) {
 }
 
 TEST(TargetData, ReadsTable2AsFortyNineCells) {
-  const auto t = read_targets(std::string(DEMCAL_SOURCE_DIR) + "/data/table2_sliding_friction.csv", kLabels);
+  const auto t = read_targets(testing_support::data_path("table2_sliding_friction.csv"), kLabels);
   ASSERT_EQ(t.cells.size(), 49u);
   EXPECT_DOUBLE_EQ(t.find("S5.5", "S6")->mean, 0.58);
   EXPECT_TRUE(t.warnings.empty());

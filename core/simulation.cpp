@@ -431,8 +431,9 @@ void Simulation<D>::step() {
   const double dt = options.dt;
   profiling_ = options.profile;
   if (profiling_) lap_start_ = clock_seconds();
-  // One scan of the rows' bodies and motions for the step's integration and damping (they
-  // scanned their rows each, six scans a step: 3% of a bonded biaxial test's instructions).
+  // One scan of the rows' bodies and motions for the step's integration and damping (the two
+  // integration passes scanned their rows with std::all_of, four scans a step, and the damping
+  // tested each row; docs/benchmarks.md).
   struct RowsSimpleForTheStep {
     int& flag;
     ~RowsSimpleForTheStep() { flag = -1; }  // also when the step throws

@@ -279,8 +279,9 @@ void Simulation<D>::damp_particles(int begin, int end) {
   // Where every row is a free particle outside any clump (the common case: rows_simple) the
   // force and torque columns are damped as flat arrays: a branch per component and row cost
   // about 50 instructions a particle, 9.6% of a bonded biaxial test's instructions (callgrind).
-  // The arithmetic is the same: a |f| times a sign of +-1 or 0 is +-a |f| or 0 exactly, so are
-  // the numbers.
+  // The arithmetic is the same for finite forces: a |f| times a sign of +-1 or 0 is +-a |f| or 0
+  // exactly, so are the numbers (an infinite force, which the stability check stops, gave NaN
+  // for v = 0 and now keeps its infinity).
   const double a = options.local_damping;
   Particles<D>& p = particles;
   if (begin >= end) return;
@@ -329,12 +330,8 @@ void Simulation<D>::reduce_clumps() {
   if (a <= 0) return;
   for (auto& c : clumps) {
     if (c.motion != Motion::free) continue;
-    for (int k = 0; k < D; ++k) c.force[k] -= a * std::abs(c.force[k]) * (c.v[k] > 0 ? 1.0 : (c.v[k] < 0 ? -1.0 : 0.0));
-    if constexpr (D == 2) {
-      c.torque -= a * std::abs(c.torque) * (c.w > 0 ? 1.0 : (c.w < 0 ? -1.0 : 0.0));
-    } else {
-      for (int k = 0; k < 3; ++k) c.torque[k] -= a * std::abs(c.torque[k]) * (c.w[k] > 0 ? 1.0 : (c.w[k] < 0 ? -1.0 : 0.0));
-    }
+    damp_components(a, c.force.data(), c.v.data(), D);
+    damp_components(a, flat(&c.torque), flat(static_cast<const Spin<D>*>(&c.w)), D == 2 ? 1 : 3);
   }
 }
 

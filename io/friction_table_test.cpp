@@ -1,4 +1,5 @@
 #include "io/friction_table.h"
+#include "tests/support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +16,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 
 TEST(SizePairTable, ReadsThePapersTable2) {
-  const auto t = read_size_pair_table(std::string(DEMCAL_SOURCE_DIR) + "/data/table2_sliding_friction.csv");
+  const auto t = read_size_pair_table(testing_support::data_path("table2_sliding_friction.csv"));
   ASSERT_EQ(t.classes(), 7);
   EXPECT_NEAR(t.diameters().front(), 0.030, 1e-15);
   EXPECT_NEAR(t.diameters().back(), 0.060, 1e-15);

@@ -1,5 +1,6 @@
-// Long tier: the material calibration at the slope's size, and the strength reduction of the
-// slope on that material against the LEM factor of the material's own measured strength.
+// Long tier: the material calibration at the slope's size, the strength reduction of the slope on
+// that material against the LEM factor of the material's own measured strength, and the recovery
+// of a known material over small specimens.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -138,11 +139,14 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMater
 // micro-parameters) moves the root along that valley. Measured on seeds 21-26: mu_r 0.127-0.250
 // for a known 0.15, four of six at the design's edge (0.25), s_b 82-128 kPa for 125; c back
 // +0.8 +- 1.7 kPa, tan(phi) -0.017 +- 0.015 (docs/material.md). Printed, not asserted: a mean of
-// truncated draws is no test of the solve. Six seeds none of the other tests use, ~90 s.
+// truncated draws is no test of the solve. With six specimens "within 3 SE" is a t-test of 5
+// degrees of freedom (about 3% false alarms per quantity) that shows a bias of c above about 5
+// kPa and of tan(phi) above about 0.045, not one of the 1 kPa goal's size: a gross error of the
+// surfaces or the solve, not a fine one. Six seeds none of the other tests use, 96 s.
 TEST(MaterialCalibrationLong, RecoversKnownSpringsAndUnbiasedStrengthOverSpecimens) {
   std::vector<double> c_miss, t_miss;
   for (unsigned seed = 21; seed <= 26; ++seed) {
-    const testing_support::MaterialRecovery r = testing_support::recover_known_material(seed);
+    const testing_support::MaterialRecovery r = testing_support::recover_known_material(seed, true);
     const MaterialCalibration& cal = r.calibration;
     EXPECT_NEAR(cal.micro.tangential_ratio, r.known.tangential_ratio, 0.05) << "seed " << seed;
     EXPECT_NEAR(cal.micro.normal_stiffness / r.known.normal_stiffness, 1.0, 0.08) << "seed " << seed;

@@ -60,27 +60,33 @@ TEST(MaterialCalibration, ACorrectionShiftsOnlyMissesLargerThanTheGoalAndTwiceTh
 
 // The calibration recovers known micro-parameters from their own element-test targets
 // (tests/support/material_support.h): one coarse specimen, so only what does not rest on that
-// specimen's chaos is asserted here. The springs are recovered exactly (the known ratio is a
-// design point, and the network's response is smooth in it); the solve lands at least as close
-// to the targets on the surface as the known point does (which lies in the box, on the solve's
-// starting grid); every test is counted once. Whether the recovered (s_b, mu_r) gives the
-// targets back is a distribution over specimens: on one of them it gave c within 27 Pa or 4.1
-// kPa, tan(phi) within 0.002 or 0.038 (seeds 5-11), and the solve missed the targets on one of
-// seven, so that is the long tier's (MaterialCalibrationLong.RecoversKnownSpringsAndUnbiasedStrengthOverSpecimens).
+// specimen's chaos is asserted here. The recovery asserted is the springs' (the known ratio is a
+// design point, and the network's response is smooth in it). The rest checks the plumbing: the
+// solve lands at least as close to the targets on the surface as the known point does (the known
+// point is, to round-off, on the solve's 11 x 11 starting grid, and Ceres only accepts steps that
+// lower the cost, so a wrong scale, box or mapping would show), and every test is counted once.
+// Whether the recovered (s_b, mu_r) gives the targets back is a distribution over specimens: on
+// one of them the back-check missed c by between 27 Pa and 4.1 kPa and tan(phi) by between 0.002
+// and 0.038 (seeds 5-11), and the solve missed the targets on one of seven, so that is the long
+// tier's (MaterialCalibrationLong.RecoversKnownSpringsAndUnbiasedStrengthOverSpecimens).
 TEST(MaterialCalibration, RecoversKnownSpringsAndSolvesItsSurfaceFromTheirOwnTargets) {
-  const testing_support::MaterialRecovery r = testing_support::recover_known_material(9);
+  const testing_support::MaterialRecovery r = testing_support::recover_known_material(9, false);
   const MaterialCalibrationOptions& o = r.options;
   const MaterialCalibration& cal = r.calibration;
   ASSERT_EQ(o.strength_test, StrengthTest::biaxial);
   ASSERT_GT(o.targets.cohesion, 0) << "the known material has no cohesion on these packings";
   EXPECT_NEAR(cal.micro.tangential_ratio, r.known.tangential_ratio, 0.05);
   EXPECT_NEAR(cal.micro.normal_stiffness / r.known.normal_stiffness, 1.0, 0.08);
-  // The solve's own measure of the distance to the targets (1 kPa and 0.01 in tan(phi) a unit).
+  EXPECT_DOUBLE_EQ(cal.lattice_stiffness, r.known.normal_stiffness);  // the known springs start the design
+  // The solve's measure of the distance to the targets (1 kPa and 0.01 in tan(phi) a unit).
   const double t_target = std::tan(to_radians(o.targets.friction_deg));
   auto miss = [&](double c, double t) { return std::pow((c - o.targets.cohesion) / 1e3, 2) + std::pow((t - t_target) / 0.01, 2); };
   const double at_known = miss(cal.surface.cohesion(r.known.bond_strength, r.known.rolling_friction),
                                cal.surface.tan_phi(r.known.bond_strength, r.known.rolling_friction));
-  EXPECT_DOUBLE_EQ(cal.solution.cohesion, cal.surface.cohesion(cal.solution.x, cal.solution.y));
+  // The solution's values are the surface's there (to the round-off of the box's mapping).
+  EXPECT_NEAR(cal.solution.cohesion, cal.surface.cohesion(cal.solution.x, cal.solution.y), 1e-9 * std::abs(cal.solution.cohesion) + 1e-9);
+  // The slack is round-off: the known mu_r maps to 0.49999999999999994 of the box, not the grid's
+  // 0.5, and the target angle is converted here by to_radians, in the solve by x * M_PI / 180.
   EXPECT_LE(miss(cal.solution.cohesion, cal.solution.tan_phi), at_known * (1 + 1e-9) + 1e-12)
       << "solution s_b " << cal.solution.x << " Pa, mu_r " << cal.solution.y;
   EXPECT_EQ(cal.micro.bond_strength, cal.solution.x);

@@ -10,6 +10,7 @@
 
 #include "interop/lammps_export.h"
 #include "io/text_input.h"
+#include "tests/support/test_support.h"
 
 namespace demcal::slope {
 namespace {
@@ -97,7 +98,7 @@ TEST(SlopeModel, EquilibriumReferenceStartsAtRest) {
 TEST(SlopeModel, FrictionModelsSetTheContactFriction) {
   ModelOptions o = mini_model(Strength::frictional, 0.05);
   o.reference = Reference::trimmed;
-  o.paper_table = std::string(DEMCAL_SOURCE_DIR) + "/data/table2_sliding_friction.csv";
+  o.paper_table = testing_support::data_path("table2_sliding_friction.csv");
   const ModelRun original = run_slope_model(mini_packing(), mini_points(), o);
   EXPECT_NEAR(original.mean_friction, 0.58, 1e-12);
   o.model = FrictionModel::paper;
@@ -136,7 +137,7 @@ TEST(SlopeModel, ExportedToLammpsStartsWithTheSameForces) {
   ASSERT_EQ(std::system("command -v lmp >/dev/null 2>&1"), 0) << "lmp is not installed (scripts/install-deps installs lammps)";
   ModelOptions o = mini_model(Strength::frictional, 0.05);
   o.model = FrictionModel::paper;
-  o.paper_table = std::string(DEMCAL_SOURCE_DIR) + "/data/table2_sliding_friction.csv";
+  o.paper_table = testing_support::data_path("table2_sliding_friction.csv");
   Simulation<2> sim = build_slope_simulation(mini_packing(), o);
   sim.initialize();
   LammpsExportOptions lo;
@@ -177,7 +178,7 @@ TEST(SlopeModel, MeasuringPointFileErrorsNameTheLine) {
   std::ofstream(path) << "pt,x,y\n";
   EXPECT_THROW(read_measuring_points(path), std::runtime_error);
   std::filesystem::remove(path);
-  const auto points = read_measuring_points(std::string(DEMCAL_SOURCE_DIR) + "/data/slope/measuring_points.csv");
+  const auto points = read_measuring_points(testing_support::data_path("slope/measuring_points.csv"));
   EXPECT_EQ(points.size(), 3u);
   // A point with no disc near it is refused.
   EXPECT_THROW(run_slope_model(mini_packing(), {{1, 50, 50, "air"}}, mini_model(Strength::frictional, 0.05)), std::runtime_error);

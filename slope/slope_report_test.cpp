@@ -183,7 +183,7 @@ TEST_F(SlopeOutputs, SummaryHdf5AndVtk) {
 
 TEST(SlopeReport, PaperTable4IsReadStrictly) {
   const fs::path p = fs::temp_directory_path() / fmt::format("demcal_table4_{}.csv", getpid());
-  const auto rows = read_paper_table4(std::string(DEMCAL_SOURCE_DIR) + "/data/slope/table4_slope_displacements.csv");
+  const auto rows = read_paper_table4(testing_support::data_path("slope/table4_slope_displacements.csv"));
   ASSERT_EQ(rows.size(), 6u);
   EXPECT_EQ(rows[0].point, 1);
   EXPECT_EQ(rows[0].component, "horizontal");

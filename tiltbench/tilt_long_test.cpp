@@ -6,12 +6,13 @@
 #include <cstdio>
 
 #include "tiltbench/tilt_table.h"
+#include "tests/support/test_support.h"
 
 namespace demcal::tilt {
 namespace {
 
 TEST(TiltLong, DefaultForwardRunAgreesWithTheReferenceOnEveryCell) {
-  const auto classes = read_size_classes(std::string(DEMCAL_SOURCE_DIR) + "/data/table1_samples.csv");
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   std::vector<std::string> labels;
   for (const auto& c : classes) labels.push_back(c.label);
   for (double mu : {0.3, 0.7}) {

@@ -205,7 +205,7 @@ namespace {
 // quarter of the time step and of the slow rate) on a handful of cells: paired cell means within
 // 0.005 + 2 SE. The whole table at three mu_p is the long tier (tilt_long_test.cpp).
 TEST(TiltTable, DefaultForwardRunAgreesWithTheReferenceOnAFewCells) {
-  const auto classes = read_size_classes(std::string(DEMCAL_SOURCE_DIR) + "/data/table1_samples.csv");
+  const auto classes = read_size_classes(testing_support::data_path("table1_samples.csv"));
   TiltTableOptions o;
   o.pairs = {{"S3", "S3"}, {"S4.5", "S6"}, {"S6", "S3.5"}};
   o.draws.draws = 3;

@@ -10,11 +10,12 @@
 
 #include "io/input_error.h"
 #include "verify/verification.h"
+#include "tests/support/test_support.h"
 
 namespace demcal {
 namespace {
 
-const std::string kInputs = std::string(DEMCAL_SOURCE_DIR) + "/data/verification/chung_ooi_2011.toml";
+const std::string kInputs = testing_support::data_path("verification/chung_ooi_2011.toml");
 
 std::vector<VerificationRow> rows_of(const std::string& name) {
   const auto& cases = verification_cases();

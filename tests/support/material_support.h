@@ -4,6 +4,7 @@
 // solve stand between the known micro-parameters and the recovered ones.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -16,7 +17,7 @@ struct MaterialRecovery {
   slope::MaterialCalibrationOptions options;  // targets: the known material's results
   slope::MicroParameters known;
   slope::MaterialCalibration calibration;
-  slope::MaterialStrength back;               // the recovered material on the design packings
+  slope::MaterialStrength back;               // the recovered material on the design packings (if asked for)
   // Signed misses of the back-check: recovered - target, Pa and in tan(phi).
   double cohesion_miss() const { return back.cohesion - options.targets.cohesion; }
   double tan_phi_miss() const {
@@ -25,13 +26,13 @@ struct MaterialRecovery {
 };
 
 // 4 x 8 m biaxial specimens of discs of radius 0.15-0.3 m (~140), confined at 10, 30, 60 kPa and
-// loaded to 5% (past their peaks at 1-4%); `design_packings` specimens a design point, two in
-// the check. Bonds with tensile = shear strength: at the default ratio 2 one coarse specimen's
+// loaded to 5% (past their peaks at 1-4%); one specimen a design point, two in the check. Bonds with tensile = shear strength: at the default ratio 2 one coarse specimen's
 // bonded envelope is too brittle for these surfaces (c rms 2.9 kPa, a back-check 13 kPa off).
-// The known springs sit at the lattice rule's k_n, where the springs' design starts, and at a
-// design ratio (0.3): the springs' recovery is exact. The known (s_b, mu_r) = (125 kPa, 0.15) is
-// the strength design's centre.
-inline MaterialRecovery recover_known_material(unsigned seed, int design_packings = 1) {
+// The known springs sit at the lattice rule's k_n, where the springs' design starts
+// (MaterialCalibration::lattice_stiffness, asserted equal by the fast test), and at a design
+// ratio (0.3): the springs' recovery is exact. The known (s_b, mu_r) = (125 kPa, 0.15) is the
+// strength design's centre. `back_check`: also run the recovered material on the design packings.
+inline MaterialRecovery recover_known_material(unsigned seed, bool back_check) {
   using namespace slope;
   MaterialRecovery r;
   MaterialCalibrationOptions& o = r.options;
@@ -42,7 +43,7 @@ inline MaterialRecovery recover_known_material(unsigned seed, int design_packing
   o.biaxial.axial_strain = 0.05;
   o.shear.width = 4, o.shear.height = 4;
   o.shear.gravity_factors = {0.5, 1.0, 2.0};
-  o.design_packings = design_packings, o.check_packings = 2, o.other_test_packings = 2;
+  o.design_packings = 1, o.check_packings = 2, o.other_test_packings = 2;
   o.reduction_surface = false;
   o.correction_rounds = 0;  // coarse specimens cannot show the 1 kPa goal: no re-solves
   o.bond_strengths = {50e3, 125e3, 200e3};
@@ -50,10 +51,11 @@ inline MaterialRecovery recover_known_material(unsigned seed, int design_packing
   o.stiffness_ratios = {0.1, 0.3, 1.0};
   o.bond_tensile_ratio = 1;
   o.threads = 2;
-  const double k0 = lattice_springs_2d(o.packing.youngs_modulus, o.packing.poisson_ratio, o.packing.thickness).normal_stiffness;
+  const double k0 =
+      lattice_springs_2d(o.packing.youngs_modulus, std::min(o.packing.poisson_ratio, 0.33), o.packing.thickness).normal_stiffness;
   r.known = MicroParameters{k0, 0.3, 0.58, 0.15, 125e3, 0.1, o.bond_tensile_ratio};
   BiaxialOptions b = o.biaxial;
-  b.packings = design_packings;  // the design's own specimens (its seeds)
+  b.packings = o.design_packings;  // the design's own specimens (its seeds)
   b.threads = 2;
   const std::vector<BiaxialSpecimen> specimens = settle_biaxial_specimens(o.packing, o.r_lo, o.r_hi, b);
   BiaxialOptions e = b;
@@ -68,7 +70,7 @@ inline MaterialRecovery recover_known_material(unsigned seed, int design_packing
   o.targets.cohesion = strength.cohesion;
   o.targets.friction_deg = strength.friction_deg;
   r.calibration = calibrate_material(o);
-  r.back = strength_of(biaxial_material(specimens, o.packing, r.calibration.micro, b));
+  if (back_check) r.back = strength_of(biaxial_material(specimens, o.packing, r.calibration.micro, b));
   return r;
 }
 
