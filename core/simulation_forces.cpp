@@ -288,7 +288,7 @@ void Simulation<D>::damp_particles(int begin, int end) {
   const int* const body = p.body.data();
   const Motion* const motion = p.motion.data();
   const bool simple = rows_simple(begin, end);
-  constexpr int spin_dim = D == 2 ? 1 : 3;
+  constexpr int spin_dim = Space<D>::spin_dim;
   static_assert(sizeof(Vec<D>) == D * sizeof(double) && sizeof(Spin<D>) == spin_dim * sizeof(double), "flat columns");
   double* const f = flat(p.f.data());
   const double* const v = flat(static_cast<const Vec<D>*>(p.v.data()));
@@ -331,7 +331,7 @@ void Simulation<D>::reduce_clumps() {
   for (auto& c : clumps) {
     if (c.motion != Motion::free) continue;
     damp_components(a, c.force.data(), c.v.data(), D);
-    damp_components(a, flat(&c.torque), flat(static_cast<const Spin<D>*>(&c.w)), D == 2 ? 1 : 3);
+    damp_components(a, flat(&c.torque), flat(static_cast<const Spin<D>*>(&c.w)), Space<D>::spin_dim);
   }
 }
 

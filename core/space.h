@@ -14,6 +14,7 @@ struct Space;
 template <>
 struct Space<2> {
   static constexpr int dim = 2;
+  static constexpr int spin_dim = 1;  // doubles in a Spin
   using Vec = Eigen::Vector2d;
   using Spin = double;         // angular velocity / torque about +z
   using Orientation = double;  // rotation angle about +z, radians
@@ -46,6 +47,7 @@ struct Space<2> {
 template <>
 struct Space<3> {
   static constexpr int dim = 3;
+  static constexpr int spin_dim = 3;  // doubles in a Spin
   using Vec = Eigen::Vector3d;
   using Spin = Eigen::Vector3d;
   using Orientation = Eigen::Quaterniond;

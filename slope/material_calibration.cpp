@@ -56,13 +56,17 @@ struct SurfaceResidual {
   double c_target, t_target;
   template <class T>
   bool operator()(const T* uv, T* r) const {
-    r[0] = (quadratic(s->cohesion.a, uv[0], uv[1]) - c_target) / 1e3;  // 1 kPa
-    r[1] = (quadratic(s->tan_phi.a, uv[0], uv[1]) - t_target) / 0.01;  // ~0.6 deg
+    r[0] = (quadratic(s->cohesion.a, uv[0], uv[1]) - c_target) / StrengthSurface::kCohesionUnit;
+    r[1] = (quadratic(s->tan_phi.a, uv[0], uv[1]) - t_target) / StrengthSurface::kTanPhiUnit;
     return true;
   }
 };
 
 }  // namespace
+
+double StrengthSurface::miss(double cohesion, double tan_phi, double cohesion_target, double tan_phi_target) {
+  return std::pow((cohesion - cohesion_target) / kCohesionUnit, 2) + std::pow((tan_phi - tan_phi_target) / kTanPhiUnit, 2);
+}
 
 StrengthSurface::Solution StrengthSurface::solve(double c_target, double t_target) const {
   // Start from the best of a coarse scan (the quadratics may have two roots in the box).
@@ -70,7 +74,7 @@ StrengthSurface::Solution StrengthSurface::solve(double c_target, double t_targe
   for (int i = 0; i <= 10; ++i)
     for (int j = 0; j <= 10; ++j) {
       const double u = i / 10.0, v = j / 10.0;
-      const double e = std::pow((quadratic(cohesion.a, u, v) - c_target) / 1e3, 2) + std::pow((quadratic(tan_phi.a, u, v) - t_target) / 0.01, 2);
+      const double e = miss(quadratic(cohesion.a, u, v), quadratic(tan_phi.a, u, v), c_target, t_target);
       if (e < best) best = e, uv[0] = u, uv[1] = v;
     }
   ceres::Problem problem;

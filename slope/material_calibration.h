@@ -73,8 +73,12 @@ struct StrengthSurface {
     double cohesion = 0, tan_phi = 0;  // the surface's values there
     bool reached = false;              // both within 1% (c: or 0.1 kPa) or the surface's rms, inside the box
   };
-  // (x, y) within the design box closest to the targets (Ceres, bounded).
+  // (x, y) within the design box closest to the targets (Ceres, bounded), by `miss`.
   Solution solve(double cohesion_target, double tan_phi_target) const;
+  // The solve's measure of the distance from (c, tan phi) to the targets: squares of the misses
+  // in units of 1 kPa and of 0.01 in tan(phi) (~0.6 deg).
+  static constexpr double kCohesionUnit = 1e3, kTanPhiUnit = 0.01;
+  static double miss(double cohesion, double tan_phi, double cohesion_target, double tan_phi_target);
 };
 
 // The element test whose c and phi the strength surfaces fit and the targets check. Both are

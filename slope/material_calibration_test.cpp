@@ -78,9 +78,9 @@ TEST(MaterialCalibration, RecoversKnownSpringsAndSolvesItsSurfaceFromTheirOwnTar
   EXPECT_NEAR(cal.micro.tangential_ratio, r.known.tangential_ratio, 0.05);
   EXPECT_NEAR(cal.micro.normal_stiffness / r.known.normal_stiffness, 1.0, 0.08);
   EXPECT_DOUBLE_EQ(cal.lattice_stiffness, r.known.normal_stiffness);  // the known springs start the design
-  // The solve's measure of the distance to the targets (1 kPa and 0.01 in tan(phi) a unit).
+  // The solve's measure of the distance to the targets.
   const double t_target = std::tan(to_radians(o.targets.friction_deg));
-  auto miss = [&](double c, double t) { return std::pow((c - o.targets.cohesion) / 1e3, 2) + std::pow((t - t_target) / 0.01, 2); };
+  auto miss = [&](double c, double t) { return StrengthSurface::miss(c, t, o.targets.cohesion, t_target); };
   const double at_known = miss(cal.surface.cohesion(r.known.bond_strength, r.known.rolling_friction),
                                cal.surface.tan_phi(r.known.bond_strength, r.known.rolling_friction));
   // The solution's values are the surface's there (to the round-off of the box's mapping).
