@@ -109,7 +109,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
   cmd->add_option("--target-e-mpa", c->e_mpa, "Target Young's modulus (plane stress), MPa (Table 3)")->check(CLI::Range(1e-3, 1e5))->capture_default_str();
   cmd->add_option("--target-nu", c->nu, "Target Poisson's ratio (plane stress) (Table 3)")->check(CLI::Range(0.01, 0.95))->capture_default_str();
   cmd->add_option("--friction", c->o.friction, "Contact friction mu (fixed; the original model's)")->check(CLI::Range(0.0, 10.0))->capture_default_str();
-  cmd->add_option("--bond-tensile-ratio", c->o.bond_tensile_ratio, "Bond tensile strength / bond shear strength s_b (fixed; 2 puts Table 3's c and phi in reach at mu = 0.58)")
+  cmd->add_option("--bond-tensile-ratio", c->o.bond_tensile_ratio, "Bond tensile strength / bond shear strength s_b (fixed; Table 3 does not give it: docs/material.md)")
       ->check(CLI::Range(slope::kBondTensileRatioMin, slope::kBondTensileRatioMax))->capture_default_str();
   cmd->add_option("--strength-test", c->strength_test, "Element test whose c and phi are fitted and checked: biaxial (the peaks' Mohr-Coulomb envelope) or direct-shear")
       ->check(CLI::IsMember(keyword_names(slope::kStrengthTestKeywords)))

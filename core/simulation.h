@@ -260,6 +260,8 @@ class Simulation {
     int begin = 0, end = 0, halo_end = 0;
     std::vector<Vec<D>> halo_force;
     std::vector<Spin<D>> halo_torque;
+    std::vector<Vec<D>> row_force;  // the pair loop's sums of each row's own forces (share_pairs)
+    std::vector<Spin<D>> row_torque;
     std::vector<size_t> wall_begin, wall_end;
     std::vector<Vec<D>> wall_force;
     std::vector<Spin<D>> wall_torque;
@@ -320,6 +322,7 @@ class Simulation {
   NeighborRows rows_;
   std::vector<ContactState> pair_state_;
   std::vector<std::uint8_t> pair_touching_;
+  std::vector<int> pair_row_;  // listed pair k -> its row i (plan_shares)
   // The previous build's rows and states, reused by the next build (see build_neighbors).
   NeighborRows spare_rows_;
   std::vector<ContactState> spare_state_;

@@ -165,11 +165,11 @@ std::size_t Simulation<D>::memory_bytes() const {
   std::size_t b = bytes(p.x) + bytes(p.v) + bytes(p.f) + bytes(p.w) + bytes(p.torque) + bytes(p.radius) + bytes(p.mass) +
                   bytes(p.inv_mass) + bytes(p.inertia) + bytes(p.inv_inertia) + bytes(p.material) + bytes(p.body) +
                   bytes(p.motion) + bytes(p.id);
-  b += bytes(rows_.start) + bytes(rows_.partner) + bytes(pair_state_) + bytes(pair_touching_) + bytes(x_at_build_);
+  b += bytes(rows_.start) + bytes(rows_.partner) + bytes(pair_state_) + bytes(pair_touching_) + bytes(pair_row_) + bytes(x_at_build_);
   b += bytes(spare_rows_.start) + bytes(spare_rows_.partner) + bytes(spare_state_) + bytes(spare_touching_);
   for (const auto& w : wall_contacts_) b += bytes(w.particle) + bytes(w.state) + bytes(w.touching);
   for (const auto& s : shares_)
-    b += bytes(s.halo_force) + bytes(s.halo_torque) + bytes(s.wall_begin) + bytes(s.wall_end) + bytes(s.wall_force) + bytes(s.wall_torque);
+    b += bytes(s.halo_force) + bytes(s.halo_torque) + bytes(s.row_force) + bytes(s.row_torque) + bytes(s.wall_begin) + bytes(s.wall_end) + bytes(s.wall_force) + bytes(s.wall_torque);
   b += index_of_id_.size() * (sizeof(std::int64_t) + sizeof(int) + 2 * sizeof(void*)) + index_of_id_.bucket_count() * sizeof(void*);
   return b + builder_.memory_bytes();
 }

@@ -40,6 +40,8 @@ void Simulation<D>::plan_shares() {
   for (const WallContacts& list : wall_contacts_)
     for (size_t k = 0; k < list.particle.size(); ++k) cost[list.particle[k] + 1] += list.touching[k] ? 8 : 1;
   for (int i = 0; i < n; ++i) cost[i + 1] += cost[i];
+  pair_row_.resize(rows_.partner.size());
+  for (int i = 0; i < n; ++i) std::fill(pair_row_.begin() + rows_.start[i], pair_row_.begin() + rows_.start[i + 1], i);
   int begin = 0;
   for (int t = 0; t < nt; ++t) {
     ForceShare& s = shares_[t];
@@ -57,6 +59,8 @@ void Simulation<D>::plan_shares() {
     s.halo_end = nt == 1 ? s.end : reach;
     s.halo_force.assign(s.halo_end - s.end, Vec<D>::Zero());
     s.halo_torque.assign(s.halo_end - s.end, Space<D>::zero_spin());
+    s.row_force.resize(s.end - s.begin);
+    s.row_torque.resize(s.end - s.begin);
     s.wall_begin.resize(walls.size());
     s.wall_end.resize(walls.size());
     s.wall_force.assign(walls.size(), Vec<D>::Zero());
@@ -110,61 +114,70 @@ void Simulation<D>::share_pairs(ForceShare& s) {
   // (a force store may alias the member).
   const ContactLaw lw = law;
   ShareCounters c = s.counts;
-  for (int i = s.begin; i < end; ++i) {
-    const Vec<D> xi = x[i];
+  // One flat loop over the share's listed pairs rather than a loop per row: a row's length
+  // (0 to a few pairs) is not predictable, so a loop per row costs a branch mispredicted about
+  // once per row. Each row's own forces gather in the share's row sums, added to the particle
+  // once the loop is done: the same sums in the same order as a per-row accumulator, as no
+  // later row touches an earlier particle (j > i).
+  const int* const row = pair_row_.data();
+  const int b = s.begin;
+  Vec<D>* const rf = s.row_force.data();  // particle i at i - begin
+  Spin<D>* const rt = s.row_torque.data();
+  std::fill(s.row_force.begin(), s.row_force.end(), Vec<D>::Zero());
+  std::fill(s.row_torque.begin(), s.row_torque.end(), S::zero_spin());
+  const int k_end = start[end];
+  for (int k = start[b]; k < k_end; ++k) {
+    const int i = row[k];
+    const int j = partner[k];
+    const Vec<D> dx = x[i] - x[j];
     const double ri = radius[i];
-    const int mi = material[i] * nm;
-    Vec<D> fi = Vec<D>::Zero();
-    Spin<D> ti = S::zero_spin();
-    for (int k = start[i]; k < start[i + 1]; ++k) {
-      const int j = partner[k];
-      const Vec<D> dx = xi - x[j];
-      const double rs = ri + radius[j];
-      const double d2 = dx.squaredNorm();
-      ContactState& st = state[k];
-      if (d2 >= rs * rs && !(Bonds && touching[k] && st.history.bonded())) {
-        if (touching[k]) touching[k] = 0;
-        continue;
-      }
-      if (!touching[k]) {
-        touching[k] = 1;
-        st.history = ContactHistory<D>{};
-        st.constants = new_contact(i, j, c.clamped);
-        ++c.formed;
-      }
-      const double d = std::sqrt(d2);
-      const Vec<D> nrm = dx / d;
-      const double overlap = rs - d;
-      const double ai = ri - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
-      const Vec<D> vrel = v[i] - v[j] - S::cross(Spin<D>(ai * w[i] + aj * w[j]), nrm);
-      const ContactInput<D> in{overlap, nrm, vrel, w[i] - w[j], dt};
-      const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling, Normal, Tangential>(params[mi + material[j]], st.constants, in, st.history);
-      if (Bonds && out.bond_broke) {
-        ++c.broken;
-        if (overlap <= 0) touching[k] = 0;
-      }
-      const Spin<D> arm = S::cross(nrm, out.force);
-      fi += out.force;
-      Spin<D> tj = -aj * arm;
-      if constexpr (Rolling) {
-        ti += -ai * arm + out.rolling_torque;
-        tj -= out.rolling_torque;
-      } else {
-        ti += -ai * arm;
-      }
-      if (j < end) {
-        f[j] -= out.force;
-        tq[j] += tj;
-      } else {
-        halo_f[j - end] -= out.force;
-        halo_t[j - end] += tj;
-      }
-      // Divide only when this overlap may set a new maximum.
-      const double r_small = std::min(ri, radius[j]);
-      if (overlap > c.max_ratio * r_small) c.max_ratio = overlap / r_small;
+    const double rs = ri + radius[j];
+    const double d2 = dx.squaredNorm();
+    ContactState& st = state[k];
+    if (d2 >= rs * rs && !(Bonds && touching[k] && st.history.bonded())) {
+      if (touching[k]) touching[k] = 0;
+      continue;
     }
-    f[i] += fi;
-    tq[i] += ti;
+    if (!touching[k]) {
+      touching[k] = 1;
+      st.history = ContactHistory<D>{};
+      st.constants = new_contact(i, j, c.clamped);
+      ++c.formed;
+    }
+    const double d = std::sqrt(d2);
+    const Vec<D> nrm = dx / d;
+    const double overlap = rs - d;
+    const double ai = ri - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
+    const Vec<D> vrel = v[i] - v[j] - S::cross(Spin<D>(ai * w[i] + aj * w[j]), nrm);
+    const ContactInput<D> in{overlap, nrm, vrel, w[i] - w[j], dt};
+    const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling, Normal, Tangential>(params[material[i] * nm + material[j]], st.constants, in, st.history);
+    if (Bonds && out.bond_broke) {
+      ++c.broken;
+      if (overlap <= 0) touching[k] = 0;
+    }
+    const Spin<D> arm = S::cross(nrm, out.force);
+    rf[i - b] += out.force;
+    Spin<D> tj = -aj * arm;
+    if constexpr (Rolling) {
+      rt[i - b] += -ai * arm + out.rolling_torque;
+      tj -= out.rolling_torque;
+    } else {
+      rt[i - b] += -ai * arm;
+    }
+    if (j < end) {
+      f[j] -= out.force;
+      tq[j] += tj;
+    } else {
+      halo_f[j - end] -= out.force;
+      halo_t[j - end] += tj;
+    }
+    // Divide only when this overlap may set a new maximum.
+    const double r_small = std::min(ri, radius[j]);
+    if (overlap > c.max_ratio * r_small) c.max_ratio = overlap / r_small;
+  }
+  for (int i = b; i < end; ++i) {
+    f[i] += rf[i - b];
+    tq[i] += rt[i - b];
   }
   s.counts = c;
 }

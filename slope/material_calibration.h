@@ -115,9 +115,10 @@ struct MaterialCalibrationOptions {
   ShearOptions shear;                // box, levels (likewise)
   StrengthTest strength_test = StrengthTest::biaxial;
   double friction = 0.58;            // contact mu, fixed
-  // The bonds' tensile / shear strength, fixed. Shear bonds raise phi by ~1.3 deg per kPa of c in
-  // the biaxial test, tensile strength by ~0.6 (measured, docs/material.md): at 1 the target
-  // (10 kPa, 30 deg) lies outside what s_b and mu_r reach at mu = 0.58, at 2 inside.
+  // The bonds' tensile / shear strength, fixed: Table 3 gives no tensile strength, so a third
+  // strength parameter would be unidentified. A choice: in the consolidated biaxial test bonds of
+  // either ratio raise c and lower phi slightly, so (10 kPa, 30 deg) is in reach at 1 as well
+  // (measured, docs/material.md); 2 is kept, as every committed figure rests on it.
   double bond_tensile_ratio = 2;
   std::vector<double> stiffness_ratios = {0.1, 0.4, 1.0};
   int stiffness_rounds = 3;          // the springs' design, repeated at the solution's k_n
@@ -127,8 +128,8 @@ struct MaterialCalibrationOptions {
   // (mu, mu_r) scaled by lambda over these.
   bool reduction_surface = true;
   std::vector<double> bond_fractions = {0, 0.5, 1.0};
-  // lambda above 1 as well: bonds raise phi with c (biaxial), so c / F at tan(phi) / F can take
-  // fewer bonds and more friction.
+  // lambda above 1 as well, so that F = 1 (lambda = 1) lies inside the design rather than on its
+  // edge, where a quadratic is least sure.
   std::vector<double> friction_scales = {0.4, 0.8, 1.2};
   int reduction_packings = 2;        // of the design's packings (the first ones)
   int design_packings = 3, check_packings = 8;
