@@ -139,13 +139,12 @@ TEST(SimulationDiagnostics, ContactRecordsCarryTheBondsAcrossGapsAndTheTangentia
   EXPECT_NEAR(fn, -kK * 0.001, 1e-6);  // tension: on i toward j
 }
 
-// BUG (reported, not fixed here): a contact that exists at the start with a tangential velocity
-// whose dashpot force alone exceeds mu F_n gets a stored tangential spring from initialize()'s
-// in-place force evaluation (compute_forces(false), dt = 0): the sliding branch of ContactLaw::force
-// sets xi = -(f_t + c_t v_t) / k_t. simulation.h says a re-evaluation in place "leaves the
-// tangential and rolling springs where they are, as no time passes", and elastic_energy() then
-// reports 0.5 k_t xi^2 (here about 0.59 J) for springs that were never stretched.
-TEST(SimulationDiagnostics, DISABLED_ElasticEnergyAtTheStartOfASlidingContactIsTheNormalSpringOnly) {
+// A contact that exists at the start with a tangential velocity whose dashpot force alone
+// exceeds mu F_n: initialize()'s in-place force evaluation (dt = 0) caps the force but leaves the
+// spring unstretched, so the elastic energy is the normal spring's. Until 2026-12-18 the cap's
+// rescale of the spring, xi = -(f_t + c_t v_t) / k_t, ran at dt = 0 as well and left 0.59 J in a
+// spring that was never stretched (1.09 J reported).
+TEST(SimulationDiagnostics, ElasticEnergyAtTheStartOfASlidingContactIsTheNormalSpringOnly) {
   Simulation<2> sim;
   Material mat;
   mat.normal_stiffness = kK;
@@ -157,7 +156,7 @@ TEST(SimulationDiagnostics, DISABLED_ElasticEnergyAtTheStartOfASlidingContactIsT
   sim.gravity.g0 = Vec<2>(0, -kG);
   sim.options.dt = 1e-5;
   sim.initialize();
-  EXPECT_NEAR(sim.elastic_energy(), 0.5 * kK * 1e-6, 1e-12);  // fails: 1.09 J (0.5 J + the spurious spring)
+  EXPECT_NEAR(sim.elastic_energy(), 0.5 * kK * 1e-6, 1e-12);  // 1.09 J before (0.5 J + the spurious spring)
 }
 
 // Sum over free bodies of |net force| / their weight: 1 for a body in free fall, with Cundall's

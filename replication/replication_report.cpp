@@ -29,6 +29,19 @@ nlohmann::json read_json(const std::string& path) {
   }
 }
 
+// j[key] (j[index]) or, where j is not an object holding key (an array that long), null: a stage
+// that failed leaves no summary, and nlohmann's const operator[] on a missing key is undefined.
+const nlohmann::json& at(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json null;
+  if (!j.is_object()) return null;
+  const auto it = j.find(key);
+  return it == j.end() ? null : *it;
+}
+const nlohmann::json& at(const nlohmann::json& j, std::size_t index) {
+  static const nlohmann::json null;
+  return j.is_array() && index < j.size() ? j[index] : null;
+}
+
 std::string str(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return v.get<std::string>();
@@ -96,10 +109,10 @@ SlopeSetting read_slope_setting(const std::string& dir, const std::string& name,
   SlopeSetting s;
   s.name = name;
   const auto j = read_json(dir + "/speed_slope/" + name + "/summary.json");
-  if (!j.contains("runs") || j["runs"].empty()) return s;
-  const auto& r = j["runs"][0];
-  s.cost = num(r, "wall_seconds") + (with_generation ? num(j["packing"], "seconds") : 0.0);
-  for (const auto& p : r["measuring_points"]) s.u.push_back(num(p, "ux_mm")), s.u.push_back(num(p, "uy_mm"));
+  if (!j.contains("runs") || at(j, "runs").empty()) return s;
+  const auto& r = at(at(j, "runs"), std::size_t{0});
+  s.cost = num(r, "wall_seconds") + (with_generation ? num(at(j, "packing"), "seconds") : 0.0);
+  for (const auto& p : at(r, "measuring_points")) s.u.push_back(num(p, "ux_mm")), s.u.push_back(num(p, "uy_mm"));
   s.ok = s.u.size() == 6;
   return s;
 }
@@ -125,45 +138,45 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   md << "# Replication of Liu, Rui & Wang (2024) with demcal\n\n";
   md << fmt::format("Scale **{}**; {:.0f} s of wall time for this run ({} stages; stages whose inputs had not changed were not "
                     "recomputed and show their last time). Revision {}, {} with {} hardware threads, {}.\n\n",
-                    scale, wall_seconds, stages.size(), str(prov["git_revision"]), str(prov["host"]), str(prov["hardware_threads"]),
-                    str(prov["started_utc"]));
+                    scale, wall_seconds, stages.size(), str(at(prov, "git_revision")), str(at(prov, "host")), str(at(prov, "hardware_threads")),
+                    str(at(prov, "started_utc")));
   md << "Each stage's own report, tables and figures are in its folder beside this file; the figures below link there.\n\n";
 
   // 1. Setup and assumptions.
   md << "## 1. Setup and the assumptions the paper leaves open\n\n";
   std::string assumptions = "assumption,value,where it is set\n";
-  const auto& ts = tm["settings"];
-  const auto& ss = sl["settings"];
+  const auto& ts = at(tm, "settings");
+  const auto& ss = at(sl, "settings");
   auto row = [&](const std::string& a, const std::string& v, const std::string& w) {
     assumptions += csv_field(a) + "," + csv_field(v) + "," + csv_field(w) + "\n";
   };
-  const auto& ta = ts["apparatus"];
-  const std::string upper = str(ta["upper"]["summary"]), lower = str(ta["lower"]["summary"]);
+  const auto& ta = at(ts, "apparatus");
+  const std::string upper = str(at(at(ta, "upper"), "summary")), lower = str(at(at(ta, "lower"), "summary"));
   row("tilt samples", upper == lower ? "both: " + upper : "upper: " + upper + "; lower: " + lower,
       "demcal tilt --layout --pitch --protrusion --embedment --thickness --slab, or --apparatus FILE (docs/tiltbench.md)");
-  row("tilt placement", str(ta["placement"]["summary"]), "demcal tilt --offset --rotation");
-  row("tilt contact", fmt::format("linear k_n {} N/m; restitution {}; mortar mu {}", str(ta["contact"]["normal_stiffness_N_m"]),
-                                  str(ta["contact"]["restitution"]), str(ta["contact"]["mortar_friction"])),
+  row("tilt placement", str(at(at(ta, "placement"), "summary")), "demcal tilt --offset --rotation");
+  row("tilt contact", fmt::format("linear k_n {} N/m; restitution {}; mortar mu {}", str(at(at(ta, "contact"), "normal_stiffness_N_m")),
+                                  str(at(at(ta, "contact"), "restitution")), str(at(at(ta, "contact"), "mortar_friction"))),
       "demcal tilt --stiffness --mortar-friction");
   row("tilt schedule", fmt::format("{} deg/s to the first slip, then from {} deg below it {} deg/s while the sample moves and {} deg/s while it "
                                    "is still; slip = {} m of sliding",
-                                   str(ta["tilt"]["fast_rate_deg_s"]), str(ta["tilt"]["slow_margin_deg"]), str(ta["tilt"]["slow_rate_deg_s"]),
-                                   str(ta["tilt"]["quiet_rate_deg_s"]), str(ta["tilt"]["slip_distance_m"])),
+                                   str(at(at(ta, "tilt"), "fast_rate_deg_s")), str(at(at(ta, "tilt"), "slow_margin_deg")), str(at(at(ta, "tilt"), "slow_rate_deg_s")),
+                                   str(at(at(ta, "tilt"), "quiet_rate_deg_s")), str(at(at(ta, "tilt"), "slip_distance_m"))),
       "demcal tilt --fast-rate --slow-rate --quiet-rate");
-  row("tilt draws and seed", fmt::format("{} draws per cell (samples and placement drawn afresh); fidelity {}; seed {}", str(ts["draws_per_cell"]),
-                                         str(ts["fidelity"]), str(ts["seed"])),
+  row("tilt draws and seed", fmt::format("{} draws per cell (samples and placement drawn afresh); fidelity {}; seed {}", str(at(ts, "draws_per_cell")),
+                                         str(at(ts, "fidelity")), str(at(ts, "seed"))),
       "demcal tilt --draws --target-se --fidelity --seed");
-  row("slope particle-size reading", fmt::format("{} {:.3f}-{:.3f} m ({}); {} discs", str(ss["size_reading"]), num(sl["packing"], "radius_lo_m"),
-                                                  num(sl["packing"], "radius_hi_m"),
+  row("slope particle-size reading", fmt::format("{} {:.3f}-{:.3f} m ({}); {} discs", str(at(ss, "size_reading")), num(at(sl, "packing"), "radius_lo_m"),
+                                                  num(at(sl, "packing"), "radius_hi_m"),
                                                   num(ss, "target_count") > 0 ? "count-driven: the radius range scaled" : "as stated",
-                                                  str(sl["packing"]["discs"])),
+                                                  str(at(at(sl, "packing"), "discs"))),
       "demcal slope --size-reading --count (docs/slope.md)");
-  row("slope size mapping", str(ss["size_mapping"]) + "; lookup " + str(ss["size_lookup"]), "demcal slope --lookup");
-  row("slope measuring points", str(ss["measuring_points"]), "data/slope/measuring_points.csv");
-  row("slope run length", fmt::format("bonded {} s; frictional {} s; after the {} reference", str(ss["bonded_duration_s"]),
-                                      str(ss["frictional_duration_s"]), str(ss["reference"])),
+  row("slope size mapping", str(at(ss, "size_mapping")) + "; lookup " + str(at(ss, "size_lookup")), "demcal slope --lookup");
+  row("slope measuring points", str(at(ss, "measuring_points")), "data/slope/measuring_points.csv");
+  row("slope run length", fmt::format("bonded {} s; frictional {} s; after the {} reference", str(at(ss, "bonded_duration_s")),
+                                      str(at(ss, "frictional_duration_s")), str(at(ss, "reference"))),
       "demcal slope --duration --frictional-duration --reference");
-  row("slope strength (Table 4 comparison)", fmt::format("bonds {} kPa; rolling mu_r {}", str(ss["bond_strength_kPa"]), str(ss["rolling_friction"])),
+  row("slope strength (Table 4 comparison)", fmt::format("bonds {} kPa; rolling mu_r {}", str(at(ss, "bond_strength_kPa")), str(at(ss, "rolling_friction"))),
       "demcal slope --bond-strength-kpa --rolling-friction; demcal shear");
   write_file_atomically(dir + "/assumptions.csv", assumptions);
   md << markdown_table_from_csv(assumptions);
@@ -207,15 +220,15 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   md << "### Simulated with mu_p = Table 2, minus measured\n\n" << section(tm_md, "Simulated minus measured", "tilt_measured");
   md << "### Simulated with the calibrated mu_p, minus measured\n\n" << section(tc_md, "Simulated minus measured", "tilt_calibrated");
   const std::string cal_md = read_text_file(dir + "/calibration/report.md"), cm_md = read_text_file(dir + "/calibration_methods/report.md");
-  md << fmt::format("### The calibrated micro-friction table ({} method, with its uncertainty)\n\n", str(cal["best_method"]));
-  md << section(cal_md, fmt::format("Calibrated contact friction ({})", str(cal["best_method"])), "calibration");
+  md << fmt::format("### The calibrated micro-friction table ({} method, with its uncertainty)\n\n", str(at(cal, "best_method")));
+  md << section(cal_md, fmt::format("Calibrated contact friction ({})", str(at(cal, "best_method"))), "calibration");
   md << figure(dir, "calibration/micro_friction.png", "calibrated contact friction mu_p (-) of each size pair");
   md << "### Method comparison (quasi-static forward model, every method)\n\n" << section(cm_md, "Methods compared", "calibration_methods");
 
   // 3. Slope.
   md << "## 3. The slope\n\n";
   const std::string sl_md = read_text_file(dir + "/slope/report.md");
-  const bool calibrated_material = sl.contains("material") && sl["material"].value("source", "").rfind("calibrated", 0) == 0;
+  const bool calibrated_material = sl.contains("material") && at(sl, "material").value("source", "").rfind("calibrated", 0) == 0;
   if (calibrated_material && fs::exists(dir + "/material/report.md")) {
     const std::string mat_md = read_text_file(dir + "/material/report.md");
     md << "### The slope material, calibrated by element tests to the targets below (material/)\n\n"
@@ -232,12 +245,12 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
      << section(sl_md, "Displacement field and sliding surface (Figures 8-9)", "slope");
   {
     std::string csv = "reference,method,cohesion_kPa,friction_deg,unit_weight_kN_m3,factor_of_safety\n";
-    for (const auto& l : sl["lem"])
-      csv += fmt::format("{},{},{:.2f},{:.2f},{:.3f},{:.4f}\n", str(l["reference"]), str(l["method"]), num(l, "cohesion_kPa"),
+    for (const auto& l : at(sl, "lem"))
+      csv += fmt::format("{},{},{:.2f},{:.2f},{:.3f},{:.4f}\n", str(at(l, "reference")), str(at(l, "method")), num(l, "cohesion_kPa"),
                          num(l, "friction_deg"), num(l, "unit_weight_kN_m3"), num(l, "factor_of_safety"));
-    const auto& sr = sl["strength_reduction"];
+    const auto& sr = at(sl, "strength_reduction");
     if (sr.value("found", false))
-      csv += fmt::format("DEM strength reduction ({} model; bonded),mu mu_r s_b / F,,,,{:.4f}\n", str(sr["model"]), num(sr, "factor"));
+      csv += fmt::format("DEM strength reduction ({} model; bonded),mu mu_r s_b / F,,,,{:.4f}\n", str(at(sr, "model")), num(sr, "factor"));
     write_file_atomically(dir + "/factors_of_safety.csv", csv);
   }
   md << "### Factors of safety\n\n" << section(sl_md, "Factor of safety: limit equilibrium and DEM strength reduction", "slope");
@@ -248,7 +261,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   md << "### Tilt test\n\n";
   md << fmt::format("Each setting against a reference with dt / 4 and tilt rate / 4 on the same {} pair(s) and geometry draws; error = "
                     "mean |slip angle - reference|, cost = wall time per run. Pareto front: {}.\n\n",
-                    str(sp["pairs"]), str(sp["pareto_front"]));
+                    str(at(sp, "pairs")), str(at(sp, "pareto_front")));
   md << markdown_table_from_csv(read_text_file(dir + "/speed_tilt/convergence.csv"));
   md << figure(dir, "speed_tilt/convergence.png",
                "tilt test: mean |slip angle - reference| (deg) against wall time per run (s); the reference (zero error) is drawn at a tenth "
@@ -292,7 +305,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
     std::string closest;
     double best = HUGE_VAL;
     for (const auto& c : counts)
-      if (const double d = std::abs(std::stod(c.name.substr(6)) - num(sl["packing"], "discs")); d < best) best = d, closest = c.name;
+      if (const double d = std::abs(std::stod(c.name.substr(6)) - num(at(sl, "packing"), "discs")); d < best) best = d, closest = c.name;
     std::string csv2 = "setting,wall_s_with_generation,rms_difference_vs_largest_count_mm\n";
     std::vector<ParetoPoint> pts2;
     if (!counts.empty() && counts.back().ok)
@@ -315,15 +328,15 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
 
   // 5. Stability.
   md << "## 5. Stability\n\n";
-  md << fmt::format("A sphere oscillating on a floor under gravity (no friction), run {} contact periods at dt = ratio x the engine's critical ", str(st["periods"]));
+  md << fmt::format("A sphere oscillating on a floor under gravity (no friction), run {} contact periods at dt = ratio x the engine's critical ", str(at(st, "periods")));
   md << "estimate (sqrt(m/k) for the linear law): bounded (energy growth <= 2, stays on the floor), growing, or stopped by the "
         "engine's guard (docs/engine.md). Tested: velocity Verlet and symplectic Euler bounded below ratio 2 on the undamped "
         "linear contact and diverging above, explicit Euler growing at every ratio (verify/stability_map_test.cpp).\n\n";
   md << figure(dir, "stability/stability_map.png", "stability map: verdict by time step / critical estimate (-), integrator and contact law");
   {
     std::string csv = "integrator,law,largest_bounded_ratio\n";
-    for (const auto& r : st["largest_bounded"]) {
-      csv += fmt::format("{},{},{}\n", str(r["integrator"]), csv_field(str(r["law"])), str(r["largest_bounded_ratio"]));
+    for (const auto& r : at(st, "largest_bounded")) {
+      csv += fmt::format("{},{},{}\n", str(at(r, "integrator")), csv_field(str(at(r, "law"))), str(at(r, "largest_bounded_ratio")));
     }
     write_file_atomically(dir + "/stability_limits.csv", csv);
     md << markdown_table_from_csv(csv);
@@ -332,11 +345,11 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   {
     std::string csv = "stage,method,state,converged,stalled,unreachable,failed,rmse_mu,max_abs_error_mu,simulator_runs,wall_s,note\n";
     for (const auto* j : {&cal, &cm})
-      for (const auto& m : (*j)["methods"]) {
+      for (const auto& m : at(*j, "methods")) {
         csv += fmt::format("{},{},{},{},{},{},{},{:.4f},{:.4f},{},{:.1f},{}\n", j == &cal ? "calibration" : "calibration_methods",
-                           str(m["method"]), str(m["state"]), str(m["converged"]), str(m["stalled"]), str(m["unreachable"]),
-                           str(m["failed"]), num(m, "rmse_mu"), num(m, "max_abs_error_mu"), str(m["simulator_runs"]),
-                           num(m, "wall_seconds"), csv_field(str(m["note"])));
+                           str(at(m, "method")), str(at(m, "state")), str(at(m, "converged")), str(at(m, "stalled")), str(at(m, "unreachable")),
+                           str(at(m, "failed")), num(m, "rmse_mu"), num(m, "max_abs_error_mu"), str(at(m, "simulator_runs")),
+                           num(m, "wall_seconds"), csv_field(str(at(m, "note"))));
       }
     write_file_atomically(dir + "/calibration_methods.csv", csv);
     md << markdown_table_from_csv(csv);
@@ -360,10 +373,10 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   md << markdown_table_from_csv(csv);
   md << "The measured wall times of the three scales on this project's 2-core machine are in docs/replication.md.\n\n";
   md << "Libraries: ";
-  for (const auto& [k, v] : prov["libraries"].items()) md << k << " " << str(v) << "; ";
+  for (const auto& [k, v] : at(prov, "libraries").items()) md << k << " " << str(v) << "; ";
   md << fmt::format("\ncompiler {}, build {}. Seeds: tilt {}, slope packing {}. Each stage's summary.json holds its full settings and "
                     "provenance.\n",
-                    str(prov["compiler"]), str(prov["build_type"]), str(ts["seed"]), str(ss["seed"]));
+                    str(at(prov, "compiler")), str(at(prov, "build_type")), str(at(ts, "seed")), str(at(ss, "seed")));
   write_file_atomically(dir + "/REPORT.md", md.str());
 
   nlohmann::json summary = {{"command", "replicate"},       {"scale", scale},

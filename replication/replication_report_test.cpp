@@ -179,12 +179,11 @@ TEST_F(Replication, FactorsOfSafetyStabilityMethodsAndStages) {
 
 // A study stage that failed (speed_tilt may fail: its failure is reported, not fatal) leaves no
 // summary.json; the report is still written and names the stage's failure.
-// BUG (reported, not fixed here): write_replication_report reads the missing summary's keys with
-// nlohmann's const operator[] (sp["pairs"], sp["pareto_front"]; likewise tm["settings"], cm's
-// ["methods"], sl["settings"][...] when any of those stages left no summary): undefined
-// behaviour. A build without NDEBUG stops on nlohmann's assertion "it != m_value.object->end()";
-// the release build happens to pass this test.
-TEST_F(Replication, DISABLED_AFailedStudyStageLeavesTheReportWhole) {
+// Until 2026-12-18 write_replication_report read a missing summary's keys with nlohmann's const
+// operator[] (sp["pairs"], tm["settings"], ...): undefined behaviour, which a build without
+// NDEBUG stopped on ("it != m_value.object->end()"). Every lookup now goes through at(), which
+// gives null for a missing key; the sanitizer tier (no NDEBUG) runs this test.
+TEST_F(Replication, AFailedStudyStageLeavesTheReportWhole) {
   fs::remove_all(dir / "speed_tilt");
   ReplicationStage failed;
   failed.name = "speed_tilt";

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/simulation.h"
+#include "core/units.h"
 #include "jobs/run_jobs.h"
 #include "jobs/statistics.h"
 #include "slope/element_scene.h"
@@ -70,7 +71,7 @@ Envelope envelope_of(const std::vector<double>& s, const std::vector<double>& t)
   double a = 0;
   for (size_t k = 0; k < s.size(); ++k) a += t[k] - b * s[k];
   a /= s.size();
-  e.friction_deg = std::asin(b) * 180 / M_PI;
+  e.friction_deg = to_degrees(std::asin(b));
   e.cohesion = a / std::cos(std::asin(b));
   return e;
 }

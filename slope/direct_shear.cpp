@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/simulation.h"
+#include "core/units.h"
 #include "jobs/run_jobs.h"
 #include "slope/element_scene.h"
 
@@ -191,12 +192,12 @@ ShearResult run_direct_shear(const std::vector<SettledBox>& boxes, const Packing
   }
   const Line peak = fit_line(sn, tp), residual = fit_line(sn, tr);
   r.cohesion = peak.intercept;
-  r.friction_deg = std::atan(peak.slope) * 180 / M_PI;
+  r.friction_deg = to_degrees(std::atan(peak.slope));
   r.fit_rms = peak.rms;
   r.cohesion_std_error = peak.intercept_se;
-  r.friction_std_error_deg = peak.slope_se / (1 + peak.slope * peak.slope) * 180 / M_PI;
+  r.friction_std_error_deg = to_degrees(peak.slope_se / (1 + peak.slope * peak.slope));
   r.residual_cohesion = residual.intercept;
-  r.residual_friction_deg = std::atan(residual.slope) * 180 / M_PI;
+  r.residual_friction_deg = to_degrees(std::atan(residual.slope));
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

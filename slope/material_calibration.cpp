@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "core/units.h"
+
 namespace demcal::slope {
 
 namespace {
@@ -334,7 +336,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
           throw std::runtime_error(fmt::format("material calibration: the {} test gave no envelope at s_b = {:.4g} Pa, {} = {:.4g}",
                                                to_string(o.strength_test), m.bond_strength, stage == "strength" ? "mu_r" : "lambda", y));
         points.push_back({m.bond_strength, y, r.cohesion, r.cohesion_std_error, r.friction_deg, r.friction_std_error_deg});
-        xs.push_back(m.bond_strength), ys.push_back(y), cs.push_back(r.cohesion), ts.push_back(std::tan(r.friction_deg * M_PI / 180));
+        xs.push_back(m.bond_strength), ys.push_back(y), cs.push_back(r.cohesion), ts.push_back(std::tan(to_radians(r.friction_deg)));
       }
     StrengthSurface surface;
     surface.cohesion = Quadratic2::fit(xs, ys, cs);
@@ -347,7 +349,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     m.rolling_friction = mr;
     return m;
   }, "strength", cal.strength_design);
-  cal.solution = cal.surface.solve(tg.cohesion, std::tan(tg.friction_deg * M_PI / 180));
+  cal.solution = cal.surface.solve(tg.cohesion, std::tan(to_radians(tg.friction_deg)));
   cal.micro.bond_strength = bonded_strength(cal.solution.x);
   cal.micro.rolling_friction = cal.solution.y;
   cal.seconds_strength = since(t0);
@@ -401,7 +403,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   // 4. Correction: a check that misses a strength goal measures the surface's bias at the
   // solution (the design's few specimens, the quadratic's misfit). The targets are shifted by
   // it, the surface solved again, and the new solution checked on packings no step has seen.
-  const double tan_target = std::tan(tg.friction_deg * M_PI / 180);
+  const double tan_target = std::tan(to_radians(tg.friction_deg));
   for (int round = 1; round <= o.correction_rounds; ++round) {
     const MaterialStrength& seen = cal.check_strength;
     const CorrectionNeed need = correction_need(seen, tg);
@@ -410,7 +412,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
     StrengthCorrection k;
     k.before = seen;
     k.cohesion_bias = need.cohesion ? seen.cohesion - cal.solution.cohesion : 0.0;
-    k.tan_phi_bias = need.friction ? std::tan(seen.friction_deg * M_PI / 180) - cal.solution.tan_phi : 0.0;
+    k.tan_phi_bias = need.friction ? std::tan(to_radians(seen.friction_deg)) - cal.solution.tan_phi : 0.0;
     cal.solution = cal.surface.solve(tg.cohesion - k.cohesion_bias, tan_target - k.tan_phi_bias);
     k.solution = cal.solution;
     cal.corrections.push_back(k);

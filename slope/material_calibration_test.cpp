@@ -86,7 +86,7 @@ TEST(MaterialCalibration, RecoversKnownSpringsAndSolvesItsSurfaceFromTheirOwnTar
   // The solution's values are the surface's there (to the round-off of the box's mapping).
   EXPECT_NEAR(cal.solution.cohesion, cal.surface.cohesion(cal.solution.x, cal.solution.y), 1e-9 * std::abs(cal.solution.cohesion) + 1e-9);
   // The slack is round-off: the known mu_r maps to 0.49999999999999994 of the box, not the grid's
-  // 0.5, and the target angle is converted here by to_radians, in the solve by x * M_PI / 180.
+  // 0.5.
   EXPECT_LE(miss(cal.solution.cohesion, cal.solution.tan_phi), at_known * (1 + 1e-9) + 1e-12)
       << "solution s_b " << cal.solution.x << " Pa, mu_r " << cal.solution.y;
   EXPECT_EQ(cal.micro.bond_strength, cal.solution.x);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/units.h"
 #include "io/hdf5_file.h"
 #include "io/plot.h"
 #include "io/provenance.h"
@@ -225,7 +226,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
     for (const auto& t : res.reduction.trials)
       csv << (res.reduction.mode == ReductionMode::strength
                   ? fmt::format("{:.4f},{:.5f},{},{:.3f},{:.4f},{:.3f},{:.3f},{}\n", t.factor, t.moving_fraction, t.failed ? 1 : 0,
-                                t.bond_strength / 1e3, t.friction_scale, t.cohesion / 1e3, std::atan(t.tan_phi) * 180 / M_PI, t.reached ? 1 : 0)
+                                t.bond_strength / 1e3, t.friction_scale, t.cohesion / 1e3, to_degrees(std::atan(t.tan_phi)), t.reached ? 1 : 0)
                   : fmt::format("{:.4f},{:.5f},{},,,,,\n", t.factor, t.moving_fraction, t.failed ? 1 : 0));
     write_file_atomically(dir + "/strength_reduction.csv", csv.str());
   }
@@ -289,7 +290,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
     nlohmann::json j = {{"factor", t.factor}, {"moving_fraction", t.moving_fraction}, {"failed", t.failed}};
     if (res.reduction.mode == ReductionMode::strength)
       j.update({{"bond_strength_kPa", t.bond_strength / 1e3}, {"friction_scale", t.friction_scale}, {"surface_cohesion_kPa", t.cohesion / 1e3},
-                {"surface_friction_deg", std::atan(t.tan_phi) * 180 / M_PI}, {"reached", t.reached}});
+                {"surface_friction_deg", to_degrees(std::atan(t.tan_phi))}, {"reached", t.reached}});
     trials.push_back(j);
   }
   nlohmann::json check = nullptr;
@@ -298,7 +299,7 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
     const double f = res.reduction.factor;
     check = {{"test", to_string(o.material ? o.material->strength_test : StrengthTest::direct_shear)},
              {"factor", f}, {"target_cohesion_kPa", res.reduction.cohesion0 / f / 1e3},
-             {"target_friction_deg", std::atan(res.reduction.tan_phi0 / f) * 180 / M_PI},
+             {"target_friction_deg", to_degrees(std::atan(res.reduction.tan_phi0 / f))},
              {"cohesion_kPa", c.cohesion / 1e3}, {"cohesion_std_error_kPa", c.cohesion_std_error / 1e3},
              {"friction_deg", c.friction_deg}, {"friction_std_error_deg", c.friction_std_error_deg}};
   }

@@ -187,7 +187,9 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
   so.method = LemMethod::bishop;
   const Soil own{0.0, std::atan(o.model.mu_original) * 180 / M_PI, res.packing.unit_weight};
   res.lem.push_back({"DEM contact friction (c = 0)", own, LemMethod::bishop, find_critical_circle(outline, own, so), LemRole::contact_friction});
-  if (o.dem_cohesion > 0) {
+  // A calibrated material's measured strength is always a reference (a negative intercept of its
+  // envelope counts as c = 0, as for the residual below); for the bond rule c = 0 means "not given".
+  if (o.dem_cohesion > 0 || o.material) {
     const Soil measured{o.dem_cohesion, o.dem_friction_deg, res.packing.unit_weight};
     res.lem.push_back({fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name), measured,
                        LemMethod::bishop, find_critical_circle(outline, measured, so), LemRole::peak});

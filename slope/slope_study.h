@@ -114,7 +114,7 @@ struct StudyOptions {
   // The bonded DEM material's own macroscopic strength, measured by `demcal shear` (direct
   // shear of this packing recipe with the bonds and rolling resistance of the bonded model:
   // c = 20.7 +- 2.0 kPa, phi = 30.9 deg at s_b = 60 kPa, mu_r = 0.5); unit weight = packing's.
-  // Cohesion 0 leaves this reference out.
+  // Cohesion 0 leaves this reference out (with `material`: its measured strength, c >= 0, is).
   double dem_cohesion = 20.7e3;     // Pa
   double dem_friction_deg = 30.9;   // deg
   int lem_slices = 120;  // 60 slices let the circle search stop on a neighbouring minimum (+0.2%)

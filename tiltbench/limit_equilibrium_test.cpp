@@ -43,14 +43,11 @@ TEST(LimitEquilibrium, SlidingLimitOfTheInscribedPyramid) {
   }
 }
 
-// BUG (reported, not fixed here): for about one friction value in eight, and for every value
-// with 6 generators, GLPK reports an optimum (solved = true) far below the limit: mu = 0.6 on
-// this block gives lambda = 0.038 with 16 generators and 0 with 4, 8, 32 or 64; 12 of
-// mu = 0.01, 0.02, ..., 1.00 are wrong with 16. The constraint matrix holds round-off
-// coefficients (~1e-17, e.g. cos(pi/2) mu) beside ones of order 1, and GLPK's presolver
-// (parm.presolve = GLP_ON) goes wrong on them; with the presolver off, or glp_exact after the
-// simplex, all 100 are right. The quasi-static fidelity (tilt_run.cpp) calls limit_tilt with 16.
-TEST(LimitEquilibrium, DISABLED_SlidingLimitIsMuForEveryFriction) {
+// For every friction the sliding limit of a flat block is tan(t) = mu. Until 2026-12-18 about
+// one friction value in eight, and every value with 6 generators, came out far below it (mu = 0.6
+// gave lambda = 0.038 with 16 generators, 12 of these 100 were wrong): GLPK's presolver on the
+// round-off coefficients (~1e-17) of the constraint matrix. limit_tilt runs without it.
+TEST(LimitEquilibrium, SlidingLimitIsMuForEveryFriction) {
   int wrong = 0;
   for (int i = 1; i <= 100; ++i) {
     const double mu = 0.01 * i;
@@ -58,7 +55,7 @@ TEST(LimitEquilibrium, DISABLED_SlidingLimitIsMuForEveryFriction) {
     EXPECT_NEAR(le.lambda, mu, 1e-9) << "mu " << mu;
     wrong += !(std::abs(le.lambda - mu) <= 1e-9);
   }
-  EXPECT_EQ(wrong, 0);  // fails: 12
+  EXPECT_EQ(wrong, 0);  // 12 with the presolver
   for (int k : {6, 32}) EXPECT_NEAR(limit_tilt(block(0.1, 0.1, 0.6), Eigen::Vector3d(0, 0, 0.01), 10.0, k).lambda, 0.6, 1e-9) << k;
 }
 
@@ -135,11 +132,10 @@ TEST(LimitEquilibrium, NoEquilibriumEvenUntiltedIsNotSolved) {
   EXPECT_FALSE(le.message.empty());
 }
 
-// BUG (reported, not fixed here): the message for this case is never given. With the presolver
-// on, glp_simplex returns GLP_ENOPFS (10) and the status is GLP_UNDEF, so the code's
-// status == GLP_NOFEAS branch is not reached and the message is "GLPK simplex failed (code 10,
+// The message names the case. With the presolver (until 2026-12-18) glp_simplex returned
+// GLP_ENOPFS with the status undefined, and the message was "GLPK simplex failed (code 10,
 // status 1)".
-TEST(LimitEquilibrium, DISABLED_NoEquilibriumEvenUntiltedIsNamed) {
+TEST(LimitEquilibrium, NoEquilibriumEvenUntiltedIsNamed) {
   const auto le = limit_tilt(from_above(), Eigen::Vector3d::Zero(), 1.0);
   EXPECT_NE(le.message.find("no equilibrium even at zero tilt"), std::string::npos) << le.message;
 }
