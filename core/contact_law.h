@@ -248,8 +248,8 @@ struct ContactInput {
   Vec<D> normal;
   Vec<D> relative_velocity;  // at the contact point
   Spin<D> relative_spin;     // w_i - w_j
-  double dt;                 // s the springs integrate over; 0: an evaluation in place, which
-                             // leaves the stored springs as they are (no time, no slip)
+  double dt;                 // s the springs integrate over; 0: an evaluation in place, where
+                             // a tangential spring slips only if the cone cannot hold it alone
 };
 
 template <int D>
@@ -377,8 +377,9 @@ template <int D, bool Bonds, bool Rolling, class Normal, class Tangential>
       if (ft * ft > cap * cap) {
         out.sliding = true;
         ft = ft > 0 ? cap : -cap;
-        // The spring slips only over time: an evaluation in place (dt = 0) keeps it.
-        if (in.dt > 0) xi = kt > 0 ? -(ft + ct * vt) / kt : 0.0;
+        // In place (dt = 0) a spring slips only if the cone cannot hold it by itself (a friction
+        // lowered in place); one that only the dashpot pushes past it is kept: no time passes.
+        if (in.dt > 0 || kt * kt * xi * xi > cap * cap) xi = kt > 0 ? -(ft + ct * vt) / kt : 0.0;
       }
       force += ft * t;
     } else {
@@ -410,7 +411,7 @@ template <int D, bool Bonds, bool Rolling, class Normal, class Tangential>
         out.sliding = true;
         if (ft2 > 0) {
           ft *= cap / std::sqrt(ft2);
-          if (in.dt > 0) xi = kt > 0 ? Vec<D>(-(ft + ct * vt) / kt) : Vec<D>::Zero();  // as in 2D
+          if (in.dt > 0 || kt * kt * xi.squaredNorm() > cap * cap) xi = kt > 0 ? Vec<D>(-(ft + ct * vt) / kt) : Vec<D>::Zero();  // as in 2D
         }
       }
       force += ft;
@@ -427,7 +428,7 @@ template <int D, bool Bonds, bool Rolling, class Normal, class Tangential>
     const double limit = p.rolling_friction * rr * (fn > 0 ? fn : 0.0);
     const double mnorm = S::spin_norm(m);
     if (mnorm > limit) m = m * (mnorm > 0 ? limit / mnorm : 0.0);
-    if (in.dt > 0) h.rolling_moment = m;  // an evaluation in place keeps the spring (as above)
+    h.rolling_moment = m;
     out.rolling_torque = m;
   }
   out.force = force;

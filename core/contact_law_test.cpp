@@ -166,44 +166,51 @@ TEST(ContactLaw, RollingMomentIsLimitedAtMuRTimesRadiusTimesNormalForce) {
   EXPECT_LT(out.rolling_torque, 0.0);  // opposes the relative spin
 }
 
-// An evaluation in place (dt = 0: Simulation::initialize, a re-bonding) caps the forces at the
-// cone and the rolling limit but leaves the stored springs as they were: no time passes, so
-// nothing slips. The next step (dt > 0) then rescales them as usual.
-TEST(ContactLaw, AnEvaluationInPlaceCapsTheForcesAndKeepsTheSprings) {
+// An evaluation in place (dt = 0: Simulation::initialize, a re-bonding, a friction changed in
+// place) caps the force at the cone. A spring that only the dashpot pushes past the cone is kept
+// (no time passes, so nothing slips; with time it would take the cone less the dashpot, the
+// LAMMPS convention); a spring the cone cannot hold by itself slips to it at once, and so does a
+// rolling moment past its limit.
+TEST(ContactLaw, AnEvaluationInPlaceSlipsOnlyASpringTheConeCannotHold) {
   ContactModelChoice choice;
-  choice.damping = DampingModel::none;
   choice.rolling = RollingModel::epsd;
-  ContactLaw law(choice);
+  ContactLaw law(choice);  // linear, the restitution dashpot, history
   auto p = linear_pair();
+  p.damping_ratio = linear_damping_ratio_from_restitution(0.5);
+  p.tangential_damping_fraction = 1;
   p.rolling_friction = 0.1;
-  const auto c = law.constants(p, 0.3, 0.05, 1.0);  // F_n = 100 N at 1e-4: cap 30 N, rolling limit 0.5 N m
+  const auto c = law.constants(p, 0.3, 0.05, 1.0);  // F_n = 100 N at 1e-4: cone 30 N, rolling limit 0.5 N m
+  const double kt = p.tangential_stiffness;
   {
     ContactHistory<2> h;
-    h.tangential_spring = 1e-2;  // 2000 N of spring
-    h.rolling_moment = 3.0;
-    const auto out = law.force<2>(p, c, {1e-4, Vec<2>(0, 1), Vec<2>::Zero(), 0.0, 0.0}, h);
+    h.tangential_spring = 1e-5;  // 2 N, inside the cone; the dashpot at 100 m/s gives ~4e4 N
+    const auto out = law.force<2>(p, c, {1e-4, Vec<2>(0, 1), Vec<2>(100.0, 0), 0.0, 0.0}, h);
     EXPECT_TRUE(out.sliding);
-    EXPECT_NEAR(out.force.norm(), std::hypot(100.0, 30.0), 1e-9);
-    EXPECT_NEAR(std::abs(out.rolling_torque), 0.1 * 0.05 * 100.0, 1e-12);
-    EXPECT_EQ(h.tangential_spring, 1e-2);
-    EXPECT_EQ(h.rolling_moment, 3.0);
-    law.force<2>(p, c, {1e-4, Vec<2>(0, 1), Vec<2>::Zero(), 0.0, 1e-6}, h);
-    EXPECT_NEAR(std::abs(h.tangential_spring) * p.tangential_stiffness, 30.0, 1e-9);
-    EXPECT_NEAR(std::abs(h.rolling_moment), 0.5, 1e-12);
+    EXPECT_NEAR(std::abs(out.force.x()), 30.0, 1e-9);
+    EXPECT_EQ(h.tangential_spring, 1e-5);
+    ContactHistory<2> stepped = h;
+    law.force<2>(p, c, {1e-4, Vec<2>(0, 1), Vec<2>(100.0, 0), 0.0, 1e-9}, stepped);
+    EXPECT_GT(std::abs(stepped.tangential_spring) * kt, 1e3);  // cone less the dashpot
+    ContactHistory<2> g;
+    g.tangential_spring = 1e-2;  // 2000 N: beyond the cone by itself
+    g.rolling_moment = 3.0;
+    law.force<2>(p, c, {1e-4, Vec<2>(0, 1), Vec<2>::Zero(), 0.0, 0.0}, g);
+    EXPECT_NEAR(std::abs(g.tangential_spring) * kt, 30.0, 1e-9);
+    EXPECT_NEAR(std::abs(g.rolling_moment), 0.5, 1e-12);
   }
   {
     ContactHistory<3> h;
-    h.tangential_spring = Vec<3>(1e-2, 0, 0);
-    h.rolling_moment = Vec<3>(0, 3.0, 0);
-    const auto out = law.force<3>(p, c, {1e-4, Vec<3>::UnitZ(), Vec<3>::Zero(), Vec<3>::Zero(), 0.0}, h);
+    h.tangential_spring = Vec<3>(1e-5, 0, 0);
+    const auto out = law.force<3>(p, c, {1e-4, Vec<3>::UnitZ(), Vec<3>(-100.0, 0, 0), Vec<3>::Zero(), 0.0}, h);
     EXPECT_TRUE(out.sliding);
-    EXPECT_NEAR(out.force.x(), -30.0, 1e-9);
-    EXPECT_NEAR(out.rolling_torque.norm(), 0.5, 1e-12);
-    EXPECT_EQ(h.tangential_spring, Vec<3>(1e-2, 0, 0));
-    EXPECT_EQ(h.rolling_moment, Vec<3>(0, 3.0, 0));
-    law.force<3>(p, c, {1e-4, Vec<3>::UnitZ(), Vec<3>::Zero(), Vec<3>::Zero(), 1e-6}, h);
-    EXPECT_NEAR(h.tangential_spring.norm() * p.tangential_stiffness, 30.0, 1e-9);
-    EXPECT_NEAR(h.rolling_moment.norm(), 0.5, 1e-12);
+    EXPECT_NEAR(std::hypot(out.force.x(), out.force.y()), 30.0, 1e-9);
+    EXPECT_EQ(h.tangential_spring, Vec<3>(1e-5, 0, 0));
+    ContactHistory<3> g;
+    g.tangential_spring = Vec<3>(1e-2, 0, 0);
+    g.rolling_moment = Vec<3>(0, 3.0, 0);
+    law.force<3>(p, c, {1e-4, Vec<3>::UnitZ(), Vec<3>::Zero(), Vec<3>::Zero(), 0.0}, g);
+    EXPECT_NEAR(g.tangential_spring.norm() * kt, 30.0, 1e-9);
+    EXPECT_NEAR(g.rolling_moment.norm(), 0.5, 1e-12);
   }
 }
 

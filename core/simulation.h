@@ -243,7 +243,9 @@ class Simulation {
   void build_neighbors();
   void resort_particles();  // simulation_resort.cpp
   // Forces at the current state; a re-evaluation in place (advance_history = false) leaves the
-  // tangential and rolling springs where they are, as no time passes (simulation_forces.cpp).
+  // tangential and rolling springs where they are, as no time passes, except where the Coulomb
+  // cone or the rolling limit cannot hold a spring by itself (a friction lowered in place): that
+  // spring slips to it (ContactLaw::force_with, dt = 0).
   // final_kick > 0: then kicks the velocities by final_kick s (velocity Verlet's second half)
   // and sets kinetic_.
   void compute_forces(bool advance_history = true, double final_kick = 0);

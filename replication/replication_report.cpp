@@ -228,7 +228,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
   // 3. Slope.
   md << "## 3. The slope\n\n";
   const std::string sl_md = read_text_file(dir + "/slope/report.md");
-  const bool calibrated_material = sl.contains("material") && at(sl, "material").value("source", "").rfind("calibrated", 0) == 0;
+  const bool calibrated_material = str(at(at(sl, "material"), "source")).rfind("calibrated", 0) == 0;
   if (calibrated_material && fs::exists(dir + "/material/report.md")) {
     const std::string mat_md = read_text_file(dir + "/material/report.md");
     md << "### The slope material, calibrated by element tests to the targets below (material/)\n\n"
@@ -249,7 +249,7 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
       csv += fmt::format("{},{},{:.2f},{:.2f},{:.3f},{:.4f}\n", str(at(l, "reference")), str(at(l, "method")), num(l, "cohesion_kPa"),
                          num(l, "friction_deg"), num(l, "unit_weight_kN_m3"), num(l, "factor_of_safety"));
     const auto& sr = at(sl, "strength_reduction");
-    if (sr.value("found", false))
+    if (at(sr, "found") == true)
       csv += fmt::format("DEM strength reduction ({} model; bonded),mu mu_r s_b / F,,,,{:.4f}\n", str(at(sr, "model")), num(sr, "factor"));
     write_file_atomically(dir + "/factors_of_safety.csv", csv);
   }
@@ -296,7 +296,8 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
     md << "\n";
     md << figure(dir, "speed_slope_dt_stiffness.png", "slope: RMS displacement error (mm) against wall time (s), time step and stiffness; default (dt 0.2) ringed");
     std::vector<SlopeSetting> counts;
-    for (const auto& e : fs::directory_iterator(dir + "/speed_slope"))
+    std::error_code none;  // a speed_slope stage that failed may have left no folder
+    for (const auto& e : fs::directory_iterator(dir + "/speed_slope", none))
       if (e.path().filename().string().rfind("count_", 0) == 0) counts.push_back(read_slope_setting(dir, e.path().filename().string(), true));
     std::sort(counts.begin(), counts.end(), [](const SlopeSetting& a, const SlopeSetting& b) {
       return std::stoi(a.name.substr(6)) < std::stoi(b.name.substr(6));

@@ -200,5 +200,20 @@ TEST_F(Replication, AFailedStudyStageLeavesTheReportWhole) {
   EXPECT_NE(file("stages.csv").find("speed_tilt,no,0.0,killed,demcal tilt --convergence\n"), std::string::npos);
 }
 
+// Every stage's summary missing at once (each stage failed, or a folder was cleared): the report
+// is still written, its tables keep their headers, and nothing throws (value() on a null, a
+// directory_iterator over a missing folder did).
+TEST_F(Replication, EveryStageMissingStillWritesTheReport) {
+  for (const char* stage : {"tilt_measured", "tilt_calibrated", "calibration", "calibration_methods", "slope", "stability",
+                            "speed_tilt", "speed_slope", "material"})
+    fs::remove_all(dir / stage);
+  nlohmann::json s;
+  ASSERT_NO_THROW(s = write_replication_report(dir.string(), "quick", {}, 10, nlohmann::json::object()));
+  const std::string md = file("REPORT.md");
+  for (const char* heading : {"## 1. Setup", "## 3. The slope", "## 4. Speed against accuracy", "## 6. Provenance"})
+    EXPECT_NE(md.find(heading), std::string::npos) << heading;
+  EXPECT_EQ(file("factors_of_safety.csv"), "reference,method,cohesion_kPa,friction_deg,unit_weight_kN_m3,factor_of_safety\n");
+}
+
 }  // namespace
 }  // namespace demcal::cli

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "core/units.h"
+
 namespace demcal::slope {
 
 ReductionMode parse_reduction_mode(const std::string& name) { return parse_keyword(kReductionModeKeywords, name, "strength reduction mode"); }
@@ -149,13 +151,43 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
   return b;
 }
 
+std::vector<LemReference> lem_references(const SlopeOutline& outline, const StudyOptions& o, double unit_weight) {
+  std::vector<LemReference> lem;
+  const char* test_name = label(o.material ? o.material->strength_test : StrengthTest::direct_shear);
+  // Cheng's soil, and the DEM's own contact strength (c = 0, phi = atan mu).
+  SearchOptions so;
+  so.slices = o.lem_slices;
+  for (LemMethod method : {LemMethod::bishop, LemMethod::spencer}) {
+    so.method = method;
+    lem.push_back({"published soil", o.published_soil, method, find_critical_circle(outline, o.published_soil, so), LemRole::published});
+  }
+  so.method = LemMethod::bishop;
+  const Soil own{0.0, to_degrees(std::atan(o.model.mu_original)), unit_weight};
+  lem.push_back({"DEM contact friction (c = 0)", own, LemMethod::bishop, find_critical_circle(outline, own, so), LemRole::contact_friction});
+  // The material's measured peak strength: always, for a calibrated material (a negative
+  // intercept of its envelope counts as c = 0, as for the residual below); for the bond rule
+  // c = 0 means "not given".
+  if (o.material || o.dem_cohesion > 0) {
+    const Soil measured = o.material ? Soil{std::max(0.0, o.material->cohesion), o.material->friction_deg, unit_weight}
+                                     : Soil{o.dem_cohesion, o.dem_friction_deg, unit_weight};
+    lem.push_back({fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name), measured, LemMethod::bishop,
+                   find_critical_circle(outline, measured, so), LemRole::peak});
+  }
+  // The residual strength: the LEM factor a fully softened slip surface would have, a lower
+  // bound of the DEM factor of a material that softens after its peak.
+  if (o.material && std::isfinite(o.material->residual_cohesion) && std::isfinite(o.material->residual_friction_deg)) {
+    const Soil residual{std::max(0.0, o.material->residual_cohesion), o.material->residual_friction_deg, unit_weight};
+    lem.push_back({fmt::format("DEM residual strength ({})", test_name), residual, LemMethod::bishop, find_critical_circle(outline, residual, so),
+                   LemRole::residual});
+  }
+  return lem;
+}
+
 StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(const std::string&, double)>& progress) {
   if (const auto e = so_in.validate(); !e.empty()) throw std::invalid_argument("slope study: " + e);
   StudyOptions o = so_in;
   if (o.material) {
     o.model = with_material(o.model, *o.material);
-    o.dem_cohesion = std::max(0.0, o.material->cohesion);
-    o.dem_friction_deg = o.material->friction_deg;
   }
   auto report = [&](const std::string& label, double f) {
     if (progress) progress(label, f);
@@ -176,31 +208,7 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
   const StrengthTest test = o.material ? o.material->strength_test : StrengthTest::direct_shear;
   const char* test_name = label(test);
 
-  // Limit equilibrium: Cheng's soil, and the DEM's own contact strength (c = 0, phi = atan mu,
-  // the packing's unit weight).
-  SearchOptions so;
-  so.slices = o.lem_slices;
-  for (LemMethod method : {LemMethod::bishop, LemMethod::spencer}) {
-    so.method = method;
-    res.lem.push_back({"published soil", o.published_soil, method, find_critical_circle(outline, o.published_soil, so), LemRole::published});
-  }
-  so.method = LemMethod::bishop;
-  const Soil own{0.0, std::atan(o.model.mu_original) * 180 / M_PI, res.packing.unit_weight};
-  res.lem.push_back({"DEM contact friction (c = 0)", own, LemMethod::bishop, find_critical_circle(outline, own, so), LemRole::contact_friction});
-  // A calibrated material's measured strength is always a reference (a negative intercept of its
-  // envelope counts as c = 0, as for the residual below); for the bond rule c = 0 means "not given".
-  if (o.dem_cohesion > 0 || o.material) {
-    const Soil measured{o.dem_cohesion, o.dem_friction_deg, res.packing.unit_weight};
-    res.lem.push_back({fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name), measured,
-                       LemMethod::bishop, find_critical_circle(outline, measured, so), LemRole::peak});
-  }
-  // The residual strength: the LEM factor a fully softened slip surface would have, a lower
-  // bound of the DEM factor of a material that softens after its peak.
-  if (o.material && std::isfinite(o.material->residual_cohesion) && std::isfinite(o.material->residual_friction_deg)) {
-    const Soil residual{std::max(0.0, o.material->residual_cohesion), o.material->residual_friction_deg, res.packing.unit_weight};
-    res.lem.push_back({fmt::format("DEM residual strength ({})", test_name), residual, LemMethod::bishop,
-                       find_critical_circle(outline, residual, so), LemRole::residual});
-  }
+  res.lem = lem_references(outline, o, res.packing.unit_weight);
 
   t0 = std::chrono::steady_clock::now();
   const int total = static_cast<int>(o.models.size() * o.strengths.size());

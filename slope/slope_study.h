@@ -114,7 +114,7 @@ struct StudyOptions {
   // The bonded DEM material's own macroscopic strength, measured by `demcal shear` (direct
   // shear of this packing recipe with the bonds and rolling resistance of the bonded model:
   // c = 20.7 +- 2.0 kPa, phi = 30.9 deg at s_b = 60 kPa, mu_r = 0.5); unit weight = packing's.
-  // Cohesion 0 leaves this reference out (with `material`: its measured strength, c >= 0, is).
+  // Cohesion 0 leaves this reference out (with `material`, its measured strength replaces these).
   double dem_cohesion = 20.7e3;     // Pa
   double dem_friction_deg = 30.9;   // deg
   int lem_slices = 120;  // 60 slices let the circle search stop on a neighbouring minimum (+0.2%)
@@ -153,6 +153,11 @@ struct StudyResult {
 
 // Fraction of discs whose displacement between the half-way and the final state exceeds `movement`.
 double late_moving_fraction(const ModelRun& run, double movement);
+
+// The study's limit-equilibrium references: the published soil (Bishop, Spencer), the DEM's
+// contact friction alone, and with a material file its measured peak (c clamped at 0) and
+// residual strength (otherwise dem_cohesion, dem_friction_deg, when dem_cohesion > 0).
+std::vector<LemReference> lem_references(const SlopeOutline& outline, const StudyOptions& options, double unit_weight);
 
 // `progress(label, fraction)` may be empty.
 StudyResult run_slope_study(const StudyOptions& options, const std::function<void(const std::string&, double)>& progress = {});

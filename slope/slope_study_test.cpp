@@ -6,6 +6,8 @@
 #include <functional>
 #include <vector>
 
+#include "tests/support/test_support.h"
+
 namespace demcal::slope {
 namespace {
 
@@ -27,6 +29,33 @@ TEST(SlopeStudy, ReductionModesByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'macro' (expected micro or strength)"), std::string::npos) << e.what();
   }
+}
+
+// The LEM references: a calibrated material's measured peak strength is one even when its
+// envelope's intercept is negative (as c = 0: until 2026-12-18 it was left out, since c = 0
+// meant "not given" for the bond rule), and the bond rule's c = 0 still leaves it out.
+TEST(SlopeStudy, ACalibratedMaterialWithANegativeInterceptKeepsItsPeakReferenceAtZeroCohesion) {
+  const SlopeOutline outline = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
+  StudyOptions o;
+  o.lem_slices = 60;
+  MaterialFile m;
+  m.strength_test = StrengthTest::biaxial;
+  m.cohesion = -680;
+  m.friction_deg = 38.1;
+  o.material = m;
+  const auto with = lem_references(outline, o, 20e3);
+  const LemReference* peak = nullptr;
+  for (const auto& l : with)
+    if (l.role == LemRole::peak) peak = &l;
+  ASSERT_NE(peak, nullptr);
+  EXPECT_EQ(peak->name, "DEM calibrated material (biaxial)");
+  EXPECT_EQ(peak->soil.cohesion, 0.0);
+  EXPECT_EQ(peak->soil.friction_deg, 38.1);
+  EXPECT_GT(peak->critical.result.factor_of_safety, 0.0);
+  EXPECT_EQ(with.size(), 4u);  // published (Bishop, Spencer), contact friction, peak; no residual (NaN)
+  o.material.reset();
+  o.dem_cohesion = 0;
+  for (const auto& l : lem_references(outline, o, 20e3)) EXPECT_NE(l.role, LemRole::peak) << l.name;
 }
 
 TEST(SlopeStudy, ValidateNamesWhatCannotRun) {

@@ -1,6 +1,7 @@
 #include "tiltbench/limit_equilibrium.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <glpk.h>
@@ -54,13 +55,15 @@ LimitEquilibrium limit_tilt(const std::vector<PointContact>& contacts, const Eig
       const Eigen::Vector3d g = n + c.friction * (std::cos(a) * t1 + std::sin(a) * t2);
       const Eigen::Vector3d m = arm.cross(g);
       glp_set_col_bnds(lp, col, GLP_LO, 0.0, 0.0);
-      for (int r = 0; r < 3; ++r) {
+      // Entries that are zero but for round-off (cos(pi/2) mu ~ 1e-17 beside ones of order 1)
+      // are left out: they are what made GLPK's presolver report wrong optima.
+      const double tiny = 1e-13 * std::max(g.cwiseAbs().maxCoeff(), m.cwiseAbs().maxCoeff());
+      for (int r = 0; r < 6; ++r) {
+        const double v = r < 3 ? g[r] : m[r - 3];
+        if (std::abs(v) <= tiny) continue;
         ia.push_back(r + 1);
         ja.push_back(col);
-        ar.push_back(g[r]);
-        ia.push_back(r + 4);
-        ja.push_back(col);
-        ar.push_back(m[r]);
+        ar.push_back(v);
       }
     }
   }
@@ -74,11 +77,11 @@ LimitEquilibrium limit_tilt(const std::vector<PointContact>& contacts, const Eig
   glp_smcp parm;
   glp_init_smcp(&parm);
   parm.msg_lev = GLP_MSG_OFF;
-  // No presolver: the matrix holds round-off coefficients (~1e-17, e.g. cos(pi/2) mu) beside
-  // ones of order 1, and GLPK's presolver reported optima far below the limit on them (mu = 0.6
-  // on a block gave lambda = 0.038 with 16 generators; 12 of mu = 0.01 ... 1.00 were wrong), and
-  // an infeasible problem as GLP_ENOPFS with its status undefined. The simplex from the standard
-  // basis solves all of them and names infeasibility by its status.
+  // No presolver: on round-off coefficients (~1e-17, e.g. cos(pi/2) mu; now left out above)
+  // beside ones of order 1 it reported optima far below the limit (mu = 0.6 on a block gave
+  // lambda = 0.038 with 16 generators; 12 of mu = 0.01 ... 1.00 were wrong), and an infeasible
+  // problem as GLP_ENOPFS with its status undefined. The simplex from the standard basis solves
+  // all of them and names infeasibility by its status.
   parm.presolve = GLP_OFF;
   glp_std_basis(lp);
   const int rc = glp_simplex(lp, &parm);
