@@ -113,8 +113,8 @@ TEST(SimulationDiagnostics, ContactRecordsCarryTheBondsAcrossGapsAndTheTangentia
   sim.gravity.g0 = Vec<2>(0, -kG);  // the stability check's energy scale (both discs fall alike)
   sim.initialize();
   ASSERT_EQ(sim.bond_contacts(0.1), 1);
-  // The velocity only now: moving at initialize() the contact would start with a stored spring
-  // (the DISABLED test below).
+  // The velocity only now, so that the step below stretches the spring from zero (an in-place
+  // evaluation while moving is the subject of the sliding-start test below).
   sim.particles.v[sim.index_of(2)] = Vec<2>(0, 0.5);
   sim.step();  // disc 2 moves up by 5e-5 m against disc 1: the pair's tangential spring stretches
   {

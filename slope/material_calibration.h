@@ -117,8 +117,9 @@ struct MaterialCalibrationOptions {
   double friction = 0.58;            // contact mu, fixed
   // The bonds' tensile / shear strength, fixed: Table 3 gives no tensile strength, so a third
   // strength parameter would be unidentified. A choice: in the consolidated biaxial test bonds of
-  // either ratio raise c and lower phi slightly, so (10 kPa, 30 deg) is in reach at 1 as well
-  // (measured, docs/material.md); 2 is kept, as every committed figure rests on it.
+  // either ratio raise c and lower phi slightly, so (10 kPa, 30 deg) should be in reach at 1 as
+  // well (inferred from measured designs, docs/material.md); 2 is kept, as every committed figure
+  // rests on it.
   double bond_tensile_ratio = 2;
   std::vector<double> stiffness_ratios = {0.1, 0.4, 1.0};
   int stiffness_rounds = 3;          // the springs' design, repeated at the solution's k_n
@@ -128,8 +129,8 @@ struct MaterialCalibrationOptions {
   // (mu, mu_r) scaled by lambda over these.
   bool reduction_surface = true;
   std::vector<double> bond_fractions = {0, 0.5, 1.0};
-  // lambda above 1 as well, so that F = 1 (lambda = 1) lies inside the design rather than on its
-  // edge, where a quadratic is least sure.
+  // lambda above 1 as well, so that lambda = 1 lies inside the design's lambda range rather than
+  // on its edge, where a quadratic is least sure (F = 1 still sits on the s_b range's edge).
   std::vector<double> friction_scales = {0.4, 0.8, 1.2};
   int reduction_packings = 2;        // of the design's packings (the first ones)
   int design_packings = 3, check_packings = 8;

@@ -3,9 +3,11 @@
 // of a known material over small specimens.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
+#include <vector>
 
 #include "slope/material_calibration.h"
 #include "slope/slope_study.h"
@@ -30,8 +32,9 @@ MaterialCalibration& table3_material() {
 
 // The slope's strength reduction on a material (Table 3's slope, the original friction model,
 // bonded), by the material's strength.
-StudyResult reduced_on(const MaterialCalibration& cal) {
+StudyResult reduced_on(const MaterialCalibration& cal, unsigned packing_seed = 1) {
   StudyOptions o;
+  o.packing.seed = packing_seed;
   o.outline = testing_support::data_path("slope/slope_geometry_cheng2007.csv");
   o.measuring_points = testing_support::data_path("slope/measuring_points.csv");
   o.model.paper_table = o.model.calibrated_table = testing_support::data_path("table2_sliding_friction.csv");
@@ -67,10 +70,15 @@ void expect_targets_reached(const MaterialCalibration& cal) {
   }
 }
 
-// The reduction's F within 5% of the LEM factor (Bishop) of the material's peak strength, its
-// largest standing factor above that of the residual strength; `d`: the failure surface's
+// The reduction's F against the LEM factor (Bishop) of the material's peak strength, whether its
+// largest standing factor lies above that of the residual strength, and the failure surface's
 // distance to the peak strength's circle.
-void expect_factor_at_lem(const StudyResult& r, SurfaceDistance& d) {
+struct FactorAgainstLem {
+  double ratio = NAN;  // F / LEM
+  bool above_residual = false;
+  SurfaceDistance d;
+};
+void factor_against_lem(const StudyResult& r, FactorAgainstLem& f) {
   ASSERT_TRUE(r.reduction.found);
   const auto [peak, residual] = lem_of(r);
   ASSERT_NE(peak, nullptr);
@@ -78,13 +86,22 @@ void expect_factor_at_lem(const StudyResult& r, SurfaceDistance& d) {
   const double lem = peak->critical.result.factor_of_safety, lem_residual = residual->critical.result.factor_of_safety;
   std::printf("DEM strength reduction F = %.3f (stands at %.3f); LEM of the material's peak strength %.3f, residual %.3f\n",
               r.reduction.factor, r.reduction.standing, lem, lem_residual);
-  EXPECT_NEAR(r.reduction.factor / lem, 1.0, 0.05);
-  EXPECT_GT(r.reduction.standing, lem_residual);
+  f.ratio = r.reduction.factor / lem;
+  f.above_residual = r.reduction.standing > lem_residual;
   ASSERT_FALSE(r.failure_surface.points.empty());
-  d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
-  ASSERT_GT(d.points, 0);
-  std::printf("failure surface: %d points, %.2f m (mean) from the Bishop circle, signed mean %.2f m (< 0: inside)\n", d.points, d.mean,
-              d.signed_mean);
+  f.d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
+  ASSERT_GT(f.d.points, 0);
+  std::printf("failure surface: %d points, %.2f m (mean) from the Bishop circle, signed mean %.2f m (< 0: inside)\n", f.d.points,
+              f.d.mean, f.d.signed_mean);
+}
+
+// One packing's F within 5% of that LEM factor, above the residual's; `d`: the surface's distance.
+void expect_factor_at_lem(const StudyResult& r, SurfaceDistance& d) {
+  FactorAgainstLem f;
+  ASSERT_NO_FATAL_FAILURE(factor_against_lem(r, f));
+  EXPECT_NEAR(f.ratio, 1.0, 0.05);
+  EXPECT_TRUE(f.above_residual);
+  d = f.d;
 }
 
 // Table 3's targets at the slope's disc sizes, reached as expect_targets_reached says; E and nu
@@ -98,25 +115,43 @@ TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
   ASSERT_TRUE(cal.reduction);
 }
 
-// The strength reduction that divides the material's c and tan(phi) by F fails within 5% of the
-// LEM factor (Bishop) of the material's peak strength (the goal; 1.426 and 1.387 against
-// 1.419 in make replicate and here), above that of its residual strength. Its failure is a
-// shallower slab of the face than the Bishop circle (docs/slope.md): the surface's points lie
-// inside the circle, and the goal of 1 m (mean distance) is not met (1.21 m, 1.12 m).
-TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStrength) {
-  const StudyResult r = reduced_on(table3_material());
-  SurfaceDistance d;
-  ASSERT_NO_FATAL_FAILURE(expect_factor_at_lem(r, d));
-  EXPECT_LT(d.signed_mean, 0.0);  // shallower than the circle
+// The strength reduction that divides the material's c and tan(phi) by F, over the slope
+// packings of seeds 1-4: F against the LEM factor (Bishop) of the material's peak strength with
+// no bias beyond what four packings show (the mean of F / LEM - 1 within the 5% or 3 of
+// its standard errors, whichever is larger: it catches a reduction off by ~15%, not one by 5%),
+// every packing's largest standing factor above the residual strength's LEM factor, and the
+// failure surfaces inside the Bishop circle, within 1.5 m of it in the mean. One packing's F
+// scatters by about +-10% (docs/slope.md), so a one-packing test of the 5% goal was a draw:
+// 1.426 and 1.387 against 1.419 on a542dfc, 1.141 against 1.332 (-14.3%) on 04cca74. On 04cca74
+// this test fails: -14.3, -3.1, -6.2, -6.1%, mean -7.5 +- 2.4% (beyond both 5% and 3 SE), surface
+// 1.01 +- 0.26 m; the material file (its micro-parameters 11 digits deep) gave -15.5, -3.1, -4.7,
+// +8.5% on the same packings (docs/slope.md). ~12 min.
+TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStrengthOverPackings) {
+  std::vector<double> miss, far, side;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    FactorAgainstLem f;
+    ASSERT_NO_FATAL_FAILURE(factor_against_lem(reduced_on(table3_material(), seed), f)) << "packing " << seed;
+    EXPECT_TRUE(f.above_residual) << "packing " << seed;
+    miss.push_back(f.ratio - 1);
+    far.push_back(f.d.mean);
+    side.push_back(f.d.signed_mean);
+  }
+  const Estimate m = estimate_of(miss), d = estimate_of(far), s = estimate_of(side);
+  std::printf("over 4 packings: F / LEM - 1 = %+.3f +- %.3f; surface %.2f +- %.2f m from the circle (signed %.2f m)\n", m.mean,
+              m.std_error, d.mean, d.std_error, s.mean);
+  EXPECT_LE(std::abs(m.mean), std::max(0.05, 3 * m.std_error));
   EXPECT_LT(d.mean, 1.5);
+  EXPECT_LT(s.mean, 0.0);  // shallower than the circle
 }
 
 // The same on a second material, calibrated to c = 15 kPa, phi = 30 deg (LEM 1.59 at those
 // values against 1.38-1.42 at Table 3's): the strength reduction finds the LEM factor of
 // whatever strength the material measures, not one tuned to Table 3's soil. Measured: c 16.02 +-
 // 0.99 kPa, phi 29.52 +- 1.05 deg, F 1.636 against LEM 1.613 (+1.4%) on a542dfc; c 16.1 +- 0.89,
-// phi 29.2 +- 0.96, F 1.484 against 1.603 (-7.4%: fails) on the round-off-different d43f71f. The
-// factor of one packing moves by about its goal between such draws (docs/slope.md); ~10 min.
+// phi 29.2 +- 0.96, F 1.484 against 1.603 (-7.4%: fails) on the round-off-different d43f71f;
+// c 15.31 +- 1.37, phi 29.46 +- 1.11, F 1.406 against 1.583 (-11.2%: fails; surface 3.03 m inside
+// the circle) on 04cca74. One packing's factor scatters by about +-10% (docs/slope.md), so this
+// one-packing test is a draw, as the Table 3 test was before it went over packings; ~10 min.
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMaterial) {
   const MaterialCalibration cal = calibrated(15, 30);
   expect_targets_reached(cal);
