@@ -56,8 +56,9 @@ std::string csv_field(std::string text) {
   return text;
 }
 
-double num(const nlohmann::json& j, const std::string& key) {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+double num(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& v = at(j, key);
+  return v.is_number() ? v.get<double>() : NAN;
 }
 
 // One "## heading" section of a stage's report.md (heading line dropped, "##"-level headings

@@ -80,10 +80,9 @@ LimitEquilibrium limit_tilt(const std::vector<PointContact>& contacts, const Eig
   // No presolver: on round-off coefficients (~1e-17, e.g. cos(pi/2) mu; now left out above)
   // beside ones of order 1 it reported optima far below the limit (mu = 0.6 on a block gave
   // lambda = 0.038 with 16 generators; 12 of mu = 0.01 ... 1.00 were wrong), and an infeasible
-  // problem as GLP_ENOPFS with its status undefined. The simplex from the standard basis solves
-  // all of them and names infeasibility by its status.
+  // problem as GLP_ENOPFS with its status undefined. The simplex from the standard basis (a
+  // new problem's) solves all of them and names infeasibility by its status.
   parm.presolve = GLP_OFF;
-  glp_std_basis(lp);
   const int rc = glp_simplex(lp, &parm);
   const int status = glp_get_status(lp);
   if (rc == 0 && status == GLP_OPT) {
