@@ -89,10 +89,13 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
                    std::isfinite(cal.check_biaxial.residual_friction_deg)
                        ? fmt::format("c = {:.2f} kPa, phi = {:.2f} deg", cal.check_biaxial.residual_cohesion / 1e3, cal.check_biaxial.residual_friction_deg)
                        : std::string("not measured"));
-  r += "\n| sigma_3 (kPa) | peak deviator (kPa) | SE |\n|---:|---:|---:|\n";
+  r += "\nThe envelope is fitted to each test's sigma_3 as measured at the side walls at its peak: the servo lags a dilating "
+       "specimen, so sigma_3 stands above its target there (docs/material.md).\n";
+  r += "\n| sigma_3 target (kPa) | sigma_3 at the peak (kPa) | peak deviator (kPa) | SE |\n|---:|---:|---:|---:|\n";
   for (size_t l = 0; l < cal.check_biaxial.peak_deviator.size(); ++l)
-    r += fmt::format("| {:.0f} | {:.2f} | {:.2f} |\n", cal.options.biaxial.confining_stresses[l] / 1e3, cal.check_biaxial.peak_deviator[l].mean / 1e3,
-                     cal.check_biaxial.peak_deviator[l].std_error / 1e3);
+    r += fmt::format("| {:.0f} | {:.2f} | {:.2f} | {:.2f} |\n", cal.options.biaxial.confining_stresses[l] / 1e3,
+                     l < cal.check_biaxial.peak_sigma3.size() ? cal.check_biaxial.peak_sigma3[l].mean / 1e3 : NAN,
+                     cal.check_biaxial.peak_deviator[l].mean / 1e3, cal.check_biaxial.peak_deviator[l].std_error / 1e3);
   r += fmt::format("\n{} element tests; {:.0f} s springs, {:.0f} s strength, {:.0f} s check.\n", cal.element_tests, cal.seconds_stiffness,
                    cal.seconds_strength, cal.seconds_check);
   (void)targets_csv;
@@ -155,13 +158,15 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
         st += fmt::format("{:.3f},{:.4f},{:.3f},{},{:.3f},{}\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
                           se_cell(p.cohesion_std_error, 1e3, 3), p.friction_deg, se_cell(p.friction_std_error_deg, 1, 3));
       write_file_atomically(out.path() + "/strength_design.csv", st);
-      std::string bt = "packing,confining_kPa,youngs_modulus_MPa,poisson_ratio,peak_deviator_kPa,peak_axial_strain,residual_deviator_kPa,bonds_at_start,bonds_broken,discs\n";
+      std::string bt =
+          "packing,confining_kPa,youngs_modulus_MPa,poisson_ratio,peak_deviator_kPa,peak_sigma3_kPa,peak_axial_strain,residual_deviator_kPa,"
+          "residual_sigma3_kPa,bonds_at_start,bonds_broken,discs\n";
       std::string curves = "packing,confining_kPa,axial_strain,lateral_strain,sigma1_kPa,sigma3_kPa\n";
       std::vector<LineSeries> series;
       for (const auto& t : cal.check_biaxial.tests) {
-        bt += fmt::format("{},{:.1f},{:.4f},{:.4f},{:.3f},{:.5f},{:.3f},{},{},{}\n", t.packing, t.confining_stress / 1e3, t.youngs_modulus / 1e6,
-                          t.poisson_ratio, t.peak_deviator / 1e3, t.peak_axial_strain, t.residual_deviator / 1e3, t.bonds_at_start,
-                          t.bonds_broken, t.discs);
+        bt += fmt::format("{},{:.1f},{:.4f},{:.4f},{:.3f},{:.3f},{:.5f},{:.3f},{:.3f},{},{},{}\n", t.packing, t.confining_stress / 1e3,
+                          t.youngs_modulus / 1e6, t.poisson_ratio, t.peak_deviator / 1e3, t.peak_sigma3 / 1e3, t.peak_axial_strain,
+                          t.residual_deviator / 1e3, t.residual_sigma3 / 1e3, t.bonds_at_start, t.bonds_broken, t.discs);
         LineSeries s;
         s.title = fmt::format("packing {} sigma_3 {:.0f} kPa", t.packing, t.confining_stress / 1e3);
         for (size_t k = 0; k < t.axial_strain.size(); ++k) {
@@ -191,6 +196,8 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
                           {"tolerance", k.tolerance}, {"met", k.met}, {"reachable", k.reachable}});
       std::vector<double> confining_kpa;  // the options hold Pa
       for (double sigma : o.biaxial.confining_stresses) confining_kpa.push_back(sigma / 1e3);
+      std::vector<double> peak_sigma3_kpa;  // measured at the side walls, mean per level
+      for (const auto& e : cal.check_biaxial.peak_sigma3) peak_sigma3_kpa.push_back(e.mean / 1e3);
       nlohmann::json summary = {
           {"command", "material-calibrate"},
           {"targets", {{"cohesion_kPa", c->c_kpa}, {"friction_deg", c->phi_deg}, {"youngs_modulus_MPa", c->e_mpa}, {"poisson_ratio", c->nu}}},
@@ -209,6 +216,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"design_packings", o.design_packings}, {"check_packings", o.check_packings}, {"seed", o.packing.seed},
           {"radius_m", {o.r_lo, o.r_hi}},
           {"biaxial", {{"specimen_m", {o.biaxial.width, o.biaxial.height}}, {"confining_kPa", confining_kpa},
+                       {"peak_sigma3_kPa", peak_sigma3_kpa},
                        {"strain_rate_per_s", o.biaxial.strain_rate}, {"modulus_strain", o.biaxial.modulus_strain},
                        {"axial_strain", o.biaxial.axial_strain},
                        {"mohr_coulomb_cohesion_kPa", cal.check_biaxial.cohesion / 1e3}, {"mohr_coulomb_friction_deg", cal.check_biaxial.friction_deg},

@@ -58,21 +58,29 @@ double slope_of(const std::vector<double>& x, const std::vector<double>& y, size
   return d > 0 ? (n * sxy - sx * sy) / d : NAN;
 }
 
-// The Mohr-Coulomb envelope through points (s, t) = ((sigma_1 + sigma_3) / 2, (sigma_1 - sigma_3) / 2):
-// t = c cos(phi) + s sin(phi) by least squares (NaN when the slope is not a sine).
+// The Mohr-Coulomb envelope of deviators q (peak or residual) at the sigma_3 measured with them:
+// q = 2 c cos(phi) / (1 - sin(phi)) + sigma_3 2 sin(phi) / (1 - sin(phi)), fitted as
+// q = A + B sigma_3 by least squares in q (NaN when B is not of a sine).
+// Not t on s in the s-t plane (s = sigma_3 + q / 2, t = q / 2), the usual plot: there a
+// specimen's scatter in q moves its point along s and t alike (slope 1), so a line pooled over
+// scattered specimens leans toward sin(phi) = 1. That bias does not shrink with more specimens
+// (about -0.7 kPa in c and +0.5 deg in phi at the slope material's scatter, docs/material.md);
+// sigma_3 is held by the servo and scatters little about its mean, so this fit has no bias to
+// speak of.
 struct Envelope {
   double cohesion = NAN, friction_deg = NAN;
 };
-Envelope envelope_of(const std::vector<double>& s, const std::vector<double>& t) {
+Envelope envelope_of(const std::vector<double>& sigma3, const std::vector<double>& q) {
   Envelope e;
-  if (s.size() < 2) return e;
-  const double b = slope_of(s, t, s.size());
-  if (!(b > -1 && b < 1)) return e;
+  if (sigma3.size() < 2) return e;
+  const double b = slope_of(sigma3, q, sigma3.size());
+  if (!(b > -1 && std::isfinite(b))) return e;
   double a = 0;
-  for (size_t k = 0; k < s.size(); ++k) a += t[k] - b * s[k];
-  a /= s.size();
-  e.friction_deg = to_degrees(std::asin(b));
-  e.cohesion = a / std::cos(std::asin(b));
+  for (size_t k = 0; k < sigma3.size(); ++k) a += q[k] - b * sigma3[k];
+  a /= sigma3.size();
+  const double sin_phi = b / (b + 2), cos_phi = std::sqrt(1 - sin_phi * sin_phi);
+  e.friction_deg = to_degrees(std::asin(sin_phi));
+  e.cohesion = a * (1 - sin_phi) / (2 * cos_phi);
   return e;
 }
 
@@ -276,19 +284,20 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
   const size_t total = test.sigma1.size();
   double best = -HUGE_VAL;
   for (size_t k = 0; k < total; ++k) {
-    double s = 0;
+    double s = 0, s3 = 0;
     int c = 0;
-    for (size_t j = k >= 2 ? k - 2 : 0; j <= std::min(total - 1, k + 2); ++j) s += test.sigma1[j] - test.sigma3[j], ++c;
-    if (s / c > best) best = s / c, test.peak_axial_strain = test.axial_strain[k];
+    for (size_t j = k >= 2 ? k - 2 : 0; j <= std::min(total - 1, k + 2); ++j) s += test.sigma1[j] - test.sigma3[j], s3 += test.sigma3[j], ++c;
+    if (s / c > best) best = s / c, test.peak_axial_strain = test.axial_strain[k], test.peak_sigma3 = s3 / c;
   }
   test.peak_deviator = best;
   // Residual: the mean over the last fifth of the axial strain.
-  double tail = 0;
+  double tail = 0, tail3 = 0;
   int in_tail = 0;
   const double from = 0.8 * test.axial_strain.back();
   for (size_t k = 0; k < total; ++k)
-    if (test.axial_strain[k] >= from) tail += test.sigma1[k] - test.sigma3[k], ++in_tail;
+    if (test.axial_strain[k] >= from) tail += test.sigma1[k] - test.sigma3[k], tail3 += test.sigma3[k], ++in_tail;
   test.residual_deviator = in_tail ? tail / in_tail : NAN;
+  test.residual_sigma3 = in_tail ? tail3 / in_tail : NAN;
   return test;
 }
 
@@ -319,34 +328,35 @@ void summarize_biaxial(BiaxialResult& r, const std::vector<double>& confining_st
   const int nl = static_cast<int>(confining_stresses.size());
   int np = 0;
   for (const auto& t : r.tests) np = std::max(np, t.packing + 1);
-  std::vector<double> e, nu, s, tt, s_res, t_res;
+  std::vector<double> e, nu, s3, q, s3_res, q_res;
   for (const auto& t : r.tests) {
     e.push_back(t.youngs_modulus);
     nu.push_back(t.poisson_ratio);
-    s.push_back(t.confining_stress + 0.5 * t.peak_deviator);
-    tt.push_back(0.5 * t.peak_deviator);
-    if (std::isfinite(t.residual_deviator)) s_res.push_back(t.confining_stress + 0.5 * t.residual_deviator), t_res.push_back(0.5 * t.residual_deviator);
+    if (std::isfinite(t.peak_sigma3)) s3.push_back(t.peak_sigma3), q.push_back(t.peak_deviator);
+    if (std::isfinite(t.residual_deviator) && std::isfinite(t.residual_sigma3))
+      s3_res.push_back(t.residual_sigma3), q_res.push_back(t.residual_deviator);
   }
   r.youngs_modulus = estimate_of(e);
   r.poisson_ratio = estimate_of(nu);
   for (int l = 0; l < nl; ++l) {
-    std::vector<double> q;
+    std::vector<double> at_level, sigma3_at_level;
     for (const auto& t : r.tests)
-      if (t.confining_stress == confining_stresses[l]) q.push_back(t.peak_deviator);
-    r.peak_deviator.push_back(estimate_of(q));
+      if (t.confining_stress == confining_stresses[l]) at_level.push_back(t.peak_deviator), sigma3_at_level.push_back(t.peak_sigma3);
+    r.peak_deviator.push_back(estimate_of(at_level));
+    r.peak_sigma3.push_back(estimate_of(sigma3_at_level));
   }
   r.cohesion = r.friction_deg = r.residual_cohesion = r.residual_friction_deg = NAN;  // one level: no envelope
   if (nl >= 2) {
-    const Envelope all = envelope_of(s, tt);
+    const Envelope all = envelope_of(s3, q);
     r.cohesion = all.cohesion, r.friction_deg = all.friction_deg;
-    const Envelope residual = envelope_of(s_res, t_res);
+    const Envelope residual = envelope_of(s3_res, q_res);
     r.residual_cohesion = residual.cohesion, r.residual_friction_deg = residual.friction_deg;
     std::vector<double> cs, fs;
     for (int k = 0; k < np; ++k) {
-      std::vector<double> sk, tk;
-      for (size_t j = 0; j < r.tests.size(); ++j)
-        if (r.tests[j].packing == k) sk.push_back(s[j]), tk.push_back(tt[j]);
-      const Envelope own = envelope_of(sk, tk);
+      std::vector<double> s3k, qk;
+      for (const auto& t : r.tests)
+        if (t.packing == k && std::isfinite(t.peak_sigma3)) s3k.push_back(t.peak_sigma3), qk.push_back(t.peak_deviator);
+      const Envelope own = envelope_of(s3k, qk);
       if (std::isfinite(own.cohesion)) cs.push_back(own.cohesion), fs.push_back(own.friction_deg);
     }
     if (cs.size() >= 2) {

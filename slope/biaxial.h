@@ -77,6 +77,13 @@ struct BiaxialTest {
   double peak_deviator = 0;      // Pa
   double peak_axial_strain = 0;
   double residual_deviator = 0;  // Pa, mean over the last fifth of the axial strain
+  // sigma_3 measured at the side walls at the peak (the same smoothing) and over the residual's
+  // fifth, Pa: the envelope's abscissae. The servo lags a dilating specimen: at the default
+  // rate sigma_3 stands 4-9 kPa above its target at the peak. The target in their place made
+  // that lag a cohesion: 6.5-7.4 kPa for an unbonded packing (0.7 with these), 12.9 for a
+  // bonded one that gives 7.9 with these; ten times slower loading gives the same envelope with
+  // these (docs/material.md).
+  double peak_sigma3 = NAN, residual_sigma3 = NAN;
   double consolidation_error = 0;  // largest |sigma / sigma_3 - 1| at the end of consolidation
   long bonds_at_start = 0, bonds_broken = 0;
   int discs = 0;
@@ -94,6 +101,7 @@ struct BiaxialResult {
   std::vector<BiaxialTest> tests;
   Estimate youngs_modulus, poisson_ratio;   // over every test
   std::vector<Estimate> peak_deviator;      // per confining level
+  std::vector<Estimate> peak_sigma3;        // per confining level: sigma_3 measured at the peak
   double cohesion = 0, friction_deg = 0;    // Mohr-Coulomb envelope of the peaks (NaN: one level)
   // The envelope of the residual deviators (the last fifth of the strain): the strength left
   // after the bonds of the shear bands have broken (NaN: one level).

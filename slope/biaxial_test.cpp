@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace demcal::slope {
 namespace {
@@ -80,6 +81,7 @@ BiaxialResult on_lines(const std::vector<std::pair<double, double>>& c_phi, cons
       t.packing = static_cast<int>(k);
       t.confining_stress = s3;
       t.peak_deviator = s3 * kp + 2 * c_phi[k].first * std::sqrt(kp) - s3;
+      t.peak_sigma3 = t.residual_sigma3 = s3;
       // The residual on the line (c / 2, phi - 6 deg): softened bonds, as a bonded packing's.
       const double kr = std::pow(std::tan(M_PI / 4 + (c_phi[k].second - 6) * M_PI / 360), 2);
       t.residual_deviator = s3 * kr + c_phi[k].first * std::sqrt(kr) - s3;
@@ -102,10 +104,10 @@ TEST(Biaxial, EnvelopeOfPeaksOnAMohrCoulombLineIsThatLineWithItsSpreadAsTheError
   const BiaxialResult apart = on_lines({{8e3, 28}, {10e3, 30}, {12e3, 32}}, levels);
   EXPECT_NEAR(apart.cohesion_std_error, 2e3 / std::sqrt(3.0), 1e-6);   // sd 2 kPa over sqrt(3)
   EXPECT_NEAR(apart.friction_std_error_deg, 2 / std::sqrt(3.0), 1e-9);
-  // The pooled line lies among the three (its least squares leans to the steep line's larger
-  // mean stresses: 31.0 deg).
-  EXPECT_GT(apart.friction_deg, 29.5);
-  EXPECT_LT(apart.friction_deg, 31.5);
+  // The pooled line is the mean of the three lines' q(sigma_3), so its slope is their mean
+  // slope: phi = 30.07 deg (the s-t fit of before leaned to the steep line's larger mean
+  // stresses: 31.0 deg).
+  EXPECT_NEAR(apart.friction_deg, 30.07, 0.01);
   // One specimen: an envelope, but no spread to state.
   const BiaxialResult one = on_lines({{10e3, 30}}, levels);
   EXPECT_NEAR(one.cohesion, 10e3, 1e-6);
@@ -115,6 +117,36 @@ TEST(Biaxial, EnvelopeOfPeaksOnAMohrCoulombLineIsThatLineWithItsSpreadAsTheError
   EXPECT_TRUE(std::isnan(on_lines({{10e3, 30}, {12e3, 32}}, {30e3}).residual_cohesion));
 }
 
+
+// Peaks scattered about one Mohr-Coulomb line as the slope material's do (sd 11 kPa in q, eight
+// specimens at 10, 30 and 60 kPa): over many such checks the envelope's mean is the line. The
+// s-t fit it replaced came out at c = 9.33 kPa, phi = 30.49 deg on these draws: a bias that
+// more specimens do not remove (the scatter moves s and t alike).
+TEST(Biaxial, EnvelopeOfScatteredPeaksIsUnbiased) {
+  const double c = 10e3, phi = 30, kp = std::pow(std::tan(M_PI / 4 + phi * M_PI / 360), 2);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> scatter(0, 11e3);
+  double sum_c = 0, sum_phi = 0;
+  const int draws = 2000;
+  for (int d = 0; d < draws; ++d) {
+    BiaxialResult r;
+    for (int k = 0; k < 8; ++k)
+      for (double s3 : {10e3, 30e3, 60e3}) {
+        BiaxialTest t;
+        t.packing = k;
+        t.confining_stress = s3;
+        t.peak_deviator = s3 * (kp - 1) + 2 * c * std::sqrt(kp) + scatter(rng);
+        t.peak_sigma3 = s3;
+        r.tests.push_back(t);
+      }
+    summarize_biaxial(r, {10e3, 30e3, 60e3});
+    sum_c += r.cohesion, sum_phi += r.friction_deg;
+  }
+  // One check's sd is 1.4 kPa and 0.9 deg, so the means' SE is 0.03 kPa and 0.02 deg; the
+  // tolerance leaves room for the nonlinearity of c(A, B) (+0.07 kPa at this scatter).
+  EXPECT_NEAR(sum_c / draws, c, 0.2e3);
+  EXPECT_NEAR(sum_phi / draws, phi, 0.1);
+}
 
 // A settled specimen of the slope's recipe (the calibrated material's springs, softer than the
 // settling's) has centimetre gaps at its walls: the consolidation closes them and reaches even

@@ -133,6 +133,19 @@ TEST_F(SlopeMarkdown, StrengthModeCheckAndUnbracketedFactor) {
       << md;
   EXPECT_NE(md.find("(NOT at rest)"), std::string::npos);
   EXPECT_NE(md.find("(table4_simulated.csv is missing)"), std::string::npos);
+  EXPECT_EQ(md.find("The Bishop factor of that measured strength"), std::string::npos) << "no LEM factor given";
+  // The check's own LEM factors (the DEM against limit equilibrium, surface aside).
+  sr["check"]["lem_factor"] = 1.2;
+  sr["check"]["unreduced_lem_factor"] = 1.5;
+  const std::string with_lem = slope_report_markdown(s, dir);
+  EXPECT_NE(with_lem.find("The Bishop factor of that measured strength is 1.200: the DEM slope fails where limit equilibrium on its own "
+                          "element tests gives F = 1.200"),
+            std::string::npos)
+      << with_lem;
+  EXPECT_NE(with_lem.find("gives 1.500, so in the element tests' terms the failing trial divided the slope's LEM factor by 1.250 (its F: 1.500)."),
+            std::string::npos);
+  sr["check"]["unreduced_lem_factor"] = nullptr;  // the reduction model's own strength not measured
+  EXPECT_EQ(slope_report_markdown(s, dir).find("divided the slope's LEM factor"), std::string::npos);
 }
 
 }  // namespace

@@ -329,6 +329,16 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
         report(fmt::format("{} at the failing factor", test_name), 0);
         const ModelOptions m = options_at(hi, nullptr);
         res.reduction.check = element_strength(micro_of(m, res.packing), std::nullopt);
+        SearchOptions so;
+        so.slices = o.lem_slices;
+        auto bishop = [&](double c, double phi_deg) {
+          const Soil soil{std::max(0.0, c), phi_deg, res.packing.unit_weight};
+          const CriticalCircle cc = find_critical_circle(outline, soil, so);
+          return cc.result.valid ? cc.result.factor_of_safety : NAN;
+        };
+        res.reduction.check_lem_factor = bishop(res.reduction.check->cohesion, res.reduction.check->friction_deg);
+        for (const ModelStrength& ms : res.model_strengths)
+          if (ms.model == r.model) res.reduction.unreduced_lem_factor = bishop(ms.cohesion, ms.friction_deg);
       }
       res.reduction.failed_run = std::move(failed);
       res.failure_surface = extract_sliding_surface(res.reduction.failed_run->xm, res.reduction.failed_run->ym,

@@ -78,6 +78,12 @@ struct ReductionResult {
   ReductionMode mode = ReductionMode::micro;
   double cohesion0 = 0, tan_phi0 = 0;  // strength mode: the surface's c (Pa), tan(phi) at F = 1
   std::optional<MaterialStrength> check;  // strength mode: the material's strength test at `factor`
+  // Bishop factors of measured strengths, the DEM against limit equilibrium without the
+  // reduction surface between them: of the check's strength (1 where the DEM slope and the LEM
+  // of its element tests agree), and of the unreduced material on the check's specimens (the
+  // reduction model's own strength above; NaN without it), whose ratio to the first is the
+  // reduction the failing trial made in the element tests' terms.
+  double check_lem_factor = NAN, unreduced_lem_factor = NAN;
   bool outside_surface = false;        // strength mode: the slope stood at every factor the surface reaches
 };
 

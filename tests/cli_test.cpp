@@ -417,6 +417,11 @@ static void expect_material_feeds_the_slope(const fs::path& mat, const fs::path&
   // The confining stresses in kPa, as the tests' table has them (the summary once held Pa).
   const std::vector<double> confining = ms["biaxial"]["confining_kPa"].get<std::vector<double>>();
   EXPECT_EQ(confining, (std::vector<double>{10, 30, 60}));
+  // The envelope's abscissae: sigma_3 measured at each level's peaks, near or above its target
+  // (the servo lags a dilating specimen; it does not undershoot).
+  const std::vector<double> at_peak = ms["biaxial"]["peak_sigma3_kPa"].get<std::vector<double>>();
+  ASSERT_EQ(at_peak.size(), confining.size());
+  for (size_t l = 0; l < at_peak.size(); ++l) EXPECT_GT(at_peak[l], 0.9 * confining[l]) << l;
   {
     std::ifstream tests(mat / "biaxial_tests.csv");
     std::string header, row;
@@ -431,6 +436,13 @@ static void expect_material_feeds_the_slope(const fs::path& mat, const fs::path&
   EXPECT_EQ(s["material"]["strength_test"], "biaxial");
   EXPECT_EQ(s["model_strengths"].size(), 3u);
   EXPECT_GE(s["strength_reduction"]["trials"].size(), 2u);
+  // The check at the failing factor carries the Bishop factor of its own measured strength.
+  if (s["strength_reduction"]["check"].is_object() && s["strength_reduction"]["check"]["cohesion_kPa"].is_number()) {
+    const auto& lf = s["strength_reduction"]["check"]["lem_factor"];
+    ASSERT_TRUE(lf.is_number()) << s["strength_reduction"]["check"];
+    EXPECT_GT(lf.get<double>(), 0.2);
+    EXPECT_LT(lf.get<double>(), 5.0);
+  }
   // The bonds' tensile / shear ratio of the calibration (the default, 2) travels with the material.
   EXPECT_EQ(ms["fixed"]["bond_tensile_ratio"].get<double>(), 2.0);
   EXPECT_EQ(s["material"]["bond_tensile_ratio"].get<double>(), 2.0);
