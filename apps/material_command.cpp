@@ -6,6 +6,7 @@
 #include "apps/commands.h"
 #include "apps/thread_option.h"
 #include "io/input_error.h"
+#include "jobs/mpi.h"
 #include "io/output_folder.h"
 #include "io/plot.h"
 #include "io/provenance.h"
@@ -197,7 +198,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
       std::vector<double> confining_kpa;  // the options hold Pa
       for (double sigma : o.biaxial.confining_stresses) confining_kpa.push_back(sigma / 1e3);
       std::vector<double> peak_sigma3_kpa;  // measured at the side walls, mean per level
-      for (const auto& e : cal.check_biaxial.peak_sigma3) peak_sigma3_kpa.push_back(e.mean / 1e3);
+      for (const auto& e : cal.check_biaxial.peak_sigma3) peak_sigma3_kpa.push_back(e.mean / 1e3);  // NaN: null
       nlohmann::json summary = {
           {"command", "material-calibrate"},
           {"targets", {{"cohesion_kPa", c->c_kpa}, {"friction_deg", c->phi_deg}, {"youngs_modulus_MPa", c->e_mpa}, {"poisson_ratio", c->nu}}},
@@ -216,7 +217,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"design_packings", o.design_packings}, {"check_packings", o.check_packings}, {"seed", o.packing.seed},
           {"radius_m", {o.r_lo, o.r_hi}},
           {"biaxial", {{"specimen_m", {o.biaxial.width, o.biaxial.height}}, {"confining_kPa", confining_kpa},
-                       {"peak_sigma3_kPa", peak_sigma3_kpa},
+                       {"peak_sigma3_kPa", mpi::json_numbers(peak_sigma3_kpa)},
                        {"strain_rate_per_s", o.biaxial.strain_rate}, {"modulus_strain", o.biaxial.modulus_strain},
                        {"axial_strain", o.biaxial.axial_strain},
                        {"mohr_coulomb_cohesion_kPa", cal.check_biaxial.cohesion / 1e3}, {"mohr_coulomb_friction_deg", cal.check_biaxial.friction_deg},

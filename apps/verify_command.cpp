@@ -9,6 +9,7 @@
 #include "io/input_error.h"
 #include "io/output_folder.h"
 #include "io/provenance.h"
+#include "jobs/mpi.h"
 #include "verify/verification.h"
 
 namespace demcal::cli {
@@ -22,8 +23,6 @@ struct VerifyOptions {
   std::string out;
 };
 
-// NaN (a measured row's expected value, error and tolerance) is null in JSON, not a number.
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 }  // namespace
 
 void add_verify_command(CLI::App& app, int& exit_code, const std::string& command_line) {
@@ -78,9 +77,9 @@ void add_verify_command(CLI::App& app, int& exit_code, const std::string& comman
         else if (r.pass) ++passed;
         else ++failed;
         rows.push_back({{"case", r.case_name}, {"quantity", r.quantity}, {"unit", r.unit}, {"kind", is_measured ? "measured" : "check"},
-                        {"computed", number_or_null(r.computed)}, {"expected", number_or_null(r.expected)},
-                        {"error", number_or_null(r.error)}, {"error_kind", r.absolute ? "absolute" : "relative"},
-                        {"tolerance", number_or_null(r.tolerance)},
+                        {"computed", mpi::json_number(r.computed)}, {"expected", mpi::json_number(r.expected)},
+                        {"error", mpi::json_number(r.error)}, {"error_kind", r.absolute ? "absolute" : "relative"},
+                        {"tolerance", mpi::json_number(r.tolerance)},
                         {"pass", is_measured ? nlohmann::json(nullptr) : nlohmann::json(r.pass)}});
         if (opt->json) continue;
         const std::string quantity = r.quantity + (r.unit == "-" ? "" : " [" + r.unit + "]");

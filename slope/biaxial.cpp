@@ -59,14 +59,14 @@ double slope_of(const std::vector<double>& x, const std::vector<double>& y, size
 }
 
 // The Mohr-Coulomb envelope of deviators q (peak or residual) at the sigma_3 measured with them:
-// q = 2 c cos(phi) / (1 - sin(phi)) + sigma_3 2 sin(phi) / (1 - sin(phi)), fitted as
+// q = 2 c sqrt(Kp) + (Kp - 1) sigma_3, Kp = (1 + sin(phi)) / (1 - sin(phi)), fitted as
 // q = A + B sigma_3 by least squares in q (NaN when B is not of a sine).
 // Not t on s in the s-t plane (s = sigma_3 + q / 2, t = q / 2), the usual plot: there a
 // specimen's scatter in q moves its point along s and t alike (slope 1), so a line pooled over
 // scattered specimens leans toward sin(phi) = 1. That bias does not shrink with more specimens
-// (about -0.7 kPa in c and +0.5 deg in phi at the slope material's scatter, docs/material.md);
-// sigma_3 is held by the servo and scatters little about its mean, so this fit has no bias to
-// speak of.
+// (about -0.7 kPa in c and +0.5 deg in phi at the slope material's scatter, docs/material.md).
+// The measured sigma_3 scatters too, but little against the spread of the levels (1-2 kPa
+// within a level against 10-60 kPa between them: under 0.2 deg), so this fit's bias is small.
 struct Envelope {
   double cohesion = NAN, friction_deg = NAN;
 };
@@ -78,9 +78,9 @@ Envelope envelope_of(const std::vector<double>& sigma3, const std::vector<double
   double a = 0;
   for (size_t k = 0; k < sigma3.size(); ++k) a += q[k] - b * sigma3[k];
   a /= sigma3.size();
-  const double sin_phi = b / (b + 2), cos_phi = std::sqrt(1 - sin_phi * sin_phi);
-  e.friction_deg = to_degrees(std::asin(sin_phi));
-  e.cohesion = a * (1 - sin_phi) / (2 * cos_phi);
+  // B = Kp - 1 and A = 2 c sqrt(Kp), Kp = (1 + sin(phi)) / (1 - sin(phi)).
+  e.friction_deg = to_degrees(std::asin(b / (b + 2)));
+  e.cohesion = a / (2 * std::sqrt(1 + b));
   return e;
 }
 
@@ -338,15 +338,20 @@ void summarize_biaxial(BiaxialResult& r, const std::vector<double>& confining_st
   }
   r.youngs_modulus = estimate_of(e);
   r.poisson_ratio = estimate_of(nu);
+  int measured_levels = 0;  // levels with a measured sigma_3: the envelope needs two
   for (int l = 0; l < nl; ++l) {
     std::vector<double> at_level, sigma3_at_level;
     for (const auto& t : r.tests)
-      if (t.confining_stress == confining_stresses[l]) at_level.push_back(t.peak_deviator), sigma3_at_level.push_back(t.peak_sigma3);
+      if (t.confining_stress == confining_stresses[l]) {
+        at_level.push_back(t.peak_deviator);
+        if (std::isfinite(t.peak_sigma3)) sigma3_at_level.push_back(t.peak_sigma3);
+      }
     r.peak_deviator.push_back(estimate_of(at_level));
-    r.peak_sigma3.push_back(estimate_of(sigma3_at_level));
+    r.peak_sigma3.push_back(sigma3_at_level.empty() ? Estimate{NAN, NAN, 0} : estimate_of(sigma3_at_level));
+    if (!sigma3_at_level.empty()) ++measured_levels;
   }
   r.cohesion = r.friction_deg = r.residual_cohesion = r.residual_friction_deg = NAN;  // one level: no envelope
-  if (nl >= 2) {
+  if (measured_levels >= 2) {
     const Envelope all = envelope_of(s3, q);
     r.cohesion = all.cohesion, r.friction_deg = all.friction_deg;
     const Envelope residual = envelope_of(s3_res, q_res);

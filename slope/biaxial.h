@@ -15,12 +15,14 @@
 // `modulus_strain`, to plane-stress elasticity: E eps_a = ds1 - nu ds3, -E eps_l = ds3 - nu ds1
 // (least squares; with sigma_3 held, E = ds1 / eps_a and nu = eps_l / eps_a).
 // The peak deviator q = sigma_1 - sigma_3 is the largest of the curve smoothed over 5 samples.
-// Over the confining levels the peaks give a Mohr-Coulomb envelope:
-// (sigma_1 - sigma_3) / 2 = c cos(phi) + (sigma_1 + sigma_3) / 2 sin(phi).
+// Over the confining levels the peaks give a Mohr-Coulomb envelope, q = 2 c sqrt(Kp) +
+// (Kp - 1) sigma_3 with Kp = (1 + sin(phi)) / (1 - sin(phi)), fitted in q against sigma_3 as
+// measured at the side walls at each peak (summarize_biaxial says why).
 //
 // Servo: every 10 steps a wall moves at v = p + i on the stress averaged over those steps,
 // p = D (sigma - sigma_target) / (E_s tau) and i the integral of p dt / (4 tau) (it takes up the
-// steady speed a dilating specimen needs, so sigma_3 does not lag): D the specimen's size
+// steady speed a dilating specimen needs, so the lag stays bounded; at the default rate
+// sigma_3 still stands some kPa above its target at the peak, hence the measured abscissa): D the specimen's size
 // across the wall, E_s = k_n / t the scale of a disc packing's modulus, tau = `servo_time`
 // (longer than a stress wave's transit, so the loop does not ring), capped at `servo_max_speed`. (A rule on the wall contacts' stiffness,
 // PFC's, settles the wall's own contacts fast but the specimen 20x slower, and the dashpots
@@ -78,11 +80,9 @@ struct BiaxialTest {
   double peak_axial_strain = 0;
   double residual_deviator = 0;  // Pa, mean over the last fifth of the axial strain
   // sigma_3 measured at the side walls at the peak (the same smoothing) and over the residual's
-  // fifth, Pa: the envelope's abscissae. The servo lags a dilating specimen: at the default
-  // rate sigma_3 stands 4-9 kPa above its target at the peak. The target in their place made
-  // that lag a cohesion: 6.5-7.4 kPa for an unbonded packing (0.7 with these), 12.9 for a
-  // bonded one that gives 7.9 with these; ten times slower loading gives the same envelope with
-  // these (docs/material.md).
+  // fifth, Pa: the envelope's abscissae. The servo lags a dilating specimen, so sigma_3 stands
+  // above its target at the peak by a few kPa at the default rate; the target in their place
+  // read that lag as cohesion, even for an unbonded packing (docs/material.md).
   double peak_sigma3 = NAN, residual_sigma3 = NAN;
   double consolidation_error = 0;  // largest |sigma / sigma_3 - 1| at the end of consolidation
   long bonds_at_start = 0, bonds_broken = 0;

@@ -118,6 +118,47 @@ TEST(Biaxial, EnvelopeOfPeaksOnAMohrCoulombLineIsThatLineWithItsSpreadAsTheError
 }
 
 
+// The servo's lag: every peak lies on the line at the sigma_3 measured at the walls, which
+// stands above its target by a few kPa (as at the default rate). The envelope is that line;
+// against the targets the same peaks would read about 7 kPa of extra cohesion. A level
+// without a measured sigma_3 does not count, and one level left gives no envelope.
+TEST(Biaxial, EnvelopeIsFittedAtTheMeasuredConfiningStress) {
+  const double c = 5e3, phi = 32, kp = std::pow(std::tan(M_PI / 4 + phi * M_PI / 360), 2);
+  const std::vector<double> levels = {10e3, 30e3, 60e3}, lag = {8e3, 5e3, 4e3};
+  BiaxialResult r;
+  for (int k = 0; k < 3; ++k)
+    for (size_t l = 0; l < levels.size(); ++l) {
+      BiaxialTest t;
+      t.packing = k;
+      t.confining_stress = levels[l];
+      t.peak_sigma3 = levels[l] + lag[l] + 500.0 * k;  // a little scatter within the level
+      t.peak_deviator = 2 * c * std::sqrt(kp) + (kp - 1) * t.peak_sigma3;
+      t.residual_sigma3 = t.peak_sigma3;
+      t.residual_deviator = (kp - 1) * t.residual_sigma3;  // cohesionless residual
+      r.tests.push_back(t);
+    }
+  summarize_biaxial(r, levels);
+  EXPECT_NEAR(r.cohesion, c, 1e-6);
+  EXPECT_NEAR(r.friction_deg, phi, 1e-9);
+  EXPECT_NEAR(r.residual_cohesion, 0, 1e-6);
+  ASSERT_EQ(r.peak_sigma3.size(), 3u);
+  EXPECT_NEAR(r.peak_sigma3[0].mean, 18.5e3, 1e-6);  // 10 + 8 kPa of lag + the mean 0.5 kPa
+  // The same peaks against their targets: a steeper intercept, read as cohesion.
+  BiaxialResult at_target = r;
+  for (auto& t : at_target.tests) t.peak_sigma3 = t.confining_stress;
+  at_target.peak_deviator.clear(), at_target.peak_sigma3.clear();
+  summarize_biaxial(at_target, levels);
+  EXPECT_GT(at_target.cohesion, c + 5e3);
+  // Only the 10 kPa level measured: no envelope, and no sigma_3 stated for the others.
+  BiaxialResult one = r;
+  for (auto& t : one.tests)
+    if (t.confining_stress > 10e3) t.peak_sigma3 = NAN;
+  one.peak_deviator.clear(), one.peak_sigma3.clear();
+  summarize_biaxial(one, levels);
+  EXPECT_TRUE(std::isnan(one.cohesion));
+  EXPECT_TRUE(std::isnan(one.peak_sigma3[1].mean));
+}
+
 // Peaks scattered about one Mohr-Coulomb line as the slope material's do (sd 11 kPa in q, eight
 // specimens at 10, 30 and 60 kPa): over many such checks the envelope's mean is the line. The
 // s-t fit it replaced came out at c = 9.33 kPa, phi = 30.49 deg on these draws: a bias that

@@ -138,8 +138,8 @@ TEST_F(SlopeMarkdown, StrengthModeCheckAndUnbracketedFactor) {
   sr["check"]["lem_factor"] = 1.2;
   sr["check"]["unreduced_lem_factor"] = 1.5;
   const std::string with_lem = slope_report_markdown(s, dir);
-  EXPECT_NE(with_lem.find("The Bishop factor of that measured strength is 1.200: the DEM slope fails where limit equilibrium on its own "
-                          "element tests gives F = 1.200"),
+  EXPECT_NE(with_lem.find("The Bishop factor of that measured strength is 1.200: limit equilibrium on the element tests of the material "
+                          "the DEM slope fails with (1 where the two agree"),
             std::string::npos)
       << with_lem;
   EXPECT_NE(with_lem.find("gives 1.500, so in the element tests' terms the failing trial divided the slope's LEM factor by 1.250 (its F: 1.500)."),

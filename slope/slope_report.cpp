@@ -11,6 +11,7 @@
 #include "io/plot.h"
 #include "io/provenance.h"
 #include "io/text_input.h"
+#include "jobs/mpi.h"
 #include "slope/slope_markdown.h"
 
 namespace demcal::slope {
@@ -94,11 +95,8 @@ std::vector<FieldLabel> point_labels(const std::vector<MeasuringPoint>& pts) {
   return l;
 }
 
-// A number, or null where it is NaN (JSON has no NaN).
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
 nlohmann::json distance_json(const SurfaceDistance& d) {
-  return {{"mean_m", finite_or_null(d.mean)}, {"max_m", finite_or_null(d.max)}, {"signed_mean_m", finite_or_null(d.signed_mean)},
+  return {{"mean_m", mpi::json_number(d.mean)}, {"max_m", mpi::json_number(d.max)}, {"signed_mean_m", mpi::json_number(d.signed_mean)},
           {"points", d.points}};
 }
 
@@ -303,8 +301,8 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
              {"target_friction_deg", to_degrees(std::atan(res.reduction.tan_phi0 / f))},
              {"cohesion_kPa", c.cohesion / 1e3}, {"cohesion_std_error_kPa", c.cohesion_std_error / 1e3},
              {"friction_deg", c.friction_deg}, {"friction_std_error_deg", c.friction_std_error_deg},
-             {"lem_factor", finite_or_null(res.reduction.check_lem_factor)},
-             {"unreduced_lem_factor", finite_or_null(res.reduction.unreduced_lem_factor)}};
+             {"lem_factor", mpi::json_number(res.reduction.check_lem_factor)},
+             {"unreduced_lem_factor", mpi::json_number(res.reduction.unreduced_lem_factor)}};
   }
   nlohmann::json strengths = nlohmann::json::array();
   for (const auto& m : res.model_strengths)

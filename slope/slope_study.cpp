@@ -331,7 +331,8 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
         res.reduction.check = element_strength(micro_of(m, res.packing), std::nullopt);
         SearchOptions so;
         so.slices = o.lem_slices;
-        auto bishop = [&](double c, double phi_deg) {
+        auto bishop = [&](double c, double phi_deg) -> double {
+          if (!std::isfinite(c) || !std::isfinite(phi_deg)) return NAN;  // no envelope: no factor
           const Soil soil{std::max(0.0, c), phi_deg, res.packing.unit_weight};
           const CriticalCircle cc = find_critical_circle(outline, soil, so);
           return cc.result.valid ? cc.result.factor_of_safety : NAN;
