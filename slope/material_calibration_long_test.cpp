@@ -77,6 +77,7 @@ struct FactorAgainstLem {
   double ratio = NAN;  // F / LEM
   bool above_residual = false;
   SurfaceDistance d;
+  double check_lem = NAN;  // the Bishop factor of the check's strength at the failing F
 };
 void factor_against_lem(const StudyResult& r, FactorAgainstLem& f) {
   ASSERT_TRUE(r.reduction.found);
@@ -88,6 +89,10 @@ void factor_against_lem(const StudyResult& r, FactorAgainstLem& f) {
               r.reduction.factor, r.reduction.standing, lem, lem_residual);
   f.ratio = r.reduction.factor / lem;
   f.above_residual = r.reduction.standing > lem_residual;
+  f.check_lem = r.reduction.check_lem_factor;
+  std::printf("check at the failing F: c %.2f kPa, phi %.2f deg, its Bishop factor %.3f\n",
+              r.reduction.check ? r.reduction.check->cohesion / 1e3 : NAN, r.reduction.check ? r.reduction.check->friction_deg : NAN,
+              f.check_lem);
   ASSERT_FALSE(r.failure_surface.points.empty());
   f.d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
   ASSERT_GT(f.d.points, 0);
@@ -125,9 +130,15 @@ TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
 // 1.426 and 1.387 against 1.419 on a542dfc, 1.141 against 1.332 (-14.3%) on 04cca74. On 04cca74
 // this test fails: -14.3, -3.1, -6.2, -6.1%, mean -7.5 +- 2.4% (beyond both 5% and 3 SE), surface
 // 1.01 +- 0.26 m; the material file (its micro-parameters 11 digits deep) gave -15.5, -3.1, -4.7,
-// +8.5% on the same packings (docs/slope.md). ~12 min.
+// +8.5% on the same packings (docs/slope.md). That bias was the biaxial envelope's (the servo's
+// lag read as cohesion, docs/material.md). After the fix (dd7da82) +11.3 +- 2.6% against a
+// reference whose own SE is about 4.5% (the check's c and phi), so this fails again, now above.
+// The paired measure beside it has no reference drawn apart: the Bishop factor of the strength
+// the check measures at the failing F, 1 where the DEM slope fails as the LEM of its element
+// tests says (0.970 +- 0.017 from the material file; 1.236 on packing 1 before the fix).
+// ~12 min.
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStrengthOverPackings) {
-  std::vector<double> miss, far, side;
+  std::vector<double> miss, far, side, at_failure;
   for (unsigned seed = 1; seed <= 4; ++seed) {
     FactorAgainstLem f;
     ASSERT_NO_FATAL_FAILURE(factor_against_lem(reduced_on(table3_material(), seed), f)) << "packing " << seed;
@@ -135,11 +146,15 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
     miss.push_back(f.ratio - 1);
     far.push_back(f.d.mean);
     side.push_back(f.d.signed_mean);
+    ASSERT_TRUE(std::isfinite(f.check_lem)) << "packing " << seed;
+    at_failure.push_back(f.check_lem - 1);
   }
-  const Estimate m = estimate_of(miss), d = estimate_of(far), s = estimate_of(side);
-  std::printf("over 4 packings: F / LEM - 1 = %+.3f +- %.3f; surface %.2f +- %.2f m from the circle (signed %.2f m)\n", m.mean,
-              m.std_error, d.mean, d.std_error, s.mean);
+  const Estimate m = estimate_of(miss), d = estimate_of(far), s = estimate_of(side), a = estimate_of(at_failure);
+  std::printf("over 4 packings: F / LEM - 1 = %+.3f +- %.3f; surface %.2f +- %.2f m from the circle (signed %.2f m); "
+              "the check's Bishop factor at failure - 1 = %+.3f +- %.3f\n",
+              m.mean, m.std_error, d.mean, d.std_error, s.mean, a.mean, a.std_error);
   EXPECT_LE(std::abs(m.mean), std::max(0.05, 3 * m.std_error));
+  EXPECT_LE(std::abs(a.mean), std::max(0.05, 3 * a.std_error));
   EXPECT_LT(d.mean, 1.5);
   EXPECT_LT(s.mean, 0.0);  // shallower than the circle
 }
