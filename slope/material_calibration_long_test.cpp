@@ -131,12 +131,13 @@ TEST(MaterialCalibrationLong, Table3TargetsAreReachedOnFreshPackings) {
 // this test fails: -14.3, -3.1, -6.2, -6.1%, mean -7.5 +- 2.4% (beyond both 5% and 3 SE), surface
 // 1.01 +- 0.26 m; the material file (its micro-parameters 11 digits deep) gave -15.5, -3.1, -4.7,
 // +8.5% on the same packings (docs/slope.md). That bias was the biaxial envelope's (the servo's
-// lag read as cohesion, docs/material.md). After the fix (dd7da82) +11.3 +- 2.6% against a
-// reference whose own SE is about 4.5% (the check's c and phi), so this fails again, now above.
-// The paired measure beside it has no reference drawn apart: the Bishop factor of the strength
-// the check measures at the failing F, 1 where the DEM slope fails as the LEM of its element
-// tests says (0.970 +- 0.017 from the material file; 1.236 on packing 1 before the fix).
-// ~12 min.
+// lag read as cohesion, docs/material.md). After the fix: +11.3 +- 2.6% on dd7da82's draw of
+// the calibration (fails, now above) and +4.3 +- 5.1% on 17e2070's (passes), each against a
+// reference whose own SE is about 4.5% (the check's c and phi). The paired measure beside it
+// has no reference drawn apart: the Bishop factor of the strength the check measures at the
+// failing F, 1 where the DEM slope fails as the LEM of its element tests says (1.236 on packing
+// 1 before the fix; after it 0.970 +- 0.017 on dd7da82's material file, 1.043 +- 0.042 here on
+// 17e2070). ~11 min.
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStrengthOverPackings) {
   std::vector<double> miss, far, side, at_failure;
   for (unsigned seed = 1; seed <= 4; ++seed) {
