@@ -161,8 +161,9 @@ TEST(Biaxial, EnvelopeIsFittedAtTheMeasuredConfiningStress) {
 
 // Peaks scattered about one Mohr-Coulomb line as the slope material's do (sd 11 kPa in q, eight
 // specimens at 10, 30 and 60 kPa): over many such checks the envelope's mean is the line. The
-// s-t fit it replaced came out at c = 9.33 kPa, phi = 30.49 deg on these draws: a bias that
-// more specimens do not remove (the scatter moves s and t alike).
+// s-t fit it replaced came out at c = 9.33 kPa, phi = 30.49 deg on 4,000 such draws (a
+// throwaway simulation): a bias that more specimens do not remove (the scatter moves s and t
+// alike).
 TEST(Biaxial, EnvelopeOfScatteredPeaksIsUnbiased) {
   const double c = 10e3, phi = 30, kp = std::pow(std::tan(M_PI / 4 + phi * M_PI / 360), 2);
   std::mt19937_64 rng(7);

@@ -187,13 +187,13 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMater
 // and of tan(phi) (the recovered material against the targets, on the same specimens) lies within
 // 3 standard errors of zero. The pair (s_b, mu_r) itself is not identified by c and phi on ~140
 // coarse discs: both raise c and phi, and one specimen's chaos (kPa between nearby
-// micro-parameters) moves the root along that valley. Measured on seeds 21-26: mu_r 0.127-0.250
-// for a known 0.15, four of six at the design's edge (0.25), s_b 82-128 kPa for 125; c back
-// +0.8 +- 1.7 kPa, tan(phi) -0.017 +- 0.015 (docs/material.md). Printed, not asserted: a mean of
+// micro-parameters) moves the root along that valley. Measured on seeds 21-26 with the
+// envelope at the measured sigma_3 (dd7da82): mu_r 0.126-0.250 for a known 0.15, s_b 81-133 kPa
+// for 125; c back +0.63 +- 1.9 kPa, tan(phi) -0.006 +- 0.019 (docs/material.md). Printed, not asserted: a mean of
 // truncated draws is no test of the solve. With six specimens "within 3 SE" is a t-test of 5
 // degrees of freedom (about 3% false alarms per quantity) that shows a bias of c above about 5
 // kPa and of tan(phi) above about 0.045, not one of the 1 kPa goal's size: a gross error of the
-// surfaces or the solve, not a fine one. Six seeds none of the other tests use, 96 s.
+// surfaces or the solve, not a fine one. Six seeds none of the other tests use, 60 s.
 TEST(MaterialCalibrationLong, RecoversKnownSpringsAndUnbiasedStrengthOverSpecimens) {
   std::vector<double> c_miss, t_miss;
   for (unsigned seed = 21; seed <= 26; ++seed) {
