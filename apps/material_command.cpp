@@ -6,10 +6,10 @@
 #include "apps/commands.h"
 #include "apps/thread_option.h"
 #include "io/input_error.h"
-#include "jobs/mpi.h"
 #include "io/output_folder.h"
 #include "io/plot.h"
 #include "io/provenance.h"
+#include "jobs/mpi.h"
 #include "slope/material_calibration.h"
 
 namespace demcal::cli {
@@ -95,7 +95,7 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
   r += "\n| sigma_3 target (kPa) | sigma_3 at the peak (kPa) | peak deviator (kPa) | SE |\n|---:|---:|---:|---:|\n";
   for (size_t l = 0; l < cal.check_biaxial.peak_deviator.size(); ++l)
     r += fmt::format("| {:.0f} | {:.2f} | {:.2f} | {:.2f} |\n", cal.options.biaxial.confining_stresses[l] / 1e3,
-                     l < cal.check_biaxial.peak_sigma3.size() ? cal.check_biaxial.peak_sigma3[l].mean / 1e3 : NAN,
+                     cal.check_biaxial.peak_sigma3[l].mean / 1e3,  // one per level, as peak_deviator
                      cal.check_biaxial.peak_deviator[l].mean / 1e3, cal.check_biaxial.peak_deviator[l].std_error / 1e3);
   r += fmt::format("\n{} element tests; {:.0f} s springs, {:.0f} s strength, {:.0f} s check.\n", cal.element_tests, cal.seconds_stiffness,
                    cal.seconds_strength, cal.seconds_check);

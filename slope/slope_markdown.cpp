@@ -188,11 +188,11 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
                         test_label(c.contains("test") ? text(c, "test") : ""), num(c, "factor"), num(c, "cohesion_kPa"),
                         num(c, "cohesion_std_error_kPa"), num(c, "target_cohesion_kPa"),
                         num(c, "friction_deg"), num(c, "friction_std_error_deg"), num(c, "target_friction_deg"));
-      if (c.contains("lem_factor") && c["lem_factor"].is_number()) {
+      if (std::isfinite(num(c, "lem_factor"))) {
         md << fmt::format("The Bishop factor of that measured strength is {:.3f}: limit equilibrium on the element tests of the material "
                           "the DEM slope fails with (1 where the two agree; the reduction surface plays no part in this figure).",
                           num(c, "lem_factor"));
-        if (c.contains("unreduced_lem_factor") && c["unreduced_lem_factor"].is_number())
+        if (std::isfinite(num(c, "unreduced_lem_factor")))
           md << fmt::format(" The unreduced material on the same specimens (its model's row below) gives {:.3f}, so in the element tests' "
                             "terms the failing trial divided the slope's LEM factor by {:.3f} (its F: {:.3f}).",
                             num(c, "unreduced_lem_factor"), num(c, "unreduced_lem_factor") / num(c, "lem_factor"), num(c, "factor"));

@@ -151,6 +151,13 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
   return b;
 }
 
+namespace {
+// A measured strength as an LEM soil: a negative intercept of an envelope counts as c = 0.
+Soil measured_soil(double cohesion, double friction_deg, double unit_weight) {
+  return {std::max(0.0, cohesion), friction_deg, unit_weight};
+}
+}  // namespace
+
 std::vector<LemReference> lem_references(const SlopeOutline& outline, const StudyOptions& o, double unit_weight) {
   std::vector<LemReference> lem;
   const char* test_name = label(o.material ? o.material->strength_test : StrengthTest::direct_shear);
@@ -168,7 +175,7 @@ std::vector<LemReference> lem_references(const SlopeOutline& outline, const Stud
   // intercept of its envelope counts as c = 0, as for the residual below); for the bond rule
   // c = 0 means "not given".
   if (o.material || o.dem_cohesion > 0) {
-    const Soil measured = o.material ? Soil{std::max(0.0, o.material->cohesion), o.material->friction_deg, unit_weight}
+    const Soil measured = o.material ? measured_soil(o.material->cohesion, o.material->friction_deg, unit_weight)
                                      : Soil{o.dem_cohesion, o.dem_friction_deg, unit_weight};
     lem.push_back({fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name), measured, LemMethod::bishop,
                    find_critical_circle(outline, measured, so), LemRole::peak});
@@ -176,7 +183,7 @@ std::vector<LemReference> lem_references(const SlopeOutline& outline, const Stud
   // The residual strength: the LEM factor a fully softened slip surface would have, a lower
   // bound of the DEM factor of a material that softens after its peak.
   if (o.material && std::isfinite(o.material->residual_cohesion) && std::isfinite(o.material->residual_friction_deg)) {
-    const Soil residual{std::max(0.0, o.material->residual_cohesion), o.material->residual_friction_deg, unit_weight};
+    const Soil residual = measured_soil(o.material->residual_cohesion, o.material->residual_friction_deg, unit_weight);
     lem.push_back({fmt::format("DEM residual strength ({})", test_name), residual, LemMethod::bishop, find_critical_circle(outline, residual, so),
                    LemRole::residual});
   }
@@ -333,8 +340,7 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
         so.slices = o.lem_slices;
         auto bishop = [&](double c, double phi_deg) -> double {
           if (!std::isfinite(c) || !std::isfinite(phi_deg)) return NAN;  // no envelope: no factor
-          const Soil soil{std::max(0.0, c), phi_deg, res.packing.unit_weight};
-          const CriticalCircle cc = find_critical_circle(outline, soil, so);
+          const CriticalCircle cc = find_critical_circle(outline, measured_soil(c, phi_deg, res.packing.unit_weight), so);
           return cc.result.valid ? cc.result.factor_of_safety : NAN;
         };
         res.reduction.check_lem_factor = bishop(res.reduction.check->cohesion, res.reduction.check->friction_deg);
