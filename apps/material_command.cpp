@@ -58,12 +58,22 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
                    "phi = {:.2f} +- {:.2f} deg ({}).\n",
                    test, other.cohesion / 1e3, other.cohesion_std_error / 1e3, other.friction_deg, other.friction_std_error_deg,
                    slope::label(cal.options.strength_test == slope::StrengthTest::biaxial ? slope::StrengthTest::direct_shear : slope::StrengthTest::biaxial));
+  if (!cal.corrections.empty())
+    r += fmt::format("\nThe corrections take {:.3f} of the first check's miss for the surface's bias (its {} packings against the design's {}), "
+                     "the rest for those packings' own deviation.\n",
+                     cal.correction_share, cal.options.check_packings, cal.options.design_packings);
   for (size_t k = 0; k < cal.corrections.size(); ++k) {
     const auto& q = cal.corrections[k];
-    r += fmt::format("\nCorrection {}: the check before it read c = {:.2f} +- {:.2f} kPa, phi = {:.2f} +- {:.2f} deg; bias against the surface "
-                     "{:+.2f} kPa in c, {:+.4f} in tan(phi); re-solved at s_b = {:.1f} kPa, mu_r = {:.4f} ({}), checked on new packings.\n",
+    r += fmt::format("\nCorrection {} (secant step): the measurement before it read c = {:.2f} +- {:.2f} kPa, phi = {:.2f} +- {:.2f} deg "
+                     "on the first check's packings; its miss of the {} {:+.2f} kPa in c, {:+.4f} in tan(phi); stepped to s_b = {:.1f} kPa, "
+                     "mu_r = {:.4f} ({}), {}.\n",
                      k + 1, q.before.cohesion / 1e3, q.before.cohesion_std_error / 1e3, q.before.friction_deg, q.before.friction_std_error_deg,
-                     q.cohesion_bias / 1e3, q.tan_phi_bias, q.solution.x / 1e3, q.solution.y, q.solution.reached ? "reached" : "not reached");
+                     k == 0 ? "surface's prediction" : "secant model's prediction", q.cohesion_bias / 1e3, q.tan_phi_bias, q.solution.x / 1e3,
+                     q.solution.y, q.solution.reached ? "reached" : "not reached",
+                     q.remeasured ? fmt::format("measured again on the same packings (the model's update): c = {:.2f} +- {:.2f} kPa, phi = {:.2f} +- {:.2f} deg",
+                                                q.after.cohesion / 1e3, q.after.cohesion_std_error / 1e3, q.after.friction_deg,
+                                                q.after.friction_std_error_deg)
+                                  : std::string("checked on fresh packings"));
   }
   r += fmt::format("\n## Strength: {} over (s_b, mu_r)\n\n| s_b (kPa) | mu_r | c (kPa) | SE | phi (deg) | SE |\n|---:|---:|---:|---:|---:|---:|\n", test);
   for (const auto& p : cal.strength_design)
@@ -120,7 +130,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
       ->capture_default_str();
   cmd->add_option("--packings", c->o.design_packings, "Packings of the design tests")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--check-packings", c->o.check_packings, "Fresh packings of the check")->check(CLI::Range(2, 100))->capture_default_str();
-  cmd->add_option("--correction-rounds", c->o.correction_rounds, "Re-solves for a check that misses c or phi, each checked on new fresh packings")
+  cmd->add_option("--correction-rounds", c->o.correction_rounds, "Secant steps for a check that misses c or phi: each but the last measured on the check's own packings, the last checked on fresh ones")
       ->check(CLI::Range(0, 5))->capture_default_str();
   cmd->add_option("--radius-lo", c->o.r_lo, "Smallest disc radius, m")->check(CLI::Range(1e-3, 10.0))->capture_default_str();
   cmd->add_option("--radius-hi", c->o.r_hi, "Largest disc radius, m")->check(CLI::Range(1e-3, 10.0))->capture_default_str();
@@ -190,7 +200,10 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
       for (const auto& q : cal.corrections)
         corrections.push_back({{"before_cohesion_kPa", q.before.cohesion / 1e3}, {"before_friction_deg", q.before.friction_deg},
                                {"cohesion_bias_kPa", q.cohesion_bias / 1e3}, {"tan_phi_bias", q.tan_phi_bias},
-                               {"bond_strength_kPa", q.solution.x / 1e3}, {"rolling_friction", q.solution.y}, {"reached", q.solution.reached}});
+                               {"bond_strength_kPa", q.solution.x / 1e3}, {"rolling_friction", q.solution.y}, {"reached", q.solution.reached},
+                               {"remeasured_on_first_check_packings", q.remeasured},
+                               {"after_cohesion_kPa", mpi::json_number(q.after.cohesion / 1e3)},
+                               {"after_friction_deg", mpi::json_number(q.after.friction_deg)}});
       nlohmann::json checks = nlohmann::json::array();
       for (const auto& k : cal.checks)
         checks.push_back({{"quantity", k.name}, {"unit", k.unit}, {"target", k.target}, {"reached", k.reached}, {"std_error", k.std_error},
@@ -210,6 +223,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"checks", checks},
           {"strength_test", slope::to_string(o.strength_test)},
           {"corrections", corrections},
+          {"correction_share", cal.correction_share},
           {"residual", {{"test", slope::to_string(o.strength_test)}, {"cohesion_kPa", file.residual_cohesion / 1e3},
                         {"friction_deg", file.residual_friction_deg}}},
           {"other_test", {{"cohesion_kPa", cal.check_other.cohesion / 1e3}, {"cohesion_se_kPa", cal.check_other.cohesion_std_error / 1e3},

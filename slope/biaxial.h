@@ -57,7 +57,11 @@ struct BiaxialOptions {
   double bond_tensile_ratio = 1;    // the bonds' tensile strength / their shear strength
   double bond_gap_fraction = 0.1;
   std::optional<FrictionRule> friction_rule;  // a size-pair rule (else mu = friction)
-  double dt_fraction = 0.1;         // of sqrt(m_min / k_n): E moved by 14% between 0.2 and 0.1
+  // Of sqrt(m_min / k_n): the slope's own (slope_model.h), so the element tests measure the
+  // material the slope simulates. Against 0.1 on 16 common packings of the calibrated material:
+  // network E -0.3%, nu +0.002, c -0.32 kPa, phi +0.36 deg (within the check's SE), at half the
+  // cost (docs/material.md, "The time step of the element tests").
+  double dt_fraction = 0.2;
   double local_damping = 0.7;
   double servo_time = 0.25;         // s, the servo's time constant
   double servo_max_speed = 0.2;     // m/s

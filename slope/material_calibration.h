@@ -23,10 +23,12 @@
 //  3. Check. Fresh packings (seeds the design did not use) run both tests at the solution;
 //     every target is reported against its reached value and standard error, c and phi by the
 //     strength test (the other test's c and phi are reported beside).
-//  4. Correction. A check that misses the c or phi goal measures the surface's bias at the
-//     solution (few design specimens, the quadratic's misfit): the targets are shifted by it, the
-//     surface solved again, and the new solution checked on packings no step has used
-//     (`correction_rounds`). The reduction surface is designed around the final solution.
+//  4. Correction. The check's miss, pooled with the design's level (correction_share), estimates
+//     the surface's bias; where that misses a goal, secant (Broyden) steps start from the
+//     surface's tangent: each step is measured on the check's own packings (common random
+//     numbers) and updates the model; the last step's point is checked on packings no step has
+//     used (`correction_rounds`, SecantModel). The reduction surface is designed around the
+//     final solution.
 // The strength surface is kept: the DEM strength reduction maps (c / F, tan(phi) / F) through
 // it to the micro-parameters of each trial factor (slope_study.h).
 #pragma once
@@ -133,10 +135,15 @@ struct MaterialCalibrationOptions {
   // on its edge, where a quadratic is least sure (F = 1 still sits on the s_b range's edge).
   std::vector<double> friction_scales = {0.4, 0.8, 1.2};
   int reduction_packings = 2;        // of the design's packings (the first ones)
-  int design_packings = 3, check_packings = 8;
+  // 16 check packings: a check's SE of about 0.65 kPa in c and 0.55 deg in phi, so that a
+  // material on target shows both goals on most draws (8 gave 0.9 kPa, 0.75 deg: both goals on
+  // about 3 draws in 5 even on target).
+  int design_packings = 3, check_packings = 16;
   int other_test_packings = 4;       // the check's packings of the test that is not the strength test
-  int correction_rounds = 1;         // re-solves for a check that misses c or phi (each checked on new packings)
-  unsigned long check_seed_offset = 1000;  // the check's packings: seed + this + k
+  // Secant steps where the check's pooled estimate misses c or phi (correction_need): each but
+  // the last is measured on the first check's packings and updates the step's model; the last
+  // step's point is checked on fresh packings, and that check is the one reported.
+  int correction_rounds = 2;
   int threads = 1;
   std::string validate() const;
 };
@@ -159,19 +166,53 @@ struct StrengthPoint {
   double cohesion = 0, cohesion_std_error = 0, friction_deg = 0, friction_std_error_deg = 0;  // Pa, deg
 };
 
-// A correction round: the check's miss of the surface's prediction, taken as the surface's bias
-// there, shifts the targets the surface is solved for.
-struct StrengthCorrection {
-  MaterialStrength before;            // the check that missed
-  double cohesion_bias = 0;           // Pa: measured - surface at the solution
-  double tan_phi_bias = 0;
-  StrengthSurface::Solution solution;  // for (c_target - bias, tan(phi_target) - bias)
+// The correction rounds' local model of the strength test's (c, tan phi): a linear map of
+// (s_b, mu_r), first the strength surface's tangent at the solution, then updated by Broyden's
+// rule from each round's measured step (measured on the first check's packings, so that the
+// step's effect is not lost in the packings' scatter). The surface's tangent alone is not
+// enough: on common packings the committed calibration's correction moved phi 1.8 times as far
+// as the tangent said (docs/material.md, "The correction rounds").
+struct SecantModel {
+  // d(c, tan phi) / d(u, v), (u, v) = (s_b, mu_r) in the design box's unit coordinates:
+  // {dc/du, dc/dv (Pa), dt/du, dt/dv}.
+  std::array<double, 4> jacobian{};
+  double x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;  // the box (the strength surface's design)
+  static SecantModel tangent_of(const StrengthSurface& s, double x, double y);
+  // Broyden's update from a measured step (x0, y0) -> (x1, y1) that changed c by dc (Pa) and
+  // tan(phi) by dt: J += (d - J s) s^T / |s|^2, s in unit coordinates. A zero step changes nothing.
+  void update(double x0, double y0, double x1, double y1, double dc, double dt);
+  // From (x, y), where (c, t) was measured: the point of the box whose linear prediction is
+  // nearest the targets in StrengthSurface::miss (the exact box-constrained least squares);
+  // `reached` as the surface's solve (within 1% of each target, c: or 0.1 kPa).
+  StrengthSurface::Solution step(double x, double y, double c, double t, double c_target, double t_target) const;
 };
 
-// Which of c and phi a correction round shifts: a quantity whose check misses its goal by more
-// than the tolerance and by more than twice the check's standard error (a non-finite SE counts
-// as 0). A smaller miss is mostly the check's own noise, and shifting the target by it would add
-// that noise to the next solve. Neither: no round.
+// A correction round: from the point the last measurement was made, one secant step toward the
+// targets. `miss` is that measurement against the model's prediction there (the first round's:
+// against the strength surface).
+struct StrengthCorrection {
+  MaterialStrength before;            // the measurement stepped from (on the first check's packings)
+  double cohesion_bias = 0;           // Pa: measured - predicted at the point stepped from
+  double tan_phi_bias = 0;
+  StrengthSurface::Solution solution;  // the step's point and the model's prediction there
+  bool remeasured = false;            // measured again on the first check's packings (all rounds
+                                      // but the last); the last goes to the fresh check
+  MaterialStrength after{NAN, NAN, NAN, NAN};  // that measurement (NaN: not remeasured)
+};
+
+// The share of a check's miss that the correction takes for the strength surface's bias at the
+// solution, the rest being the check's own packings' deviation: the check's weight in the
+// pooled estimate of the material's level there, n_check / (n_check + n_design). The surface's
+// level rests on the design's few specimens (common to every design point), the check's on its
+// own packings, and both scatter as the packings do; so the pooled estimate weighs them by
+// count. (This replaced a rule of 2026-12-18 that shifted only misses beyond twice the check's
+// SE: the design's level is the noisier of the two, about 1.6 kPa and 1.6 deg on three
+// specimens against the check's 0.8, so a miss of 1.5 SE is mostly the design's.)
+double correction_share(int design_packings, int check_packings);
+
+// Which of c and phi miss their goals in an estimate of the material's strength (the check's
+// miss times correction_share, or after a round the measurement less the first check's own
+// deviation): |estimate - target| beyond the tolerance. Neither: no (further) round.
 struct CorrectionNeed {
   bool cohesion = false, friction = false;
   bool any() const { return cohesion || friction; }
@@ -198,6 +239,7 @@ struct MaterialCalibration {
   bool stiffness_reached = false;
   StrengthSurface::Solution solution;             // the last solve (after the corrections)
   std::vector<StrengthCorrection> corrections;
+  double correction_share = 0;       // of the first check's miss taken for the surface's bias
   BiaxialResult check_elastic;       // the network (unbreakable bonds): E, nu
   BiaxialResult check_biaxial;       // the whole material: peaks, initial-loading moduli, envelope
   ShearResult check_shear;
@@ -206,6 +248,15 @@ struct MaterialCalibration {
   long element_tests = 0;            // biaxial tests + direct-shear levels run
   double seconds_stiffness = 0, seconds_strength = 0, seconds_check = 0;
 };
+
+// The calibration's three sets of specimens: the design's, the first check's (which the
+// correction rounds measure again) and the fresh check's. A set's packings are the seeds
+// base + 0..n-1 with base = splitmix64 of (seed, set), so the sets of one run, and the runs of
+// any two seeds, draw disjoint packings (to a chance of ~n^2 / 2^64). Until 2026-12-18 they were
+// seed + k, seed + 1000 + k and seed + 2000 + k: runs at seeds 1, 2 and 3 shared all but one or
+// two packings of every set, and were not independent draws.
+enum class MaterialSet { design = 0, first_check = 1, fresh_check = 2 };
+unsigned long material_set_seed(unsigned long seed, MaterialSet set);
 
 // The element tests' PackingOptions with the given springs (specimens are settled with the
 // recipe's own springs, as the slope packing is, and tested with these).

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <random>
 
 #include "core/units.h"
 #include "tests/support/material_support.h"
@@ -39,23 +41,125 @@ TEST(StrengthSurface, QuadraticFitIsExactAndTheSolveFindsTheKnownPoint) {
   EXPECT_FALSE(s.solve(1e6, 0.5).reached);
 }
 
-// A correction round shifts only what the check can tell from its noise: a miss beyond the
-// goal and beyond twice the check's SE.
-TEST(MaterialCalibration, ACorrectionShiftsOnlyMissesLargerThanTheGoalAndTwiceTheirError) {
-  const MaterialTargets tg;  // c 10 +- 1 kPa, phi 30 +- 1 deg
-  auto need = [&](double c_kpa, double c_se_kpa, double phi, double phi_se) {
-    return correction_need(MaterialStrength{c_kpa * 1e3, c_se_kpa * 1e3, phi, phi_se}, tg);
+// The secant model of the correction rounds, on a known linear material y = y0 + A (u, v):
+// the tangent of an exact surface is A; a model whose phi slope is half the truth (as the
+// committed calibration's surface was, measured on common packings) overshoots by the miss in
+// its first step, and after Broyden's update from that measured step
+// it lands on the target; a target outside the box gives the box's best point, not reached.
+TEST(SecantModel, TangentIsTheSurfacesSlopeAndBroydensUpdateCorrectsAnOvershoot) {
+  const double x_hi = 80e3, y_hi = 0.25;  // the box: s_b in [0, 80] kPa, mu_r in [0, 0.25]
+  // Truth, in (x, y): c = 1 kPa + 0.25 x - 8 kPa y / 0.25, tan(phi) = 0.40 - 0.05 x / 80 kPa + 0.30 y / 0.25.
+  auto c_of = [&](double x, double y) { return 1e3 + 0.25 * x - 8e3 * y / y_hi; };
+  auto t_of = [&](double x, double y) { return 0.40 - 0.05 * x / x_hi + 0.30 * y / y_hi; };
+  std::vector<double> xs, ys, cs, ts;
+  for (double x : {0.0, 40e3, 80e3})
+    for (double y : {0.0, 0.125, 0.25}) xs.push_back(x), ys.push_back(y), cs.push_back(c_of(x, y)), ts.push_back(t_of(x, y));
+  StrengthSurface s;
+  s.cohesion = Quadratic2::fit(xs, ys, cs);
+  s.tan_phi = Quadratic2::fit(xs, ys, ts);
+  const SecantModel exact = SecantModel::tangent_of(s, 30e3, 0.1);
+  EXPECT_NEAR(exact.jacobian[0], 0.25 * x_hi, 1e-6);  // dc/du, Pa
+  EXPECT_NEAR(exact.jacobian[1], -8e3, 1e-6);
+  EXPECT_NEAR(exact.jacobian[2], -0.05, 1e-12);
+  EXPECT_NEAR(exact.jacobian[3], 0.30, 1e-12);
+  const double ct = 10e3, tt = std::tan(to_radians(30.0));
+  // The exact model lands on the target in one step.
+  const auto one = exact.step(30e3, 0.1, c_of(30e3, 0.1), t_of(30e3, 0.1), ct, tt);
+  EXPECT_TRUE(one.reached);
+  EXPECT_NEAR(c_of(one.x, one.y), ct, 1e-6);
+  EXPECT_NEAR(t_of(one.x, one.y), tt, 1e-12);
+  // Half the phi slope in mu_r. From a point where c is on target and phi short (the committed
+  // calibration's first check), the first step overshoots phi by about the miss; the step measured,
+  // Broyden's update makes the model exact along it, and the next step lands on the target.
+  SecantModel weak = exact;
+  weak.jacobian[3] *= 0.5;
+  auto rounds = [&](double x, double y, int n) {  // n steps, each measured and the model updated
+    SecantModel m = weak;
+    std::vector<double> t_miss;
+    for (int k = 0; k < n; ++k) {
+      const auto st = m.step(x, y, c_of(x, y), t_of(x, y), ct, tt);
+      EXPECT_NEAR(c_of(st.x, st.y), ct, 1e-6) << "the c row is exact: c is hit at every step";
+      t_miss.push_back(t_of(st.x, st.y) - tt);
+      m.update(x, y, st.x, st.y, c_of(st.x, st.y) - c_of(x, y), t_of(st.x, st.y) - t_of(x, y));
+      // The secant condition: the updated model reproduces the measured step.
+      const double du = (st.x - x) / x_hi, dv = (st.y - y) / y_hi;
+      EXPECT_NEAR(m.jacobian[2] * du + m.jacobian[3] * dv, t_of(st.x, st.y) - t_of(x, y), 1e-12);
+      x = st.x, y = st.y;
+    }
+    return t_miss;
   };
-  EXPECT_FALSE(need(10.5, 0.9, 30.5, 0.8).any());  // both within the goals
-  const CorrectionNeed c_only = need(12.5, 0.9, 30.5, 0.8);
+  const double y0 = 0.14, x_on = (ct - 1e3 + 8e3 * y0 / y_hi) / 0.25;  // c on target there
+  const double miss0 = tt - t_of(x_on, y0);
+  ASSERT_GT(miss0, 0.03);
+  const auto on = rounds(x_on, y0, 2);
+  EXPECT_GT(on[0], 0.9 * miss0) << "the half slope overshoots by about the miss";
+  EXPECT_NEAR(on[1], 0.0, 1e-9) << "one update: exact";
+  // From a point where c misses too, the step has a component the update does not see; the phi
+  // miss still shrinks round by round (0.031 -> overshoot 0.050 -> 0.012 -> 0).
+  const auto both = rounds(35e3, y0, 3);
+  EXPECT_GT(std::abs(both[0]), std::abs(both[1]));
+  EXPECT_LT(std::abs(both[1]), 0.5 * std::abs(tt - t_of(35e3, y0)));
+  EXPECT_NEAR(both[2], 0.0, 1e-9) << "two updates: exact (a 2 x 2 linear map)";
+  // A zero step leaves the model as it was.
+  SecantModel same = weak;
+  same.update(30e3, 0.1, 30e3, 0.1, 1e3, 0.1);
+  EXPECT_EQ(same.jacobian, weak.jacobian);
+  // Out of the box: the best point of the box (no grid point of the box predicts closer), not reached.
+  const auto far = exact.step(30e3, 0.1, c_of(30e3, 0.1), t_of(30e3, 0.1), 60e3, 0.9);
+  EXPECT_FALSE(far.reached);
+  EXPECT_GE(far.x, 0);
+  EXPECT_LE(far.x, x_hi);
+  EXPECT_GE(far.y, 0);
+  EXPECT_LE(far.y, y_hi);
+  auto model_miss = [&](double x, double y) {
+    return StrengthSurface::miss(c_of(30e3, 0.1) + exact.jacobian[0] * (x - 30e3) / x_hi + exact.jacobian[1] * (y - 0.1) / y_hi,
+                                 t_of(30e3, 0.1) + exact.jacobian[2] * (x - 30e3) / x_hi + exact.jacobian[3] * (y - 0.1) / y_hi, 60e3, 0.9);
+  };
+  const double at_far = model_miss(far.x, far.y);
+  EXPECT_NEAR(StrengthSurface::miss(far.cohesion, far.tan_phi, 60e3, 0.9), at_far, 1e-9 * at_far);
+  for (int i = 0; i <= 40; ++i)
+    for (int j = 0; j <= 40; ++j) EXPECT_GE(model_miss(i * x_hi / 40, j * y_hi / 40), at_far * (1 - 1e-12)) << i << " " << j;
+}
+
+// A round starts where the estimate of the material's strength misses a goal, by the tolerance.
+TEST(MaterialCalibration, ACorrectionStartsWhereTheEstimateMissesAGoal) {
+  const MaterialTargets tg;  // c 10 +- 1 kPa, phi 30 +- 1 deg
+  auto need = [&](double c_kpa, double phi) { return correction_need(MaterialStrength{c_kpa * 1e3, 0.9e3, phi, 0.8}, tg); };
+  EXPECT_FALSE(need(10.9, 29.1).any());
+  const CorrectionNeed c_only = need(11.2, 30.5);
   EXPECT_TRUE(c_only.cohesion);
   EXPECT_FALSE(c_only.friction);
-  const CorrectionNeed noisy_c = need(11.05, 0.93, 28.24, 0.86);  // c misses by 1.05 < 2 SE; phi by 1.76 > 2 SE
-  EXPECT_FALSE(noisy_c.cohesion);
-  EXPECT_TRUE(noisy_c.friction);
-  EXPECT_FALSE(need(12.5, 1.5, 32.5, 1.3).any());  // beyond the goals, within twice the SE
-  EXPECT_TRUE(need(7.0, std::nan(""), 30, std::nan("")).cohesion);  // no SE (one packing): the goal alone
-  EXPECT_FALSE(need(7.0, std::nan(""), 30, std::nan("")).friction);
+  EXPECT_TRUE(need(10, 28.8).friction);
+  EXPECT_FALSE(need(10, 28.8).cohesion);
+}
+
+// The share of the first check's miss taken for the surface's bias minimises the expected
+// squared error of that estimate when the surface's level is the mean of n_d packings and the
+// check's of n_c, all scattering alike: on 40,000 draws (sd 3 a packing, 3 design and 16 check
+// packings) the share 16/19 beats taking the whole miss, none of it, and shares 0.1 either side.
+TEST(MaterialCalibration, TheCorrectionShareIsTheCheckWeightInThePooledLevel) {
+  const int nd = 3, nc = 16;
+  const double k = correction_share(nd, nc);
+  EXPECT_DOUBLE_EQ(k, 16.0 / 19.0);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> packing(0.0, 3.0);
+  auto mean_of = [&](int n) {
+    double s = 0;
+    for (int i = 0; i < n; ++i) s += packing(rng);
+    return s / n;
+  };
+  std::array<double, 5> shares{0.0, k - 0.1, k, std::min(1.0, k + 0.1), 1.0}, mse{};
+  const int draws = 40000;
+  for (int d = 0; d < draws; ++d) {
+    const double bias = -mean_of(nd);          // the surface's level: the design packings' mean
+    const double miss = bias + mean_of(nc);    // the check: truth plus its packings' mean
+    for (size_t s = 0; s < shares.size(); ++s) mse[s] += std::pow(shares[s] * miss - bias, 2) / draws;
+  }
+  for (size_t s = 0; s < shares.size(); ++s) {
+    if (s == 2) continue;
+    EXPECT_LT(mse[2], mse[s]) << "share " << shares[s];
+  }
+  EXPECT_NEAR(mse[2], k * 9.0 / nc, 0.03 * k * 9.0 / nc);  // the closed form: k sigma^2 / n_c
 }
 
 // The calibration recovers known micro-parameters from their own element-test targets

@@ -57,20 +57,22 @@ inline MaterialRecovery recover_known_material(unsigned seed, bool back_check) {
   BiaxialOptions b = o.biaxial;
   b.packings = o.design_packings;  // the design's own specimens (its seeds)
   b.threads = 2;
-  const std::vector<BiaxialSpecimen> specimens = settle_biaxial_specimens(o.packing, o.r_lo, o.r_hi, b);
+  PackingOptions design = o.packing;
+  design.seed = material_set_seed(o.packing.seed, MaterialSet::design);
+  const std::vector<BiaxialSpecimen> specimens = settle_biaxial_specimens(design, o.r_lo, o.r_hi, b);
   BiaxialOptions e = b;
   e.confining_stresses = {30e3};  // the springs' design level: the middle one
   e.axial_strain = 2 * e.modulus_strain;
   MicroParameters net = r.known;
   net.bond_strength = 1e12, net.rolling_friction = 0;
-  const BiaxialResult network = biaxial_material(specimens, o.packing, net, e);
-  const MaterialStrength strength = strength_of(biaxial_material(specimens, o.packing, r.known, b));
+  const BiaxialResult network = biaxial_material(specimens, design, net, e);
+  const MaterialStrength strength = strength_of(biaxial_material(specimens, design, r.known, b));
   o.targets.youngs_modulus = network.youngs_modulus.mean;
   o.targets.poisson_ratio = network.poisson_ratio.mean;
   o.targets.cohesion = strength.cohesion;
   o.targets.friction_deg = strength.friction_deg;
   r.calibration = calibrate_material(o);
-  if (back_check) r.back = strength_of(biaxial_material(specimens, o.packing, r.calibration.micro, b));
+  if (back_check) r.back = strength_of(biaxial_material(specimens, design, r.calibration.micro, b));
   return r;
 }
 
