@@ -59,22 +59,25 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
                    test, other.cohesion / 1e3, other.cohesion_std_error / 1e3, other.friction_deg, other.friction_std_error_deg,
                    slope::label(cal.options.strength_test == slope::StrengthTest::biaxial ? slope::StrengthTest::direct_shear : slope::StrengthTest::biaxial));
   if (!cal.corrections.empty())
-    r += fmt::format("\nThe corrections take {:.3f} of the first check's miss for the surface's bias (its {} packings against the design's {}), "
-                     "the rest for those packings' own deviation.\n",
-                     cal.correction_share, cal.options.check_packings, cal.options.design_packings);
+    r += fmt::format("\nThe corrections take {:.3f} of the first check's miss of the surface for the surface's bias (its {} packings against "
+                     "the design's {}), the rest for those packings' own deviation: {:+.2f} kPa in c, {:+.4f} in tan(phi).\n",
+                     cal.correction_share, cal.options.check_packings, cal.options.design_packings, cal.own_cohesion / 1e3, cal.own_tan_phi);
   for (size_t k = 0; k < cal.corrections.size(); ++k) {
     const auto& q = cal.corrections[k];
     r += fmt::format("\nCorrection {} (secant step): the measurement before it read c = {:.2f} +- {:.2f} kPa, phi = {:.2f} +- {:.2f} deg "
                      "on the first check's packings; its miss of the {} {:+.2f} kPa in c, {:+.4f} in tan(phi); stepped to s_b = {:.1f} kPa, "
                      "mu_r = {:.4f} ({}), {}.\n",
                      k + 1, q.before.cohesion / 1e3, q.before.cohesion_std_error / 1e3, q.before.friction_deg, q.before.friction_std_error_deg,
-                     k == 0 ? "surface's prediction" : "secant model's prediction", q.cohesion_bias / 1e3, q.tan_phi_bias, q.solution.x / 1e3,
+                     k == 0 ? "surface's prediction" : "secant model's prediction", q.cohesion_miss / 1e3, q.tan_phi_miss, q.solution.x / 1e3,
                      q.solution.y, q.solution.reached ? "reached" : "not reached",
                      q.remeasured ? fmt::format("measured again on the same packings (the model's update): c = {:.2f} +- {:.2f} kPa, phi = {:.2f} +- {:.2f} deg",
                                                 q.after.cohesion / 1e3, q.after.cohesion_std_error / 1e3, q.after.friction_deg,
                                                 q.after.friction_std_error_deg)
-                                  : std::string("checked on fresh packings"));
+                                  : std::string("not measured on them (the last round allowed)"));
   }
+  if (cal.fresh_check)
+    r += fmt::format("\nThe point that stands (s_b = {:.1f} kPa, mu_r = {:.4f}) was checked on fresh packings: the targets table above.\n",
+                     cal.solution.x / 1e3, cal.solution.y);
   r += fmt::format("\n## Strength: {} over (s_b, mu_r)\n\n| s_b (kPa) | mu_r | c (kPa) | SE | phi (deg) | SE |\n|---:|---:|---:|---:|---:|---:|\n", test);
   for (const auto& p : cal.strength_design)
     r += fmt::format("| {:.1f} | {:.3f} | {:.2f} | {} | {:.2f} | {} |\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
@@ -130,11 +133,11 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
       ->capture_default_str();
   cmd->add_option("--packings", c->o.design_packings, "Packings of the design tests")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--check-packings", c->o.check_packings, "Fresh packings of the check")->check(CLI::Range(2, 100))->capture_default_str();
-  cmd->add_option("--correction-rounds", c->o.correction_rounds, "Secant steps for a check that misses c or phi: each but the last measured on the check's own packings, the last checked on fresh ones")
+  cmd->add_option("--correction-rounds", c->o.correction_rounds, "Secant steps where the first check misses c or phi: each but the last allowed measured again on the check's own packings, the point that stands checked on fresh ones")
       ->check(CLI::Range(0, 5))->capture_default_str();
   cmd->add_option("--radius-lo", c->o.r_lo, "Smallest disc radius, m")->check(CLI::Range(1e-3, 10.0))->capture_default_str();
   cmd->add_option("--radius-hi", c->o.r_hi, "Largest disc radius, m")->check(CLI::Range(1e-3, 10.0))->capture_default_str();
-  cmd->add_option("--seed", c->o.packing.seed, "Seed of the first packing")->check(CLI::Range(0.0, 9.2e18))->capture_default_str();
+  cmd->add_option("--seed", c->o.packing.seed, "Seed of the run: each set of specimens (design, first check, fresh check) draws its packings from its own seed mixed from this one")->check(CLI::Range(0.0, 9.2e18))->capture_default_str();
   cmd->add_option("--threads", c->o.threads, "Threads (tests spread over them)")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("material-calibrate"));
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->footer("Writes material.toml (read by demcal slope --material), targets.csv, the design tables, stress_strain.png, report.md, summary.json (docs/material.md).");
@@ -199,7 +202,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
       nlohmann::json corrections = nlohmann::json::array();
       for (const auto& q : cal.corrections)
         corrections.push_back({{"before_cohesion_kPa", q.before.cohesion / 1e3}, {"before_friction_deg", q.before.friction_deg},
-                               {"cohesion_bias_kPa", q.cohesion_bias / 1e3}, {"tan_phi_bias", q.tan_phi_bias},
+                               {"cohesion_miss_of_prediction_kPa", q.cohesion_miss / 1e3}, {"tan_phi_miss_of_prediction", q.tan_phi_miss},
                                {"bond_strength_kPa", q.solution.x / 1e3}, {"rolling_friction", q.solution.y}, {"reached", q.solution.reached},
                                {"remeasured_on_first_check_packings", q.remeasured},
                                {"after_cohesion_kPa", mpi::json_number(q.after.cohesion / 1e3)},
@@ -224,6 +227,9 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"strength_test", slope::to_string(o.strength_test)},
           {"corrections", corrections},
           {"correction_share", cal.correction_share},
+          {"first_check_own_deviation", cal.corrections.empty() ? nlohmann::json(nullptr)
+                                                                : nlohmann::json{{"cohesion_kPa", cal.own_cohesion / 1e3}, {"tan_phi", cal.own_tan_phi}}},
+          {"checked_on_fresh_packings", cal.fresh_check},
           {"residual", {{"test", slope::to_string(o.strength_test)}, {"cohesion_kPa", file.residual_cohesion / 1e3},
                         {"friction_deg", file.residual_friction_deg}}},
           {"other_test", {{"cohesion_kPa", cal.check_other.cohesion / 1e3}, {"cohesion_se_kPa", cal.check_other.cohesion_std_error / 1e3},

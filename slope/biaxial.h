@@ -60,7 +60,7 @@ struct BiaxialOptions {
   // Of sqrt(m_min / k_n): the slope's own (slope_model.h), so the element tests measure the
   // material the slope simulates. Against 0.1 on 16 common packings of the calibrated material:
   // network E -0.3%, nu +0.002, c -0.32 kPa, phi +0.36 deg (within the check's SE), at half the
-  // cost (docs/material.md, "The time step of the element tests").
+  // cost (docs/material.md, "The element tests": the time step).
   double dt_fraction = 0.2;
   double local_damping = 0.7;
   double servo_time = 0.25;         // s, the servo's time constant

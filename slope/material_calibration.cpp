@@ -107,69 +107,6 @@ StrengthSurface::Solution StrengthSurface::solve(double c_target, double t_targe
   return s;
 }
 
-SecantModel SecantModel::tangent_of(const StrengthSurface& s, double x, double y) {
-  SecantModel m;
-  m.x_lo = s.cohesion.x_lo, m.x_hi = s.cohesion.x_hi, m.y_lo = s.cohesion.y_lo, m.y_hi = s.cohesion.y_hi;
-  const double u = unit(x, m.x_lo, m.x_hi), v = unit(y, m.y_lo, m.y_hi);
-  auto grad = [&](const std::array<double, 6>& a, double* g) {
-    g[0] = a[1] + 2 * a[3] * u + a[4] * v;
-    g[1] = a[2] + a[4] * u + 2 * a[5] * v;
-  };
-  grad(s.cohesion.a, &m.jacobian[0]);
-  grad(s.tan_phi.a, &m.jacobian[2]);
-  return m;
-}
-
-void SecantModel::update(double x0, double y0, double x1, double y1, double dc, double dt) {
-  const double su = unit(x1, x_lo, x_hi) - unit(x0, x_lo, x_hi), sv = unit(y1, y_lo, y_hi) - unit(y0, y_lo, y_hi);
-  const double s2 = su * su + sv * sv;
-  if (!(s2 > 0)) return;
-  const double rc = dc - (jacobian[0] * su + jacobian[1] * sv), rt = dt - (jacobian[2] * su + jacobian[3] * sv);
-  jacobian[0] += rc * su / s2, jacobian[1] += rc * sv / s2;
-  jacobian[2] += rt * su / s2, jacobian[3] += rt * sv / s2;
-}
-
-StrengthSurface::Solution SecantModel::step(double x, double y, double c, double t, double c_target, double t_target) const {
-  // In miss units: minimise |J d - r|^2 over d with (u, v) + d in the unit box. The problem is a
-  // convex quadratic in two variables, so its minimum is the unconstrained one when that lies
-  // inside, else the best of the four edges' clamped 1D minima.
-  const double a = jacobian[0] / StrengthSurface::kCohesionUnit, b = jacobian[1] / StrengthSurface::kCohesionUnit;
-  const double e = jacobian[2] / StrengthSurface::kTanPhiUnit, f = jacobian[3] / StrengthSurface::kTanPhiUnit;
-  const double rc = (c_target - c) / StrengthSurface::kCohesionUnit, rt = (t_target - t) / StrengthSurface::kTanPhiUnit;
-  const double u0 = unit(x, x_lo, x_hi), v0 = unit(y, y_lo, y_hi);
-  auto cost = [&](double u, double v) {
-    const double du = u - u0, dv = v - v0;
-    return std::pow(a * du + b * dv - rc, 2) + std::pow(e * du + f * dv - rt, 2);
-  };
-  double bu = std::clamp(u0, 0.0, 1.0), bv = std::clamp(v0, 0.0, 1.0), best = HUGE_VAL;
-  const double det = a * f - b * e;
-  bool inside = false;
-  if (std::abs(det) > 1e-12 * (a * a + b * b + e * e + f * f)) {
-    const double u = u0 + (f * rc - b * rt) / det, v = v0 + (a * rt - e * rc) / det;
-    if (u >= 0 && u <= 1 && v >= 0 && v <= 1) bu = u, bv = v, best = cost(u, v), inside = true;
-  }
-  if (!inside) {
-    // An edge: one coordinate fixed, the other a 1D least squares (p d - q)^2 + (r d - s)^2.
-    auto along = [&](bool u_fixed, double fixed) {
-      const double du = u_fixed ? fixed - u0 : 0, dv = u_fixed ? 0 : fixed - v0;
-      const double p = u_fixed ? b : a, r = u_fixed ? f : e;
-      const double q = rc - (a * du + b * dv), sq = rt - (e * du + f * dv);
-      const double start = u_fixed ? v0 : u0, pp = p * p + r * r;
-      const double free = std::clamp(start + (pp > 0 ? (p * q + r * sq) / pp : 0.0), 0.0, 1.0);
-      const double u = u_fixed ? fixed : free, v = u_fixed ? free : fixed;
-      if (const double k = cost(u, v); k < best) best = k, bu = u, bv = v;
-    };
-    for (double side : {0.0, 1.0}) along(true, side), along(false, side);
-  }
-  StrengthSurface::Solution s;
-  s.x = x_lo + bu * (x_hi - x_lo);
-  s.y = y_lo + bv * (y_hi - y_lo);
-  s.cohesion = c + jacobian[0] * (bu - u0) + jacobian[1] * (bv - v0);
-  s.tan_phi = t + jacobian[2] * (bu - u0) + jacobian[3] * (bv - v0);
-  s.reached = std::abs(s.cohesion - c_target) <= std::max(0.01 * c_target, 100.0) && std::abs(s.tan_phi - t_target) <= 0.01 * t_target;
-  return s;
-}
-
 StrengthTest parse_strength_test(const std::string& name) { return parse_keyword(kStrengthTestKeywords, name, "strength test"); }
 const char* to_string(StrengthTest t) { return to_keyword(kStrengthTestKeywords, t); }
 const char* label(StrengthTest t) { return t == StrengthTest::biaxial ? "biaxial" : "direct shear"; }
@@ -213,12 +150,12 @@ std::string MaterialCalibrationOptions::validate() const {
   return {};
 }
 
-unsigned long material_set_seed(unsigned long seed, MaterialSet set) {
+std::uint64_t material_set_seed(std::uint64_t seed, MaterialSet set) {
   // splitmix64 (Steele, Lea and Flood 2014) of the seed advanced by the set's index.
-  std::uint64_t z = static_cast<std::uint64_t>(seed) + (static_cast<std::uint64_t>(set) + 1) * 0x9E3779B97F4A7C15ull;
+  std::uint64_t z = seed + (static_cast<std::uint64_t>(set) + 1) * 0x9E3779B97F4A7C15ull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return static_cast<unsigned long>(z ^ (z >> 31));
+  return z ^ (z >> 31);
 }
 
 PackingOptions with_springs(const PackingOptions& po, const MicroParameters& m) {
@@ -285,17 +222,6 @@ struct RatioResidual {
 };
 
 }  // namespace
-
-double correction_share(int design_packings, int check_packings) {
-  return double(check_packings) / double(check_packings + design_packings);
-}
-
-CorrectionNeed correction_need(const MaterialStrength& estimate, const MaterialTargets& targets) {
-  CorrectionNeed need;
-  need.cohesion = std::abs(estimate.cohesion - targets.cohesion) > targets.cohesion_tolerance;
-  need.friction = std::abs(estimate.friction_deg - targets.friction_deg) > targets.friction_tolerance_deg;
-  return need;
-}
 
 MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, const std::function<void(const std::string&, double)>& progress) {
   if (const auto err = o.validate(); !err.empty()) throw std::invalid_argument("material calibration: " + err);
@@ -471,57 +397,38 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   };
   check_strength(fresh, fresh_specimens);
   require_envelope("check");
-  // 4. Correction: secant steps from the surface's tangent at the solution. Every step but the
-  // last is measured on the first check's packings, so the difference from the measurement
-  // before it is the step's own effect (common random numbers), and Broyden's rule updates the
-  // model with it; the last step's point is checked on packings no step has seen, and that
-  // check stands. The first check's miss is split by correction_share: the surface's bias,
-  // which the steps remove, and the first check's packings' own deviation, which stays in every
-  // measurement on them (so the steps aim there at the targets plus that deviation).
-  const double tan_target = std::tan(to_radians(tg.friction_deg));
+  // 4. Correction (run_corrections): secant steps measured on the first check's packings, the
+  // point that stands checked on the fresh set.
   const PackingOptions first_on = final_on;
   const std::vector<BiaxialSpecimen> first_specimens = final_specimens;
-  const MaterialStrength first = cal.check_strength;
   cal.correction_share = correction_share(o.design_packings, o.check_packings);
-  const double own_c = (1 - cal.correction_share) * (first.cohesion - tg.cohesion);
-  const double own_t = (1 - cal.correction_share) * (std::tan(to_radians(first.friction_deg)) - tan_target);
-  SecantModel model = SecantModel::tangent_of(cal.surface, cal.solution.x, cal.solution.y);
-  double predicted_c = cal.solution.cohesion, predicted_t = cal.solution.tan_phi;
-  for (int round = 1; round <= o.correction_rounds; ++round) {
-    const MaterialStrength seen = cal.check_strength;
-    const double seen_t = std::tan(to_radians(seen.friction_deg));
-    MaterialStrength estimate = seen;  // the material's strength there, the packings' deviation taken out
-    estimate.cohesion -= own_c;
-    estimate.friction_deg = to_degrees(std::atan(seen_t - own_t));
-    if (!correction_need(estimate, tg).any()) break;
-    report("correction", double(round - 1) / o.correction_rounds);
-    StrengthCorrection k;
-    k.before = seen;
-    k.cohesion_bias = seen.cohesion - predicted_c;
-    k.tan_phi_bias = seen_t - predicted_t;
-    const double from_x = cal.solution.x, from_y = cal.solution.y;
-    cal.solution = model.step(from_x, from_y, seen.cohesion, seen_t, tg.cohesion + own_c, tan_target + own_t);
-    predicted_c = cal.solution.cohesion, predicted_t = cal.solution.tan_phi;
-    k.solution = cal.solution;
-    cal.micro.bond_strength = bonded_strength(cal.solution.x);
-    cal.micro.rolling_friction = cal.solution.y;
-    k.remeasured = round < o.correction_rounds;
-    cal.corrections.push_back(k);
-    if (!k.remeasured) break;
-    check_strength(first_on, first_specimens);
-    require_envelope("correction's measurement");
-    cal.corrections.back().after = cal.check_strength;
-    model.update(from_x, from_y, cal.solution.x, cal.solution.y, cal.check_strength.cohesion - seen.cohesion,
-                 std::tan(to_radians(cal.check_strength.friction_deg)) - seen_t);
-  }
-  if (!cal.corrections.empty()) {
-    PackingOptions next = po;
-    next.seed = material_set_seed(o.packing.seed, MaterialSet::fresh_check);
-    BiaxialOptions bn = bc;  // the biaxial specimens the fresh check uses
-    if (!by_biaxial) bn.packings = std::min(o.check_packings, o.other_test_packings);
-    check_strength(next, settle_biaxial_specimens(next, o.r_lo, o.r_hi, bn));
-    require_envelope("correction's check");
-  }
+  int measured = 0;
+  const CorrectionResult corrected = run_corrections(
+      cal.surface, cal.solution, cal.check_strength, tg, o.correction_rounds, cal.correction_share,
+      [&](MaterialSet set, double x, double y) {
+        report("correction", double(measured++) / std::max(1, o.correction_rounds));
+        cal.micro.bond_strength = bonded_strength(x);
+        cal.micro.rolling_friction = y;
+        if (set == MaterialSet::fresh_check) {
+          PackingOptions next = po;
+          next.seed = material_set_seed(o.packing.seed, MaterialSet::fresh_check);
+          BiaxialOptions bn = bc;  // the biaxial specimens the fresh check uses
+          if (!by_biaxial) bn.packings = std::min(o.check_packings, o.other_test_packings);
+          check_strength(next, settle_biaxial_specimens(next, o.r_lo, o.r_hi, bn));
+          require_envelope("correction's check");
+        } else {
+          check_strength(first_on, first_specimens);
+          require_envelope("correction's measurement");
+        }
+        return cal.check_strength;
+      });
+  cal.solution = corrected.solution;
+  cal.corrections = corrected.corrections;
+  cal.own_cohesion = corrected.own_cohesion, cal.own_tan_phi = corrected.own_tan_phi;
+  cal.fresh_check = corrected.fresh;
+  cal.micro.bond_strength = bonded_strength(cal.solution.x);
+  cal.micro.rolling_friction = cal.solution.y;
+  cal.check_strength = corrected.check;
   // The other test, reported beside, on the packings of the check that stands (a round's
   // correction makes the earlier check's void).
   cal.check_other = run_check_test(!by_biaxial, final_on, final_specimens);

@@ -34,6 +34,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -140,9 +141,10 @@ struct MaterialCalibrationOptions {
   // about 3 draws in 5 even on target).
   int design_packings = 3, check_packings = 16;
   int other_test_packings = 4;       // the check's packings of the test that is not the strength test
-  // Secant steps where the check's pooled estimate misses c or phi (correction_need): each but
-  // the last is measured on the first check's packings and updates the step's model; the last
-  // step's point is checked on fresh packings, and that check is the one reported.
+  // Secant steps where the check's pooled estimate misses c or phi (run_corrections): each but
+  // the last allowed is measured on the first check's packings and updates the step's model
+  // (rounds stop early where that measurement meets the goals); the point that stands is then
+  // checked on fresh packings, and that check is the one reported.
   int correction_rounds = 2;
   int threads = 1;
   std::string validate() const;
@@ -181,22 +183,25 @@ struct SecantModel {
   // Broyden's update from a measured step (x0, y0) -> (x1, y1) that changed c by dc (Pa) and
   // tan(phi) by dt: J += (d - J s) s^T / |s|^2, s in unit coordinates. A zero step changes nothing.
   void update(double x0, double y0, double x1, double y1, double dc, double dt);
-  // From (x, y), where (c, t) was measured: the point of the box whose linear prediction is
-  // nearest the targets in StrengthSurface::miss (the exact box-constrained least squares);
-  // `reached` as the surface's solve (within 1% of each target, c: or 0.1 kPa).
-  StrengthSurface::Solution step(double x, double y, double c, double t, double c_target, double t_target) const;
+  // From (x, y), where (c, t) was measured: the point whose linear prediction is nearest the
+  // targets in StrengthSurface::miss (the exact box-constrained least squares), within the box
+  // and within `max_step` of (x, y) in each unit coordinate (a correction is local: half the
+  // design's range by default; no recorded round has stepped more than 0.27). Where the model is
+  // singular (a line of equally good points) the nearest of them, the pseudo-inverse's step.
+  // `reached`: the prediction within 1% of each target (c: or 0.1 kPa).
+  StrengthSurface::Solution step(double x, double y, double c, double t, double c_target, double t_target,
+                                 double max_step = 0.5) const;
 };
 
 // A correction round: from the point the last measurement was made, one secant step toward the
-// targets. `miss` is that measurement against the model's prediction there (the first round's:
-// against the strength surface).
+// targets.
 struct StrengthCorrection {
   MaterialStrength before;            // the measurement stepped from (on the first check's packings)
-  double cohesion_bias = 0;           // Pa: measured - predicted at the point stepped from
-  double tan_phi_bias = 0;
+  double cohesion_miss = 0;           // Pa: `before` - the model's prediction there (the first
+  double tan_phi_miss = 0;            // round's model: the strength surface)
   StrengthSurface::Solution solution;  // the step's point and the model's prediction there
-  bool remeasured = false;            // measured again on the first check's packings (all rounds
-                                      // but the last); the last goes to the fresh check
+  bool remeasured = false;            // measured again on the first check's packings (every round
+                                      // but the last allowed); the fresh set checks the last point
   MaterialStrength after{NAN, NAN, NAN, NAN};  // that measurement (NaN: not remeasured)
 };
 
@@ -219,6 +224,33 @@ struct CorrectionNeed {
 };
 CorrectionNeed correction_need(const MaterialStrength& check, const MaterialTargets& targets);
 
+// The calibration's three sets of specimens: the design's, the first check's (which the
+// correction rounds measure again) and the fresh check's. A set's packings are the seeds
+// base + 0..n-1 with base = splitmix64 of (seed, set), so the sets of one run, and the runs of
+// any two seeds, draw disjoint packings (to a chance of ~n^2 / 2^64). Until 2026-12-18 they were
+// seed + k, seed + 1000 + k and seed + 2000 + k: runs at seeds 1, 2 and 3 shared all but one or
+// two packings of every set, and were not independent draws.
+enum class MaterialSet { design = 0, first_check = 1, fresh_check = 2 };
+std::uint64_t material_set_seed(std::uint64_t seed, MaterialSet set);
+
+// The correction rounds (step 4 of calibrate_material) on any measurement: `measure(set, x, y)`
+// is the strength test of the material (s_b, mu_r) = (x, y) on the first check's packings
+// (MaterialSet::first_check) or on the fresh ones (fresh_check). From the first solve and its
+// check: the first check's own deviation, (1 - share) x (check - surface at the solution); while
+// the check less that deviation misses a goal (correction_need) and rounds are left, a secant
+// step, measured again on the first check's packings (Broyden's update) unless it is the last
+// round allowed; the point that stands is then checked once on the fresh set.
+struct CorrectionResult {
+  StrengthSurface::Solution solution;       // the point that stands
+  std::vector<StrengthCorrection> corrections;
+  double own_cohesion = 0, own_tan_phi = 0;  // Pa, -: the first check's packings' own deviation
+  MaterialStrength check;                   // the check that stands (the first, or the fresh set's)
+  bool fresh = false;                       // the fresh set measured it (a round ran)
+};
+CorrectionResult run_corrections(const StrengthSurface& surface, const StrengthSurface::Solution& solution,
+                                 const MaterialStrength& first_check, const MaterialTargets& targets, int rounds, double share,
+                                 const std::function<MaterialStrength(MaterialSet, double, double)>& measure);
+
 struct TargetCheck {
   std::string name, unit;            // e.g. "c", "kPa"
   double target = 0, reached = 0, std_error = 0, tolerance = 0;
@@ -240,6 +272,8 @@ struct MaterialCalibration {
   StrengthSurface::Solution solution;             // the last solve (after the corrections)
   std::vector<StrengthCorrection> corrections;
   double correction_share = 0;       // of the first check's miss taken for the surface's bias
+  double own_cohesion = 0, own_tan_phi = 0;  // the first check's packings' own deviation (rounds ran)
+  bool fresh_check = false;          // the check that stands is the fresh set's (a round ran)
   BiaxialResult check_elastic;       // the network (unbreakable bonds): E, nu
   BiaxialResult check_biaxial;       // the whole material: peaks, initial-loading moduli, envelope
   ShearResult check_shear;
@@ -248,15 +282,6 @@ struct MaterialCalibration {
   long element_tests = 0;            // biaxial tests + direct-shear levels run
   double seconds_stiffness = 0, seconds_strength = 0, seconds_check = 0;
 };
-
-// The calibration's three sets of specimens: the design's, the first check's (which the
-// correction rounds measure again) and the fresh check's. A set's packings are the seeds
-// base + 0..n-1 with base = splitmix64 of (seed, set), so the sets of one run, and the runs of
-// any two seeds, draw disjoint packings (to a chance of ~n^2 / 2^64). Until 2026-12-18 they were
-// seed + k, seed + 1000 + k and seed + 2000 + k: runs at seeds 1, 2 and 3 shared all but one or
-// two packings of every set, and were not independent draws.
-enum class MaterialSet { design = 0, first_check = 1, fresh_check = 2 };
-unsigned long material_set_seed(unsigned long seed, MaterialSet set);
 
 // The element tests' PackingOptions with the given springs (specimens are settled with the
 // recipe's own springs, as the slope packing is, and tested with these).

@@ -105,7 +105,7 @@ TEST(SecantModel, TangentIsTheSurfacesSlopeAndBroydensUpdateCorrectsAnOvershoot)
   same.update(30e3, 0.1, 30e3, 0.1, 1e3, 0.1);
   EXPECT_EQ(same.jacobian, weak.jacobian);
   // Out of the box: the best point of the box (no grid point of the box predicts closer), not reached.
-  const auto far = exact.step(30e3, 0.1, c_of(30e3, 0.1), t_of(30e3, 0.1), 60e3, 0.9);
+  const auto far = exact.step(30e3, 0.1, c_of(30e3, 0.1), t_of(30e3, 0.1), 60e3, 0.9, 1.0);  // the whole box
   EXPECT_FALSE(far.reached);
   EXPECT_GE(far.x, 0);
   EXPECT_LE(far.x, x_hi);
@@ -119,6 +119,140 @@ TEST(SecantModel, TangentIsTheSurfacesSlopeAndBroydensUpdateCorrectsAnOvershoot)
   EXPECT_NEAR(StrengthSurface::miss(far.cohesion, far.tan_phi, 60e3, 0.9), at_far, 1e-9 * at_far);
   for (int i = 0; i <= 40; ++i)
     for (int j = 0; j <= 40; ++j) EXPECT_GE(model_miss(i * x_hi / 40, j * y_hi / 40), at_far * (1 - 1e-12)) << i << " " << j;
+}
+
+// The step where the model is singular (phi's row a multiple of c's: a line of equally good
+// points) is the pseudo-inverse's, the nearest of them, not a jump to an edge; a zero mu_r column
+// leaves mu_r where it was; and no step leaves its trust region (max_step of the box).
+TEST(SecantModel, SingularModelStepsToTheNearestBestPointWithinItsRegion) {
+  SecantModel m;
+  m.x_hi = 80e3, m.y_hi = 0.25;
+  m.jacobian = {20e3, 0.0, 0.2, 0.0};  // neither c nor tan(phi) moves with mu_r
+  const auto s = m.step(40e3, 0.1, 8e3, 0.55, 10e3, 0.58);
+  EXPECT_DOUBLE_EQ(s.y, 0.1) << "a zero mu_r column does not move mu_r";
+  EXPECT_GT(s.x, 40e3);
+  m.jacobian = {20e3, 4e3, 0.2, 0.04};  // rank 1: tan(phi) = c / 1e5 along every step
+  const auto r = m.step(40e3, 0.1, 8e3, 0.55, 10e3, 0.57);
+  const double du = (r.x - 40e3) / 80e3, dv = (r.y - 0.1) / 0.25;
+  EXPECT_NEAR(dv / du, 4e3 / 20e3, 1e-9) << "the pseudo-inverse's step lies along J's row";
+  EXPECT_LT(std::hypot(du, dv), 0.5);
+  // A far target: the step stops at max_step in each unit coordinate.
+  m.jacobian = {20e3, -8e3, -0.05, 0.30};
+  const auto far = m.step(40e3, 0.1, 8e3, 0.55, 40e3, 0.9, 0.25);
+  EXPECT_LE(std::abs(far.x - 40e3) / 80e3, 0.25 + 1e-12);
+  EXPECT_LE(std::abs(far.y - 0.1) / 0.25, 0.25 + 1e-12);
+  EXPECT_FALSE(far.reached);
+}
+
+// The correction rounds on a closed-form material: truth c = 1 kPa + 0.25 s_b, tan(phi) =
+// 0.40 + 1.2 mu_r (c does not move with mu_r); the design's surface has the right slope in c and
+// a level 2 kPa low, and half the right slope of tan(phi) in mu_r (its first solve at 0.10, the
+// truth's target at 0.148); the
+// fresh set reads (-0.3 kPa, +0.002) off the truth, the first check's packings what the pooled
+// share makes of the surface's bias (their own deviation, estimated exactly). Two rounds land the
+// truth well within the goals, the fresh set is measured once, at the point that stands, and every
+// measurement on the first check's packings is recorded; no rounds leave the first check
+// standing; one round goes straight to the fresh set; an exact tangent stops after the first
+// remeasurement.
+TEST(MaterialCalibration, CorrectionRoundsLandOnTheTargetsOfAClosedFormMaterial) {
+  const double x_hi = 80e3, y_hi = 0.25;
+  auto c_true = [](double x, double) { return 1e3 + 0.25 * x; };
+  auto t_true = [](double, double y) { return 0.40 + 1.2 * y; };
+  const double share = correction_share(3, 16);
+  const double bias_c = 2e3;  // truth - surface in c
+  // The first set's offset, chosen (in `run`) as the pooled rule estimates it from the surface's
+  // bias D at the first solve: own = (1 - share) (D + own), so own = (1 - share) / share x D.
+  double off_a_c = 0, off_a_t = 0;
+  const double off_b_c = -0.3e3, off_b_t = 0.002;
+  auto surface_with = [&](double t_slope, double t_offset) {  // the surface's tan(phi): 0.40 + t_slope mu_r + t_offset
+    std::vector<double> xs, ys, cs, ts;
+    for (double x : {0.0, 40e3, 80e3})
+      for (double y : {0.0, 0.125, 0.25})
+        xs.push_back(x), ys.push_back(y), cs.push_back(c_true(x, y) - bias_c), ts.push_back(0.40 + t_slope * y + t_offset);
+    StrengthSurface s;
+    s.cohesion = Quadratic2::fit(xs, ys, cs);
+    s.tan_phi = Quadratic2::fit(xs, ys, ts);
+    return s;
+  };
+  const MaterialTargets tg;  // 10 kPa, 30 deg
+  const double tt = std::tan(to_radians(30.0));
+  auto strength = [](double c, double t) { return MaterialStrength{c, 0.8e3, to_degrees(std::atan(t)), 0.7}; };
+  struct Log { std::vector<MaterialSet> sets; std::vector<double> xs, ys; } log;
+  auto measure = [&](MaterialSet set, double x, double y) {
+    log.sets.push_back(set), log.xs.push_back(x), log.ys.push_back(y);
+    const bool a = set == MaterialSet::first_check;
+    return strength(c_true(x, y) + (a ? off_a_c : off_b_c), t_true(x, y) + (a ? off_a_t : off_b_t));
+  };
+  auto run = [&](const StrengthSurface& s, int rounds) {
+    log = {};
+    const auto sol = s.solve(tg.cohesion, tt);
+    EXPECT_TRUE(sol.reached);
+    off_a_c = (1 - share) / share * (c_true(sol.x, sol.y) - sol.cohesion);
+    off_a_t = (1 - share) / share * (t_true(sol.x, sol.y) - sol.tan_phi);
+    const MaterialStrength first = strength(c_true(sol.x, sol.y) + off_a_c, t_true(sol.x, sol.y) + off_a_t);
+    return run_corrections(s, sol, first, tg, rounds, share, measure);
+  };
+  const StrengthSurface weak = surface_with(0.6, 0.117);  // first solve at mu_r = 0.1, the truth's 0.148
+  const CorrectionResult two = run(weak, 2);
+  EXPECT_NEAR(two.own_cohesion, off_a_c, 1e-6);
+  EXPECT_NEAR(two.own_tan_phi, off_a_t, 1e-12);
+  ASSERT_EQ(two.corrections.size(), 2u);
+  EXPECT_TRUE(two.corrections[0].remeasured);
+  EXPECT_FALSE(two.corrections[1].remeasured);
+  EXPECT_TRUE(std::isnan(two.corrections[1].after.cohesion));
+  ASSERT_EQ(log.sets, (std::vector<MaterialSet>{MaterialSet::first_check, MaterialSet::fresh_check}));
+  EXPECT_EQ(log.xs.back(), two.solution.x);
+  EXPECT_EQ(log.ys.back(), two.solution.y);
+  EXPECT_DOUBLE_EQ(two.corrections[0].after.cohesion, c_true(log.xs[0], log.ys[0]) + off_a_c);
+  // After Broyden's update the truth lies well within the goals (the update is exact only along
+  // the first step, which moved s_b as well), and far closer than the tangent's step alone.
+  auto phi_miss = [&](const CorrectionResult& r) { return std::abs(to_degrees(std::atan(t_true(r.solution.x, r.solution.y))) - 30.0); };
+  EXPECT_NEAR(c_true(two.solution.x, two.solution.y), tg.cohesion, 0.1e3);
+  EXPECT_LT(phi_miss(two), 0.2);
+  EXPECT_TRUE(two.fresh);
+  EXPECT_NEAR(two.check.cohesion, tg.cohesion + off_b_c, 1e-3);
+  // The first step alone (the surface's tangent) overshoots phi: its measurement on the first
+  // check's packings lies beyond the target plus those packings' deviation.
+  const double aim_t = tt + off_a_t, before_t = std::tan(to_radians(two.corrections[0].before.friction_deg));
+  const double after_t = std::tan(to_radians(two.corrections[0].after.friction_deg));
+  EXPECT_GT((after_t - aim_t) / (before_t - aim_t), -1.2);
+  EXPECT_LT((after_t - aim_t) / (before_t - aim_t), -0.5) << "a half slope steps about twice as far as needed";
+  // No rounds: the first check stands, nothing is measured.
+  const CorrectionResult none = run(weak, 0);
+  EXPECT_TRUE(none.corrections.empty());
+  EXPECT_FALSE(none.fresh);
+  EXPECT_TRUE(log.sets.empty());
+  // One round: one step, checked on the fresh set only.
+  const CorrectionResult one = run(weak, 1);
+  ASSERT_EQ(one.corrections.size(), 1u);
+  EXPECT_FALSE(one.corrections[0].remeasured);
+  EXPECT_EQ(log.sets, std::vector<MaterialSet>{MaterialSet::fresh_check});
+  EXPECT_GT(phi_miss(one), 1.0) << "the tangent's step alone overshoots beyond the goal";
+  EXPECT_GT(phi_miss(one), 5 * phi_miss(two));
+  // An exact tangent: the first remeasurement meets the goals, the rounds stop, the fresh set checks it.
+  const CorrectionResult exact = run(surface_with(1.2, 0.03), 3);
+  ASSERT_EQ(exact.corrections.size(), 1u);
+  EXPECT_TRUE(exact.corrections[0].remeasured);
+  EXPECT_EQ(log.sets, (std::vector<MaterialSet>{MaterialSet::first_check, MaterialSet::fresh_check}));
+  EXPECT_LT(phi_miss(exact), 1e-6);
+}
+
+// The three sets' seeds: splitmix64, pinned (a change redraws every calibration), apart from each
+// other and from the neighbouring seeds' sets by far more than any set's packing count.
+TEST(MaterialCalibration, SetSeedsAreMixedApart) {
+  EXPECT_EQ(material_set_seed(1, MaterialSet::design), material_set_seed(1, MaterialSet::design));
+  std::vector<std::uint64_t> all;
+  for (std::uint64_t seed : {0ull, 1ull, 2ull, 3ull, 1000ull, 2000ull})
+    for (MaterialSet set : {MaterialSet::design, MaterialSet::first_check, MaterialSet::fresh_check})
+      all.push_back(material_set_seed(seed, set));
+  for (size_t i = 0; i < all.size(); ++i)
+    for (size_t j = i + 1; j < all.size(); ++j) {
+      const std::uint64_t gap = all[i] > all[j] ? all[i] - all[j] : all[j] - all[i];
+      EXPECT_GT(gap, 1000000u) << i << " " << j;
+    }
+  // splitmix64's first output from 0 and from 1 (the reference generator's published values).
+  EXPECT_EQ(material_set_seed(0, MaterialSet::design), 0xE220A8397B1DCDAFull);
+  EXPECT_EQ(material_set_seed(1, MaterialSet::design), 0x910A2DEC89025CC1ull);
 }
 
 // A round starts where the estimate of the material's strength misses a goal, by the tolerance.

@@ -401,7 +401,7 @@ TEST(Cli, CoarseSlopeWritesEveryOutputAndRefusesBadInput) {
 
 // The replication's material stage (material-calibrate at a coarse scale: a smoke test of the
 // command, not a calibration; one design packing of coarse discs, targets such specimens reach
-// with bonds, no re-solves) writes a material file that its slope stage runs on, with the
+// with bonds, no correction rounds) writes a material file that its slope stage runs on, with the
 // strength reduction by c, tan(phi) / F and each model's own strength by the material's
 // strength test.
 static void expect_material_feeds_the_slope(const fs::path& mat, const fs::path& slope) {

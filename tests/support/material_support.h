@@ -45,7 +45,7 @@ inline MaterialRecovery recover_known_material(unsigned seed, bool back_check) {
   o.shear.gravity_factors = {0.5, 1.0, 2.0};
   o.design_packings = 1, o.check_packings = 2, o.other_test_packings = 2;
   o.reduction_surface = false;
-  o.correction_rounds = 0;  // coarse specimens cannot show the 1 kPa goal: no re-solves
+  o.correction_rounds = 0;  // coarse specimens cannot show the 1 kPa goal: no correction rounds
   o.bond_strengths = {50e3, 125e3, 200e3};
   o.rolling_frictions = {0.05, 0.15, 0.25};
   o.stiffness_ratios = {0.1, 0.3, 1.0};
