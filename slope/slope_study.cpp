@@ -190,6 +190,23 @@ std::vector<LemReference> lem_references(const SlopeOutline& outline, const Stud
   return lem;
 }
 
+ReductionLevel reduction_level(const StrengthSurface& reduction, double bond_strength, const MaterialFile& material) {
+  ReductionLevel l;
+  const double c1 = reduction.cohesion(bond_strength, 1.0), t1 = reduction.tan_phi(bond_strength, 1.0);
+  l.cohesion0 = c1, l.tan_phi0 = t1;
+  if (std::isfinite(material.cohesion) && std::isfinite(material.friction_deg)) {
+    l.cohesion0 = material.cohesion, l.tan_phi0 = std::tan(to_radians(material.friction_deg));
+    l.cohesion_shift = l.cohesion0 - c1, l.tan_phi_shift = l.tan_phi0 - t1;
+  }
+  return l;
+}
+
+StrengthSurface::Solution reduction_trial(const StrengthSurface& reduction, const ReductionLevel& level, double factor) {
+  StrengthSurface::Solution s = reduction.solve(level.cohesion0 / factor - level.cohesion_shift, level.tan_phi0 / factor - level.tan_phi_shift);
+  s.cohesion += level.cohesion_shift, s.tan_phi += level.tan_phi_shift;
+  return s;
+}
+
 StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(const std::string&, double)>& progress) {
   if (const auto e = so_in.validate(); !e.empty()) throw std::invalid_argument("slope study: " + e);
   StudyOptions o = so_in;
@@ -285,10 +302,12 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
     res.reduction.mode = r.mode;
     const ModelOptions base = mo;
     std::optional<StrengthSurface> red;
+    ReductionLevel level;
     if (r.mode == ReductionMode::strength) {
       red = *o.material->reduction;
-      res.reduction.cohesion0 = red->cohesion(base.bond_strength, 1.0);
-      res.reduction.tan_phi0 = red->tan_phi(base.bond_strength, 1.0);
+      level = reduction_level(*red, base.bond_strength, *o.material);
+      res.reduction.cohesion0 = level.cohesion0;
+      res.reduction.tan_phi0 = level.tan_phi0;
     }
     // The model options of a trial factor.
     auto options_at = [&](double f, ReductionTrial* t) {
@@ -297,7 +316,7 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
         m.strength_reduction = f;
         return m;
       }
-      const auto sol = red->solve(res.reduction.cohesion0 / f, res.reduction.tan_phi0 / f);
+      const auto sol = reduction_trial(*red, level, f);
       m.bond_strength = bonded_strength(sol.x);
       m.mu_original = sol.y * base.mu_original;
       m.rolling_friction = sol.y * base.rolling_friction;

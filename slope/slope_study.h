@@ -69,6 +69,23 @@ struct FactorBracket {
 };
 FactorBracket search_failing_factor(const ReductionOptions& r, const std::function<TrialOutcome(double)>& trial);
 
+// Strength mode: the reduction surface's level. The surface's shape comes from its design (two
+// of the calibration's design specimens a point), but its level there is the design specimens',
+// which the calibration's check found off by up to 3 kPa and 3.5 deg; the material file's
+// measured strength (the check that stands) is the material's. So the surface is shifted to
+// give the measured c and tan(phi) at F = 1 (s_b*, lambda = 1), and a trial at F takes the point
+// of the shifted surface whose values are the measured ones divided by F. (Until 2026-12-18 the
+// surface's own values at F = 1 were divided: on 4043ab8's material they were 11.6 kPa, 26.9 deg
+// against the measured 9.39 kPa, 30.35 deg.) Without a finite measured strength: no shift.
+struct ReductionLevel {
+  double cohesion0 = 0, tan_phi0 = 0;      // Pa, -: the strength divided by F (the measured one)
+  double cohesion_shift = 0, tan_phi_shift = 0;  // measured - surface at F = 1
+};
+ReductionLevel reduction_level(const StrengthSurface& reduction, double bond_strength, const MaterialFile& material);
+// The trial at F: the shifted surface's point for (c0 / F, tan(phi0) / F); its cohesion and
+// tan_phi are the shifted surface's values there.
+StrengthSurface::Solution reduction_trial(const StrengthSurface& reduction, const ReductionLevel& level, double factor);
+
 struct ReductionResult {
   bool found = false;            // a failing and a standing factor bracket F
   double factor = 0;             // the smallest failing factor found (upper end of the bracket)
@@ -76,7 +93,7 @@ struct ReductionResult {
   std::vector<ReductionTrial> trials;
   std::optional<ModelRun> failed_run;  // the run at `factor`
   ReductionMode mode = ReductionMode::micro;
-  double cohesion0 = 0, tan_phi0 = 0;  // strength mode: the surface's c (Pa), tan(phi) at F = 1
+  double cohesion0 = 0, tan_phi0 = 0;  // strength mode: c (Pa), tan(phi) at F = 1 (the material's measured, reduction_level)
   std::optional<MaterialStrength> check;  // strength mode: the material's strength test at `factor`
   // Bishop factors of measured strengths, the DEM against limit equilibrium without the
   // reduction surface between them: of the check's strength (1 where the DEM slope and the LEM

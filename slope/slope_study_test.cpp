@@ -6,6 +6,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/units.h"
 #include "tests/support/test_support.h"
 
 namespace demcal::slope {
@@ -104,6 +105,47 @@ TEST(SlopeStudy, StrengthModeNeedsAReductionSurfaceAndTheOriginalModel) {
   StudyOptions with_material;
   with_material.material = m;
   EXPECT_EQ(with_material.validate(), "");
+}
+
+// The strength mode's trials come from the reduction surface shifted to the material's measured
+// strength: at F = 1 the calibrated material itself, at F the point whose shifted values are the
+// measured c and tan(phi) divided by F. Surface: c = 0.2 s_b + 6 kPa lambda, tan = 0.45 lambda +
+// 1e-6 s_b / Pa (s_b* = 50 kPa: 16 kPa, 0.50); measured 9.39 kPa, 30.35 deg.
+TEST(SlopeStudy, StrengthTrialsReduceTheMeasuredStrengthOnTheShiftedSurface) {
+  auto c_of = [](double x, double y) { return 0.2 * x + 6e3 * y; };
+  auto t_of = [](double x, double y) { return 0.45 * y + 1e-6 * x; };
+  std::vector<double> xs, ys, cs, ts;
+  for (double x : {0.0, 25e3, 50e3})
+    for (double y : {0.4, 0.8, 1.2}) xs.push_back(x), ys.push_back(y), cs.push_back(c_of(x, y)), ts.push_back(t_of(x, y));
+  StrengthSurface red;
+  red.cohesion = Quadratic2::fit(xs, ys, cs);
+  red.tan_phi = Quadratic2::fit(xs, ys, ts);
+  MaterialFile m;
+  m.cohesion = 9.39e3, m.friction_deg = 30.35;
+  const ReductionLevel level = reduction_level(red, 50e3, m);
+  const double t_meas = std::tan(to_radians(30.35));
+  EXPECT_DOUBLE_EQ(level.cohesion0, 9.39e3);
+  EXPECT_NEAR(level.cohesion_shift, 9.39e3 - 16e3, 1e-6);
+  EXPECT_NEAR(level.tan_phi_shift, t_meas - 0.50, 1e-12);
+  const auto one = reduction_trial(red, level, 1.0);
+  EXPECT_NEAR(one.x, 50e3, 1e-3) << "F = 1 is the calibrated material";
+  EXPECT_NEAR(one.y, 1.0, 1e-9);
+  for (double f : {1.15, 1.3, 1.6}) {
+    const auto t = reduction_trial(red, level, f);
+    ASSERT_TRUE(t.reached) << f;
+    EXPECT_NEAR(t.cohesion, 9.39e3 / f, 1.0) << f;
+    EXPECT_NEAR(t.tan_phi, t_meas / f, 1e-6) << f;
+    EXPECT_NEAR(c_of(t.x, t.y) + level.cohesion_shift, 9.39e3 / f, 1.0) << "the shifted surface itself, not just the reported value";
+  }
+  // The unshifted division, for comparison, reduces the surface's own strength instead: at F =
+  // 1.3 the material's tan(phi) then differs by 0.02 (about 1 deg) from the measured one over F.
+  const auto plain = red.solve(16e3 / 1.3, 0.50 / 1.3);
+  EXPECT_GT(std::abs(t_of(plain.x, plain.y) + level.tan_phi_shift - t_meas / 1.3), 0.015);
+  // No measured strength (NaN): the surface's own values, no shift.
+  m.cohesion = NAN;
+  const ReductionLevel none = reduction_level(red, 50e3, m);
+  EXPECT_NEAR(none.cohesion0, 16e3, 1e-6);
+  EXPECT_EQ(none.cohesion_shift, 0.0);
 }
 
 // Fraction of discs that moved more than `movement` between the half-way and the end state.
