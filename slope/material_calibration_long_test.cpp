@@ -166,7 +166,8 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
 // 0.99 kPa, phi 29.52 +- 1.05 deg, F 1.636 against LEM 1.613 (+1.4%) on a542dfc; c 16.1 +- 0.89,
 // phi 29.2 +- 0.96, F 1.484 against 1.603 (-7.4%: fails) on the round-off-different d43f71f;
 // c 15.31 +- 1.37, phi 29.46 +- 1.11, F 1.406 against 1.583 (-11.2%: fails; surface 3.03 m inside
-// the circle) on 04cca74. One packing's factor scatters by about +-10% (docs/slope.md), so this
+// the circle) on 04cca74; c 13.06 +- 1.16, phi 31.05 +- 0.81, F 1.575 against 1.562 (+0.8%),
+// surface 1.07 m (fails the 1 m) on 2d2371a. One packing's factor scatters by about +-10% (docs/slope.md), so this
 // one-packing test is a draw, as the Table 3 test was before it went over packings; ~10 min.
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMaterial) {
   const MaterialCalibration cal = calibrated(15, 30);
@@ -189,7 +190,8 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMater
 // coarse discs: both raise c and phi, and one specimen's chaos (kPa between nearby
 // micro-parameters) moves the root along that valley. Measured on seeds 21-26 with the
 // envelope at the measured sigma_3 (dd7da82): mu_r 0.126-0.250 for a known 0.15, s_b 81-133 kPa
-// for 125; c back +0.63 +- 1.9 kPa, tan(phi) -0.006 +- 0.019 (docs/material.md). Printed, not asserted: a mean of
+// for 125; c back +0.63 +- 1.9 kPa, tan(phi) -0.006 +- 0.019 (docs/material.md); on the mixed
+// set seeds (2d2371a, other specimens) c +2.4 +- 1.7 kPa, tan(phi) -0.029 +- 0.019. Printed, not asserted: a mean of
 // truncated draws is no test of the solve. With six specimens "within 3 SE" is a t-test of 5
 // degrees of freedom (about 3% false alarms per quantity) that shows a bias of c above about 5
 // kPa and of tan(phi) above about 0.045, not one of the 1 kPa goal's size: a gross error of the
