@@ -29,8 +29,9 @@
 //     numbers) and updates the model; the last step's point is checked on packings no step has
 //     used (`correction_rounds`, SecantModel). The reduction surface is designed around the
 //     final solution.
-// The strength surface is kept: the DEM strength reduction maps (c / F, tan(phi) / F) through
-// it to the micro-parameters of each trial factor (slope_study.h).
+// The reduction surface is kept: the DEM strength reduction maps the measured (c / F, tan(phi) / F)
+// through it, shifted to the measured strength at F = 1, to each trial's micro-parameters
+// (slope_study.h, reduction_level).
 #pragma once
 
 #include <array>

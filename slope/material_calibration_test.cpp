@@ -25,12 +25,7 @@ TEST(StrengthSurface, QuadraticFitIsExactAndTheSolveFindsTheKnownPoint) {
   // c and tan(phi) as known quadratics of (s_b, mu_r); the solve must land on (30 kPa, 0.2).
   auto c_of = [](double x, double y) { return 2e3 + 0.2 * x + 8e3 * y + 1e-6 * x * x - 0.05 * x * y; };
   auto t_of = [](double x, double y) { return 0.45 + 1e-6 * x + 0.9 * y - 0.4 * y * y; };
-  std::vector<double> xs, ys, cs, ts;
-  for (double x : {0.0, 25e3, 50e3})
-    for (double y : {0.0, 0.15, 0.3}) xs.push_back(x), ys.push_back(y), cs.push_back(c_of(x, y)), ts.push_back(t_of(x, y));
-  StrengthSurface s;
-  s.cohesion = Quadratic2::fit(xs, ys, cs);
-  s.tan_phi = Quadratic2::fit(xs, ys, ts);
+  const StrengthSurface s = testing_support::surface_through({0.0, 25e3, 50e3}, {0.0, 0.15, 0.3}, c_of, t_of);
   EXPECT_LT(s.cohesion.rms, 1e-6);
   EXPECT_NEAR(s.cohesion(12e3, 0.07), c_of(12e3, 0.07), 1e-6);
   const auto sol = s.solve(c_of(30e3, 0.2), t_of(30e3, 0.2));
@@ -51,12 +46,7 @@ TEST(SecantModel, TangentIsTheSurfacesSlopeAndBroydensUpdateCorrectsAnOvershoot)
   // Truth, in (x, y): c = 1 kPa + 0.25 x - 8 kPa y / 0.25, tan(phi) = 0.40 - 0.05 x / 80 kPa + 0.30 y / 0.25.
   auto c_of = [&](double x, double y) { return 1e3 + 0.25 * x - 8e3 * y / y_hi; };
   auto t_of = [&](double x, double y) { return 0.40 - 0.05 * x / x_hi + 0.30 * y / y_hi; };
-  std::vector<double> xs, ys, cs, ts;
-  for (double x : {0.0, 40e3, 80e3})
-    for (double y : {0.0, 0.125, 0.25}) xs.push_back(x), ys.push_back(y), cs.push_back(c_of(x, y)), ts.push_back(t_of(x, y));
-  StrengthSurface s;
-  s.cohesion = Quadratic2::fit(xs, ys, cs);
-  s.tan_phi = Quadratic2::fit(xs, ys, ts);
+  const StrengthSurface s = testing_support::surface_through({0.0, 40e3, 80e3}, {0.0, 0.125, 0.25}, c_of, t_of);
   const SecantModel exact = SecantModel::tangent_of(s, 30e3, 0.1);
   EXPECT_NEAR(exact.jacobian[0], 0.25 * x_hi, 1e-6);  // dc/du, Pa
   EXPECT_NEAR(exact.jacobian[1], -8e3, 1e-6);
@@ -165,14 +155,8 @@ TEST(MaterialCalibration, CorrectionRoundsLandOnTheTargetsOfAClosedFormMaterial)
   double off_a_c = 0, off_a_t = 0;
   const double off_b_c = -0.3e3, off_b_t = 0.002;
   auto surface_with = [&](double t_slope, double t_offset) {  // the surface's tan(phi): 0.40 + t_slope mu_r + t_offset
-    std::vector<double> xs, ys, cs, ts;
-    for (double x : {0.0, 40e3, 80e3})
-      for (double y : {0.0, 0.125, 0.25})
-        xs.push_back(x), ys.push_back(y), cs.push_back(c_true(x, y) - bias_c), ts.push_back(0.40 + t_slope * y + t_offset);
-    StrengthSurface s;
-    s.cohesion = Quadratic2::fit(xs, ys, cs);
-    s.tan_phi = Quadratic2::fit(xs, ys, ts);
-    return s;
+    return testing_support::surface_through({0.0, 40e3, 80e3}, {0.0, 0.125, 0.25}, [&](double x, double y) { return c_true(x, y) - bias_c; },
+                                            [&](double, double y) { return 0.40 + t_slope * y + t_offset; });
   };
   const MaterialTargets tg;  // 10 kPa, 30 deg
   const double tt = std::tan(to_radians(30.0));

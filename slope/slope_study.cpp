@@ -1,5 +1,6 @@
 #include "slope/slope_study.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -194,8 +195,10 @@ ReductionLevel reduction_level(const StrengthSurface& reduction, double bond_str
   ReductionLevel l;
   const double c1 = reduction.cohesion(bond_strength, 1.0), t1 = reduction.tan_phi(bond_strength, 1.0);
   l.cohesion0 = c1, l.tan_phi0 = t1;
-  if (std::isfinite(material.cohesion) && std::isfinite(material.friction_deg)) {
-    l.cohesion0 = material.cohesion, l.tan_phi0 = std::tan(to_radians(material.friction_deg));
+  // A file without [measured] reads 0 for both (no strength to shift to); a negative envelope
+  // intercept counts as c = 0, as in the LEM references (measured_soil).
+  if (std::isfinite(material.cohesion) && std::isfinite(material.friction_deg) && material.friction_deg > 0) {
+    l.cohesion0 = std::max(material.cohesion, 0.0), l.tan_phi0 = std::tan(to_radians(material.friction_deg));
     l.cohesion_shift = l.cohesion0 - c1, l.tan_phi_shift = l.tan_phi0 - t1;
   }
   return l;

@@ -47,7 +47,8 @@ struct ReductionOptions {
 
 struct ReductionTrial {
   double factor = 1;
-  // Strength mode: the micro-parameters tried and the surface's c (Pa), tan(phi) there.
+  // Strength mode: the micro-parameters tried and the shifted surface's c (Pa), tan(phi) there
+  // (reduction_level).
   double bond_strength = 0, friction_scale = 1, cohesion = 0, tan_phi = 0;
   bool reached = true;          // the surface reaches (c / F, tan(phi) / F) inside its design
   double moving_fraction = 0;   // discs that moved more than `movement` in the second half
@@ -76,7 +77,10 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
 // give the measured c and tan(phi) at F = 1 (s_b*, lambda = 1), and a trial at F takes the point
 // of the shifted surface whose values are the measured ones divided by F. (Until 2026-12-18 the
 // surface's own values at F = 1 were divided: on 4043ab8's material they were 11.6 kPa, 26.9 deg
-// against the measured 9.39 kPa, 30.35 deg.) Without a finite measured strength: no shift.
+// against the measured 9.39 kPa, 30.35 deg.) Without a measured strength (a file without
+// [measured]: phi 0): no shift. The shift is a constant over the surface: at the design's lowest
+// lambda the committed run's failing trial measured phi within 1 SE of the unshifted surface,
+// not the shifted one (docs/material.md, "The reduction surface's level").
 struct ReductionLevel {
   double cohesion0 = 0, tan_phi0 = 0;      // Pa, -: the strength divided by F (the measured one)
   double cohesion_shift = 0, tan_phi_shift = 0;  // measured - surface at F = 1

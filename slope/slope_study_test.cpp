@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "core/units.h"
+#include "tests/support/material_support.h"
 #include "tests/support/test_support.h"
 
 namespace demcal::slope {
@@ -114,12 +116,7 @@ TEST(SlopeStudy, StrengthModeNeedsAReductionSurfaceAndTheOriginalModel) {
 TEST(SlopeStudy, StrengthTrialsReduceTheMeasuredStrengthOnTheShiftedSurface) {
   auto c_of = [](double x, double y) { return 0.2 * x + 6e3 * y; };
   auto t_of = [](double x, double y) { return 0.45 * y + 1e-6 * x; };
-  std::vector<double> xs, ys, cs, ts;
-  for (double x : {0.0, 25e3, 50e3})
-    for (double y : {0.4, 0.8, 1.2}) xs.push_back(x), ys.push_back(y), cs.push_back(c_of(x, y)), ts.push_back(t_of(x, y));
-  StrengthSurface red;
-  red.cohesion = Quadratic2::fit(xs, ys, cs);
-  red.tan_phi = Quadratic2::fit(xs, ys, ts);
+  const StrengthSurface red = testing_support::surface_through({0.0, 25e3, 50e3}, {0.4, 0.8, 1.2}, c_of, t_of);
   MaterialFile m;
   m.cohesion = 9.39e3, m.friction_deg = 30.35;
   const ReductionLevel level = reduction_level(red, 50e3, m);
@@ -137,15 +134,17 @@ TEST(SlopeStudy, StrengthTrialsReduceTheMeasuredStrengthOnTheShiftedSurface) {
     EXPECT_NEAR(t.tan_phi, t_meas / f, 1e-6) << f;
     EXPECT_NEAR(c_of(t.x, t.y) + level.cohesion_shift, 9.39e3 / f, 1.0) << "the shifted surface itself, not just the reported value";
   }
-  // The unshifted division, for comparison, reduces the surface's own strength instead: at F =
-  // 1.3 the material's tan(phi) then differs by 0.02 (about 1 deg) from the measured one over F.
-  const auto plain = red.solve(16e3 / 1.3, 0.50 / 1.3);
-  EXPECT_GT(std::abs(t_of(plain.x, plain.y) + level.tan_phi_shift - t_meas / 1.3), 0.015);
-  // No measured strength (NaN): the surface's own values, no shift.
-  m.cohesion = NAN;
-  const ReductionLevel none = reduction_level(red, 50e3, m);
-  EXPECT_NEAR(none.cohesion0, 16e3, 1e-6);
-  EXPECT_EQ(none.cohesion_shift, 0.0);
+  // No measured strength (NaN, or a file without [measured], which reads 0 and 0): the surface's
+  // own values, no shift; a negative intercept counts as c = 0.
+  for (auto [c, phi] : {std::pair<double, double>{NAN, 30.35}, std::pair<double, double>{0.0, 0.0}}) {
+    m.cohesion = c, m.friction_deg = phi;
+    const ReductionLevel none = reduction_level(red, 50e3, m);
+    EXPECT_NEAR(none.cohesion0, 16e3, 1e-6) << c << " " << phi;
+    EXPECT_EQ(none.cohesion_shift, 0.0);
+    EXPECT_EQ(none.tan_phi_shift, 0.0);
+  }
+  m.cohesion = -2e3, m.friction_deg = 31;
+  EXPECT_EQ(reduction_level(red, 50e3, m).cohesion0, 0.0);
 }
 
 // Fraction of discs that moved more than `movement` between the half-way and the end state.

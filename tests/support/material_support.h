@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -12,6 +13,19 @@
 #include "slope/material_calibration.h"
 
 namespace demcal::testing_support {
+
+// A strength surface through closed-form c(x, y) (Pa) and tan(phi)(x, y) on the 3 x 3 design grid
+// gx x gy (exact for quadratics).
+template <class C, class T>
+slope::StrengthSurface surface_through(const std::array<double, 3>& gx, const std::array<double, 3>& gy, C c_of, T t_of) {
+  std::vector<double> xs, ys, cs, ts;
+  for (double x : gx)
+    for (double y : gy) xs.push_back(x), ys.push_back(y), cs.push_back(c_of(x, y)), ts.push_back(t_of(x, y));
+  slope::StrengthSurface s;
+  s.cohesion = slope::Quadratic2::fit(xs, ys, cs);
+  s.tan_phi = slope::Quadratic2::fit(xs, ys, ts);
+  return s;
+}
 
 struct MaterialRecovery {
   slope::MaterialCalibrationOptions options;  // targets: the known material's results
