@@ -309,6 +309,7 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
     if (r.mode == ReductionMode::strength) {
       red = *o.material->reduction;
       level = reduction_level(*red, base.bond_strength, *o.material);
+      if (!r.shift_to_measured) level = ReductionLevel{level.cohesion0 - level.cohesion_shift, level.tan_phi0 - level.tan_phi_shift, 0, 0};
       res.reduction.cohesion0 = level.cohesion0;
       res.reduction.tan_phi0 = level.tan_phi0;
     }

@@ -43,6 +43,11 @@ struct ReductionOptions {
   double movement = 0.01;       // m
   double moving_fraction = 0.05;
   double first = 1.0, step = 1.25, max_factor = 4.0, tolerance = 0.02;
+  // Strength mode: shift the reduction surface to the measured strength (reduction_level). Off
+  // by default: with the design's lambda >= 0.4 the shifted targets leave the surface, and the
+  // four-packing long test found no bracket on packing 3 of 4043ab8's material with it
+  // (docs/material.md, "The reduction surface's level").
+  bool shift_to_measured = false;
 };
 
 struct ReductionTrial {
