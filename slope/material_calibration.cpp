@@ -399,8 +399,6 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
   require_envelope("check");
   // 4. Correction (run_corrections): secant steps measured on the first check's packings, the
   // point that stands checked on the fresh set.
-  const PackingOptions first_on = final_on;
-  const std::vector<BiaxialSpecimen> first_specimens = final_specimens;
   cal.correction_share = correction_share(o.design_packings, o.check_packings);
   int measured = 0;
   const CorrectionResult corrected = run_corrections(
@@ -417,7 +415,7 @@ MaterialCalibration calibrate_material(const MaterialCalibrationOptions& o, cons
           check_strength(next, settle_biaxial_specimens(next, o.r_lo, o.r_hi, bn));
           require_envelope("correction's check");
         } else {
-          check_strength(first_on, first_specimens);
+          check_strength(fresh, fresh_specimens);  // the first check's packings
           require_envelope("correction's measurement");
         }
         return cal.check_strength;

@@ -191,14 +191,14 @@ std::vector<LemReference> lem_references(const SlopeOutline& outline, const Stud
   return lem;
 }
 
-ReductionLevel reduction_level(const StrengthSurface& reduction, double bond_strength, const MaterialFile& material) {
+ReductionLevel reduction_level(const StrengthSurface& reduction, double bond_strength, const MaterialFile& material, bool shift) {
   ReductionLevel l;
   const double c1 = reduction.cohesion(bond_strength, 1.0), t1 = reduction.tan_phi(bond_strength, 1.0);
   l.cohesion0 = c1, l.tan_phi0 = t1;
   // A file without [measured] reads 0 for both (no strength to shift to); a negative envelope
   // intercept counts as c = 0, as in the LEM references (measured_soil).
-  if (std::isfinite(material.cohesion) && std::isfinite(material.friction_deg) && material.friction_deg > 0) {
-    l.cohesion0 = std::max(material.cohesion, 0.0), l.tan_phi0 = std::tan(to_radians(material.friction_deg));
+  if (shift && std::isfinite(material.cohesion) && std::isfinite(material.friction_deg) && material.friction_deg > 0) {
+    l.cohesion0 = measured_soil(material.cohesion, material.friction_deg, 0).cohesion, l.tan_phi0 = std::tan(to_radians(material.friction_deg));
     l.cohesion_shift = l.cohesion0 - c1, l.tan_phi_shift = l.tan_phi0 - t1;
   }
   return l;
@@ -308,8 +308,7 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
     ReductionLevel level;
     if (r.mode == ReductionMode::strength) {
       red = *o.material->reduction;
-      level = reduction_level(*red, base.bond_strength, *o.material);
-      if (!r.shift_to_measured) level = ReductionLevel{level.cohesion0 - level.cohesion_shift, level.tan_phi0 - level.tan_phi_shift, 0, 0};
+      level = reduction_level(*red, base.bond_strength, *o.material, r.shift_to_measured);
       res.reduction.cohesion0 = level.cohesion0;
       res.reduction.tan_phi0 = level.tan_phi0;
     }

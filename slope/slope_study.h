@@ -90,7 +90,8 @@ struct ReductionLevel {
   double cohesion0 = 0, tan_phi0 = 0;      // Pa, -: the strength divided by F (the measured one)
   double cohesion_shift = 0, tan_phi_shift = 0;  // measured - surface at F = 1
 };
-ReductionLevel reduction_level(const StrengthSurface& reduction, double bond_strength, const MaterialFile& material);
+// `shift` false (ReductionOptions::shift_to_measured off): the surface's own values, no shift.
+ReductionLevel reduction_level(const StrengthSurface& reduction, double bond_strength, const MaterialFile& material, bool shift = true);
 // The trial at F: the shifted surface's point for (c0 / F, tan(phi0) / F); its cohesion and
 // tan_phi are the shifted surface's values there.
 StrengthSurface::Solution reduction_trial(const StrengthSurface& reduction, const ReductionLevel& level, double factor);

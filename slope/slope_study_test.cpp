@@ -143,6 +143,9 @@ TEST(SlopeStudy, StrengthTrialsReduceTheMeasuredStrengthOnTheShiftedSurface) {
     EXPECT_EQ(none.cohesion_shift, 0.0);
     EXPECT_EQ(none.tan_phi_shift, 0.0);
   }
+  m.cohesion = 9.39e3, m.friction_deg = 30.35;
+  EXPECT_EQ(reduction_level(red, 50e3, m, false).cohesion_shift, 0.0) << "the shift off";
+  EXPECT_NEAR(reduction_level(red, 50e3, m, false).cohesion0, 16e3, 1e-6);
   m.cohesion = -2e3, m.friction_deg = 31;
   EXPECT_EQ(reduction_level(red, 50e3, m).cohesion0, 0.0);
 }
