@@ -67,10 +67,13 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
   if (scale == "quick") {
     tilt_pairs = {"--upper", "S3", "S4.5", "S6", "--lower", "S3", "S4.5", "S6", "--draws", "2"};
     slope_size = {"--count", "800"};
-    slope_runs = {"--duration", "2", "--frictional-duration", "2", "--reduction-duration", "3"};
+    slope_runs = {"--duration", "2", "--frictional-duration", "2", "--reduction-duration", "3", "--reduction-packings", "2"};
     speed_tilt = {"--upper", "S4", "--lower", "S5", "--draws", "1"};
   } else if (scale == "paper") {
     slope_size = {"--count", "8000"};
+  } else {
+    // F over three packings (one packing's F scatters by an SD of 0.05-0.13): about 60 s a packing.
+    slope_runs = {"--reduction-packings", "3"};
   }
   auto add = [&](std::string name, std::string label, std::vector<std::string> args, std::vector<std::string> inputs, double weight) {
     args.insert(args.end(), {"--out", out + "/" + name});
@@ -120,7 +123,7 @@ std::vector<ReplicationStage> plan(const std::string& scale, const std::string& 
     slope_args = with(slope_args, {"--material", material});
     slope_inputs.push_back(material);
   }
-  add("slope", "slope: original, paper, calibrated", with(with(slope_args, slope_size), slope_runs), slope_inputs, quick ? 20 : 90);
+  add("slope", "slope: original, paper, calibrated", with(with(slope_args, slope_size), slope_runs), slope_inputs, quick ? 25 : 220);
   for (const char* m : {"bishop", "spencer"})
     add(std::string("lem_") + m, std::string("limit equilibrium, ") + m, {"lem", "--method", m}, {data.outline}, 1);
   add("stability", "stability map", quick ? std::vector<std::string>{"stability", "--periods", "20"} : std::vector<std::string>{"stability"},

@@ -48,6 +48,7 @@ nlohmann::json settings_json(const SlopeCli& c) {
           {"material_file", c.material}, {"reduction_mode", to_string(o.reduction.mode)},
           {"strength_reduction", !c.no_reduction}, {"reduction_duration_s", o.reduction.duration},
           {"reduction_movement_m", o.reduction.movement}, {"reduction_moving_fraction", o.reduction.moving_fraction},
+          {"reduction_packings", o.reduction_packings},
           {"surface_column_width_m", o.surface.column_width}, {"surface_fraction", o.surface.fraction},
           {"dem_macro_strength", {{"cohesion_kPa", c.dem_cohesion_kpa}, {"friction_deg", o.dem_friction_deg}}},
           {"published_soil", {{"cohesion_kPa", o.published_soil.cohesion / 1e3}, {"friction_deg", o.published_soil.friction_deg},
@@ -100,6 +101,9 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       ->check(CLI::IsMember({"strength", "micro"}));
   cmd->add_flag("--no-strength-reduction", c->no_reduction, "Skip the DEM strength reduction search");
   cmd->add_option("--reduction-duration", o.reduction.duration, "Strength reduction: simulated time per trial, s")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--reduction-packings", o.reduction_packings,
+                  "Strength reduction on this many packings of the recipe (this run's and N - 1 more, seeds drawn from --seed): F as mean +- SE")
+      ->check(CLI::Range(1, 64))->capture_default_str();
   cmd->add_flag("--quiet", c->quiet, "No progress line");
   cmd->footer("Units: SI; displacements in mm in the CSV files. Assumptions (sizes, stiffness rule, bonds, measuring points): docs/slope.md.");
   cmd->callback([c, cmd, &exit_code, command_line]() {
@@ -148,9 +152,14 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       progress.done();
       const auto summary = slope::write_slope_outputs(out.path(), o, res, c->table4, provenance(command_line), settings_json(*c));
       out.commit();
-      fmt::print("slope: {} discs ({} reading, radii {:.3f}-{:.3f} m); {} runs; strength reduction F = {}; {:.1f} s in all -> {}\n",
+      const auto& sp = res.reduction_spread;
+      const std::string spread = sp.packings > 1 && sp.factor.n > 0
+                                     ? fmt::format(" (over {} packings, {} bracketed: {:.3f} +- {:.3f})", sp.packings, sp.found, sp.factor.mean,
+                                                   sp.factor.n > 1 ? sp.factor.std_error : NAN)
+                                     : std::string();
+      fmt::print("slope: {} discs ({} reading, radii {:.3f}-{:.3f} m); {} runs; strength reduction F = {}{}; {:.1f} s in all -> {}\n",
                  res.packing.size(), to_string(res.packing.options.reading), res.packing.radius_lo, res.packing.radius_hi,
-                 res.runs.size(), res.reduction.found ? fmt::format("{:.3f}", res.reduction.factor) : std::string("not bracketed"),
+                 res.runs.size(), res.reduction.found ? fmt::format("{:.3f}", res.reduction.factor) : std::string("not bracketed"), spread,
                  summary["timing"]["total_s"].get<double>(), c->out);
       exit_code = kOk;
     } catch (const SimulationUnstable& e) {

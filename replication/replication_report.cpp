@@ -250,8 +250,16 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
       csv += fmt::format("{},{},{:.2f},{:.2f},{:.3f},{:.4f}\n", str(at(l, "reference")), str(at(l, "method")), num(l, "cohesion_kPa"),
                          num(l, "friction_deg"), num(l, "unit_weight_kN_m3"), num(l, "factor_of_safety"));
     const auto& sr = at(sl, "strength_reduction");
+    const std::string reduced = sr.contains("mode") && str(at(sr, "mode")) == "strength" ? "c tan(phi) / F" : "mu mu_r s_b / F";
     if (at(sr, "found") == true)
-      csv += fmt::format("DEM strength reduction ({} model; bonded),mu mu_r s_b / F,,,,{:.4f}\n", str(at(sr, "model")), num(sr, "factor"));
+      csv += fmt::format("DEM strength reduction ({} model; bonded),{},,,,{:.4f}\n", str(at(sr, "model")), reduced, num(sr, "factor"));
+    // Over packings: the mean factor of those bracketed.
+    if (sr.contains("over_packings")) {
+      const auto& op = at(sr, "over_packings");
+      if (num(op, "packings") > 1 && at(at(op, "factor"), "mean").is_number())
+        csv += fmt::format("DEM strength reduction ({} model; bonded; mean over {} packings),{},,,,{:.4f}\n", str(at(sr, "model")),
+                           str(at(op, "found")), reduced, num(at(op, "factor"), "mean"));
+    }
     write_file_atomically(dir + "/factors_of_safety.csv", csv);
   }
   md << "### Factors of safety\n\n" << section(sl_md, "Factor of safety: limit equilibrium and DEM strength reduction", "slope");

@@ -177,6 +177,20 @@ TEST_F(Replication, FactorsOfSafetyStabilityMethodsAndStages) {
   EXPECT_NE(assumptions.find("slope particle-size reading,radius 0.100-0.300 m (as stated); 2100 discs,"), std::string::npos) << assumptions;
 }
 
+// In mode strength the row names what was divided by F, and a reduction over packings adds the
+// mean factor of the bracketed ones.
+TEST_F(Replication, FactorsOfSafetyOfAStrengthReductionOverPackings) {
+  write(dir / "slope/summary.json",
+        R"json({"packing": {"discs": 2100, "radius_lo_m": 0.1, "radius_hi_m": 0.3}, "material": {"source": "bond rule"}, "lem": [],
+               "strength_reduction": {"found": true, "model": "original", "mode": "strength", "factor": 1.4375,
+                                      "over_packings": {"packings": 3, "found": 2, "factor": {"mean": 1.47, "std_error": 0.07, "n": 2}}}})json");
+  (void)run();
+  EXPECT_EQ(file("factors_of_safety.csv"),
+            "reference,method,cohesion_kPa,friction_deg,unit_weight_kN_m3,factor_of_safety\n"
+            "DEM strength reduction (original model; bonded),c tan(phi) / F,,,,1.4375\n"
+            "DEM strength reduction (original model; bonded; mean over 2 packings),c tan(phi) / F,,,,1.4700\n");
+}
+
 // A study stage that failed (speed_tilt may fail: its failure is reported, not fatal) leaves no
 // summary.json; the report is still written and names the stage's failure.
 // Until 2026-12-18 write_replication_report read a missing summary's keys with nlohmann's const

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
+#include "core/seed_stream.h"
 #include "core/units.h"
 
 namespace demcal::slope {
@@ -151,11 +152,7 @@ std::string MaterialCalibrationOptions::validate() const {
 }
 
 std::uint64_t material_set_seed(std::uint64_t seed, MaterialSet set) {
-  // splitmix64 (Steele, Lea and Flood 2014) of the seed advanced by the set's index.
-  std::uint64_t z = seed + (static_cast<std::uint64_t>(set) + 1) * 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return splitmix64_output(seed, static_cast<std::uint64_t>(set));
 }
 
 PackingOptions with_springs(const PackingOptions& po, const MicroParameters& m) {

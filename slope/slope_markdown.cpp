@@ -46,6 +46,50 @@ std::string figure(const nlohmann::json& summary, const std::string& name, const
   return fmt::format("![{}]({})\n\n*Figure: {}*\n\n", caption, name, caption);
 }
 
+// "mean +- SE" of an estimate's JSON with `digits` decimals, scaled, the mean signed if asked;
+// "?" without a mean, no SE with one value.
+std::string estimate_text(const nlohmann::json& e, int digits, double scale = 1, bool sign = false) {
+  const double m = num(e, "mean"), se = num(e, "std_error");
+  if (!std::isfinite(m)) return "?";
+  std::string t = sign ? fmt::format("{:+.{}f}", scale * m, digits) : fmt::format("{:.{}f}", scale * m, digits);
+  if (std::isfinite(se)) t += fmt::format(" +- {:.{}f}", scale * se, digits);
+  return t;
+}
+
+// The strength reduction over packings (demcal slope --reduction-packings N > 1): the spread
+// and each packing's search.
+std::string over_packings_markdown(const nlohmann::json& op) {
+  if (!op.is_object() || num(op, "packings", 0) < 2) return {};
+  std::ostringstream md;
+  const bool lem = op["lem_factor"].is_number();
+  md << fmt::format("\n**Over {} packings** (the study's and {} more of its recipe, seeds drawn from its seed; {} bracketed): "
+                    "F = {} (mean +- SE)",
+                    text(op, "packings"), num(op, "packings") - 1, text(op, "found"), estimate_text(op["factor"], 3));
+  if (lem)
+    md << fmt::format(", {}% from the Bishop factor {:.3f} of the {}; the sliding surface {} m (mean distance) from its circle",
+                      estimate_text(op["lem_miss"], 1, 100, true), num(op, "lem_factor"), text(op, "lem_reference"),
+                      estimate_text(op["surface_distance_m"], 2));
+  if (num(op["check_lem_factor"], "n", 0) > 0)
+    md << fmt::format("; the Bishop factor of the check at the failing F {} (1 where the DEM slope and limit equilibrium on its element "
+                      "tests agree)", estimate_text(op["check_lem_factor"], 3));
+  md << ".\n\n| packing seed | discs | F (stands at) | F / LEM - 1 | check at failing F: c (kPa), phi (deg) | its Bishop factor | "
+        "surface to circle, mean (m), points |\n|---:|---:|---:|---:|---|---:|---|\n";
+  for (const auto& p : op["each"]) {
+    const auto& d = p["sliding_surface"];
+    md << fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", text(p, "seed"), text(p, "discs"),
+                      p["found"].get<bool>() ? fmt::format("{:.3f} ({:.3f})", num(p, "factor"), num(p, "largest_standing_factor"))
+                                             : std::string("not bracketed"),
+                      std::isfinite(num(p, "lem_miss")) ? fmt::format("{:+.1f}%", 100 * num(p, "lem_miss")) : std::string("-"),
+                      p.contains("check_cohesion_kPa")
+                          ? fmt::format("{:.2f} +- {:.2f}, {:.2f} +- {:.2f}", num(p, "check_cohesion_kPa"), num(p, "check_cohesion_std_error_kPa"),
+                                        num(p, "check_friction_deg"), num(p, "check_friction_std_error_deg"))
+                          : std::string("-"),
+                      std::isfinite(num(p, "check_lem_factor")) ? fmt::format("{:.3f}", num(p, "check_lem_factor")) : std::string("-"),
+                      d.is_object() && num(d, "points", 0) > 0 ? fmt::format("{:.2f}, {}", num(d, "mean_m"), text(d, "points")) : std::string("-"));
+  }
+  return md.str();
+}
+
 }  // namespace
 
 std::string slope_report_markdown(const nlohmann::json& summary, const std::string& directory) {
@@ -199,6 +243,7 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
         md << "\n";
       }
     }
+    md << over_packings_markdown(sr["over_packings"]);
   }
   if (s.contains("model_strengths") && !s["model_strengths"].empty()) {
     md << fmt::format("\n### Each friction model's own strength ({} of the slope material)\n\n",

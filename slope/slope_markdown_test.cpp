@@ -148,5 +148,38 @@ TEST_F(SlopeMarkdown, StrengthModeCheckAndUnbracketedFactor) {
   EXPECT_EQ(slope_report_markdown(s, dir).find("divided the slope's LEM factor"), std::string::npos);
 }
 
+// The strength reduction over packings: the spread in a sentence, each packing a row, an
+// unbracketed packing and one without a check marked, nothing for a single packing.
+TEST_F(SlopeMarkdown, StrengthReductionOverPackings) {
+  nlohmann::json s = summary();
+  auto& sr = s["strength_reduction"];
+  auto row = [](std::uint64_t seed, bool found, double f, double check) {
+    nlohmann::json j = {{"seed", seed}, {"discs", 5003}, {"found", found}, {"factor", f}, {"largest_standing_factor", f - 0.02},
+                        {"lem_miss", found ? nlohmann::json(f / 1.4 - 1) : nlohmann::json()},
+                        {"check_lem_factor", check > 0 ? nlohmann::json(check) : nlohmann::json()},
+                        {"sliding_surface", {{"mean_m", 0.75}, {"points", 9}}}};
+    if (check > 0) j.update({{"check_cohesion_kPa", 9.5}, {"check_cohesion_std_error_kPa", 1.25}, {"check_friction_deg", 24.5},
+                             {"check_friction_std_error_deg", 0.75}});
+    return j;
+  };
+  sr["over_packings"] = {{"packings", 3}, {"found", 2}, {"factor", {{"mean", 1.47}, {"std_error", 0.07}, {"n", 2}}},
+                         {"lem_reference", "DEM calibrated material (biaxial) (bishop)"}, {"lem_factor", 1.4},
+                         {"lem_miss", {{"mean", 0.05}, {"std_error", 0.05}, {"n", 2}}},
+                         {"check_lem_factor", {{"mean", 1.05}, {"std_error", 0.05}, {"n", 2}}},
+                         {"surface_distance_m", {{"mean", 0.5}, {"std_error", nullptr}, {"n", 1}}},
+                         {"each", {row(1, true, 1.4, 1.0), row(7, true, 1.54, 0), row(9, false, 0, 0)}}};
+  const std::string md = slope_report_markdown(s, dir);
+  EXPECT_NE(md.find("**Over 3 packings** (the study's and 2 more of its recipe, seeds drawn from its seed; 2 bracketed): F = 1.470 +- 0.070 "
+                    "(mean +- SE), +5.0 +- 5.0% from the Bishop factor 1.400 of the DEM calibrated material (biaxial) (bishop); the sliding "
+                    "surface 0.50 m (mean distance) from its circle; the Bishop factor of the check at the failing F 1.050 +- 0.050"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 1 | 5003 | 1.400 (1.380) | +0.0% | 9.50 +- 1.25, 24.50 +- 0.75 | 1.000 | 0.75, 9 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 7 | 5003 | 1.540 (1.520) | +10.0% | - | - | 0.75, 9 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 9 | 5003 | not bracketed | - | - | - | 0.75, 9 |"), std::string::npos) << md;
+  sr["over_packings"]["packings"] = 1;
+  EXPECT_EQ(slope_report_markdown(s, dir).find("Over 1 packings"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace demcal::slope

@@ -284,14 +284,51 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
                    {"circle", {{"xc_m", c.circle.xc}, {"yc_m", c.circle.yc}, {"radius_m", c.circle.radius}}},
                    {"x_entry_m", c.result.x_entry}, {"x_exit_m", c.result.x_exit}});
   }
-  nlohmann::json trials = nlohmann::json::array();
-  for (const auto& t : res.reduction.trials) {
-    nlohmann::json j = {{"factor", t.factor}, {"moving_fraction", t.moving_fraction}, {"failed", t.failed}};
-    if (res.reduction.mode == ReductionMode::strength)
-      j.update({{"bond_strength_kPa", t.bond_strength / 1e3}, {"friction_scale", t.friction_scale}, {"surface_cohesion_kPa", t.cohesion / 1e3},
-                {"surface_friction_deg", to_degrees(std::atan(t.tan_phi))}, {"reached", t.reached}});
-    trials.push_back(j);
+  auto trials_json = [&](const ReductionResult& r) {
+    nlohmann::json trials = nlohmann::json::array();
+    for (const auto& t : r.trials) {
+      nlohmann::json j = {{"factor", t.factor}, {"moving_fraction", mpi::json_number(t.moving_fraction)}, {"failed", t.failed}};
+      if (r.mode == ReductionMode::strength)
+        j.update({{"bond_strength_kPa", t.bond_strength / 1e3}, {"friction_scale", t.friction_scale}, {"surface_cohesion_kPa", t.cohesion / 1e3},
+                  {"surface_friction_deg", to_degrees(std::atan(t.tan_phi))}, {"reached", t.reached}});
+      trials.push_back(j);
+    }
+    return trials;
+  };
+  const nlohmann::json trials = trials_json(res.reduction);
+  // The strength reduction over packings: each packing's search, and the spread.
+  const LemReference* peak = nullptr;
+  for (const auto& l : res.lem)
+    if (l.role == LemRole::peak && l.method == LemMethod::bishop && l.critical.result.valid) peak = &l;
+  nlohmann::json each = nlohmann::json::array();
+  auto packing_json = [&](std::uint64_t seed, int discs, double unit_weight, const ReductionResult& r, const SlidingSurface& s) {
+    nlohmann::json j = {{"seed", seed}, {"discs", discs}, {"unit_weight_kN_m3", unit_weight / 1e3}, {"found", r.found}, {"factor", r.factor}, {"largest_standing_factor", r.standing},
+                        {"outside_surface", r.outside_surface}, {"check_lem_factor", mpi::json_number(r.check_lem_factor)},
+                        {"lem_miss", peak && r.found ? mpi::json_number(r.factor / peak->critical.result.factor_of_safety - 1) : nlohmann::json()},
+                        {"sliding_surface", peak ? distance_json(distance_to_circle(s, peak->critical.circle, peak->critical.result.x_entry,
+                                                                                    peak->critical.result.x_exit))
+                                                 : nlohmann::json()},
+                        {"trials", trials_json(r)}};
+    if (r.check)
+      j.update({{"check_cohesion_kPa", r.check->cohesion / 1e3}, {"check_cohesion_std_error_kPa", r.check->cohesion_std_error / 1e3},
+                {"check_friction_deg", r.check->friction_deg}, {"check_friction_std_error_deg", r.check->friction_std_error_deg}});
+    each.push_back(j);
+  };
+  if (o.reduction.enabled) {
+    packing_json(pk.options.seed, pk.size(), pk.unit_weight, res.reduction, res.failure_surface);
+    for (const auto& p : res.more_reductions) packing_json(p.seed, p.discs, p.unit_weight, p.reduction, p.failure_surface);
   }
+  auto estimate_json = [](const Estimate& e) {
+    return nlohmann::json{{"mean", e.n > 0 ? mpi::json_number(e.mean) : nlohmann::json()},
+                          {"std_error", e.n > 1 ? mpi::json_number(e.std_error) : nlohmann::json()}, {"n", e.n}};
+  };
+  const ReductionSpread& sp = res.reduction_spread;
+  const nlohmann::json over_packings = {
+      {"packings", sp.packings}, {"found", sp.found}, {"factor", estimate_json(sp.factor)},
+      {"lem_reference", peak ? nlohmann::json(fmt::format("{} ({})", peak->name, to_string(peak->method))) : nlohmann::json()},
+      {"lem_factor", peak ? nlohmann::json(peak->critical.result.factor_of_safety) : nlohmann::json()},
+      {"lem_miss", estimate_json(sp.lem_miss)}, {"check_lem_factor", estimate_json(sp.check_lem_factor)},
+      {"surface_distance_m", estimate_json(sp.surface_distance)}, {"each", each}};
   nlohmann::json check = nullptr;
   if (res.reduction.check) {
     const auto& c = *res.reduction.check;
@@ -348,6 +385,8 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
                                                         100 * o.reduction.moving_fraction, 1e3 * o.reduction.movement, o.reduction.duration)},
                               {"sliding_surface_points", res.failure_surface.points.size()},
                               {"sliding_surface_distance", distances(res.failure_surface)},
+                              {"shift_to_measured", o.reduction.shift_to_measured},
+                              {"over_packings", over_packings},
                               {"seconds", res.reduction_seconds}}},
       {"timing", {{"packing_s", res.packing_seconds}, {"models_s", res.models_seconds}, {"strength_reduction_s", res.reduction_seconds},
                   {"total_s", total_seconds},

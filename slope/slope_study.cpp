@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "core/seed_stream.h"
 #include "core/units.h"
 
 namespace demcal::slope {
@@ -63,6 +64,7 @@ std::string StudyOptions::validate() const {
   if (r.enabled && !(r.duration > 0 && r.movement > 0 && r.moving_fraction > 0 && r.moving_fraction < 1 && r.first > 0 &&
                      r.step > 1 && r.max_factor > r.first && r.tolerance > 0))
     return "strength reduction: need duration, movement > 0, 0 < moving_fraction < 1, step > 1, max_factor > first, tolerance > 0";
+  if (r.enabled && !(reduction_packings >= 1 && reduction_packings <= 64)) return "strength reduction: reduction_packings in 1..64";
   return {};
 }
 
@@ -210,6 +212,32 @@ StrengthSurface::Solution reduction_trial(const StrengthSurface& reduction, cons
   return s;
 }
 
+std::uint64_t reduction_packing_seed(std::uint64_t seed, int k) { return splitmix64_output(seed, static_cast<std::uint64_t>(k)); }
+
+ReductionSpread reduction_spread(const StudyResult& res) {
+  const LemReference* peak = nullptr;
+  for (const auto& l : res.lem)
+    if (l.role == LemRole::peak && l.method == LemMethod::bishop && l.critical.result.valid) peak = &l;
+  std::vector<double> factor, miss, check, distance;
+  auto add = [&](const ReductionResult& r, const SlidingSurface& s) {
+    if (!r.found) return;
+    factor.push_back(r.factor);
+    if (std::isfinite(r.check_lem_factor)) check.push_back(r.check_lem_factor);
+    if (!peak) return;
+    miss.push_back(r.factor / peak->critical.result.factor_of_safety - 1);
+    const SurfaceDistance d = distance_to_circle(s, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
+    if (d.points > 0) distance.push_back(d.mean);
+  };
+  ReductionSpread sp;
+  sp.packings = 1 + static_cast<int>(res.more_reductions.size());
+  add(res.reduction, res.failure_surface);
+  for (const auto& p : res.more_reductions) add(p.reduction, p.failure_surface);
+  sp.found = static_cast<int>(factor.size());
+  sp.factor = estimate_of(factor), sp.lem_miss = estimate_of(miss), sp.check_lem_factor = estimate_of(check);
+  sp.surface_distance = estimate_of(distance);
+  return sp;
+}
+
 StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(const std::string&, double)>& progress) {
   if (const auto e = so_in.validate(); !e.empty()) throw std::invalid_argument("slope study: " + e);
   StudyOptions o = so_in;
@@ -302,15 +330,12 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
     mo.model = r.model;
     mo.strength = Strength::bonded;
     mo.duration = r.duration;
-    res.reduction.mode = r.mode;
     const ModelOptions base = mo;
     std::optional<StrengthSurface> red;
     ReductionLevel level;
     if (r.mode == ReductionMode::strength) {
       red = *o.material->reduction;
       level = reduction_level(*red, base.bond_strength, *o.material, r.shift_to_measured);
-      res.reduction.cohesion0 = level.cohesion0;
-      res.reduction.tan_phi0 = level.tan_phi0;
     }
     // The model options of a trial factor.
     auto options_at = [&](double f, ReductionTrial* t) {
@@ -326,53 +351,72 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
       if (t) t->bond_strength = sol.x, t->friction_scale = sol.y, t->cohesion = sol.cohesion, t->tan_phi = sol.tan_phi, t->reached = sol.reached;
       return m;
     };
-    double failed_factor = 0;
-    std::optional<ModelRun> failed;  // the latest failing trial's run: the bracket's failing end
-    auto trial = [&](double f) {
-      ReductionTrial t;
-      t.factor = f;
-      const ModelOptions m = options_at(f, &t);
-      if (!t.reached) {
-        t.moving_fraction = NAN;
-        res.reduction.trials.push_back(t);
-        return TrialOutcome::outside;
-      }
-      ModelRun run = run_slope_model(res.packing, res.points, m, [&](double x) { report(fmt::format("strength reduction F = {:.3f}", f), x); });
-      t.moving_fraction = late_moving_fraction(run, r.movement);
-      t.failed = t.moving_fraction > r.moving_fraction;
-      res.reduction.trials.push_back(t);
-      if (!t.failed) return TrialOutcome::stands;
-      failed = std::move(run), failed_factor = f;
-      return TrialOutcome::fails;
-    };
-    const FactorBracket b = search_failing_factor(r, trial);
-    const double hi = b.failing;
-    res.reduction.found = b.found;
-    res.reduction.factor = hi;
-    res.reduction.standing = b.standing;
-    res.reduction.outside_surface = b.outside;
-    // Keep the run at the bracket's failing end.
-    if (hi > 0) {
-      if (!failed || std::abs(failed_factor - hi) > 1e-12) failed = run_slope_model(res.packing, res.points, options_at(hi, nullptr));
+    // The search on one packing, its failing run kept in the result, and that run's surface.
+    auto reduce_on = [&](const Packing& pk, const std::vector<MeasuringPoint>& points, const std::string& label, ReductionResult& out,
+                         SlidingSurface& surface) {
+      out.mode = r.mode;
+      out.cohesion0 = level.cohesion0, out.tan_phi0 = level.tan_phi0;
+      double failed_factor = 0;
+      std::optional<ModelRun> failed;  // the latest failing trial's run: the bracket's failing end
+      auto trial = [&](double f) {
+        ReductionTrial t;
+        t.factor = f;
+        const ModelOptions m = options_at(f, &t);
+        if (!t.reached) {
+          t.moving_fraction = NAN;
+          out.trials.push_back(t);
+          return TrialOutcome::outside;
+        }
+        ModelRun run = run_slope_model(pk, points, m, [&](double x) { report(fmt::format("{}strength reduction F = {:.3f}", label, f), x); });
+        t.moving_fraction = late_moving_fraction(run, r.movement);
+        t.failed = t.moving_fraction > r.moving_fraction;
+        out.trials.push_back(t);
+        if (!t.failed) return TrialOutcome::stands;
+        failed = std::move(run), failed_factor = f;
+        return TrialOutcome::fails;
+      };
+      const FactorBracket b = search_failing_factor(r, trial);
+      const double hi = b.failing;
+      out.found = b.found;
+      out.factor = hi;
+      out.standing = b.standing;
+      out.outside_surface = b.outside;
+      if (hi <= 0) return;
+      // Keep the run at the bracket's failing end.
+      if (!failed || std::abs(failed_factor - hi) > 1e-12) failed = run_slope_model(pk, points, options_at(hi, nullptr));
       if (r.mode == ReductionMode::strength && r.check) {
-        report(fmt::format("{} at the failing factor", test_name), 0);
+        report(fmt::format("{}{} at the failing factor", label, test_name), 0);
         const ModelOptions m = options_at(hi, nullptr);
-        res.reduction.check = element_strength(micro_of(m, res.packing), std::nullopt);
+        out.check = element_strength(micro_of(m, pk), std::nullopt);
         SearchOptions so;
         so.slices = o.lem_slices;
         auto bishop = [&](double c, double phi_deg) -> double {
           if (!std::isfinite(c) || !std::isfinite(phi_deg)) return NAN;  // no envelope: no factor
-          const CriticalCircle cc = find_critical_circle(outline, measured_soil(c, phi_deg, res.packing.unit_weight), so);
+          const CriticalCircle cc = find_critical_circle(outline, measured_soil(c, phi_deg, pk.unit_weight), so);
           return cc.result.valid ? cc.result.factor_of_safety : NAN;
         };
-        res.reduction.check_lem_factor = bishop(res.reduction.check->cohesion, res.reduction.check->friction_deg);
+        out.check_lem_factor = bishop(out.check->cohesion, out.check->friction_deg);
         for (const ModelStrength& ms : res.model_strengths)
-          if (ms.model == r.model) res.reduction.unreduced_lem_factor = bishop(ms.cohesion, ms.friction_deg);
+          if (ms.model == r.model) out.unreduced_lem_factor = bishop(ms.cohesion, ms.friction_deg);
       }
-      res.reduction.failed_run = std::move(failed);
-      res.failure_surface = extract_sliding_surface(res.reduction.failed_run->xm, res.reduction.failed_run->ym,
-                                                    late_displacement(*res.reduction.failed_run), o.surface);
+      out.failed_run = std::move(failed);
+      surface = extract_sliding_surface(out.failed_run->xm, out.failed_run->ym, late_displacement(*out.failed_run), o.surface);
+    };
+    reduce_on(res.packing, res.points, "", res.reduction, res.failure_surface);
+    // The further packings: the recipe of the study's own, at seeds of their own. (A packing
+    // read from a file carries its recipe.)
+    for (int k = 1; k < o.reduction_packings; ++k) {
+      PackingReduction pr;
+      PackingOptions po = res.packing.options;
+      pr.seed = po.seed = reduction_packing_seed(res.packing.options.seed, k);
+      const std::string label = fmt::format("packing {} of {}: ", k + 1, o.reduction_packings);
+      const Packing pk = generate_packing(outline, po, [&](double f) { report(label + "packing", f); });
+      pr.discs = pk.size(), pr.unit_weight = pk.unit_weight;
+      reduce_on(pk, res.points, label, pr.reduction, pr.failure_surface);
+      pr.reduction.failed_run.reset();  // a whole run per packing is more than the report uses
+      res.more_reductions.push_back(std::move(pr));
     }
+    res.reduction_spread = reduction_spread(res);
     res.reduction_seconds = seconds_since(t0);
   }
   return res;

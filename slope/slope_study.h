@@ -3,6 +3,7 @@
 // reduction factor. Writing the results is slope_report.h's job.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -142,6 +143,10 @@ struct StudyOptions {
   ShearOptions shear;
   double frictional_duration = 5.0;  // s, the paper's purely frictional case (it ravels)
   ReductionOptions reduction;
+  // The strength reduction on this many packings of the recipe: the study's own and
+  // reduction_packings - 1 more (seeds reduction_packing_seed). One packing's F is one draw: it
+  // scatters between packings by an SD of 0.05-0.13 (docs/slope.md), which one run cannot show.
+  int reduction_packings = 1;
   SurfaceOptions surface;
   Soil published_soil;           // Cheng's c, phi, gamma
   // The bonded DEM material's own macroscopic strength, measured by `demcal shear` (direct
@@ -171,6 +176,30 @@ struct StudyRun {
   double late_moving_fraction = 0;
 };
 
+// The k-th further packing of the strength reduction over packings (k >= 1): the k-th output
+// of splitmix64 from the study's packing seed, so that the packings of the runs at seeds s and
+// s + 1 do not coincide (seed + k would share all but one of them).
+std::uint64_t reduction_packing_seed(std::uint64_t seed, int k);
+
+// The strength reduction on a further packing (StudyOptions::reduction_packings).
+struct PackingReduction {
+  std::uint64_t seed = 0;
+  int discs = 0;
+  double unit_weight = 0;           // N/m^3
+  ReductionResult reduction;        // its failed run dropped, once its sliding surface is taken
+  SlidingSurface failure_surface;
+};
+
+// The strength reduction over the packings (the study's own first): F and its comparisons as
+// mean +- SE over the packings whose F was bracketed.
+struct ReductionSpread {
+  int packings = 0, found = 0;
+  Estimate factor;
+  Estimate lem_miss;          // F / (Bishop factor of the material's measured peak strength) - 1
+  Estimate check_lem_factor;  // the Bishop factor of the check at the failing F (strength mode)
+  Estimate surface_distance;  // m: mean distance of the failing run's sliding surface from the peak circle
+};
+
 struct StudyResult {
   Packing packing;
   bool packing_generated = false;
@@ -180,6 +209,8 @@ struct StudyResult {
   std::vector<LemReference> lem;
   ReductionResult reduction;
   SlidingSurface failure_surface;   // of the strength-reduction run that failed
+  std::vector<PackingReduction> more_reductions;  // on the further packings
+  ReductionSpread reduction_spread;               // over all of them
   std::vector<ModelStrength> model_strengths;
   double models_seconds = 0, reduction_seconds = 0, element_seconds = 0;
 };
@@ -191,6 +222,11 @@ double late_moving_fraction(const ModelRun& run, double movement);
 // contact friction alone, and with a material file its measured peak (c clamped at 0) and
 // residual strength (otherwise dem_cohesion, dem_friction_deg, when dem_cohesion > 0).
 std::vector<LemReference> lem_references(const SlopeOutline& outline, const StudyOptions& options, double unit_weight);
+
+// The spread of the strength reduction over the study's packings: its own (reduction,
+// failure_surface) and more_reductions, against the LEM reference of role `peak` (Bishop);
+// without that reference lem_miss and surface_distance are empty (n = 0).
+ReductionSpread reduction_spread(const StudyResult& result);
 
 // `progress(label, fraction)` may be empty.
 StudyResult run_slope_study(const StudyOptions& options, const std::function<void(const std::string&, double)>& progress = {});

@@ -258,5 +258,79 @@ TEST(SlopeStudy, FailingFactorSearchKeepsTheBracketWhereTheSurfaceHasAHole) {
   EXPECT_EQ(tried, (std::vector<double>{1.0, 1.25, 1.125}));
 }
 
+// The further packings' seeds: splitmix64's outputs from the study's seed, pinned (a change
+// redraws every multi-packing run), apart from each other and from the neighbouring seeds'.
+TEST(SlopeStudy, ReductionPackingSeedsAreMixedApart) {
+  // splitmix64's second and third outputs from 0 (the reference generator's published values).
+  EXPECT_EQ(reduction_packing_seed(0, 1), 0x6E789E6AA1B965F4ull);
+  EXPECT_EQ(reduction_packing_seed(0, 2), 0x06C45D188009454Full);
+  std::vector<std::uint64_t> all;
+  for (std::uint64_t seed : {0ull, 1ull, 2ull, 3ull})
+    for (int k = 1; k <= 4; ++k) all.push_back(reduction_packing_seed(seed, k));
+  for (size_t i = 0; i < all.size(); ++i)
+    for (size_t j = i + 1; j < all.size(); ++j) EXPECT_NE(all[i], all[j]) << i << " " << j;
+  StudyOptions o = bonded();
+  o.reduction_packings = 0;
+  EXPECT_NE(o.validate().find("reduction_packings"), std::string::npos);
+  o.reduction_packings = 4;
+  EXPECT_EQ(o.validate(), "");
+}
+
+// A sliding surface of `n` points on the circle (xc, yc, radius + offset) between x 2 and 8 m.
+SlidingSurface surface_off(const Circle& c, double offset, int n) {
+  SlidingSurface s;
+  for (int k = 0; k < n; ++k) {
+    const double x = 2 + 6.0 * k / (n - 1);
+    s.points.push_back({x, c.yc - std::sqrt(std::pow(c.radius + offset, 2) - std::pow(x - c.xc, 2))});
+  }
+  return s;
+}
+
+// The spread over packings: mean and SE over the bracketed packings only, F against the Bishop
+// factor of the peak strength, the check's Bishop factor, and the surfaces' distance from the
+// peak's circle (worked by hand: F 1.40 and 1.54 give 1.47 +- 0.07).
+TEST(SlopeStudy, ReductionSpreadIsOverTheBracketedPackings) {
+  StudyResult r;
+  LemReference peak;
+  peak.role = LemRole::peak;
+  peak.method = LemMethod::bishop;
+  peak.critical.circle = {5, 10, 9};
+  peak.critical.result = {true, 1.4, 0, 0, 10, 0};
+  LemReference published = peak;
+  published.role = LemRole::published;
+  published.critical.result.factor_of_safety = 9;  // not the reference
+  r.lem = {published, peak};
+  auto found = [](double f, double check) {
+    ReductionResult x;
+    x.found = true, x.factor = f, x.check_lem_factor = check;
+    return x;
+  };
+  r.reduction = found(1.40, 1.0);
+  r.failure_surface = surface_off(peak.critical.circle, -0.3, 5);
+  PackingReduction b, c;
+  b.reduction = found(1.54, 1.1);
+  b.failure_surface = surface_off(peak.critical.circle, -0.7, 4);
+  c.reduction.found = false;  // not bracketed: left out of every mean
+  c.reduction.factor = 0;
+  r.more_reductions = {b, c};
+  const ReductionSpread sp = reduction_spread(r);
+  EXPECT_EQ(sp.packings, 3);
+  EXPECT_EQ(sp.found, 2);
+  EXPECT_EQ(sp.factor.n, 2);
+  EXPECT_NEAR(sp.factor.mean, 1.47, 1e-12);
+  EXPECT_NEAR(sp.factor.std_error, 0.07, 1e-12);
+  EXPECT_NEAR(sp.lem_miss.mean, 0.05, 1e-12);
+  EXPECT_NEAR(sp.check_lem_factor.mean, 1.05, 1e-12);
+  EXPECT_NEAR(sp.check_lem_factor.std_error, 0.05, 1e-12);
+  EXPECT_NEAR(sp.surface_distance.mean, 0.5, 1e-9);
+  EXPECT_NEAR(sp.surface_distance.std_error, 0.2, 1e-9);
+  // Without a peak reference (the bond rule with no cohesion given) only F and the check.
+  r.lem = {published};
+  const ReductionSpread none = reduction_spread(r);
+  EXPECT_EQ(none.factor.n, 2);
+  EXPECT_EQ(none.lem_miss.n, 0);
+  EXPECT_EQ(none.surface_distance.n, 0);
+}
+
 }  // namespace
 }  // namespace demcal::slope
