@@ -134,8 +134,10 @@ struct MaterialCalibrationOptions {
   bool reduction_surface = true;
   std::vector<double> bond_fractions = {0, 0.5, 1.0};
   // lambda above 1 as well, so that lambda = 1 lies inside the design's lambda range rather than
-  // on its edge, where a quadratic is least sure (F = 1 still sits on the s_b range's edge).
-  std::vector<double> friction_scales = {0.4, 0.8, 1.2};
+  // on its edge, where a quadratic is least sure (F = 1 still sits on the s_b range's edge); down
+  // to 0.2 since 2026-12-18 (was 0.4, 0.8, 1.2): the trials of F ~ 1.4-1.6 ask for phi 18-20 deg,
+  // the old design's edge, and a trial clamped to the edge is now outside (reduction_trial).
+  std::vector<double> friction_scales = {0.2, 0.5, 0.8, 1.2};
   int reduction_packings = 2;        // of the design's packings (the first ones)
   // 16 check packings: a check's SE of about 0.65 kPa in c and 0.55 deg in phi, so that a
   // material on target shows both goals on most draws (8 gave 0.9 kPa, 0.75 deg: both goals on

@@ -207,7 +207,18 @@ ReductionLevel reduction_level(const StrengthSurface& reduction, double bond_str
 }
 
 StrengthSurface::Solution reduction_trial(const StrengthSurface& reduction, const ReductionLevel& level, double factor) {
-  StrengthSurface::Solution s = reduction.solve(level.cohesion0 / factor - level.cohesion_shift, level.tan_phi0 / factor - level.tan_phi_shift);
+  const double c_target = level.cohesion0 / factor - level.cohesion_shift, t_target = level.tan_phi0 / factor - level.tan_phi_shift;
+  StrengthSurface::Solution s = reduction.solve(c_target, t_target);
+  // A point on the design box's edge that misses a target by more than 1% (c: or 0.1 kPa) is
+  // the edge, not the target: the trial would test a stronger material than c / F, tan(phi) / F.
+  // (solve's allowance of the surface's rms is a calibration's: there the surface's scatter
+  // limits the aim; here it let the trials past the design's lowest lambda run at the edge.)
+  const Quadratic2& q = reduction.cohesion;
+  const double eu = 1e-9 * (q.x_hi - q.x_lo), ev = 1e-9 * (q.y_hi - q.y_lo);
+  const bool on_edge = s.x <= q.x_lo + eu || s.x >= q.x_hi - eu || s.y <= q.y_lo + ev || s.y >= q.y_hi - ev;
+  if (on_edge && (std::abs(s.cohesion - c_target) > std::max(0.01 * std::abs(c_target), 100.0) ||
+                  std::abs(s.tan_phi - t_target) > 0.01 * std::abs(t_target)))
+    s.reached = false;
   s.cohesion += level.cohesion_shift, s.tan_phi += level.tan_phi_shift;
   return s;
 }

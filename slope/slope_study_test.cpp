@@ -134,6 +134,17 @@ TEST(SlopeStudy, StrengthTrialsReduceTheMeasuredStrengthOnTheShiftedSurface) {
     EXPECT_NEAR(t.tan_phi, t_meas / f, 1e-6) << f;
     EXPECT_NEAR(c_of(t.x, t.y) + level.cohesion_shift, 9.39e3 / f, 1.0) << "the shifted surface itself, not just the reported value";
   }
+  // Beyond the design's lowest lambda: at F = 3 the shifted targets are c 9.74 kPa, tan 0.110,
+  // and the surface's least tan(phi) at that c is 0.217 (lambda 0.4, s_b 36.7 kPa). The solve
+  // clamps to the edge and, with a surface rms of 5 kPa and 0.5 in tan(phi), calls that reached;
+  // the trial is outside. Inside the box the same noisy surface's trials stay reached.
+  StrengthSurface noisy = red;
+  noisy.cohesion.rms = 5e3, noisy.tan_phi.rms = 0.5;
+  const auto edge = reduction_trial(noisy, level, 3.0);
+  EXPECT_NEAR(edge.y, 0.4, 1e-6);
+  EXPECT_TRUE(noisy.solve(level.cohesion0 / 3 - level.cohesion_shift, level.tan_phi0 / 3 - level.tan_phi_shift).reached);
+  EXPECT_FALSE(edge.reached) << "clamped to the edge, a target missed by far more than 1%";
+  EXPECT_TRUE(reduction_trial(noisy, level, 1.3).reached) << "inside the box";
   // No measured strength (NaN, or a file without [measured], which reads 0 and 0): the surface's
   // own values, no shift; a negative intercept counts as c = 0.
   for (auto [c, phi] : {std::pair<double, double>{NAN, 30.35}, std::pair<double, double>{0.0, 0.0}}) {
