@@ -153,10 +153,11 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
       const auto summary = slope::write_slope_outputs(out.path(), o, res, c->table4, provenance(command_line), settings_json(*c));
       out.commit();
       const auto& sp = res.reduction_spread;
-      const std::string spread = sp.packings > 1 && sp.factor.n > 0
-                                     ? fmt::format(" (over {} packings, {} bracketed: {:.3f} +- {:.3f})", sp.packings, sp.found, sp.factor.mean,
-                                                   sp.factor.n > 1 ? sp.factor.std_error : NAN)
-                                     : std::string();
+      std::string spread;
+      if (sp.packings > 1)
+        spread = sp.factor.n > 1 ? fmt::format(" (over {} packings, {} bracketed: {:.3f} +- {:.3f})", sp.packings, sp.found, sp.factor.mean,
+                                               sp.factor.std_error)
+                                 : fmt::format(" (over {} packings, {} bracketed)", sp.packings, sp.found);
       fmt::print("slope: {} discs ({} reading, radii {:.3f}-{:.3f} m); {} runs; strength reduction F = {}{}; {:.1f} s in all -> {}\n",
                  res.packing.size(), to_string(res.packing.options.reading), res.packing.radius_lo, res.packing.radius_hi,
                  res.runs.size(), res.reduction.found ? fmt::format("{:.3f}", res.reduction.factor) : std::string("not bracketed"), spread,

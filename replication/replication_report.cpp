@@ -257,8 +257,8 @@ nlohmann::json write_replication_report(const std::string& dir, const std::strin
     if (sr.contains("over_packings")) {
       const auto& op = at(sr, "over_packings");
       if (num(op, "packings") > 1 && at(at(op, "factor"), "mean").is_number())
-        csv += fmt::format("DEM strength reduction ({} model; bonded; mean over {} packings),{},,,,{:.4f}\n", str(at(sr, "model")),
-                           str(at(op, "found")), reduced, num(at(op, "factor"), "mean"));
+        csv += fmt::format("DEM strength reduction ({} model; bonded; mean over the {} bracketed of {} packings),{},,,,{:.4f}\n",
+                           str(at(sr, "model")), str(at(op, "found")), str(at(op, "packings")), reduced, num(at(op, "factor"), "mean"));
     }
     write_file_atomically(dir + "/factors_of_safety.csv", csv);
   }

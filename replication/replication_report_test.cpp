@@ -188,7 +188,7 @@ TEST_F(Replication, FactorsOfSafetyOfAStrengthReductionOverPackings) {
   EXPECT_EQ(file("factors_of_safety.csv"),
             "reference,method,cohesion_kPa,friction_deg,unit_weight_kN_m3,factor_of_safety\n"
             "DEM strength reduction (original model; bonded),c tan(phi) / F,,,,1.4375\n"
-            "DEM strength reduction (original model; bonded; mean over 2 packings),c tan(phi) / F,,,,1.4700\n");
+            "DEM strength reduction (original model; bonded; mean over the 2 bracketed of 3 packings),c tan(phi) / F,,,,1.4700\n");
 }
 
 // A study stage that failed (speed_tilt may fail: its failure is reported, not fatal) leaves no

@@ -57,28 +57,36 @@ std::string estimate_text(const nlohmann::json& e, int digits, double scale = 1,
 }
 
 // The strength reduction over packings (demcal slope --reduction-packings N > 1): the spread
-// and each packing's search.
-std::string over_packings_markdown(const nlohmann::json& op) {
+// and each packing's search. A copy read through non-const access, as in slope_report_markdown.
+std::string over_packings_markdown(nlohmann::json op) {
   if (!op.is_object() || num(op, "packings", 0) < 2) return {};
   std::ostringstream md;
-  const bool lem = op["lem_factor"].is_number();
-  md << fmt::format("\n**Over {} packings** (the study's and {} more of its recipe, seeds drawn from its seed; {} bracketed): "
+  const int packings = static_cast<int>(num(op, "packings")), found = static_cast<int>(num(op, "found", 0));
+  md << fmt::format("\n**Over {} packings** (the study's and {} more of its recipe, seeds drawn from its seed; {} of {} bracketed): "
                     "F = {} (mean +- SE)",
-                    text(op, "packings"), num(op, "packings") - 1, text(op, "found"), estimate_text(op["factor"], 3));
-  if (lem)
-    md << fmt::format(", {}% from the Bishop factor {:.3f} of the {}; the sliding surface {} m (mean distance) from its circle",
-                      estimate_text(op["lem_miss"], 1, 100, true), num(op, "lem_factor"), text(op, "lem_reference"),
-                      estimate_text(op["surface_distance_m"], 2));
+                    packings, packings - 1, found, packings, estimate_text(op["factor"], 3));
+  if (op["lem_factor"].is_number())
+    md << fmt::format(", {}% from the {} factor {:.3f} of the {}; the sliding surface {} m (mean distance) from its circle",
+                      estimate_text(op["lem_miss"], 1, 100, true), op["lem_method"] == "bishop" ? "Bishop" : text(op, "lem_method"),
+                      num(op, "lem_factor"), text(op, "lem_reference"), estimate_text(op["surface_distance_m"], 2));
   if (num(op["check_lem_factor"], "n", 0) > 0)
     md << fmt::format("; the Bishop factor of the check at the failing F {} (1 where the DEM slope and limit equilibrium on its element "
-                      "tests agree)", estimate_text(op["check_lem_factor"], 3));
-  md << ".\n\n| packing seed | discs | F (stands at) | F / LEM - 1 | check at failing F: c (kPa), phi (deg) | its Bishop factor | "
+                      "tests agree; every check on the same specimens, whose own scatter is common to all and not in this SE)",
+                      estimate_text(op["check_lem_factor"], 3));
+  md << ".";
+  if (found < packings)
+    md << " The means are over the bracketed packings only: a packing that stood at every factor the reduction surface reaches is "
+          "the strongest, so they are biased low.";
+  md << "\n\n| packing seed | discs | F (stands at) | F / LEM - 1 | check at failing F: c (kPa), phi (deg) | its Bishop factor | "
         "surface to circle, mean (m), points |\n|---:|---:|---:|---:|---|---:|---|\n";
-  for (const auto& p : op["each"]) {
-    const auto& d = p["sliding_surface"];
-    md << fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", text(p, "seed"), text(p, "discs"),
-                      p["found"].get<bool>() ? fmt::format("{:.3f} ({:.3f})", num(p, "factor"), num(p, "largest_standing_factor"))
-                                             : std::string("not bracketed"),
+  for (auto& p : op["each"]) {
+    auto& d = p["sliding_surface"];
+    std::string f = "not bracketed";
+    if (p.value("found", false))
+      f = fmt::format("{:.3f} ({:.3f})", num(p, "factor"), num(p, "largest_standing_factor"));
+    else if (p.value("outside_surface", false) && num(p, "largest_standing_factor", 0) > 0)
+      f = fmt::format("> {:.3f} (stood at every factor the surface reaches)", num(p, "largest_standing_factor"));
+    md << fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", text(p, "seed"), text(p, "discs"), f,
                       std::isfinite(num(p, "lem_miss")) ? fmt::format("{:+.1f}%", 100 * num(p, "lem_miss")) : std::string("-"),
                       p.contains("check_cohesion_kPa")
                           ? fmt::format("{:.2f} +- {:.2f}, {:.2f} +- {:.2f}", num(p, "check_cohesion_kPa"), num(p, "check_cohesion_std_error_kPa"),
@@ -213,10 +221,16 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
                       num(l, "factor_of_safety"), num(l["circle"], "xc_m"), num(l["circle"], "yc_m"), num(l["circle"], "radius_m"));
   const bool by_strength = sr.contains("mode") && text(sr, "mode") == "strength";
   if (sr["enabled"].get<bool>()) {
-    md << fmt::format("| DEM strength reduction ({} model, bonded) | {} | | | | {} | |\n", text(sr, "model"),
-                      by_strength ? "c / F, tan(phi) / F (reduction surface)" : "mu, mu_r, s_b / F",
+    auto& op = sr["over_packings"];
+    const bool several = op.is_object() && num(op, "packings", 0) > 1;
+    const char* divided = by_strength ? "c / F, tan(phi) / F (reduction surface)" : "mu, mu_r, s_b / F";
+    md << fmt::format("| DEM strength reduction ({} model, bonded{}) | {} | | | | {} | |\n", text(sr, "model"),
+                      several ? "; the study's packing" : "", divided,
                       sr["found"].get<bool>() ? fmt::format("{:.3f} (stands at {:.3f})", num(sr, "factor"), num(sr, "largest_standing_factor"))
                                               : std::string("not bracketed"));
+    if (several)
+      md << fmt::format("| DEM strength reduction ({} model, bonded; mean +- SE over {} of {} packings, those bracketed) | {} | | | | {} | |\n",
+                        text(sr, "model"), text(op, "found"), text(op, "packings"), divided, estimate_text(op["factor"], 3));
     md << fmt::format("\nStrength-reduction criterion: {}. Trials in strength_reduction.csv.\n", text(sr, "criterion"));
     if (sr.value("outside_surface", false))
       md << (num(sr, "largest_standing_factor") > 0

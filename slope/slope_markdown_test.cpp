@@ -162,23 +162,39 @@ TEST_F(SlopeMarkdown, StrengthReductionOverPackings) {
                              {"check_friction_std_error_deg", 0.75}});
     return j;
   };
-  sr["over_packings"] = {{"packings", 3}, {"found", 2}, {"factor", {{"mean", 1.47}, {"std_error", 0.07}, {"n", 2}}},
-                         {"lem_reference", "DEM calibrated material (biaxial) (bishop)"}, {"lem_factor", 1.4},
+  nlohmann::json outside = row(9, false, 0, 0);
+  outside["factor"] = nullptr, outside["largest_standing_factor"] = 1.523, outside["outside_surface"] = true;
+  sr["over_packings"] = {{"packings", 4}, {"found", 2}, {"factor", {{"mean", 1.47}, {"std_error", 0.07}, {"n", 2}}},
+                         {"lem_reference", "DEM calibrated material (biaxial)"}, {"lem_method", "bishop"}, {"lem_factor", 1.4},
                          {"lem_miss", {{"mean", 0.05}, {"std_error", 0.05}, {"n", 2}}},
                          {"check_lem_factor", {{"mean", 1.05}, {"std_error", 0.05}, {"n", 2}}},
                          {"surface_distance_m", {{"mean", 0.5}, {"std_error", nullptr}, {"n", 1}}},
-                         {"each", {row(1, true, 1.4, 1.0), row(7, true, 1.54, 0), row(9, false, 0, 0)}}};
+                         {"each", {row(1, true, 1.4, 1.0), row(7, true, 1.54, 0), row(8, false, 0, 0), outside}}};
   const std::string md = slope_report_markdown(s, dir);
-  EXPECT_NE(md.find("**Over 3 packings** (the study's and 2 more of its recipe, seeds drawn from its seed; 2 bracketed): F = 1.470 +- 0.070 "
-                    "(mean +- SE), +5.0 +- 5.0% from the Bishop factor 1.400 of the DEM calibrated material (biaxial) (bishop); the sliding "
+  EXPECT_NE(md.find("**Over 4 packings** (the study's and 3 more of its recipe, seeds drawn from its seed; 2 of 4 bracketed): F = 1.470 +- 0.070 "
+                    "(mean +- SE), +5.0 +- 5.0% from the Bishop factor 1.400 of the DEM calibrated material (biaxial); the sliding "
                     "surface 0.50 m (mean distance) from its circle; the Bishop factor of the check at the failing F 1.050 +- 0.050"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("The means are over the bracketed packings only"), std::string::npos);
+  EXPECT_NE(md.find("| 9 | 5003 | > 1.523 (stood at every factor the surface reaches) | - | - | - | 0.75, 9 |"), std::string::npos) << md;
+  // The headline table: the study's packing labelled, the mean beside it.
+  EXPECT_NE(md.find("| DEM strength reduction (original model, bonded; the study's packing) | mu, mu_r, s_b / F | | | | 1.463 (stands at 1.437) | |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| DEM strength reduction (original model, bonded; mean +- SE over 2 of 4 packings, those bracketed) | mu, mu_r, s_b / F | "
+                    "| | | 1.470 +- 0.070 | |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| 1 | 5003 | 1.400 (1.380) | +0.0% | 9.50 +- 1.25, 24.50 +- 0.75 | 1.000 | 0.75, 9 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 7 | 5003 | 1.540 (1.520) | +10.0% | - | - | 0.75, 9 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 9 | 5003 | not bracketed | - | - | - | 0.75, 9 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 8 | 5003 | not bracketed | - | - | - | 0.75, 9 |"), std::string::npos) << md;
+  sr["over_packings"].erase("each");  // a summary cut short: no rows, no crash
+  EXPECT_NE(slope_report_markdown(s, dir).find("**Over 4 packings**"), std::string::npos);
   sr["over_packings"]["packings"] = 1;
-  EXPECT_EQ(slope_report_markdown(s, dir).find("Over 1 packings"), std::string::npos);
+  const std::string one = slope_report_markdown(s, dir);
+  EXPECT_EQ(one.find("Over 1 packings"), std::string::npos);
+  EXPECT_EQ(one.find("the study's packing"), std::string::npos) << "one packing: no label, no mean row";
 }
 
 }  // namespace

@@ -297,17 +297,16 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   };
   const nlohmann::json trials = trials_json(res.reduction);
   // The strength reduction over packings: each packing's search, and the spread.
-  const LemReference* peak = nullptr;
-  for (const auto& l : res.lem)
-    if (l.role == LemRole::peak && l.method == LemMethod::bishop && l.critical.result.valid) peak = &l;
+  const LemReference* peak = peak_reference(res.lem);
   nlohmann::json each = nlohmann::json::array();
   auto packing_json = [&](std::uint64_t seed, int discs, double unit_weight, const ReductionResult& r, const SlidingSurface& s) {
-    nlohmann::json j = {{"seed", seed}, {"discs", discs}, {"unit_weight_kN_m3", unit_weight / 1e3}, {"found", r.found}, {"factor", r.factor}, {"largest_standing_factor", r.standing},
+    const PeakComparison pc = compare_with_peak(r, s, peak);
+    nlohmann::json j = {{"seed", seed}, {"discs", discs}, {"unit_weight_kN_m3", unit_weight / 1e3}, {"found", r.found},
+                        {"factor", r.factor > 0 ? nlohmann::json(r.factor) : nlohmann::json()},
+                        {"largest_standing_factor", r.standing > 0 ? nlohmann::json(r.standing) : nlohmann::json()},
                         {"outside_surface", r.outside_surface}, {"check_lem_factor", mpi::json_number(r.check_lem_factor)},
-                        {"lem_miss", peak && r.found ? mpi::json_number(r.factor / peak->critical.result.factor_of_safety - 1) : nlohmann::json()},
-                        {"sliding_surface", peak ? distance_json(distance_to_circle(s, peak->critical.circle, peak->critical.result.x_entry,
-                                                                                    peak->critical.result.x_exit))
-                                                 : nlohmann::json()},
+                        {"lem_miss", mpi::json_number(pc.lem_miss)},
+                        {"sliding_surface", peak ? distance_json(pc.surface) : nlohmann::json()},
                         {"trials", trials_json(r)}};
     if (r.check)
       j.update({{"check_cohesion_kPa", r.check->cohesion / 1e3}, {"check_cohesion_std_error_kPa", r.check->cohesion_std_error / 1e3},
@@ -325,7 +324,8 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   const ReductionSpread& sp = res.reduction_spread;
   const nlohmann::json over_packings = {
       {"packings", sp.packings}, {"found", sp.found}, {"factor", estimate_json(sp.factor)},
-      {"lem_reference", peak ? nlohmann::json(fmt::format("{} ({})", peak->name, to_string(peak->method))) : nlohmann::json()},
+      {"lem_reference", peak ? nlohmann::json(peak->name) : nlohmann::json()},
+      {"lem_method", peak ? nlohmann::json(to_string(peak->method)) : nlohmann::json()},
       {"lem_factor", peak ? nlohmann::json(peak->critical.result.factor_of_safety) : nlohmann::json()},
       {"lem_miss", estimate_json(sp.lem_miss)}, {"check_lem_factor", estimate_json(sp.check_lem_factor)},
       {"surface_distance_m", estimate_json(sp.surface_distance)}, {"each", each}};

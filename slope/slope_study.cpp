@@ -209,35 +209,44 @@ ReductionLevel reduction_level(const StrengthSurface& reduction, double bond_str
 StrengthSurface::Solution reduction_trial(const StrengthSurface& reduction, const ReductionLevel& level, double factor) {
   const double c_target = level.cohesion0 / factor - level.cohesion_shift, t_target = level.tan_phi0 / factor - level.tan_phi_shift;
   StrengthSurface::Solution s = reduction.solve(c_target, t_target);
-  // A point on the design box's edge that misses a target by more than 1% (c: or 0.1 kPa) is
-  // the edge, not the target: the trial would test a stronger material than c / F, tan(phi) / F.
-  // (solve's allowance of the surface's rms is a calibration's: there the surface's scatter
-  // limits the aim; here it let the trials past the design's lowest lambda run at the edge.)
-  const Quadratic2& q = reduction.cohesion;
-  const double eu = 1e-9 * (q.x_hi - q.x_lo), ev = 1e-9 * (q.y_hi - q.y_lo);
-  const bool on_edge = s.x <= q.x_lo + eu || s.x >= q.x_hi - eu || s.y <= q.y_lo + ev || s.y >= q.y_hi - ev;
-  if (on_edge && (std::abs(s.cohesion - c_target) > std::max(0.01 * std::abs(c_target), 100.0) ||
-                  std::abs(s.tan_phi - t_target) > 0.01 * std::abs(t_target)))
-    s.reached = false;
+  // A trial is its target, within 1% (c: or 0.1 kPa), or it is outside the surface: solve's
+  // allowance of the surface's rms is a calibration's (there the surface's scatter limits the
+  // aim), and here it let trials past the design's lowest lambda run clamped to the box's edge,
+  // a stronger material than c / F, tan(phi) / F. Inside the box the solve meets its targets
+  // exactly; a miss there is a fold of the quadratics, no better a trial.
+  s.reached = std::abs(s.cohesion - c_target) <= std::max(0.01 * std::abs(c_target), 100.0) &&
+              std::abs(s.tan_phi - t_target) <= 0.01 * std::abs(t_target);
   s.cohesion += level.cohesion_shift, s.tan_phi += level.tan_phi_shift;
   return s;
 }
 
-std::uint64_t reduction_packing_seed(std::uint64_t seed, int k) { return splitmix64_output(seed, static_cast<std::uint64_t>(k)); }
+std::uint64_t reduction_packing_seed(std::uint64_t seed, int k) { return splitmix64_output(seed, 64 + static_cast<std::uint64_t>(k)) >> 11; }
+
+const LemReference* peak_reference(const std::vector<LemReference>& lem) {
+  for (const auto& l : lem)
+    if (l.role == LemRole::peak && l.method == LemMethod::bishop && l.critical.result.valid) return &l;
+  return nullptr;
+}
+
+PeakComparison compare_with_peak(const ReductionResult& r, const SlidingSurface& failure_surface, const LemReference* peak) {
+  PeakComparison p;
+  if (!peak) return p;
+  if (r.found) p.lem_miss = r.factor / peak->critical.result.factor_of_safety - 1;
+  if (!failure_surface.points.empty())
+    p.surface = distance_to_circle(failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
+  return p;
+}
 
 ReductionSpread reduction_spread(const StudyResult& res) {
-  const LemReference* peak = nullptr;
-  for (const auto& l : res.lem)
-    if (l.role == LemRole::peak && l.method == LemMethod::bishop && l.critical.result.valid) peak = &l;
+  const LemReference* peak = peak_reference(res.lem);
   std::vector<double> factor, miss, check, distance;
   auto add = [&](const ReductionResult& r, const SlidingSurface& s) {
     if (!r.found) return;
     factor.push_back(r.factor);
     if (std::isfinite(r.check_lem_factor)) check.push_back(r.check_lem_factor);
-    if (!peak) return;
-    miss.push_back(r.factor / peak->critical.result.factor_of_safety - 1);
-    const SurfaceDistance d = distance_to_circle(s, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
-    if (d.points > 0) distance.push_back(d.mean);
+    const PeakComparison p = compare_with_peak(r, s, peak);
+    if (std::isfinite(p.lem_miss)) miss.push_back(p.lem_miss);
+    if (p.surface.points > 0) distance.push_back(p.surface.mean);
   };
   ReductionSpread sp;
   sp.packings = 1 + static_cast<int>(res.more_reductions.size());
@@ -413,12 +422,14 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
       out.failed_run = std::move(failed);
       surface = extract_sliding_surface(out.failed_run->xm, out.failed_run->ym, late_displacement(*out.failed_run), o.surface);
     };
-    reduce_on(res.packing, res.points, "", res.reduction, res.failure_surface);
+    reduce_on(res.packing, res.points, o.reduction_packings > 1 ? fmt::format("packing 1 of {}: ", o.reduction_packings) : std::string(),
+              res.reduction, res.failure_surface);
     // The further packings: the recipe of the study's own, at seeds of their own. (A packing
     // read from a file carries its recipe.)
     for (int k = 1; k < o.reduction_packings; ++k) {
       PackingReduction pr;
       PackingOptions po = res.packing.options;
+      po.threads = o.packing.threads;  // this run's, not those a packing file was made with
       pr.seed = po.seed = reduction_packing_seed(res.packing.options.seed, k);
       const std::string label = fmt::format("packing {} of {}: ", k + 1, o.reduction_packings);
       const Packing pk = generate_packing(outline, po, [&](double f) { report(label + "packing", f); });

@@ -3,6 +3,7 @@
 // reduction factor. Writing the results is slope_report.h's job.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -45,9 +46,11 @@ struct ReductionOptions {
   double moving_fraction = 0.05;
   double first = 1.0, step = 1.25, max_factor = 4.0, tolerance = 0.02;
   // Strength mode: shift the reduction surface to the measured strength (reduction_level). Off
-  // by default: with the design's lambda >= 0.4 the shifted targets leave the surface, and the
+  // by default: with the design's lambda >= 0.4 the shifted targets left the surface, and the
   // four-packing long test found no bracket on packing 3 of 4043ab8's material with it
-  // (docs/material.md, "The reduction surface's level").
+  // (docs/material.md, "The reduction surface's level"). The design reaches 0.2 since 64d02b0;
+  // the shift was not tried on it, and unshifted the check's Bishop factor at failure is 1 within
+  // its SE over three packings (docs/slope.md).
   bool shift_to_measured = false;
 };
 
@@ -176,9 +179,11 @@ struct StudyRun {
   double late_moving_fraction = 0;
 };
 
-// The k-th further packing of the strength reduction over packings (k >= 1): the k-th output
-// of splitmix64 from the study's packing seed, so that the packings of the runs at seeds s and
-// s + 1 do not coincide (seed + k would share all but one of them).
+// The k-th further packing of the strength reduction over packings (k >= 1): the top 53 bits of
+// splitmix64's output 64 + k from the study's packing seed, so that the packings of the runs at
+// seeds s and s + 1 do not coincide (seed + k would share all but one of them), the stream is
+// apart from the material sets' (outputs 1-3 of the same seed), and the seed is one that
+// `--seed` accepts and a packing file's double attribute holds exactly (below 2^53).
 std::uint64_t reduction_packing_seed(std::uint64_t seed, int k);
 
 // The strength reduction on a further packing (StudyOptions::reduction_packings).
@@ -191,7 +196,9 @@ struct PackingReduction {
 };
 
 // The strength reduction over the packings (the study's own first): F and its comparisons as
-// mean +- SE over the packings whose F was bracketed.
+// mean +- SE over the packings whose F was bracketed. A packing that stood at every factor the
+// reduction surface reaches (outside_surface) is left out though it is the strongest, so with
+// found < packings the mean is biased low (its largest standing factor is a lower bound).
 struct ReductionSpread {
   int packings = 0, found = 0;
   Estimate factor;
@@ -222,6 +229,18 @@ double late_moving_fraction(const ModelRun& run, double movement);
 // contact friction alone, and with a material file its measured peak (c clamped at 0) and
 // residual strength (otherwise dem_cohesion, dem_friction_deg, when dem_cohesion > 0).
 std::vector<LemReference> lem_references(const SlopeOutline& outline, const StudyOptions& options, double unit_weight);
+
+// The LEM reference a strength-reduction factor is compared with: the material's measured peak
+// strength (role peak), Bishop, a valid circle; null where the study has none (the bond rule
+// with no cohesion given).
+const LemReference* peak_reference(const std::vector<LemReference>& lem);
+// One packing's search against that reference: F / F_LEM - 1 (NaN unless bracketed) and the
+// failing run's sliding surface's distance from the reference's circle (no points without one).
+struct PeakComparison {
+  double lem_miss = NAN;
+  SurfaceDistance surface{NAN, NAN, NAN, 0};
+};
+PeakComparison compare_with_peak(const ReductionResult& r, const SlidingSurface& failure_surface, const LemReference* peak);
 
 // The spread of the strength reduction over the study's packings: its own (reduction,
 // failure_surface) and more_reductions, against the LEM reference of role `peak` (Bishop);

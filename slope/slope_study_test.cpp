@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/seed_stream.h"
 #include "core/units.h"
 #include "tests/support/material_support.h"
 #include "tests/support/test_support.h"
@@ -145,6 +146,11 @@ TEST(SlopeStudy, StrengthTrialsReduceTheMeasuredStrengthOnTheShiftedSurface) {
   EXPECT_TRUE(noisy.solve(level.cohesion0 / 3 - level.cohesion_shift, level.tan_phi0 / 3 - level.tan_phi_shift).reached);
   EXPECT_FALSE(edge.reached) << "clamped to the edge, a target missed by far more than 1%";
   EXPECT_TRUE(reduction_trial(noisy, level, 1.3).reached) << "inside the box";
+  // The c branch: 1 kPa with tan 0.3 asks for less cohesion than the surface has anywhere at
+  // that tan(phi) (4 kPa at s_b = 0): the solve, allowed 5 kPa, calls the edge reached.
+  const ReductionLevel low_c{1e3, 0.3, 0, 0};
+  EXPECT_TRUE(noisy.solve(1e3, 0.3).reached);
+  EXPECT_FALSE(reduction_trial(noisy, low_c, 1.0).reached);
   // No measured strength (NaN, or a file without [measured], which reads 0 and 0): the surface's
   // own values, no shift; a negative intercept counts as c = 0.
   for (auto [c, phi] : {std::pair<double, double>{NAN, 30.35}, std::pair<double, double>{0.0, 0.0}}) {
@@ -269,17 +275,24 @@ TEST(SlopeStudy, FailingFactorSearchKeepsTheBracketWhereTheSurfaceHasAHole) {
   EXPECT_EQ(tried, (std::vector<double>{1.0, 1.25, 1.125}));
 }
 
-// The further packings' seeds: splitmix64's outputs from the study's seed, pinned (a change
-// redraws every multi-packing run), apart from each other and from the neighbouring seeds'.
+// The further packings' seeds: splitmix64's outputs 65, 66, ... from the study's seed, their top
+// 53 bits, pinned (a change redraws every multi-packing run); apart from each other, from the
+// neighbouring seeds' and from the material sets'; each one `--seed` takes and a double holds.
 TEST(SlopeStudy, ReductionPackingSeedsAreMixedApart) {
-  // splitmix64's second and third outputs from 0 (the reference generator's published values).
-  EXPECT_EQ(reduction_packing_seed(0, 1), 0x6E789E6AA1B965F4ull);
-  EXPECT_EQ(reduction_packing_seed(0, 2), 0x06C45D188009454Full);
+  EXPECT_EQ(reduction_packing_seed(0, 1), 2477937624860894ull);  // splitmix64 from 0: output 65 >> 11
+  EXPECT_EQ(reduction_packing_seed(0, 2), 2329777469076639ull);
+  EXPECT_EQ(reduction_packing_seed(0, 1), splitmix64_output(0, 65) >> 11);
   std::vector<std::uint64_t> all;
-  for (std::uint64_t seed : {0ull, 1ull, 2ull, 3ull})
+  for (std::uint64_t seed : {0ull, 1ull, 2ull, 3ull}) {
     for (int k = 1; k <= 4; ++k) all.push_back(reduction_packing_seed(seed, k));
-  for (size_t i = 0; i < all.size(); ++i)
+    for (MaterialSet set : {MaterialSet::design, MaterialSet::first_check, MaterialSet::fresh_check})
+      all.push_back(material_set_seed(seed, set) >> 11);
+  }
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_LT(all[i], 1ull << 53) << i;
+    EXPECT_EQ(static_cast<std::uint64_t>(static_cast<double>(all[i])), all[i]) << i;
     for (size_t j = i + 1; j < all.size(); ++j) EXPECT_NE(all[i], all[j]) << i << " " << j;
+  }
   StudyOptions o = bonded();
   o.reduction_packings = 0;
   EXPECT_NE(o.validate().find("reduction_packings"), std::string::npos);
@@ -321,8 +334,11 @@ TEST(SlopeStudy, ReductionSpreadIsOverTheBracketedPackings) {
   PackingReduction b, c;
   b.reduction = found(1.54, 1.1);
   b.failure_surface = surface_off(peak.critical.circle, -0.7, 4);
-  c.reduction.found = false;  // not bracketed: left out of every mean
+  // Not bracketed: left out of every mean, though its check and surface are there to be taken.
+  c.reduction.found = false;
   c.reduction.factor = 0;
+  c.reduction.check_lem_factor = 0.5;
+  c.failure_surface = surface_off(peak.critical.circle, -3.0, 4);
   r.more_reductions = {b, c};
   const ReductionSpread sp = reduction_spread(r);
   EXPECT_EQ(sp.packings, 3);
