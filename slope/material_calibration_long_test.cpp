@@ -174,7 +174,10 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
 // since 64d02b0 it runs the study's own reduction over two packings (reduction_packings, the
 // path `make replicate` takes) and asserts their mean as the Table 3 test does over four: F /
 // LEM - 1 within max(5%, 3 SE), every packing above its residual strength's LEM factor, the
-// surfaces within 1.5 m of the circle in the mean. ~15 min.
+// surfaces within 1.5 m of the circle in the mean. On 12df9e0 it fails: F 1.523 and 1.484,
+// -5.2 +- 1.2% (0.2% beyond the bound), the checks' Bishop factors 1.094 +- 0.024, the surfaces
+// 1.76 +- 0.30 m from the circle (docs/material.md, "The second material over two packings").
+// ~6 min.
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMaterial) {
   const MaterialCalibration cal = calibrated(15, 30);
   expect_targets_reached(cal);
