@@ -25,8 +25,6 @@ template <class T>
 T quadratic(const std::array<double, 6>& a, const T& u, const T& v) {
   return a[0] + a[1] * u + a[2] * v + a[3] * u * u + a[4] * u * v + a[5] * v * v;
 }
-double unit(double x, double lo, double hi) { return hi > lo ? (x - lo) / (hi - lo) : 0.0; }
-
 }  // namespace
 
 double Quadratic2::operator()(double x, double y) const {
@@ -103,9 +101,13 @@ StrengthSurface::Solution StrengthSurface::solve(double c_target, double t_targe
   s.tan_phi = quadratic(tan_phi.a, uv[0], uv[1]);
   // Reached: within 1% of the target (c: or 0.1 kPa), or within the surface's own rms where
   // that is larger (a noisy surface cannot place a target closer than its scatter).
-  s.reached = std::abs(s.cohesion - c_target) <= std::max({0.01 * c_target, 100.0, cohesion.rms}) &&
-              std::abs(s.tan_phi - t_target) <= std::max(0.01 * t_target, tan_phi.rms);
+  s.reached = meets(s.cohesion, s.tan_phi, c_target, t_target, cohesion.rms, tan_phi.rms);
   return s;
+}
+
+bool StrengthSurface::meets(double c, double t, double c_target, double t_target, double c_allowance, double t_allowance) {
+  return std::abs(c - c_target) <= std::max({0.01 * std::abs(c_target), 100.0, c_allowance}) &&
+         std::abs(t - t_target) <= std::max(0.01 * std::abs(t_target), t_allowance);
 }
 
 StrengthTest parse_strength_test(const std::string& name) { return parse_keyword(kStrengthTestKeywords, name, "strength test"); }

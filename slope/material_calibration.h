@@ -65,6 +65,9 @@ struct Quadratic2 {
   double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;  // the design box
   double rms = 0;                                 // of the fit's residuals
   double operator()(double x, double y) const;
+  // x's coordinate in the range [lo, hi] scaled to [0, 1] (0 for an empty range): the box's unit
+  // coordinates, in which the coefficients `a` are written.
+  static double unit(double x, double lo, double hi) { return hi > lo ? (x - lo) / (hi - lo) : 0.0; }
   static Quadratic2 fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z);
 };
 
@@ -75,7 +78,7 @@ struct StrengthSurface {
   struct Solution {
     double x = 0, y = 0;
     double cohesion = 0, tan_phi = 0;  // the surface's values there
-    bool reached = false;              // both within 1% (c: or 0.1 kPa) or the surface's rms, inside the box
+    bool reached = false;              // meets(): within 1% (c: or 0.1 kPa) or the surface's rms, inside the box
   };
   // (x, y) within the design box closest to the targets (Ceres, bounded), by `miss`.
   Solution solve(double cohesion_target, double tan_phi_target) const;
@@ -83,6 +86,11 @@ struct StrengthSurface {
   // in units of 1 kPa and of 0.01 in tan(phi) (~0.6 deg).
   static constexpr double kCohesionUnit = 1e3, kTanPhiUnit = 0.01;
   static double miss(double cohesion, double tan_phi, double cohesion_target, double tan_phi_target);
+  // Whether (c, tan phi) meets the targets: within 1% of each (c: or 0.1 kPa), or within the
+  // allowances where they are larger (solve: the surface's rms; a trial of the strength
+  // reduction and a secant step: none).
+  static bool meets(double cohesion, double tan_phi, double cohesion_target, double tan_phi_target, double cohesion_allowance = 0,
+                    double tan_phi_allowance = 0);
 };
 
 // The element test whose c and phi the strength surfaces fit and the targets check. Both are

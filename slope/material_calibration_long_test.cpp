@@ -88,26 +88,18 @@ void factor_against_lem(const StudyResult& r, FactorAgainstLem& f) {
   const double lem = peak->critical.result.factor_of_safety, lem_residual = residual->critical.result.factor_of_safety;
   std::printf("DEM strength reduction F = %.3f (stands at %.3f); LEM of the material's peak strength %.3f, residual %.3f\n",
               r.reduction.factor, r.reduction.standing, lem, lem_residual);
-  f.ratio = r.reduction.factor / lem;
+  const PeakComparison pc = compare_with_peak(r.reduction, r.failure_surface, peak_reference(r.lem));
+  f.ratio = 1 + pc.lem_miss;
   f.above_residual = r.reduction.standing > lem_residual;
   f.check_lem = r.reduction.check_lem_factor;
   std::printf("check at the failing F: c %.2f kPa, phi %.2f deg, its Bishop factor %.3f\n",
               r.reduction.check ? r.reduction.check->cohesion / 1e3 : NAN, r.reduction.check ? r.reduction.check->friction_deg : NAN,
               f.check_lem);
   ASSERT_FALSE(r.failure_surface.points.empty());
-  f.d = distance_to_circle(r.failure_surface, peak->critical.circle, peak->critical.result.x_entry, peak->critical.result.x_exit);
+  f.d = pc.surface;
   ASSERT_GT(f.d.points, 0);
   std::printf("failure surface: %d points, %.2f m (mean) from the Bishop circle, signed mean %.2f m (< 0: inside)\n", f.d.points,
               f.d.mean, f.d.signed_mean);
-}
-
-// One packing's F within 5% of that LEM factor, above the residual's; `d`: the surface's distance.
-void expect_factor_at_lem(const StudyResult& r, SurfaceDistance& d) {
-  FactorAgainstLem f;
-  ASSERT_NO_FATAL_FAILURE(factor_against_lem(r, f));
-  EXPECT_NEAR(f.ratio, 1.0, 0.05);
-  EXPECT_TRUE(f.above_residual);
-  d = f.d;
 }
 
 // Table 3's targets at the slope's disc sizes, reached as expect_targets_reached says; E and nu

@@ -145,7 +145,6 @@ TEST(SecantModel, SingularModelStepsToTheNearestBestPointWithinItsRegion) {
 // standing; one round goes straight to the fresh set; an exact tangent stops after the first
 // remeasurement.
 TEST(MaterialCalibration, CorrectionRoundsLandOnTheTargetsOfAClosedFormMaterial) {
-  const double x_hi = 80e3, y_hi = 0.25;
   auto c_true = [](double x, double) { return 1e3 + 0.25 * x; };
   auto t_true = [](double, double y) { return 0.40 + 1.2 * y; };
   const double share = correction_share(3, 16);

@@ -214,8 +214,7 @@ StrengthSurface::Solution reduction_trial(const StrengthSurface& reduction, cons
   // aim), and here it let trials past the design's lowest lambda run clamped to the box's edge,
   // a stronger material than c / F, tan(phi) / F. Inside the box the solve meets its targets
   // exactly; a miss there is a fold of the quadratics, no better a trial.
-  s.reached = std::abs(s.cohesion - c_target) <= std::max(0.01 * std::abs(c_target), 100.0) &&
-              std::abs(s.tan_phi - t_target) <= 0.01 * std::abs(t_target);
+  s.reached = StrengthSurface::meets(s.cohesion, s.tan_phi, c_target, t_target);
   s.cohesion += level.cohesion_shift, s.tan_phi += level.tan_phi_shift;
   return s;
 }

@@ -9,16 +9,10 @@
 
 namespace demcal::slope {
 
-namespace {
-
-double unit_coordinate(double x, double lo, double hi) { return hi > lo ? (x - lo) / (hi - lo) : 0.0; }
-
-}  // namespace
-
 SecantModel SecantModel::tangent_of(const StrengthSurface& s, double x, double y) {
   SecantModel m;
   m.x_lo = s.cohesion.x_lo, m.x_hi = s.cohesion.x_hi, m.y_lo = s.cohesion.y_lo, m.y_hi = s.cohesion.y_hi;
-  const double u = unit_coordinate(x, m.x_lo, m.x_hi), v = unit_coordinate(y, m.y_lo, m.y_hi);
+  const double u = Quadratic2::unit(x, m.x_lo, m.x_hi), v = Quadratic2::unit(y, m.y_lo, m.y_hi);
   // The quadratic's gradient in the box's unit coordinates (Quadratic2's own).
   auto grad = [&](const std::array<double, 6>& a, double* g) {
     g[0] = a[1] + 2 * a[3] * u + a[4] * v;
@@ -30,7 +24,8 @@ SecantModel SecantModel::tangent_of(const StrengthSurface& s, double x, double y
 }
 
 void SecantModel::update(double x0, double y0, double x1, double y1, double dc, double dt) {
-  const double su = unit_coordinate(x1, x_lo, x_hi) - unit_coordinate(x0, x_lo, x_hi), sv = unit_coordinate(y1, y_lo, y_hi) - unit_coordinate(y0, y_lo, y_hi);
+  const double su = Quadratic2::unit(x1, x_lo, x_hi) - Quadratic2::unit(x0, x_lo, x_hi);
+  const double sv = Quadratic2::unit(y1, y_lo, y_hi) - Quadratic2::unit(y0, y_lo, y_hi);
   const double s2 = su * su + sv * sv;
   if (!(s2 > 0)) return;
   const double rc = dc - (jacobian[0] * su + jacobian[1] * sv), rt = dt - (jacobian[2] * su + jacobian[3] * sv);
@@ -48,7 +43,7 @@ StrengthSurface::Solution SecantModel::step(double x, double y, double c, double
   const double a = jacobian[0] / StrengthSurface::kCohesionUnit, b = jacobian[1] / StrengthSurface::kCohesionUnit;
   const double e = jacobian[2] / StrengthSurface::kTanPhiUnit, f = jacobian[3] / StrengthSurface::kTanPhiUnit;
   const double rc = (c_target - c) / StrengthSurface::kCohesionUnit, rt = (t_target - t) / StrengthSurface::kTanPhiUnit;
-  const double u0 = unit_coordinate(x, x_lo, x_hi), v0 = unit_coordinate(y, y_lo, y_hi);
+  const double u0 = Quadratic2::unit(x, x_lo, x_hi), v0 = Quadratic2::unit(y, y_lo, y_hi);
   const double u_lo = std::max(0.0, u0 - max_step), u_hi = std::min(1.0, u0 + max_step);
   const double v_lo = std::max(0.0, v0 - max_step), v_hi = std::min(1.0, v0 + max_step);
   auto cost = [&](double u, double v) {
@@ -92,7 +87,7 @@ StrengthSurface::Solution SecantModel::step(double x, double y, double c, double
   s.y = y_lo + bv * (y_hi - y_lo);
   s.cohesion = c + jacobian[0] * (bu - u0) + jacobian[1] * (bv - v0);
   s.tan_phi = t + jacobian[2] * (bu - u0) + jacobian[3] * (bv - v0);
-  s.reached = std::abs(s.cohesion - c_target) <= std::max(0.01 * c_target, 100.0) && std::abs(s.tan_phi - t_target) <= 0.01 * t_target;
+  s.reached = StrengthSurface::meets(s.cohesion, s.tan_phi, c_target, t_target);
   return s;
 }
 

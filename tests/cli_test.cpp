@@ -13,6 +13,7 @@
 #include "io/hdf5_file.h"
 #include <sstream>
 #include <unistd.h>
+#include <vector>
 
 namespace {
 
@@ -34,9 +35,21 @@ Result run_shell(const std::string& cmd) {
 
 Result run(const std::string& args) { return run_shell(std::string(DEMCAL_BINARY) + " " + args); }
 
+// An empty output folder of this test process, removed when the process ends. The name carries
+// the process id: two test runs on one machine (a clean-clone CI beside `make test`) shared
+// /tmp/demcal_cli_replicate, and one removed the other's outputs mid-run.
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("demcal_cli_" + name);
+  struct Made {
+    std::vector<fs::path> dirs;
+    ~Made() {
+      std::error_code ec;
+      for (const auto& d : dirs) fs::remove_all(d, ec);
+    }
+  };
+  static Made made;
+  const fs::path d = fs::temp_directory_path() / ("demcal_cli_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
+  made.dirs.push_back(d);
   return d;
 }
 
