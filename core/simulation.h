@@ -262,8 +262,6 @@ class Simulation {
     int begin = 0, end = 0, halo_end = 0;
     std::vector<Vec<D>> halo_force;
     std::vector<Spin<D>> halo_torque;
-    std::vector<Vec<D>> row_force;  // the pair loop's sums of each row's own forces (share_pairs)
-    std::vector<Spin<D>> row_torque;
     std::vector<size_t> wall_begin, wall_end;
     std::vector<Vec<D>> wall_force;
     std::vector<Spin<D>> wall_torque;

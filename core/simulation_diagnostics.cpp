@@ -169,7 +169,7 @@ std::size_t Simulation<D>::memory_bytes() const {
   b += bytes(spare_rows_.start) + bytes(spare_rows_.partner) + bytes(spare_state_) + bytes(spare_touching_);
   for (const auto& w : wall_contacts_) b += bytes(w.particle) + bytes(w.state) + bytes(w.touching);
   for (const auto& s : shares_)
-    b += bytes(s.halo_force) + bytes(s.halo_torque) + bytes(s.row_force) + bytes(s.row_torque) + bytes(s.wall_begin) + bytes(s.wall_end) + bytes(s.wall_force) + bytes(s.wall_torque);
+    b += bytes(s.halo_force) + bytes(s.halo_torque) + bytes(s.wall_begin) + bytes(s.wall_end) + bytes(s.wall_force) + bytes(s.wall_torque);
   b += index_of_id_.size() * (sizeof(std::int64_t) + sizeof(int) + 2 * sizeof(void*)) + index_of_id_.bucket_count() * sizeof(void*);
   return b + builder_.memory_bytes();
 }

@@ -59,8 +59,6 @@ void Simulation<D>::plan_shares() {
     s.halo_end = nt == 1 ? s.end : reach;
     s.halo_force.assign(s.halo_end - s.end, Vec<D>::Zero());
     s.halo_torque.assign(s.halo_end - s.end, Space<D>::zero_spin());
-    s.row_force.resize(s.end - s.begin);
-    s.row_torque.resize(s.end - s.begin);
     s.wall_begin.resize(walls.size());
     s.wall_end.resize(walls.size());
     s.wall_force.assign(walls.size(), Vec<D>::Zero());
@@ -116,17 +114,13 @@ void Simulation<D>::share_pairs(ForceShare& s) {
   ShareCounters c = s.counts;
   // One flat loop over the share's listed pairs rather than a loop per row: a row's length
   // (0 to a few pairs) is not predictable, so a loop per row costs a branch mispredicted about
-  // once per row. Each row's own forces gather in the share's row sums, added to the particle
-  // once the loop is done: the same sums in the same order as a per-row accumulator, as no
-  // later row touches an earlier particle (j > i).
+  // once per row. The force on the row's particle i is added to its column at once, like the
+  // force on j: i is the share's own (rows are), and a row sum kept apart for each particle,
+  // zeroed before and added after the loop, kept scene A's instructions 11% higher
+  // (docs/benchmarks.md, "The row sums dropped").
   const int* const row = pair_row_.data();
-  const int b = s.begin;
-  Vec<D>* const rf = s.row_force.data();  // particle i at i - begin
-  Spin<D>* const rt = s.row_torque.data();
-  std::fill(s.row_force.begin(), s.row_force.end(), Vec<D>::Zero());
-  std::fill(s.row_torque.begin(), s.row_torque.end(), S::zero_spin());
   const int k_end = start[end];
-  for (int k = start[b]; k < k_end; ++k) {
+  for (int k = start[s.begin]; k < k_end; ++k) {
     const int i = row[k];
     const int j = partner[k];
     const Vec<D> dx = x[i] - x[j];
@@ -156,13 +150,13 @@ void Simulation<D>::share_pairs(ForceShare& s) {
       if (overlap <= 0) touching[k] = 0;
     }
     const Spin<D> arm = S::cross(nrm, out.force);
-    rf[i - b] += out.force;
+    f[i] += out.force;
     Spin<D> tj = -aj * arm;
     if constexpr (Rolling) {
-      rt[i - b] += -ai * arm + out.rolling_torque;
+      tq[i] += -ai * arm + out.rolling_torque;
       tj -= out.rolling_torque;
     } else {
-      rt[i - b] += -ai * arm;
+      tq[i] += -ai * arm;
     }
     if (j < end) {
       f[j] -= out.force;
@@ -174,10 +168,6 @@ void Simulation<D>::share_pairs(ForceShare& s) {
     // Divide only when this overlap may set a new maximum.
     const double r_small = std::min(ri, radius[j]);
     if (overlap > c.max_ratio * r_small) c.max_ratio = overlap / r_small;
-  }
-  for (int i = b; i < end; ++i) {
-    f[i] += rf[i - b];
-    tq[i] += rt[i - b];
   }
   s.counts = c;
 }

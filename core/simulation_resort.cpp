@@ -1,7 +1,7 @@
 // Re-sorting the particles along the cell grid during a run (SimulationOptions::resort_every).
 // A flow carries particles far from where the start's spatial order put them; neighbours then
 // lie far apart in memory, the pair loop misses the cache and the threads' halos and costs
-// drift (docs/benchmarks.md, "Threads"). LAMMPS re-sorts for the same reason (atom_modify sort).
+// drift (docs/benchmarks-history.md, "Re-sorting during a run"). LAMMPS re-sorts for the same reason (atom_modify sort).
 //
 // The particles are permuted, and every piece of per-particle state the simulation holds is
 // renumbered with them: the touching contacts' histories (re-keyed by the new (i < j) pair and
