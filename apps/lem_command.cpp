@@ -14,6 +14,7 @@ struct LemCli {
   std::string outline;  // default from the data folder, looked up when the command runs
   double cohesion_kpa = 10, friction_deg = 30, unit_weight = 20;
   std::string method = "bishop";
+  std::string tension_crack = "none";
   std::string out = "out/lem";
   int slices = 120;
 };
@@ -28,6 +29,9 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
   cmd->add_option("--friction-deg", c->friction_deg, "Friction angle phi, deg")->check(CLI::Range(0.0, 89.0))->capture_default_str();
   cmd->add_option("--unit-weight", c->unit_weight, "Unit weight, kN/m^3")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--method", c->method, "bishop or spencer")->check(CLI::IsMember({"bishop", "spencer"}))->capture_default_str();
+  cmd->add_option("--tension-crack", c->tension_crack,
+                  "none, or rankine: a dry crack at the crest end of the mass, Rankine's depth of the strength mobilised at F")
+      ->check(CLI::IsMember({"none", "rankine"}))->capture_default_str();
   cmd->add_option("--slices", c->slices, "Slices per circle")->check(CLI::Range(4, 10000))->capture_default_str();
   cmd->add_option("--out", c->out, "Output folder (summary.json, critical_circle.csv)")->capture_default_str();
   cmd->footer("Dry homogeneous Mohr-Coulomb soil, circular slip surfaces, plane strain (docs: slope/README.md).");
@@ -40,12 +44,14 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
       slope::SearchOptions o;
       o.method = slope::parse_lem_method(c->method);
       o.slices = c->slices;
+      o.tension_crack = slope::parse_tension_crack(c->tension_crack);
       const auto crit = slope::find_critical_circle(slope, soil, o);
       if (!crit.result.valid) throw std::runtime_error("no valid slip circle was found for this outline");
       const auto& r = crit.result;
-      fmt::print("{}: factor of safety {:.4f}; critical circle centre ({:.3f}, {:.3f}) m, radius {:.3f} m, from x = {:.3f} to {:.3f} m{}\n",
+      fmt::print("{}: factor of safety {:.4f}; critical circle centre ({:.3f}, {:.3f}) m, radius {:.3f} m, from x = {:.3f} to {:.3f} m{}{}\n",
                  c->method, r.factor_of_safety, crit.circle.xc, crit.circle.yc, crit.circle.radius, r.x_entry, r.x_exit,
-                 o.method == slope::LemMethod::spencer ? fmt::format(", interslice angle {:.2f} deg", r.interslice_angle_deg) : "");
+                 o.method == slope::LemMethod::spencer ? fmt::format(", interslice angle {:.2f} deg", r.interslice_angle_deg) : "",
+                 r.crack_depth > 0 ? fmt::format(", tension crack {:.3f} m deep", r.crack_depth) : "");
       std::string csv = "x_m,y_m\n";
       for (int k = 0; k <= 100; ++k) {
         const double x = r.x_entry + (r.x_exit - r.x_entry) * k / 100;
@@ -54,7 +60,7 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
       }
       write_file_atomically(out.path() + "/critical_circle.csv", csv);
       const nlohmann::json summary = {
-          {"command", "lem"}, {"outline", c->outline}, {"method", c->method},
+          {"command", "lem"}, {"outline", c->outline}, {"method", c->method}, {"tension_crack", c->tension_crack}, {"crack_depth_m", r.crack_depth},
           {"cohesion_kPa", c->cohesion_kpa}, {"friction_deg", c->friction_deg}, {"unit_weight_kN_m3", c->unit_weight},
           {"factor_of_safety", r.factor_of_safety}, {"interslice_angle_deg", r.interslice_angle_deg},
           {"circle", {{"xc_m", crit.circle.xc}, {"yc_m", crit.circle.yc}, {"radius_m", crit.circle.radius}}},

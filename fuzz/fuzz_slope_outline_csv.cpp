@@ -1,5 +1,6 @@
 // The slope outline / geometry CSV (slope/lem.h SlopeOutline::from_csv: x_m,y_m[,note]),
-// through a file; an outline that reads is probed as the LEM would (ground, one circle).
+// through a file; an outline that reads is probed as the LEM would (ground, one circle without and with a
+// tension crack).
 #include <exception>
 
 #include "fuzz/fuzz_target.h"
@@ -13,6 +14,8 @@ DEMCAL_FUZZ_TARGET(slope_outline_csv) {
     for (int k = 0; k <= 8; ++k) (void)outline.ground(x0 + (x1 - x0) * k / 8);
     const demcal::slope::Circle c{0.5 * (x0 + x1), outline.y_max() + (x1 - x0), 1.2 * (x1 - x0)};
     (void)demcal::slope::analyse_circle(outline, demcal::slope::Soil{}, c, demcal::slope::LemMethod::bishop, 16);
+    (void)demcal::slope::analyse_circle(outline, demcal::slope::Soil{}, c, demcal::slope::LemMethod::bishop, 16,
+                                        demcal::slope::TensionCrack::rankine);
   } catch (const std::exception&) {
   }
   return 0;

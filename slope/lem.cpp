@@ -23,6 +23,8 @@ constexpr double kDeg = std::numbers::pi / 180;
 
 LemMethod parse_lem_method(const std::string& name) { return parse_keyword(kLemMethodKeywords, name, "method"); }
 const char* to_string(LemMethod v) { return to_keyword(kLemMethodKeywords, v); }
+TensionCrack parse_tension_crack(const std::string& name) { return parse_keyword(kTensionCrackKeywords, name, "tension crack"); }
+const char* to_string(TensionCrack v) { return to_keyword(kTensionCrackKeywords, v); }
 
 SlopeOutline SlopeOutline::from_csv(const std::string& path) {
   std::istringstream in(read_input_file(path, "slope outline"));
@@ -227,7 +229,8 @@ double spencer(const std::vector<Slice>& s, const Soil& soil, double& theta_out)
 
 }  // namespace
 
-SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, LemMethod method, int slices) {
+SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, LemMethod method, int slices,
+                          TensionCrack crack) {
   SlipResult out;
   if (!(c.radius > 0)) return out;
   if (c.yc - c.radius < slope.y_min() - 1e-9) return out;  // cuts the firm base
@@ -263,25 +266,69 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
     prev_d = d;
   }
   if (std::isfinite(start) || !(best_len > 0)) return out;  // still inside the mass at the end
-  std::vector<Slice> s;
-  const double w = (x2 - x1) / slices;
-  double area = 0;
-  for (int k = 0; k < slices; ++k) {
-    const double xl = x1 + k * w, xr = xl + w, xm = 0.5 * (xl + xr);
-    const double h = (std::max(0.0, depth(xl)) + 4 * std::max(0.0, depth(xm)) + std::max(0.0, depth(xr))) / 6;
-    const double slope_dy = (xm - c.xc) / std::sqrt(c.radius * c.radius - (xm - c.xc) * (xm - c.xc));
-    s.push_back({w, soil.unit_weight * h * w, slope.rises_with_x() * std::atan(slope_dy)});
-    area += h * w;
+  // The factor of the mass over [lo, hi] (its area in `area`); NaN where the method has none.
+  double theta = 0, area = 0;
+  auto factor = [&](double lo, double hi) {
+    std::vector<Slice> s;
+    const double w = (hi - lo) / slices;
+    area = 0;
+    for (int k = 0; k < slices; ++k) {
+      const double xl = lo + k * w, xr = xl + w, xm = 0.5 * (xl + xr);
+      const double h = (std::max(0.0, depth(xl)) + 4 * std::max(0.0, depth(xm)) + std::max(0.0, depth(xr))) / 6;
+      const double slope_dy = (xm - c.xc) / std::sqrt(c.radius * c.radius - (xm - c.xc) * (xm - c.xc));
+      s.push_back({w, soil.unit_weight * h * w, slope.rises_with_x() * std::atan(slope_dy)});
+      area += h * w;
+    }
+    const double f = method == LemMethod::bishop ? bishop(s, soil) : spencer(s, soil, theta);
+    return std::isfinite(f) && f > 0 ? f : kNaN;
+  };
+  double f = factor(x1, x2), lo = x1, hi = x2, z = 0;  // theta and area: the last factor's
+  if (!std::isfinite(f)) return out;
+  if (crack == TensionCrack::rankine && soil.cohesion > 0) {
+    // The crest end of the mass: where the ground is higher.
+    const bool upper_is_hi = slope.rises_with_x() > 0;
+    const double top = upper_is_hi ? x2 : x1, toe_end = upper_is_hi ? x1 : x2;
+    // Where, walking in from the crest end, the circle first lies z below the ground.
+    auto crack_x = [&](double zt) {
+      double prev = top;
+      for (int k = 1; k <= n; ++k) {
+        const double x = top + (toe_end - top) * k / n;
+        if (depth(x) >= zt) {
+          double a0 = prev, b0 = x;  // depth(a0) < zt <= depth(b0)
+          for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (a0 + b0);
+            (depth(mid) >= zt ? b0 : a0) = mid;
+          }
+          return b0;
+        }
+        prev = x;
+      }
+      return kNaN;
+    };
+    // F -> z_t(F) -> F' is increasing in F and F' <= F at the crackless F, so the iterates fall
+    // monotonically to the largest fixed point.
+    bool converged = false;
+    const double tphi = std::tan(soil.friction_deg * kDeg);
+    for (int it = 0; it < 500 && !converged; ++it) {
+      z = 2 * (soil.cohesion / f) * std::tan(std::numbers::pi / 4 + 0.5 * std::atan(tphi / f)) / soil.unit_weight;
+      const double xt = crack_x(z);
+      if (!std::isfinite(xt)) return out;  // the crack would cut through the whole mass
+      (upper_is_hi ? hi : lo) = xt;
+      const double next = factor(lo, hi);
+      if (!std::isfinite(next)) return out;
+      converged = std::abs(next - f) <= 1e-9 * next;
+      f = next;
+    }
+    if (!converged) return out;
+    z = 2 * (soil.cohesion / f) * std::tan(std::numbers::pi / 4 + 0.5 * std::atan(tphi / f)) / soil.unit_weight;
   }
-  double theta = 0;
-  const double f = method == LemMethod::bishop ? bishop(s, soil) : spencer(s, soil, theta);
-  if (!std::isfinite(f) || f <= 0) return out;
   out.valid = true;
   out.factor_of_safety = f;
   out.interslice_angle_deg = theta / kDeg;
-  out.x_entry = x1;
-  out.x_exit = x2;
+  out.x_entry = lo;
+  out.x_exit = hi;
   out.sliding_area = area;
+  out.crack_depth = z;
   return out;
 }
 
@@ -293,7 +340,7 @@ CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil,
   LemMethod method = LemMethod::bishop;
   auto evaluate = [&](const Circle& c) {
     ++best.circles_tried;
-    const SlipResult r = analyse_circle(slope, soil, c, method, o.slices);
+    const SlipResult r = analyse_circle(slope, soil, c, method, o.slices, o.tension_crack);
     if (!r.valid) return HUGE_VAL;
     // Skip shallow skims of the surface.
     double deepest = 0;

@@ -1,7 +1,8 @@
 // Limit-equilibrium analysis of a slope on circular slip surfaces: Bishop's simplified method
 // and Spencer's method, with a search for the critical circle (a grid of centres and radii,
 // then Nelder-Mead refinements with NLopt from the best grid circles). Dry slope (no pore pressure), homogeneous
-// Mohr-Coulomb soil (c, phi, unit weight), plane strain, per metre of slope.
+// Mohr-Coulomb soil (c, phi, unit weight), plane strain, per metre of slope; optionally a dry
+// tension crack of Rankine's depth at the crest end of the mass.
 //
 // The outline is a closed polygon (any orientation) of the soil's cross-section; its upper
 // envelope is the ground surface and its lowest point the firm base a slip circle may not cut.
@@ -29,6 +30,19 @@ inline constexpr KeywordTable<LemMethod, 2> kLemMethodKeywords{{
 LemMethod parse_lem_method(const std::string& name);  // throws std::invalid_argument
 const char* to_string(LemMethod m);
 
+// A dry tension crack at the upper end of the sliding mass: the soil carries no tension, so
+// near the crest the slip surface is a vertical crack from the ground down to the circle rather
+// than the arc, and the soil beyond it stays behind. The crack holds no water and passes no force.
+// Its depth is Rankine's depth of tension, z_t = 2 c_m tan(45 deg + phi_m / 2) / gamma, of the
+// strength mobilised at the factor solved for (c_m = c / F, tan phi_m = tan phi / F), so F and
+// z_t are solved together (a fixed point: the crack deepens as F falls, which lowers F).
+enum class TensionCrack { none, rankine };
+inline constexpr KeywordTable<TensionCrack, 2> kTensionCrackKeywords{{
+    {TensionCrack::none, "none"},
+    {TensionCrack::rankine, "rankine"}}};
+TensionCrack parse_tension_crack(const std::string& name);  // throws std::invalid_argument
+const char* to_string(TensionCrack c);
+
 struct Circle {
   double xc = 0, yc = 0, radius = 0;  // m
 };
@@ -37,8 +51,9 @@ struct SlipResult {
   bool valid = false;
   double factor_of_safety = 0;
   double interslice_angle_deg = 0;  // Spencer's theta (0 for Bishop)
-  double x_entry = 0, x_exit = 0;   // where the circle meets the ground, m
+  double x_entry = 0, x_exit = 0;   // where the sliding mass meets the ground (one end the crack's), m
   double sliding_area = 0;          // m^2
+  double crack_depth = 0;           // m; 0 without a tension crack
 };
 
 class SlopeOutline {
@@ -69,9 +84,11 @@ class SlopeOutline {
 };
 
 // Factor of safety of one circle with `slices` slices; invalid when the circle does not cut
-// out a sliding mass, leaves the outline's x range or dips below its base.
+// out a sliding mass, leaves the outline's x range or dips below its base, or (with a crack)
+// when the crack would reach below the whole mass.
 SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c,
-                          LemMethod method = LemMethod::bishop, int slices = 120);
+                          LemMethod method = LemMethod::bishop, int slices = 120,
+                          TensionCrack crack = TensionCrack::none);
 
 struct SearchOptions {
   int centres_x = 24, centres_y = 24, radii = 24;  // grid
@@ -79,6 +96,7 @@ struct SearchOptions {
   double min_depth = 0.5;  // m: the deepest point of the mass below the ground, to skip surface skims
   int refine_starts = 6;   // Nelder-Mead refinements from the best distinct grid circles
   LemMethod method = LemMethod::bishop;
+  TensionCrack tension_crack = TensionCrack::none;
 };
 
 struct CriticalCircle {

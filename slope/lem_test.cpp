@@ -75,5 +75,73 @@ TEST(Lem, RejectsCirclesThatCutTheBaseOrMissTheGround) {
             analyse_circle(slope, soil, {7, 27, 17.3}).factor_of_safety);
 }
 
+// A tension crack at Rankine's depth of the strength mobilised at F: on one circle of Cheng's
+// slope the crack ends where the circle lies that depth below the crest-side ground, the depth
+// is Rankine's for c / F and tan(phi) / F, the toe end stays, and F falls; without cohesion
+// there is no crack and nothing changes.
+TEST(Lem, TensionCrackAtRankinesDepthOfTheMobilisedStrength) {
+  const SlopeOutline slope = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
+  const Soil soil{10e3, 30, 20e3};
+  const Circle one{7, 27, 17.3};
+  const SlipResult none = analyse_circle(slope, soil, one), cracked = analyse_circle(slope, soil, one, LemMethod::bishop, 120, TensionCrack::rankine);
+  ASSERT_TRUE(none.valid && cracked.valid);
+  const double f = cracked.factor_of_safety, deg = std::numbers::pi / 180;
+  const double phi_m = std::atan(std::tan(30 * deg) / f);
+  EXPECT_NEAR(cracked.crack_depth, 2 * (10e3 / f) * std::tan(45 * deg + phi_m / 2) / 20e3, 1e-6);
+  EXPECT_GT(cracked.crack_depth, 0.5);
+  const double arc_y = one.yc - std::sqrt(one.radius * one.radius - (cracked.x_exit - one.xc) * (cracked.x_exit - one.xc));
+  EXPECT_NEAR(slope.ground(cracked.x_exit) - arc_y, cracked.crack_depth, 1e-6);  // the crest end is the crack
+  EXPECT_LT(cracked.x_exit, none.x_exit);
+  EXPECT_DOUBLE_EQ(cracked.x_entry, none.x_entry);
+  EXPECT_LT(cracked.sliding_area, none.sliding_area);
+  EXPECT_LT(f, none.factor_of_safety);
+  EXPECT_GT(f, 0.8 * none.factor_of_safety);
+  EXPECT_EQ(none.crack_depth, 0.0);
+  // Spencer's method takes the same crack.
+  const SlipResult spencer = analyse_circle(slope, soil, one, LemMethod::spencer, 120, TensionCrack::rankine);
+  ASSERT_TRUE(spencer.valid);
+  EXPECT_NEAR(spencer.factor_of_safety, f, 0.02 * f);
+  const Soil sand{0, 35, 20e3};
+  const SlipResult s0 = analyse_circle(slope, sand, one), s1 = analyse_circle(slope, sand, one, LemMethod::bishop, 120, TensionCrack::rankine);
+  ASSERT_TRUE(s0.valid && s1.valid);
+  EXPECT_EQ(s1.factor_of_safety, s0.factor_of_safety);
+  EXPECT_EQ(s1.crack_depth, 0.0);
+}
+
+// For a frictionless clay Bishop's method is exact moment equilibrium about the centre:
+// F = c R L / (gamma * integral of h(x) (x - xc) dx) over the mass, L the arc's length. With the
+// crack the mass ends where the circle lies z = 2 c / (F gamma) below the ground; the
+// integral here (20,000 strips) and the crack's end are found apart from analyse_circle.
+TEST(Lem, TensionCrackOnAFrictionlessClayMatchesTheMomentBalance) {
+  const SlopeOutline slope = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
+  const Soil clay{30e3, 0, 20e3};
+  const Circle c{7, 27, 17.3};
+  const SlipResult r = analyse_circle(slope, clay, c, LemMethod::bishop, 400, TensionCrack::rankine);
+  ASSERT_TRUE(r.valid);
+  const double f = r.factor_of_safety, z = 2 * clay.cohesion / (f * clay.unit_weight);
+  EXPECT_NEAR(r.crack_depth, z, 1e-9);
+  auto depth = [&](double x) { return slope.ground(x) - (c.yc - std::sqrt(c.radius * c.radius - (x - c.xc) * (x - c.xc))); };
+  // The crack: from the crest end of the crackless mass inward to where the depth reaches z.
+  const SlipResult whole = analyse_circle(slope, clay, c, LemMethod::bishop, 400);
+  ASSERT_TRUE(whole.valid);
+  double lo = whole.x_exit, hi = whole.x_exit - 0.01;
+  while (depth(hi) < z) hi -= 0.01;
+  for (int it = 0; it < 80; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (depth(mid) < z ? lo : hi) = mid;
+  }
+  const double x_crack = hi;
+  EXPECT_NEAR(r.x_exit, x_crack, 1e-6);
+  const int strips = 20000;
+  double moment = 0;
+  const double w = (x_crack - whole.x_entry) / strips;
+  for (int k = 0; k < strips; ++k) {
+    const double x = whole.x_entry + (k + 0.5) * w;
+    moment += clay.unit_weight * std::max(0.0, depth(x)) * (x - c.xc) * w;
+  }
+  const double length = c.radius * (std::asin((x_crack - c.xc) / c.radius) - std::asin((whole.x_entry - c.xc) / c.radius));
+  EXPECT_NEAR(f, clay.cohesion * c.radius * length / moment, 1e-4 * f);
+}
+
 }  // namespace
 }  // namespace demcal::slope

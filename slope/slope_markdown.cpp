@@ -216,8 +216,10 @@ std::string slope_report_markdown(const nlohmann::json& summary, const std::stri
   md << "| reference | method | c (kPa) | phi (deg) | gamma (kN/m^3) | F | critical circle (xc, yc, R) m |\n"
         "|---|---|---:|---:|---:|---:|---|\n";
   for (auto& l : s["lem"])
-    md << fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.2f} | {:.3f} | ({:.2f}, {:.2f}, {:.2f}) |\n", text(l, "reference"),
-                      text(l, "method"), num(l, "cohesion_kPa"), num(l, "friction_deg"), num(l, "unit_weight_kN_m3"),
+    md << fmt::format("| {} | {}{} | {:.1f} | {:.1f} | {:.2f} | {:.3f} | ({:.2f}, {:.2f}, {:.2f}) |\n", text(l, "reference"),
+                      text(l, "method"),
+                      l.value("tension_crack", "none") != "none" ? fmt::format(", crack {:.2f} m deep", num(l, "crack_depth_m")) : std::string(),
+                      num(l, "cohesion_kPa"), num(l, "friction_deg"), num(l, "unit_weight_kN_m3"),
                       num(l, "factor_of_safety"), num(l["circle"], "xc_m"), num(l["circle"], "yc_m"), num(l["circle"], "radius_m"));
   const bool by_strength = sr.contains("mode") && text(sr, "mode") == "strength";
   if (sr["enabled"].get<bool>()) {

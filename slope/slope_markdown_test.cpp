@@ -30,7 +30,10 @@ nlohmann::json summary() {
               "sliding_surface_distance": {"published soil (bishop)": {"mean_m": 0.25, "max_m": 0.5, "signed_mean_m": -0.25, "points": 2},
                                            "DEM contact friction (c = 0) (bishop)": {"mean_m": null, "max_m": null, "points": 0}}}],
     "lem": [{"reference": "published soil", "method": "bishop", "cohesion_kPa": 10, "friction_deg": 30, "unit_weight_kN_m3": 20,
-             "factor_of_safety": 1.3812, "circle": {"xc_m": 8.5, "yc_m": 28.25, "radius_m": 18.75}}],
+             "factor_of_safety": 1.3812, "circle": {"xc_m": 8.5, "yc_m": 28.25, "radius_m": 18.75}},
+            {"reference": "DEM calibrated material (biaxial) with a dry tension crack", "method": "bishop", "tension_crack": "rankine",
+             "crack_depth_m": 1.024, "cohesion_kPa": 9.39, "friction_deg": 30.35, "unit_weight_kN_m3": 20.99,
+             "factor_of_safety": 1.3372, "circle": {"xc_m": 7.72, "yc_m": 22.79, "radius_m": 12.99}}],
     "strength_reduction": {"enabled": true, "model": "original", "mode": "micro", "found": true, "factor": 1.4631,
                            "largest_standing_factor": 1.4371, "criterion": "more than 5% of the discs move",
                            "outside_surface": false, "sliding_surface_points": 0, "sliding_surface_distance": {}},
@@ -71,6 +74,10 @@ TEST_F(SlopeMarkdown, TablesFromTheSummaryAndTheCsv) {
   EXPECT_NE(md.find("| discs | 4812 in the slope (6100 in the settled box) |"), std::string::npos);
   EXPECT_NE(md.find("settling | 6.5 s simulated to unbalanced force ratio 4.2e-04 (at rest) with mu = 0.1"), std::string::npos) << md;
   EXPECT_NE(md.find("| published soil | bishop | 10.0 | 30.0 | 20.00 | 1.381 | (8.50, 28.25, 18.75) |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| DEM calibrated material (biaxial) with a dry tension crack | bishop, crack 1.02 m deep | 9.4 | 30.4 | 20.99 | 1.337 | "
+                    "(7.72, 22.79, 12.99) |\n"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("| DEM strength reduction (original model, bonded) | mu, mu_r, s_b / F | | | | 1.463 (stands at 1.437) | |\n"),
             std::string::npos)
       << md;

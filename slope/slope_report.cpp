@@ -278,7 +278,8 @@ nlohmann::json write_slope_outputs(const std::string& dir, const StudyOptions& o
   nlohmann::json lem = nlohmann::json::array();
   for (const auto& l : res.lem) {
     const auto& c = l.critical;
-    lem.push_back({{"reference", l.name}, {"method", to_string(l.method)}, {"cohesion_kPa", l.soil.cohesion / 1e3},
+    lem.push_back({{"reference", l.name}, {"method", to_string(l.method)}, {"tension_crack", to_string(l.crack)},
+                   {"crack_depth_m", c.result.crack_depth}, {"cohesion_kPa", l.soil.cohesion / 1e3},
                    {"friction_deg", l.soil.friction_deg}, {"unit_weight_kN_m3", l.soil.unit_weight / 1e3},
                    {"factor_of_safety", c.result.factor_of_safety},
                    {"circle", {{"xc_m", c.circle.xc}, {"yc_m", c.circle.yc}, {"radius_m", c.circle.radius}}},

@@ -163,14 +163,17 @@ struct StudyOptions {
 };
 
 // What an LEM reference's strength is: the published soil's, the DEM contact friction alone
-// (c = 0), the DEM material's peak strength (its element test), or its residual strength.
-enum class LemRole { published, contact_friction, peak, residual };
+// (c = 0), the DEM material's peak strength (its element test), the same with a dry tension
+// crack of Rankine's depth at the crest end (the hypothesis that the DEM soil fails early
+// because it carries no tension there), or its residual strength.
+enum class LemRole { published, contact_friction, peak, peak_with_crack, residual };
 struct LemReference {
   std::string name;              // e.g. "published soil"
   Soil soil;
   LemMethod method = LemMethod::bishop;
   CriticalCircle critical;
   LemRole role = LemRole::published;
+  TensionCrack crack = TensionCrack::none;
 };
 
 struct StudyRun {

@@ -56,7 +56,17 @@ TEST(SlopeStudy, ACalibratedMaterialWithANegativeInterceptKeepsItsPeakReferenceA
   EXPECT_EQ(peak->soil.cohesion, 0.0);
   EXPECT_EQ(peak->soil.friction_deg, 38.1);
   EXPECT_GT(peak->critical.result.factor_of_safety, 0.0);
-  EXPECT_EQ(with.size(), 4u);  // published (Bishop, Spencer), contact friction, peak; no residual (NaN)
+  // Its tension-crack twin: the same soil, and at c = 0 no crack, so the same factor.
+  const LemReference* cracked = nullptr;
+  for (const auto& l : with)
+    if (l.role == LemRole::peak_with_crack) cracked = &l;
+  ASSERT_NE(cracked, nullptr);
+  EXPECT_EQ(cracked->name, "DEM calibrated material (biaxial) with a dry tension crack");
+  EXPECT_EQ(cracked->crack, TensionCrack::rankine);
+  EXPECT_EQ(cracked->soil.friction_deg, 38.1);
+  EXPECT_EQ(cracked->critical.result.crack_depth, 0.0);
+  EXPECT_EQ(cracked->critical.result.factor_of_safety, peak->critical.result.factor_of_safety);
+  EXPECT_EQ(with.size(), 5u);  // published (Bishop, Spencer), contact friction, peak and its crack twin; no residual (NaN)
   o.material.reset();
   o.dem_cohesion = 0;
   for (const auto& l : lem_references(outline, o, 20e3)) EXPECT_NE(l.role, LemRole::peak) << l.name;

@@ -370,7 +370,20 @@ TEST(Cli, LemPrintsTheFactorOfSafetyAndWritesTheCircle) {
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
   EXPECT_NEAR(summary["factor_of_safety"].get<double>(), 1.401, 0.007);
   EXPECT_TRUE(fs::exists(out / "critical_circle.csv"));
+  EXPECT_EQ(summary["tension_crack"], "none");
+  EXPECT_EQ(summary["crack_depth_m"].get<double>(), 0.0);
   EXPECT_EQ(run("lem --outline " + (out / "missing.csv").string()).code, 2);
+  // With a dry tension crack of Rankine's depth: Cheng's soil 1.379 with a crack 1.09 m deep
+  // (docs/slope.md, "A dry tension crack"); an unknown crack model is refused.
+  const fs::path cracked = fresh_dir("lem_crack");
+  const auto rc = run("lem --tension-crack rankine --outline " + std::string(DEMCAL_SOURCE_DIR) +
+                      "/data/slope/slope_geometry_cheng2007.csv --out " + cracked.string());
+  ASSERT_EQ(rc.code, 0) << rc.output;
+  EXPECT_NE(rc.output.find("tension crack 1.09"), std::string::npos) << rc.output;
+  const auto sc = nlohmann::json::parse(std::ifstream(cracked / "summary.json"));
+  EXPECT_NEAR(sc["factor_of_safety"].get<double>(), 1.379, 0.002);
+  EXPECT_NEAR(sc["crack_depth_m"].get<double>(), 1.09, 0.01);
+  EXPECT_EQ(run("lem --tension-crack wet --out " + (cracked / "x").string()).code, 2);
 }
 
 // A coarse slope (about 400 discs, count-driven) end to end: every output is there, the
