@@ -433,7 +433,7 @@ void Simulation<D>::step() {
   if (profiling_) lap_start_ = clock_seconds();
   // One scan of the rows' bodies and motions for the step's integration and damping (the two
   // integration passes scanned their rows with std::all_of, four scans a step, and the damping
-  // tested each row; docs/benchmarks.md).
+  // tested each row; docs/benchmarks-history.md).
   struct RowsSimpleForTheStep {
     int& flag;
     ~RowsSimpleForTheStep() { flag = -1; }  // also when the step throws

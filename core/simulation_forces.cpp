@@ -116,7 +116,7 @@ void Simulation<D>::share_pairs(ForceShare& s) {
   // (0 to a few pairs) is not predictable, so a loop per row costs a branch mispredicted about
   // once per row. The force on the row's particle i is added to its column at once, like the
   // force on j: i is the share's own (rows are), and a row sum kept apart for each particle,
-  // zeroed before and added after the loop, kept scene A's instructions 11% higher
+  // zeroed before and added after the loop, kept scene A's instructions 12% higher
   // (docs/benchmarks.md, "The row sums dropped").
   const int* const row = pair_row_.data();
   const int k_end = start[end];

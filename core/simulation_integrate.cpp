@@ -32,7 +32,7 @@ struct RowColumns {
 // where every row is a free particle outside any clump (Simple: the common case), without
 // the per-row checks of body and motion. Against one loop testing all five per row, callgrind
 // counted 31% (scene A, 2D) and 19% (scene C, 3D) fewer instructions in the integration, 5.6%
-// and 4.1% of a whole step (docs/benchmarks.md); the arithmetic and its order are the same.
+// and 4.1% of a whole step (docs/benchmarks-history.md); the arithmetic and its order are the same.
 template <int D, bool Simple, bool Kick, bool Drift, bool Energy>
 double integrate_columns(const RowColumns<D>& c, int begin, int end, double h, double dt, double& ke) {
   double drift2 = 0, e = 0;

@@ -285,8 +285,9 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
   double f = factor(x1, x2), lo = x1, hi = x2, z = 0;  // theta and area: the last factor's
   if (!std::isfinite(f)) return out;
   if (crack == TensionCrack::rankine && soil.cohesion > 0) {
-    // The crest end of the mass: where the ground is higher.
-    const bool upper_is_hi = slope.rises_with_x() > 0;
+    // The crest end of the mass: where the ground is higher (on this circle, not the outline's
+    // general direction, so that an outline whose ground is not monotone still cracks at the top).
+    const bool upper_is_hi = slope.ground(x2) >= slope.ground(x1);
     const double top = upper_is_hi ? x2 : x1, toe_end = upper_is_hi ? x1 : x2;
     // Where, walking in from the crest end, the circle first lies z below the ground.
     auto crack_x = [&](double zt) {

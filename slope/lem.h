@@ -84,8 +84,13 @@ class SlopeOutline {
 };
 
 // Factor of safety of one circle with `slices` slices; invalid when the circle does not cut
-// out a sliding mass, leaves the outline's x range or dips below its base, or (with a crack)
-// when the crack would reach below the whole mass.
+// out a sliding mass, leaves the outline's x range or dips below its base, or the method has no
+// factor for it (Bishop's m_alpha below 0.05 at a slice, no Spencer root); with a crack also
+// when the crack would reach below the whole mass, the truncated mass has no factor, or the
+// fixed point does not settle in 500 rounds. The crackless mass must have a factor first, even
+// where the crack would remove the slices that deny it one (steep crest-side slices at phi ~ 0).
+// x_entry..x_exit is then the truncated mass; the crack face (vertical, crack_depth deep at the
+// crest end) is not part of the arc.
 SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c,
                           LemMethod method = LemMethod::bishop, int slices = 120,
                           TensionCrack crack = TensionCrack::none);

@@ -97,10 +97,27 @@ TEST(Lem, TensionCrackAtRankinesDepthOfTheMobilisedStrength) {
   EXPECT_LT(f, none.factor_of_safety);
   EXPECT_GT(f, 0.8 * none.factor_of_safety);
   EXPECT_EQ(none.crack_depth, 0.0);
-  // Spencer's method takes the same crack.
-  const SlipResult spencer = analyse_circle(slope, soil, one, LemMethod::spencer, 120, TensionCrack::rankine);
-  ASSERT_TRUE(spencer.valid);
-  EXPECT_NEAR(spencer.factor_of_safety, f, 0.02 * f);
+  // Spencer's method takes the same kind of crack: Rankine's depth at its own F, the crest end cut
+  // back, F below its crackless F and near Bishop's with the crack.
+  const SlipResult spencer0 = analyse_circle(slope, soil, one, LemMethod::spencer),
+                   spencer = analyse_circle(slope, soil, one, LemMethod::spencer, 120, TensionCrack::rankine);
+  ASSERT_TRUE(spencer0.valid && spencer.valid);
+  const double fs = spencer.factor_of_safety, phi_s = std::atan(std::tan(30 * deg) / fs);
+  EXPECT_NEAR(spencer.crack_depth, 2 * (10e3 / fs) * std::tan(45 * deg + phi_s / 2) / 20e3, 1e-6);
+  EXPECT_LT(spencer.x_exit, spencer0.x_exit);
+  EXPECT_LT(fs, spencer0.factor_of_safety);
+  EXPECT_NEAR(fs, f, 0.02 * f);
+  // The same slope mirrored (x -> 46 - x, facing +x): the same factor, the crack at the entry end.
+  std::vector<Eigen::Vector2d> mirrored;
+  for (const auto& v : slope.vertices()) mirrored.emplace_back(46 - v.x(), v.y());
+  const SlopeOutline other(mirrored);
+  ASSERT_EQ(other.rises_with_x(), -1);
+  const SlipResult m = analyse_circle(other, soil, {46 - one.xc, one.yc, one.radius}, LemMethod::bishop, 120, TensionCrack::rankine);
+  ASSERT_TRUE(m.valid);
+  EXPECT_NEAR(m.factor_of_safety, f, 1e-6 * f);
+  EXPECT_NEAR(m.crack_depth, cracked.crack_depth, 1e-6);
+  EXPECT_NEAR(m.x_entry, 46 - cracked.x_exit, 1e-6);
+  EXPECT_NEAR(m.x_exit, 46 - cracked.x_entry, 1e-6);
   const Soil sand{0, 35, 20e3};
   const SlipResult s0 = analyse_circle(slope, sand, one), s1 = analyse_circle(slope, sand, one, LemMethod::bishop, 120, TensionCrack::rankine);
   ASSERT_TRUE(s0.valid && s1.valid);

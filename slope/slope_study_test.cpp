@@ -37,7 +37,9 @@ TEST(SlopeStudy, ReductionModesByName) {
 
 // The LEM references: a calibrated material's measured peak strength is one even when its
 // envelope's intercept is negative (as c = 0: until 2026-12-18 it was left out, since c = 0
-// meant "not given" for the bond rule), and the bond rule's c = 0 still leaves it out.
+// meant "not given" for the bond rule), and the bond rule's c = 0 still leaves it out. Its twin
+// with a dry tension crack is listed beside it: at c = 0 it is the same circle, with cohesion
+// it cracks and stands lower.
 TEST(SlopeStudy, ACalibratedMaterialWithANegativeInterceptKeepsItsPeakReferenceAtZeroCohesion) {
   const SlopeOutline outline = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
   StudyOptions o;
@@ -67,9 +69,26 @@ TEST(SlopeStudy, ACalibratedMaterialWithANegativeInterceptKeepsItsPeakReferenceA
   EXPECT_EQ(cracked->critical.result.crack_depth, 0.0);
   EXPECT_EQ(cracked->critical.result.factor_of_safety, peak->critical.result.factor_of_safety);
   EXPECT_EQ(with.size(), 5u);  // published (Bishop, Spencer), contact friction, peak and its crack twin; no residual (NaN)
+  // With cohesion the twin cracks and stands lower than the peak reference.
+  o.material->cohesion = 9.4e3;
+  o.material->friction_deg = 30.4;
+  const auto cohesive = lem_references(outline, o, 20e3);
+  const LemReference *peak_c = nullptr, *cracked_c = nullptr;
+  for (const auto& l : cohesive) {
+    if (l.role == LemRole::peak) peak_c = &l;
+    if (l.role == LemRole::peak_with_crack) cracked_c = &l;
+  }
+  ASSERT_NE(peak_c, nullptr);
+  ASSERT_NE(cracked_c, nullptr);
+  EXPECT_GT(cracked_c->critical.result.crack_depth, 0.5);
+  EXPECT_LT(cracked_c->critical.result.factor_of_safety, peak_c->critical.result.factor_of_safety);
+  EXPECT_GT(cracked_c->critical.result.factor_of_safety, 0.95 * peak_c->critical.result.factor_of_safety);
   o.material.reset();
   o.dem_cohesion = 0;
-  for (const auto& l : lem_references(outline, o, 20e3)) EXPECT_NE(l.role, LemRole::peak) << l.name;
+  for (const auto& l : lem_references(outline, o, 20e3)) {
+    EXPECT_NE(l.role, LemRole::peak) << l.name;
+    EXPECT_NE(l.role, LemRole::peak_with_crack) << l.name;
+  }
 }
 
 TEST(SlopeStudy, ValidateNamesWhatCannotRun) {
