@@ -28,10 +28,10 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
   cmd->add_option("--cohesion-kpa", c->cohesion_kpa, "Cohesion c, kPa")->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--friction-deg", c->friction_deg, "Friction angle phi, deg")->check(CLI::Range(0.0, 89.0))->capture_default_str();
   cmd->add_option("--unit-weight", c->unit_weight, "Unit weight, kN/m^3")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--method", c->method, "bishop or spencer")->check(CLI::IsMember({"bishop", "spencer"}))->capture_default_str();
+  cmd->add_option("--method", c->method, "bishop or spencer")->check(CLI::IsMember(keyword_names(slope::kLemMethodKeywords)))->capture_default_str();
   cmd->add_option("--tension-crack", c->tension_crack,
                   "none, or rankine: a dry crack at the crest end of the mass, Rankine's depth of the strength mobilised at F")
-      ->check(CLI::IsMember({"none", "rankine"}))->capture_default_str();
+      ->check(CLI::IsMember(keyword_names(slope::kTensionCrackKeywords)))->capture_default_str();
   cmd->add_option("--slices", c->slices, "Slices per circle")->check(CLI::Range(4, 10000))->capture_default_str();
   cmd->add_option("--out", c->out, "Output folder (summary.json, critical_circle.csv)")->capture_default_str();
   cmd->footer("Dry homogeneous Mohr-Coulomb soil, circular slip surfaces, plane strain (docs: slope/README.md).");

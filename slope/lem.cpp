@@ -306,12 +306,16 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
       }
       return kNaN;
     };
+    // Rankine's depth of tension of the strength mobilised at F.
+    const double tphi = std::tan(soil.friction_deg * kDeg);
+    auto rankine_depth = [&](double fs) {
+      return 2 * (soil.cohesion / fs) * std::tan(std::numbers::pi / 4 + 0.5 * std::atan(tphi / fs)) / soil.unit_weight;
+    };
     // F -> z_t(F) -> F' is increasing in F and F' <= F at the crackless F, so the iterates fall
     // monotonically to the largest fixed point.
     bool converged = false;
-    const double tphi = std::tan(soil.friction_deg * kDeg);
     for (int it = 0; it < 500 && !converged; ++it) {
-      z = 2 * (soil.cohesion / f) * std::tan(std::numbers::pi / 4 + 0.5 * std::atan(tphi / f)) / soil.unit_weight;
+      z = rankine_depth(f);
       const double xt = crack_x(z);
       if (!std::isfinite(xt)) return out;  // the crack would cut through the whole mass
       (upper_is_hi ? hi : lo) = xt;
@@ -321,7 +325,7 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
       f = next;
     }
     if (!converged) return out;
-    z = 2 * (soil.cohesion / f) * std::tan(std::numbers::pi / 4 + 0.5 * std::atan(tphi / f)) / soil.unit_weight;
+    z = rankine_depth(f);
   }
   out.valid = true;
   out.factor_of_safety = f;

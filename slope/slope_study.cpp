@@ -180,12 +180,12 @@ std::vector<LemReference> lem_references(const SlopeOutline& outline, const Stud
   if (o.material || o.dem_cohesion > 0) {
     const Soil measured = o.material ? measured_soil(o.material->cohesion, o.material->friction_deg, unit_weight)
                                      : Soil{o.dem_cohesion, o.dem_friction_deg, unit_weight};
-    lem.push_back({fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name), measured, LemMethod::bishop,
-                   find_critical_circle(outline, measured, so), LemRole::peak});
+    const std::string name = fmt::format("DEM {} material ({})", o.material ? "calibrated" : "bonded", test_name);
+    lem.push_back({name, measured, LemMethod::bishop, find_critical_circle(outline, measured, so), LemRole::peak});
     SearchOptions cracked = so;
     cracked.tension_crack = TensionCrack::rankine;
-    lem.push_back({fmt::format("DEM {} material ({}) with a dry tension crack", o.material ? "calibrated" : "bonded", test_name), measured,
-                   LemMethod::bishop, find_critical_circle(outline, measured, cracked), LemRole::peak_with_crack, TensionCrack::rankine});
+    lem.push_back({name + " with a dry tension crack", measured, LemMethod::bishop, find_critical_circle(outline, measured, cracked),
+                   LemRole::peak_with_crack, TensionCrack::rankine});
   }
   // The residual strength: the LEM factor a fully softened slip surface would have, a lower
   // bound of the DEM factor of a material that softens after its peak.
