@@ -188,7 +188,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
       ->check(CLI::IsMember({"A", "B", "C", "tilt"}))
       ->capture_default_str();
   cmd->add_option("--threads", opt->threads, "Thread counts")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("bench"));
-  cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread)")->check(CLI::Range(100, 10000000))->capture_default_str();
+  cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread; each size with its phases in phases.csv)")->check(CLI::Range(100, 10000000))->capture_default_str();
   cmd->add_flag("!--no-scaling", opt->scaling, "Skip the particle-count scan");
   cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
   cmd->add_option("--tilt-angle", opt->tilt_angle, "Tilt run: the timed turn from the settled state, deg at 20 deg/s; at most 16 deg, below the benchmark scene's slip (16.8 deg), so the samples keep their contacts")->check(CLI::Range(0.5, 16.0))->capture_default_str();
@@ -243,8 +243,8 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         "scene,particles,threads,integrate_ns,neighbor_ns,force_ns,force_halo_ns,force_imbalance_ns,other_ns,"
         "unaccounted_ns,parallel_efficiency\n";
     // Times one scene at every thread count in alternating blocks, with its phase breakdown.
-    auto record_scan = [&](const std::string& scene, auto& sim) {
-      const ThreadScan scan = scan_threads(sim, opt->threads, opt->steps, opt->repeats);
+    auto record_scan = [&](const std::string& scene, auto& sim, const std::vector<int>& threads, long steps) {
+      const ThreadScan scan = scan_threads(sim, threads, steps, opt->repeats);
       const double n = sim.particles.size();
       for (size_t k = 0; k < scan.threads.size(); ++k) {
         const auto& r = scan.rates[k];
@@ -305,13 +305,13 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         auto sim = bench::make_scene_3d(so);
         sim.initialize();
         bench::settle(sim, 4.0);
-        record_scan("C", sim);
+        record_scan("C", sim, opt->threads, opt->steps);
         continue;
       }
       auto sim = bench::make_scene_2d(so);
       sim.initialize();
       bench::settle(sim, 4.0);
-      record_scan(scene, sim);
+      record_scan(scene, sim, opt->threads, opt->steps);
       if (scene == "A" && opt->lammps) {
         sim.options.threads = 1;
         const std::string deck = bench::export_lammps_scene_a(sim, std::filesystem::absolute(folder.path() + "/lammps").string(), opt->steps);
@@ -352,9 +352,8 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
             big.initialize();
             bench::settle(big, 4.0);
           }
-          big.options.threads = 1;
-          record("A-scan", big.particles.size(), 1, time_steps(big, std::max(200L, opt->steps * 8000 / n), opt->repeats),
-                 big.contact_count());
+          // With its phases (phases.csv): where a large bed's extra cost goes.
+          record_scan("A-scan", big, {1}, std::max(200L, opt->steps * 8000 / n));
           // Memory of the running simulation (particles, neighbour rows, contact states, cell
           // list), from the growth of the resident set while it exists.
           const double per_particle = (resident_bytes() - rss_before) / big.particles.size();

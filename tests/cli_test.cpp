@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include "io/hdf5_file.h"
@@ -557,6 +558,32 @@ TEST(Cli, VerifyQuickPassesAndSpeaksJson) {
   const auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["failed"], 0);
   EXPECT_GE(j["passed"].get<int>(), 30);
+}
+
+// The size scan times each bed with its phase breakdown (phases.csv), so that a large bed's
+// extra cost is placed (docs/benchmarks.md): every row's phases account for its time per
+// particle-step, and the bed of two copies of the settled 8k scene holds twice its contacts.
+TEST(Cli, BenchScanTimesEachSizeWithItsPhases) {
+  const fs::path out = fresh_dir("bench");
+  const auto r = run("bench --scene A --threads 1 --sizes 2000 16000 --steps 400 --repeats 3 --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  std::map<std::pair<std::string, int>, nlohmann::json> row;
+  for (const auto& x : summary["results"]) row[{x["scene"].get<std::string>(), x["particles"].get<int>()}] = x;
+  ASSERT_TRUE(row.count({"A", 8000}) && row.count({"A-scan", 2000}) && row.count({"A-scan", 16000})) << summary.dump(1);
+  for (const int n : {2000, 16000}) {
+    const auto& x = row[{"A-scan", n}];
+    const auto& ph = x["phases_ns_per_particle_step"];
+    const double sum = ph["integrate"].get<double>() + ph["neighbor"].get<double>() + ph["force"].get<double>() + ph["other"].get<double>();
+    EXPECT_GT(ph["force"].get<double>(), ph["integrate"].get<double>()) << n;
+    EXPECT_GT(ph["integrate"].get<double>(), 0) << n;
+    EXPECT_NEAR(sum, x["ns_per_particle_step"].get<double>(), 0.35 * x["ns_per_particle_step"].get<double>()) << n;
+  }
+  const double ratio = row[{"A-scan", 16000}]["contacts"].get<double>() / row[{"A", 8000}]["contacts"].get<double>();
+  EXPECT_NEAR(ratio, 2.0, 0.1);
+  std::ifstream csv(out / "phases.csv");
+  std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\nA-scan,16000,1,"), std::string::npos) << text;
 }
 
 }  // namespace
