@@ -68,7 +68,9 @@ void expect_targets_reached(const MaterialCalibration& cal, bool inside = true) 
   for (const auto& c : cal.checks) {
     std::printf("%s: target %.4g reached %.4g +- %.3g %s (%s the design)\n", c.name.c_str(), c.target, c.reached, c.std_error,
                 c.unit.c_str(), c.reachable ? "inside" : "outside");
-    if (inside) EXPECT_TRUE(c.reachable) << c.name;
+    if (inside) {
+      EXPECT_TRUE(c.reachable) << c.name;
+    }
     EXPECT_LE(std::abs(c.reached - c.target), std::max(c.tolerance, 2 * c.std_error)) << c.name;
   }
 }
