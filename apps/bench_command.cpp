@@ -64,6 +64,8 @@ struct ThreadScan {
   std::vector<int> threads;
   std::vector<std::vector<double>> rates;  // [count][block], particle-steps/s
   std::vector<PhaseTimes> phases;
+  std::vector<double> seconds;  // [count]: wall time of its timed blocks together, s
+  std::vector<long> steps;      // [count]: its timed steps
   double median(size_t k) const {
     auto v = rates[k];
     std::sort(v.begin(), v.end());
@@ -84,7 +86,8 @@ struct ThreadScan {
 
 template <int D>
 ThreadScan scan_threads(Simulation<D>& sim, const std::vector<int>& threads, long steps, int repeats) {
-  ThreadScan scan{threads, std::vector<std::vector<double>>(threads.size()), std::vector<PhaseTimes>(threads.size())};
+  ThreadScan scan{threads, std::vector<std::vector<double>>(threads.size()), std::vector<PhaseTimes>(threads.size()),
+                  std::vector<double>(threads.size(), 0.0), std::vector<long>(threads.size(), 0)};
   const long block = std::max(1L, steps / repeats);
   const bool profile = sim.options.profile;
   sim.options.profile = true;
@@ -98,6 +101,8 @@ ThreadScan scan_threads(Simulation<D>& sim, const std::vector<int>& threads, lon
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       scan.rates[k].push_back(sim.particles.size() * double(block) / s);
       scan.phases[k] += sim.phase_times();
+      scan.seconds[k] += s;
+      scan.steps[k] += block;
     }
   sim.options.profile = profile;
   return scan;
@@ -188,13 +193,13 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
       ->check(CLI::IsMember({"A", "B", "C", "tilt"}))
       ->capture_default_str();
   cmd->add_option("--threads", opt->threads, "Thread counts")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("bench"));
-  cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread; each size with its phases in phases.csv)")->check(CLI::Range(100, 10000000))->capture_default_str();
+  cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread; each size with its phases in phases.csv and summary.json)")->check(CLI::Range(100, 10000000))->capture_default_str();
   cmd->add_flag("!--no-scaling", opt->scaling, "Skip the particle-count scan");
   cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
   cmd->add_option("--tilt-angle", opt->tilt_angle, "Tilt run: the timed turn from the settled state, deg at 20 deg/s; at most 16 deg, below the benchmark scene's slip (16.8 deg), so the samples keep their contacts")->check(CLI::Range(0.5, 16.0))->capture_default_str();
   cmd->add_option("--repeats", opt->repeats, "Timed blocks per measurement, alternating between the thread counts (the median is reported; the parallel efficiency is the median over pairs of neighbouring blocks); for the tilt run, the rounds of each code")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_flag("--lammps", opt->lammps, "Also run LAMMPS (Debian package lammps) on the same settled scene A and tilt run (fix rigid), alternately");
-  cmd->add_option("--out", opt->out, "Output folder for bench.csv and summary.json")->capture_default_str();
+  cmd->add_option("--out", opt->out, "Output folder for bench.csv, phases.csv and summary.json")->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->footer("Scenes are settled first (not timed). Figures depend on the machine: docs/benchmarks.md states ours.");
   cmd->callback([opt, &exit_code, command_line]() {
@@ -253,7 +258,10 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         const PhaseTimes& p = scan.phases[k];
         const double per = 1e9 / (n * double(p.steps));  // s -> ns per particle-step
         const double eff = scan.efficiency(k);
-        const double unaccounted = 1e9 / scan.median(k) - p.total() * per;
+        // The phases are summed over all the blocks, so they are set against the blocks' mean
+        // time, not the median block's.
+        const double mean_ns = 1e9 * scan.seconds[k] / (n * double(scan.steps[k]));
+        const double unaccounted = mean_ns - p.total() * per;
         fmt::print("{:8} {:>2} thread(s) ns per particle-step: integrate {:.1f}, neighbours {:.1f}, forces {:.1f} (halos {:.1f}, "
                    "imbalance {:.1f}), other {:.1f}{}\n",
                    "", scan.threads[k], p.integrate * per, p.neighbor * per, p.force * per, p.force_halo * per,
@@ -266,6 +274,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         results.back()["phases_ns_per_particle_step"] = {
             {"integrate", p.integrate * per}, {"neighbor", p.neighbor * per}, {"force", p.force * per},
             {"force_halo", p.force_halo * per}, {"force_imbalance", p.force_imbalance * per}, {"other", p.other * per}};
+        results.back()["mean_ns_per_particle_step"] = mean_ns;  // of the same blocks as the phases
         if (std::isfinite(eff)) results.back()["parallel_efficiency"] = eff;
       }
     };
@@ -352,7 +361,8 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
             big.initialize();
             bench::settle(big, 4.0);
           }
-          // With its phases (phases.csv): where a large bed's extra cost goes.
+          // With its phases (phases.csv): where a large bed's extra cost goes. One thread count,
+          // so results.back() below is this size's row.
           record_scan("A-scan", big, {1}, std::max(200L, opt->steps * 8000 / n));
           // Memory of the running simulation (particles, neighbour rows, contact states, cell
           // list), from the growth of the resident set while it exists.

@@ -562,7 +562,8 @@ TEST(Cli, VerifyQuickPassesAndSpeaksJson) {
 
 // The size scan times each bed with its phase breakdown (phases.csv), so that a large bed's
 // extra cost is placed (docs/benchmarks.md): every row's phases account for its time per
-// particle-step, and the bed of two copies of the settled 8k scene holds twice its contacts.
+// particle-step (the blocks' mean), and the bed of two copies of the settled 8k scene holds
+// twice its contacts. About 10 s: two settles of scene A's recipe (8k and 2k) and one of 16k.
 TEST(Cli, BenchScanTimesEachSizeWithItsPhases) {
   const fs::path out = fresh_dir("bench");
   const auto r = run("bench --scene A --threads 1 --sizes 2000 16000 --steps 400 --repeats 3 --quiet --out " + out.string());
@@ -573,11 +574,16 @@ TEST(Cli, BenchScanTimesEachSizeWithItsPhases) {
   ASSERT_TRUE(row.count({"A", 8000}) && row.count({"A-scan", 2000}) && row.count({"A-scan", 16000})) << summary.dump(1);
   for (const int n : {2000, 16000}) {
     const auto& x = row[{"A-scan", n}];
-    const auto& ph = x["phases_ns_per_particle_step"];
-    const double sum = ph["integrate"].get<double>() + ph["neighbor"].get<double>() + ph["force"].get<double>() + ph["other"].get<double>();
-    EXPECT_GT(ph["force"].get<double>(), ph["integrate"].get<double>()) << n;
-    EXPECT_GT(ph["integrate"].get<double>(), 0) << n;
-    EXPECT_NEAR(sum, x["ns_per_particle_step"].get<double>(), 0.35 * x["ns_per_particle_step"].get<double>()) << n;
+    ASSERT_TRUE(x.contains("phases_ns_per_particle_step") && x.contains("mean_ns_per_particle_step")) << x.dump();
+    EXPECT_TRUE(x.contains("counted_bytes_per_particle")) << n;  // the memory fields on this size's row
+    const auto& ph = x.at("phases_ns_per_particle_step");
+    const double sum = ph.at("integrate").get<double>() + ph.at("neighbor").get<double>() + ph.at("force").get<double>() +
+                       ph.at("other").get<double>();
+    EXPECT_GT(ph.at("force").get<double>(), ph.at("integrate").get<double>()) << n;
+    EXPECT_GT(ph.at("integrate").get<double>(), 0) << n;
+    // The phases of the same blocks as the mean: they account for it but for the clock reads.
+    const double mean = x.at("mean_ns_per_particle_step").get<double>();
+    EXPECT_NEAR(sum, mean, 0.15 * mean) << n;
   }
   const double ratio = row[{"A-scan", 16000}]["contacts"].get<double>() / row[{"A", 8000}]["contacts"].get<double>();
   EXPECT_NEAR(ratio, 2.0, 0.1);
