@@ -64,8 +64,7 @@ struct ThreadScan {
   std::vector<int> threads;
   std::vector<std::vector<double>> rates;  // [count][block], particle-steps/s
   std::vector<PhaseTimes> phases;
-  std::vector<double> seconds;  // [count]: wall time of its timed blocks together, s
-  std::vector<long> steps;      // [count]: its timed steps
+  std::vector<double> seconds;  // [count]: wall time of its timed blocks together, s (their steps: phases[k].steps)
   double median(size_t k) const {
     auto v = rates[k];
     std::sort(v.begin(), v.end());
@@ -87,7 +86,7 @@ struct ThreadScan {
 template <int D>
 ThreadScan scan_threads(Simulation<D>& sim, const std::vector<int>& threads, long steps, int repeats) {
   ThreadScan scan{threads, std::vector<std::vector<double>>(threads.size()), std::vector<PhaseTimes>(threads.size()),
-                  std::vector<double>(threads.size(), 0.0), std::vector<long>(threads.size(), 0)};
+                  std::vector<double>(threads.size(), 0.0)};
   const long block = std::max(1L, steps / repeats);
   const bool profile = sim.options.profile;
   sim.options.profile = true;
@@ -102,7 +101,6 @@ ThreadScan scan_threads(Simulation<D>& sim, const std::vector<int>& threads, lon
       scan.rates[k].push_back(sim.particles.size() * double(block) / s);
       scan.phases[k] += sim.phase_times();
       scan.seconds[k] += s;
-      scan.steps[k] += block;
     }
   sim.options.profile = profile;
   return scan;
@@ -260,7 +258,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         const double eff = scan.efficiency(k);
         // The phases are summed over all the blocks, so they are set against the blocks' mean
         // time, not the median block's.
-        const double mean_ns = 1e9 * scan.seconds[k] / (n * double(scan.steps[k]));
+        const double mean_ns = scan.seconds[k] * per;
         const double unaccounted = mean_ns - p.total() * per;
         fmt::print("{:8} {:>2} thread(s) ns per particle-step: integrate {:.1f}, neighbours {:.1f}, forces {:.1f} (halos {:.1f}, "
                    "imbalance {:.1f}), other {:.1f}{}\n",
