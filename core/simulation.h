@@ -271,7 +271,8 @@ class Simulation {
   void share_forces(ForceShare& s, const Vec<D>& g);
   // The pair loop with the law's optional sub-models and, for the two common laws (linear with
   // history, Hertz-Mindlin), its normal and tangential models fixed (ContactLaw::force_with).
-  template <bool Bonds, bool Rolling, class Normal, class Tangential>
+  // OneMaterial: every particle of material 0, so that every pair takes pair_params_[0].
+  template <bool Bonds, bool Rolling, class Normal, class Tangential, bool OneMaterial>
   void share_pairs(ForceShare& s);
   template <bool Bonds, bool Rolling>
   void share_pairs_of_law(ForceShare& s);

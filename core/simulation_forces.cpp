@@ -75,17 +75,18 @@ template <int D>
 template <bool Bonds, bool Rolling>
 void Simulation<D>::share_pairs_of_law(ForceShare& s) {
   const ContactModelChoice& ch = law.choice();
+  const bool one = materials.size() == 1;
   if (ch.normal == NormalModel::linear && ch.tangential == TangentialModel::history) {
-    share_pairs<Bonds, Rolling, LinearNormal, HistoryTangential>(s);
+    one ? share_pairs<Bonds, Rolling, LinearNormal, HistoryTangential, true>(s) : share_pairs<Bonds, Rolling, LinearNormal, HistoryTangential, false>(s);
   } else if (ch.normal == NormalModel::hertz && ch.tangential == TangentialModel::mindlin) {
-    share_pairs<Bonds, Rolling, HertzNormal, MindlinTangential>(s);
+    one ? share_pairs<Bonds, Rolling, HertzNormal, MindlinTangential, true>(s) : share_pairs<Bonds, Rolling, HertzNormal, MindlinTangential, false>(s);
   } else {
-    share_pairs<Bonds, Rolling, void, void>(s);
+    one ? share_pairs<Bonds, Rolling, void, void, true>(s) : share_pairs<Bonds, Rolling, void, void, false>(s);
   }
 }
 
 template <int D>
-template <bool Bonds, bool Rolling, class Normal, class Tangential>
+template <bool Bonds, bool Rolling, class Normal, class Tangential, bool OneMaterial>
 void Simulation<D>::share_pairs(ForceShare& s) {
   using S = Space<D>;
   // Raw column pointers: through the vectors every store of a force would make the compiler
@@ -144,7 +145,11 @@ void Simulation<D>::share_pairs(ForceShare& s) {
     const double ai = ri - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
     const Vec<D> vrel = v[i] - v[j] - S::cross(Spin<D>(ai * w[i] + aj * w[j]), nrm);
     const ContactInput<D> in{overlap, nrm, vrel, w[i] - w[j], dt};
-    const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling, Normal, Tangential>(params[material[i] * nm + material[j]], st.constants, in, st.history);
+    // One material (scene A, most beds): its one pair's parameters, without the two columns of
+    // material indices, streams the loop would follow for nothing (docs/benchmarks.md, "One
+    // material's pair loop").
+    const PairParameters& pp = OneMaterial ? params[0] : params[material[i] * nm + material[j]];
+    const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling, Normal, Tangential>(pp, st.constants, in, st.history);
     if (Bonds && out.bond_broke) {
       ++c.broken;
       if (overlap <= 0) touching[k] = 0;

@@ -304,3 +304,41 @@ TEST(Simulation, RestrengthenedBondHoldsOrLetsGoWithoutMovingTheRest) {
 
 }  // namespace
 }  // namespace demcal
+
+namespace demcal {
+namespace {
+
+// Each pair takes its own materials' parameters: a soft disc resting on a stiff fixed one comes
+// to the static overlap of their pair's stiffness, and one on a disc of its own kind to that of
+// its own. The pair loop has a path for scenes of one material (simulation_forces.cpp), which
+// must not be taken here.
+TEST(Simulation, DiscsRestAtTheOverlapOfTheirMaterialPairsStiffness) {
+  Simulation<2> sim;
+  Material stiff, soft;
+  stiff.normal_stiffness = 4e6;
+  soft.normal_stiffness = 1e6;
+  for (Material* m : {&stiff, &soft}) m->restitution = 0.3, m->friction = 0.5;
+  const int a = sim.materials.add(stiff), b = sim.materials.add(soft);
+  const double r = 0.05, mass = particle_mass<2>(r, soft.density, 1.0);
+  // Two stacks 1 m apart: soft on stiff (ids 1, 2) and soft on soft (ids 3, 4).
+  sim.particles.add(Vec<2>(0, 0), r, mass, particle_inertia<2>(r, mass), a, Motion::fixed, Vec<2>::Zero(), 0.0, 1);
+  sim.particles.add(Vec<2>(0, 2 * r), r, mass, particle_inertia<2>(r, mass), b, Motion::free, Vec<2>::Zero(), 0.0, 2);
+  sim.particles.add(Vec<2>(1, 0), r, mass, particle_inertia<2>(r, mass), b, Motion::fixed, Vec<2>::Zero(), 0.0, 3);
+  sim.particles.add(Vec<2>(1, 2 * r), r, mass, particle_inertia<2>(r, mass), b, Motion::free, Vec<2>::Zero(), 0.0, 4);
+  sim.gravity.g0 = Vec<2>(0, -9.81);
+  sim.options.dt = 2e-5;
+  sim.options.local_damping = 0.5;
+  sim.initialize();
+  sim.advance(0.5);
+  const double weight = mass * 9.81;
+  auto overlap = [&](std::int64_t lower, std::int64_t upper) {
+    return 2 * r - (sim.particles.x[sim.index_of(upper)] - sim.particles.x[sim.index_of(lower)]).norm();
+  };
+  const double k_ab = sim.pair_parameters(a, b).normal_stiffness, k_bb = sim.pair_parameters(b, b).normal_stiffness;
+  ASSERT_GT(k_ab, 1.2 * k_bb);  // the two pairs differ
+  EXPECT_NEAR(overlap(1, 2), weight / k_ab, 1e-3 * weight / k_ab);
+  EXPECT_NEAR(overlap(3, 4), weight / k_bb, 1e-3 * weight / k_bb);
+}
+
+}  // namespace
+}  // namespace demcal
