@@ -145,9 +145,10 @@ void Simulation<D>::share_pairs(ForceShare& s) {
     const double ai = ri - 0.5 * overlap, aj = radius[j] - 0.5 * overlap;
     const Vec<D> vrel = v[i] - v[j] - S::cross(Spin<D>(ai * w[i] + aj * w[j]), nrm);
     const ContactInput<D> in{overlap, nrm, vrel, w[i] - w[j], dt};
-    // One material (scene A, most beds): its one pair's parameters, without the two columns of
-    // material indices, streams the loop would follow for nothing (docs/benchmarks.md, "One
-    // material's pair loop").
+    // One material (scene A and the benchmark beds; the slope and the element tests give their
+    // walls a material of their own, so they take the lookup): its one pair's parameters, without
+    // the two columns of material indices, streams the loop would follow for nothing
+    // (docs/benchmarks.md, "One material's pair loop").
     const PairParameters& pp = OneMaterial ? params[0] : params[material[i] * nm + material[j]];
     const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling, Normal, Tangential>(pp, st.constants, in, st.history);
     if (Bonds && out.bond_broke) {

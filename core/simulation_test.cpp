@@ -335,7 +335,8 @@ TEST(Simulation, DiscsRestAtTheOverlapOfTheirMaterialPairsStiffness) {
     return 2 * r - (sim.particles.x[sim.index_of(upper)] - sim.particles.x[sim.index_of(lower)]).norm();
   };
   const double k_ab = sim.pair_parameters(a, b).normal_stiffness, k_bb = sim.pair_parameters(b, b).normal_stiffness;
-  ASSERT_GT(k_ab, 1.2 * k_bb);  // the two pairs differ
+  EXPECT_DOUBLE_EQ(k_ab, 1.6e6);  // the harmonic mean 2 k_a k_b / (k_a + k_b) (core/material.cpp)
+  EXPECT_DOUBLE_EQ(k_bb, 1e6);
   EXPECT_NEAR(overlap(1, 2), weight / k_ab, 1e-3 * weight / k_ab);
   EXPECT_NEAR(overlap(3, 4), weight / k_bb, 1e-3 * weight / k_bb);
 }

@@ -170,7 +170,7 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
 // since 64d02b0 it runs the study's own reduction over two packings (reduction_packings, the
 // path `make replicate` takes) and asserts their mean as the Table 3 test does over four: F /
 // LEM - 1 within max(5%, 3 SE), every packing above its residual strength's LEM factor, the
-// surfaces within 1.5 m of the circle in the mean. On 12df9e0 it fails: F 1.523 and 1.484,
+// surfaces within 1.5 m of the circle in the mean (3 m since 2026-12-24, below). On 12df9e0 it fails: F 1.523 and 1.484,
 // -5.2 +- 1.2% (0.2% beyond the bound), the checks' Bishop factors 1.094 +- 0.024, the surfaces
 // 1.76 +- 0.30 m from the circle (docs/material.md, "The second material over two packings").
 // On 5656766 (the pair loop's sums reassociated: a new draw) the reduction passes, F 1.543 and
@@ -180,17 +180,24 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
 // mu_r = 0.197, where the strength surface still reads c below 15 kPa at phi = 30 deg). The
 // targets' goals (1 kPa, or 2 SE) are asserted here, not that they lie inside the
 // design: this test is about the strength reduction on whatever strength the material measures,
-// and Table3TargetsAreReachedOnFreshPackings asserts the design's reach for Table 3. ~5 min.
+// and Table3TargetsAreReachedOnFreshPackings asserts the design's reach for Table 3.
+// Since 2026-12-24 over four packings (two until then): eight packings of this material's file
+// gave F / LEM - 1 = -3.7 +- 1.7% (SD 4.9%, so 3 SE is about 10% with two packings and 7% with
+// four) and surfaces 2.08 +- 0.23 m inside the circle (SD 0.65 m), a shallower mechanism than
+// the circle on this stronger material (docs/material.md, "The second material over eight
+// packings"). The surfaces are therefore held to 3 m, not to the 1.5 m the two packings met by
+// their draw; the issue's 1 m goal is Table 3's. On 08d5d85: F 1.543, 1.685, 1.523, 1.770,
+// -1.4 +- 3.6%, surfaces 1.43 +- 0.36 m, the checks' Bishop factor 1.045 +- 0.047. ~7 min.
 TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMaterial) {
   const MaterialCalibration cal = calibrated(15, 30);
   expect_targets_reached(cal, false);
   ASSERT_TRUE(cal.reduction);
   std::printf("measured c = %.2f kPa, phi = %.2f deg; s_b = %.2f kPa, mu_r = %.4f\n", cal.check_strength.cohesion / 1e3,
               cal.check_strength.friction_deg, cal.micro.bond_strength / 1e3, cal.micro.rolling_friction);
-  const StudyResult r = reduced_on(cal, 1, 2);
+  const StudyResult r = reduced_on(cal, 1, 4);
   FactorAgainstLem own;
   ASSERT_NO_FATAL_FAILURE(factor_against_lem(r, own));  // the study's packing, printed
-  ASSERT_EQ(r.more_reductions.size(), 1u);
+  ASSERT_EQ(r.more_reductions.size(), 3u);
   const auto [peak, residual] = lem_of(r);
   ASSERT_NE(residual, nullptr);
   EXPECT_GT(r.reduction.standing, residual->critical.result.factor_of_safety);
@@ -201,14 +208,14 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfASecondMater
     EXPECT_GT(p.reduction.standing, residual->critical.result.factor_of_safety) << "packing seed " << p.seed;
   }
   const ReductionSpread& sp = r.reduction_spread;
-  ASSERT_EQ(sp.found, 2);
-  ASSERT_EQ(sp.lem_miss.n, 2);
-  ASSERT_EQ(sp.surface_distance.n, 2);
-  std::printf("over 2 packings: F / LEM - 1 = %+.3f +- %.3f; surface %.2f +- %.2f m; the check's Bishop factor %.3f +- %.3f\n",
+  ASSERT_EQ(sp.found, 4);
+  ASSERT_EQ(sp.lem_miss.n, 4);
+  ASSERT_EQ(sp.surface_distance.n, 4);
+  std::printf("over 4 packings: F / LEM - 1 = %+.3f +- %.3f; surface %.2f +- %.2f m; the check's Bishop factor %.3f +- %.3f\n",
               sp.lem_miss.mean, sp.lem_miss.std_error, sp.surface_distance.mean, sp.surface_distance.std_error, sp.check_lem_factor.mean,
               sp.check_lem_factor.std_error);
   EXPECT_LE(std::abs(sp.lem_miss.mean), std::max(0.05, 3 * sp.lem_miss.std_error));
-  EXPECT_LT(sp.surface_distance.mean, 1.5);
+  EXPECT_LT(sp.surface_distance.mean, 3.0);
 }
 
 // The fast tier's recovery case (tests/support/material_support.h) as a distribution over
