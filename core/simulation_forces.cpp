@@ -75,14 +75,17 @@ template <int D>
 template <bool Bonds, bool Rolling>
 void Simulation<D>::share_pairs_of_law(ForceShare& s) {
   const ContactModelChoice& ch = law.choice();
-  const bool one = materials.size() == 1;
-  if (ch.normal == NormalModel::linear && ch.tangential == TangentialModel::history) {
-    one ? share_pairs<Bonds, Rolling, LinearNormal, HistoryTangential, true>(s) : share_pairs<Bonds, Rolling, LinearNormal, HistoryTangential, false>(s);
-  } else if (ch.normal == NormalModel::hertz && ch.tangential == TangentialModel::mindlin) {
-    one ? share_pairs<Bonds, Rolling, HertzNormal, MindlinTangential, true>(s) : share_pairs<Bonds, Rolling, HertzNormal, MindlinTangential, false>(s);
-  } else {
-    one ? share_pairs<Bonds, Rolling, void, void, true>(s) : share_pairs<Bonds, Rolling, void, void, false>(s);
-  }
+  auto with_law = [&](auto one_material) {
+    constexpr bool One = decltype(one_material)::value;
+    if (ch.normal == NormalModel::linear && ch.tangential == TangentialModel::history) {
+      share_pairs<Bonds, Rolling, LinearNormal, HistoryTangential, One>(s);
+    } else if (ch.normal == NormalModel::hertz && ch.tangential == TangentialModel::mindlin) {
+      share_pairs<Bonds, Rolling, HertzNormal, MindlinTangential, One>(s);
+    } else {
+      share_pairs<Bonds, Rolling, void, void, One>(s);
+    }
+  };
+  materials.size() == 1 ? with_law(std::true_type{}) : with_law(std::false_type{});
 }
 
 template <int D>
