@@ -38,5 +38,6 @@ void add_replicate_command(CLI::App& app, int& exit_code, const std::string& com
 void add_export_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_peers_command(CLI::App& app, int& exit_code, const std::string& command_line);
 void add_material_command(CLI::App& app, int& exit_code, const std::string& command_line);
+void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& command_line);
 
 }  // namespace demcal::cli

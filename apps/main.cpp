@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   demcal::cli::add_slope_command(app, exit_code, command_line);
   demcal::cli::add_shear_command(app, exit_code, command_line);
   demcal::cli::add_material_command(app, exit_code, command_line);
+  demcal::cli::add_biaxial_command(app, exit_code, command_line);
   demcal::cli::add_stability_command(app, exit_code, command_line);
   demcal::cli::add_replicate_command(app, exit_code, command_line);
   demcal::cli::add_export_command(app, exit_code, command_line);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "apps/commands.h"
+#include "apps/material_tables.h"
 #include "apps/thread_option.h"
 #include "io/input_error.h"
 #include "io/output_folder.h"
@@ -44,6 +45,13 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
   for (const auto& c : cal.checks)
     r += fmt::format("| {} ({}) | {:.4g} | {:.4g} | {:.2g} | ±{:.3g} | {}{} |\n", c.name, c.unit, c.target, c.reached, c.std_error,
                      c.tolerance, c.met ? "yes" : "**no**", c.reachable ? "" : " (unreachable in the design)");
+  // The rate is part of what "reached" means (docs/material.md, "The strain rate and the low stresses").
+  const double rate = cal.options.biaxial.strain_rate;
+  r += fmt::format("\nThe biaxial tests loaded at an axial strain rate of {:g} 1/s.{}\n", rate,
+                   rate > 0.0015 ? " That is faster than quasi-static: on the Table 3 material 0.005 1/s read the peaks 10-14% above those at "
+                                   "0.001 1/s and slower (docs/material.md, \"The strain rate and the low stresses\"). "
+                                   "`demcal material-calibrate --strain-rate 0.001` calibrates quasi-statically, at about three times the cost."
+                                 : " Quasi-static: on the Table 3 material 0.001 1/s read the peaks within 2% of those at 0.00025 1/s (docs/material.md).");
   r += fmt::format("\n## Micro-parameters\n\n| k_n (N/m) | k_s/k_n | mu | mu_r | s_b shear (kPa) | tensile / shear |\n|---:|---:|---:|---:|---:|---:|\n"
                    "| {:.4g} | {:.4f} | {:g} | {:.4f} | {:.3f} | {:g} |\n\n(lattice rule for E, nu: k_n = {:.4g} N/m)\n",
                    m.normal_stiffness, m.tangential_ratio, m.friction, m.rolling_friction, m.bond_strength / 1e3, m.bond_tensile_ratio,
@@ -131,6 +139,9 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
   cmd->add_option("--strength-test", c->strength_test, "Element test whose c and phi are fitted and checked: biaxial (the peaks' Mohr-Coulomb envelope) or direct-shear")
       ->check(CLI::IsMember(keyword_names(slope::kStrengthTestKeywords)))
       ->capture_default_str();
+  cmd->add_option("--strain-rate", c->o.biaxial.strain_rate,
+                  "Axial strain rate of the biaxial tests, 1/s (0.005 read the Table 3 material's peaks 10-14% above the quasi-static 0.001, at about a third of its cost: docs/material.md)")
+      ->check(CLI::Range(1e-5, 1.0))->capture_default_str();
   cmd->add_option("--packings", c->o.design_packings, "Packings of the design tests")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--check-packings", c->o.check_packings, "Fresh packings of the check")->check(CLI::Range(2, 100))->capture_default_str();
   cmd->add_option("--correction-rounds", c->o.correction_rounds, "Secant steps where the first check misses c or phi: each but the last allowed measured again on the check's own packings, the point that stands checked on fresh ones")
@@ -172,15 +183,9 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
         st += fmt::format("{:.3f},{:.4f},{:.3f},{},{:.3f},{}\n", p.bond_strength / 1e3, p.rolling_friction, p.cohesion / 1e3,
                           se_cell(p.cohesion_std_error, 1e3, 3), p.friction_deg, se_cell(p.friction_std_error_deg, 1, 3));
       write_file_atomically(out.path() + "/strength_design.csv", st);
-      std::string bt =
-          "packing,confining_kPa,youngs_modulus_MPa,poisson_ratio,peak_deviator_kPa,peak_sigma3_kPa,peak_axial_strain,residual_deviator_kPa,"
-          "residual_sigma3_kPa,bonds_at_start,bonds_broken,discs\n";
       std::string curves = "packing,confining_kPa,axial_strain,lateral_strain,sigma1_kPa,sigma3_kPa\n";
       std::vector<LineSeries> series;
       for (const auto& t : cal.check_biaxial.tests) {
-        bt += fmt::format("{},{:.1f},{:.4f},{:.4f},{:.3f},{:.3f},{:.5f},{:.3f},{:.3f},{},{},{}\n", t.packing, t.confining_stress / 1e3,
-                          t.youngs_modulus / 1e6, t.poisson_ratio, t.peak_deviator / 1e3, t.peak_sigma3 / 1e3, t.peak_axial_strain,
-                          t.residual_deviator / 1e3, t.residual_sigma3 / 1e3, t.bonds_at_start, t.bonds_broken, t.discs);
         LineSeries s;
         s.title = fmt::format("packing {} sigma_3 {:.0f} kPa", t.packing, t.confining_stress / 1e3);
         for (size_t k = 0; k < t.axial_strain.size(); ++k) {
@@ -191,7 +196,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
         }
         if (t.packing == 0) series.push_back(std::move(s));
       }
-      write_file_atomically(out.path() + "/biaxial_tests.csv", bt);
+      write_file_atomically(out.path() + "/biaxial_tests.csv", biaxial_tests_csv(cal.check_biaxial));
       write_file_atomically(out.path() + "/biaxial_curves.csv", curves);
       const bool fig = line_figure(out.path() + "/stress_strain.png", series, "axial strain (%)", "deviator sigma_1 - sigma_3 (kPa)", false);
       std::string sl = "packing,gravity_factor,normal_stress_kPa,peak_shear_stress_kPa,residual_shear_stress_kPa\n";
@@ -220,9 +225,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"targets", {{"cohesion_kPa", c->c_kpa}, {"friction_deg", c->phi_deg}, {"youngs_modulus_MPa", c->e_mpa}, {"poisson_ratio", c->nu}}},
           {"free_parameters", {"normal_stiffness", "tangential_ratio", "bond_strength", "rolling_friction"}},
           {"fixed", {{"friction", o.friction}, {"bond_tensile_ratio", o.bond_tensile_ratio}, {"bond_gap_fraction", m.bond_gap_fraction}}},
-          {"micro", {{"normal_stiffness_N_per_m", m.normal_stiffness}, {"tangential_ratio", m.tangential_ratio}, {"friction", m.friction},
-                     {"rolling_friction", m.rolling_friction}, {"bond_strength_kPa", m.bond_strength / 1e3},
-                     {"bond_tensile_ratio", m.bond_tensile_ratio}}},
+          {"micro", micro_json(m)},
           {"checks", checks},
           {"strength_test", slope::to_string(o.strength_test)},
           {"corrections", corrections},

@@ -390,4 +390,13 @@ BiaxialResult run_biaxial(const std::vector<BiaxialSpecimen>& specimens, const P
   return r;
 }
 
+BiaxialResult restrict_to_levels(const BiaxialResult& r, const std::vector<double>& confining_stresses) {
+  BiaxialResult out;
+  for (const auto& t : r.tests)
+    if (std::find(confining_stresses.begin(), confining_stresses.end(), t.confining_stress) != confining_stresses.end()) out.tests.push_back(t);
+  summarize_biaxial(out, confining_stresses);
+  out.wall_seconds = r.wall_seconds;
+  return out;
+}
+
 }  // namespace demcal::slope

@@ -129,5 +129,9 @@ std::vector<BiaxialSpecimen> settle_biaxial_specimens(const PackingOptions& po, 
 void summarize_biaxial(BiaxialResult& r, const std::vector<double>& confining_stresses);
 // Every (specimen, level), spread over the threads (the same numbers for any thread count).
 BiaxialResult run_biaxial(const std::vector<BiaxialSpecimen>& specimens, const PackingOptions& po, const BiaxialOptions& o);
+// The result's tests at the given confining levels only (targets, Pa, matched exactly as run),
+// summarized anew: the envelope of one stretch of a curved envelope (docs/material.md, "The
+// strain rate and the low stresses"). wall_seconds stays the whole result's.
+BiaxialResult restrict_to_levels(const BiaxialResult& r, const std::vector<double>& confining_stresses);
 
 }  // namespace demcal::slope

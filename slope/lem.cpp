@@ -125,6 +125,8 @@ namespace {
 
 struct Slice {
   double width, weight, alpha;  // m, N per metre, rad (positive where the base drives the mass)
+  double c = 0, tphi = 0;       // the strength line of its base: Pa, tan(phi)
+  int line = 0;                 // which of the soil's lines (0: the soil's own, k: more_lines[k - 1])
 };
 
 double arc(const Circle& c, double x) {
@@ -134,8 +136,7 @@ double arc(const Circle& c, double x) {
 
 // Bishop's simplified method: moment equilibrium about the centre, vertical force equilibrium
 // per slice, interslice shear neglected.
-double bishop(const std::vector<Slice>& s, const Soil& soil) {
-  const double tphi = std::tan(soil.friction_deg * kDeg);
+double bishop(const std::vector<Slice>& s) {
   double drive = 0;
   for (const auto& q : s) drive += q.weight * std::sin(q.alpha);
   if (!(drive > 0)) return kNaN;
@@ -143,9 +144,9 @@ double bishop(const std::vector<Slice>& s, const Soil& soil) {
   for (int it = 0; it < 200; ++it) {
     double resist = 0;
     for (const auto& q : s) {
-      const double m = std::cos(q.alpha) + std::sin(q.alpha) * tphi / f;
+      const double m = std::cos(q.alpha) + std::sin(q.alpha) * q.tphi / f;
       if (m < 0.05) return kNaN;  // the toe slices' m_alpha collapses: not a valid circle for the method
-      resist += (soil.cohesion * q.width + q.weight * tphi) / m;
+      resist += (q.c * q.width + q.weight * q.tphi) / m;
     }
     const double next = resist / drive;
     if (std::abs(next - f) < 1e-10 * next) return next;
@@ -161,14 +162,19 @@ struct SpencerSums {
   double force, moment;
 };
 
-SpencerSums spencer_sums(const std::vector<Slice>& s, const Soil& soil, double f, double theta) {
-  const double tphi = std::tan(soil.friction_deg * kDeg);
+// Q of one slice at (F, theta).
+double spencer_q(const Slice& q, double f, double theta) {
+  const double ca = std::cos(q.alpha), d = q.alpha - theta;
+  const double num = q.c * q.width / ca / f + q.tphi * q.weight * ca / f - q.weight * std::sin(q.alpha);
+  const double den = std::cos(d) + std::sin(d) * q.tphi / f;
+  return num / den;
+}
+
+SpencerSums spencer_sums(const std::vector<Slice>& s, double f, double theta) {
   SpencerSums out{0, 0};
   for (const auto& q : s) {
-    const double ca = std::cos(q.alpha), d = q.alpha - theta;
-    const double num = soil.cohesion * q.width / ca / f + tphi * q.weight * ca / f - q.weight * std::sin(q.alpha);
-    const double den = std::cos(d) + std::sin(d) * tphi / f;
-    const double Q = num / den;
+    const double d = q.alpha - theta;
+    const double Q = spencer_q(q, f, theta);
     out.force += Q;
     out.moment += Q * std::cos(d);
   }
@@ -176,23 +182,22 @@ SpencerSums spencer_sums(const std::vector<Slice>& s, const Soil& soil, double f
 }
 
 // Smallest F keeping every denominator above 0.05 for this theta.
-double spencer_f_floor(const std::vector<Slice>& s, const Soil& soil, double theta) {
-  const double tphi = std::tan(soil.friction_deg * kDeg);
+double spencer_f_floor(const std::vector<Slice>& s, double theta) {
   double floor = 0.05;
   for (const auto& q : s) {
     const double d = q.alpha - theta, c = std::cos(d), sn = std::sin(d);
     if (c <= 0.05) return HUGE_VAL;
-    if (sn < 0) floor = std::max(floor, -sn * tphi / (c - 0.05));
+    if (sn < 0) floor = std::max(floor, -sn * q.tphi / (c - 0.05));
   }
   return floor;
 }
 
 // Root in F of one of the sums above the floor (both fall from + to - as F grows there).
-double spencer_root(const std::vector<Slice>& s, const Soil& soil, double theta, bool moment) {
-  const double lo0 = spencer_f_floor(s, soil, theta);
+double spencer_root(const std::vector<Slice>& s, double theta, bool moment) {
+  const double lo0 = spencer_f_floor(s, theta);
   if (!std::isfinite(lo0)) return kNaN;
   auto g = [&](double f) {
-    const SpencerSums v = spencer_sums(s, soil, f, theta);
+    const SpencerSums v = spencer_sums(s, f, theta);
     return moment ? v.moment : v.force;
   };
   double lo = lo0 * 1.0001, hi = 20;
@@ -205,8 +210,8 @@ double spencer_root(const std::vector<Slice>& s, const Soil& soil, double theta,
   return 0.5 * (lo + hi);
 }
 
-double spencer(const std::vector<Slice>& s, const Soil& soil, double& theta_out) {
-  auto diff = [&](double t) { return spencer_root(s, soil, t, false) - spencer_root(s, soil, t, true); };
+double spencer(const std::vector<Slice>& s, double& theta_out) {
+  auto diff = [&](double t) { return spencer_root(s, t, false) - spencer_root(s, t, true); };
   double prev_t = -0.5, prev_d = diff(prev_t);
   for (double t = -0.48; t <= 1.0; t += 0.02) {
     const double d = diff(t);
@@ -219,7 +224,7 @@ double spencer(const std::vector<Slice>& s, const Soil& soil, double& theta_out)
         else hi = mid;
       }
       theta_out = 0.5 * (lo + hi);
-      return spencer_root(s, soil, theta_out, true);
+      return spencer_root(s, theta_out, true);
     }
     prev_t = t;
     prev_d = d;
@@ -227,7 +232,54 @@ double spencer(const std::vector<Slice>& s, const Soil& soil, double& theta_out)
   return kNaN;
 }
 
+// The soil's lines: its own, then more_lines.
+std::vector<StrengthLine> lines_of(const Soil& soil) {
+  std::vector<StrengthLine> l{{soil.cohesion, soil.friction_deg}};
+  l.insert(l.end(), soil.more_lines.begin(), soil.more_lines.end());
+  return l;
+}
+
+// Index of the line lowest at sigma_n (tensile normal stress read as 0); ties keep the first.
+int lowest_line(const std::vector<StrengthLine>& lines, double sigma_n) {
+  const double s = std::max(0.0, sigma_n);
+  int best = 0;
+  double tau = HUGE_VAL;
+  for (size_t k = 0; k < lines.size(); ++k) {
+    const double t = lines[k].cohesion + s * std::tan(lines[k].friction_deg * kDeg);
+    if (t < tau) tau = t, best = static_cast<int>(k);
+  }
+  return best;
+}
+
+// The normal stress on a slice's base (Pa) at the method's solution: Bishop's vertical
+// equilibrium without interslice shear, N = (W - c b tan(a) / F) / m_a; Spencer's
+// N = W cos(a) - Q sin(a - theta) (the Q of spencer_sums). sigma_n = N cos(a) / b.
+double base_normal_stress(const Slice& q, LemMethod method, double f, double theta) {
+  const double ca = std::cos(q.alpha), sa = std::sin(q.alpha);
+  const double n = method == LemMethod::bishop ? (q.weight - q.c * q.width * sa / ca / f) / (ca + sa * q.tphi / f)
+                                               : q.weight * ca - spencer_q(q, f, theta) * std::sin(q.alpha - theta);
+  return n * ca / q.width;
+}
+
 }  // namespace
+
+std::string Soil::validate() const {
+  if (!(unit_weight > 0 && unit_weight < 1e6)) return fmt::format("unit weight must lie in (0, 1000) kN/m^3, got {:g}", unit_weight / 1e3);
+  if (more_lines.size() > 16) return fmt::format("an envelope has at most 17 lines, got {}", more_lines.size() + 1);
+  const auto lines = lines_of(*this);
+  for (size_t k = 0; k < lines.size(); ++k) {
+    if (!(lines[k].cohesion >= 0 && lines[k].cohesion < 1e9))
+      return fmt::format("line {}: cohesion must lie in [0, 1e6) kPa, got {:g} kPa", k + 1, lines[k].cohesion / 1e3);
+    if (!(lines[k].friction_deg >= 0 && lines[k].friction_deg <= 89))
+      return fmt::format("line {}: friction angle must lie in [0, 89] deg, got {}", k + 1, lines[k].friction_deg);
+  }
+  return {};
+}
+
+StrengthLine strength_line_at(const Soil& soil, double sigma_n) {
+  const auto lines = lines_of(soil);
+  return lines[lowest_line(lines, sigma_n)];
+}
 
 SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, LemMethod method, int slices,
                           TensionCrack crack) {
@@ -267,7 +319,17 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
   }
   if (std::isfinite(start) || !(best_len > 0)) return out;  // still inside the mass at the end
   // The factor of the mass over [lo, hi] (its area in `area`); NaN where the method has none.
+  // With a curved envelope each slice's line follows its base's normal stress at the last
+  // solution, from the ordinary method's W cos^2(a) / b, until no slice changes line; a
+  // slice switching back and forth between two lines at their crossing (where both give one
+  // strength) ends it after 50 rounds, flagged.
+  const std::vector<StrengthLine> lines = lines_of(soil);
+  std::vector<double> tphis;
+  for (const auto& l : lines) tphis.push_back(std::tan(l.friction_deg * kDeg));
   double theta = 0, area = 0;
+  std::vector<double> share(lines.size(), 0.0);
+  bool settled = true;
+  std::vector<SliceBase> bases;
   auto factor = [&](double lo, double hi) {
     std::vector<Slice> s;
     const double w = (hi - lo) / slices;
@@ -279,12 +341,43 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
       s.push_back({w, soil.unit_weight * h * w, slope.rises_with_x() * std::atan(slope_dy)});
       area += h * w;
     }
-    const double f = method == LemMethod::bishop ? bishop(s, soil) : spencer(s, soil, theta);
-    return std::isfinite(f) && f > 0 ? f : kNaN;
+    auto assign = [&](Slice& q, int line) {
+      q.line = line;
+      q.c = lines[line].cohesion;
+      q.tphi = tphis[line];
+    };
+    for (auto& q : s) assign(q, lines.size() == 1 ? 0 : lowest_line(lines, q.weight * std::cos(q.alpha) * std::cos(q.alpha) / q.width));
+    double f = kNaN;
+    settled = true;
+    for (int round = 0;; ++round) {
+      f = method == LemMethod::bishop ? bishop(s) : spencer(s, theta);
+      if (!std::isfinite(f) || !(f > 0)) return kNaN;
+      if (lines.size() == 1) break;
+      std::vector<int> next(s.size());
+      bool changed = false;
+      for (size_t k = 0; k < s.size(); ++k) {
+        next[k] = lowest_line(lines, base_normal_stress(s[k], method, f, theta));
+        changed = changed || next[k] != s[k].line;
+      }
+      if (!changed) break;
+      if (round == 49) {  // F, the lines and the base stresses stay the last solve's
+        settled = false;
+        break;
+      }
+      for (size_t k = 0; k < s.size(); ++k) assign(s[k], next[k]);
+    }
+    std::vector<int> count(lines.size(), 0);
+    for (const auto& q : s) ++count[q.line];
+    for (size_t k = 0; k < lines.size(); ++k) share[k] = double(count[k]) / s.size();
+    bases.clear();
+    for (int k = 0; k < slices; ++k)
+      bases.push_back({lo + (k + 0.5) * w, w, s[k].alpha, s[k].weight, base_normal_stress(s[k], method, f, theta), s[k].line});
+    return f;
   };
   double f = factor(x1, x2), lo = x1, hi = x2, z = 0;  // theta and area: the last factor's
   if (!std::isfinite(f)) return out;
-  if (crack == TensionCrack::rankine && soil.cohesion > 0) {
+  const StrengthLine at_zero = lines[lowest_line(lines, 0)];  // a crack's line
+  if (crack == TensionCrack::rankine && at_zero.cohesion > 0) {
     // The crest end of the mass: where the ground is higher (on this circle, not the outline's
     // general direction, so that an outline whose ground is not monotone still cracks at the top).
     const bool upper_is_hi = slope.ground(x2) >= slope.ground(x1);
@@ -307,9 +400,9 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
       return kNaN;
     };
     // Rankine's depth of tension of the strength mobilised at F.
-    const double tphi = std::tan(soil.friction_deg * kDeg);
+    const double tphi = std::tan(at_zero.friction_deg * kDeg);
     auto rankine_depth = [&](double fs) {
-      return 2 * (soil.cohesion / fs) * std::tan(std::numbers::pi / 4 + 0.5 * std::atan(tphi / fs)) / soil.unit_weight;
+      return 2 * (at_zero.cohesion / fs) * std::tan(std::numbers::pi / 4 + 0.5 * std::atan(tphi / fs)) / soil.unit_weight;
     };
     // F -> z_t(F) -> F' is increasing in F and F' <= F at the crackless F, so the iterates fall
     // monotonically to the largest fixed point.
@@ -334,10 +427,13 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
   out.x_exit = hi;
   out.sliding_area = area;
   out.crack_depth = z;
+  if (lines.size() > 1) out.line_share = share, out.lines_settled = settled;
+  out.slice_bases = std::move(bases);
   return out;
 }
 
 CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil, const SearchOptions& o) {
+  if (const auto err = soil.validate(); !err.empty()) throw std::invalid_argument("soil: " + err);
   CriticalCircle best;
   best.result.factor_of_safety = HUGE_VAL;
   const double w = slope.x_max() - slope.x_min(), h = slope.y_max() - slope.y_min();

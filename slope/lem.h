@@ -1,8 +1,9 @@
 // Limit-equilibrium analysis of a slope on circular slip surfaces: Bishop's simplified method
 // and Spencer's method, with a search for the critical circle (a grid of centres and radii,
 // then Nelder-Mead refinements with NLopt from the best grid circles). Dry slope (no pore pressure), homogeneous
-// Mohr-Coulomb soil (c, phi, unit weight), plane strain, per metre of slope; optionally a dry
-// tension crack of Rankine's depth at the crest end of the mass.
+// Mohr-Coulomb soil (c, phi, unit weight) or a curved envelope of several Mohr-Coulomb lines,
+// plane strain, per metre of slope; optionally a dry tension crack of Rankine's depth at the
+// crest end of the mass.
 //
 // The outline is a closed polygon (any orientation) of the soil's cross-section; its upper
 // envelope is the ground surface and its lowest point the firm base a slip circle may not cut.
@@ -17,11 +18,28 @@
 
 namespace demcal::slope {
 
+// One Mohr-Coulomb line of a strength envelope: tau = cohesion + sigma_n tan(friction_deg).
+struct StrengthLine {
+  double cohesion = 0;      // Pa
+  double friction_deg = 0;  // deg
+};
+
 struct Soil {
   double cohesion = 10e3;        // Pa
   double friction_deg = 30;      // deg
   double unit_weight = 20e3;     // N/m^3
+  // Further lines of a curved envelope (empty: Mohr-Coulomb). The strength at a normal stress
+  // is the lowest of (cohesion, friction_deg) and these, so the envelope is concave, as a bonded
+  // or crushable soil's is: a line of higher phi and lower c below some stress, one of lower
+  // phi above it. Each slice's base takes the line lowest at its own normal stress (Bishop's or
+  // Spencer's base force; taken at 0 where it is tensile), found by repeating the method until
+  // no slice changes line (docs/slope.md, "A curved envelope").
+  std::vector<StrengthLine> more_lines;
+  std::string validate() const;  // empty when valid
 };
+// The line lowest at sigma_n (Pa) among the soil's, and the one a tension crack's depth takes
+// (the lowest at sigma_n = 0).
+StrengthLine strength_line_at(const Soil& soil, double sigma_n);
 
 enum class LemMethod { bishop, spencer };
 inline constexpr KeywordTable<LemMethod, 2> kLemMethodKeywords{{
@@ -35,7 +53,8 @@ const char* to_string(LemMethod m);
 // than the arc, and the soil beyond it stays behind. The crack holds no water and passes no force.
 // Its depth is Rankine's depth of tension, z_t = 2 c_m tan(45 deg + phi_m / 2) / gamma, of the
 // strength mobilised at the factor solved for (c_m = c / F, tan phi_m = tan phi / F), so F and
-// z_t are solved together (a fixed point: the crack deepens as F falls, which lowers F).
+// z_t are solved together (a fixed point: the crack deepens as F falls, which lowers F). With
+// a curved envelope c and phi are the line lowest at zero normal stress.
 enum class TensionCrack { none, rankine };
 inline constexpr KeywordTable<TensionCrack, 2> kTensionCrackKeywords{{
     {TensionCrack::none, "none"},
@@ -47,6 +66,15 @@ struct Circle {
   double xc = 0, yc = 0, radius = 0;  // m
 };
 
+// One slice of an analysed mass at the method's solution (SI units).
+struct SliceBase {
+  double x = 0, width = 0;   // m: the slice's middle and width
+  double alpha = 0;          // rad: its base's inclination (positive where the base drives the mass)
+  double weight = 0;         // N per metre
+  double normal_stress = 0;  // Pa: on its base, N cos(alpha) / width (Bishop's or Spencer's N)
+  int line = 0;              // the strength line its base takes (0: the soil's own)
+};
+
 struct SlipResult {
   bool valid = false;
   double factor_of_safety = 0;
@@ -54,6 +82,12 @@ struct SlipResult {
   double x_entry = 0, x_exit = 0;   // where the sliding mass meets the ground (one end the crack's), m
   double sliding_area = 0;          // m^2
   double crack_depth = 0;           // m; 0 without a tension crack
+  // With a curved envelope: the slices' share on each line of the soil (0: (cohesion,
+  // friction_deg), then more_lines in order), and whether the line choice settled (if not, F,
+  // the shares and the slices are the 50th solve's, whose lines some bases would leave).
+  std::vector<double> line_share;
+  bool lines_settled = true;
+  std::vector<SliceBase> slice_bases;  // the mass's slices (the crack's truncated mass with a crack)
 };
 
 class SlopeOutline {
@@ -110,6 +144,7 @@ struct CriticalCircle {
   int circles_tried = 0;
 };
 
+// Throws std::invalid_argument where soil.validate() fails (analyse_circle expects a valid soil).
 CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil, const SearchOptions& options = {});
 
 }  // namespace demcal::slope

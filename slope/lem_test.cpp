@@ -160,5 +160,103 @@ TEST(Lem, TensionCrackOnAFrictionlessClayMatchesTheMomentBalance) {
   EXPECT_NEAR(f, clay.cohesion * c.radius * length / moment, 1e-4 * f);
 }
 
+// A curved envelope of two Mohr-Coulomb lines (the DEM material's shape: a line of lower c and
+// higher phi at low normal stress, docs/slope.md "A curved envelope"). A line that lies above the
+// other at every stress never governs, so F is the other's alone; between the lines, F lies
+// below each line's own F and above the F of a line under both; Spencer's stays near Bishop's.
+TEST(Lem, CurvedEnvelopeTakesTheLowestLineAtEachSlicesNormalStress) {
+  const SlopeOutline slope = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
+  const Circle one{7, 27, 17.3};
+  const Soil high{9e3, 30, 21e3}, low_line{5.5e3, 36, 21e3};
+  const SlipResult f_high = analyse_circle(slope, high, one), f_low = analyse_circle(slope, low_line, one);
+  ASSERT_TRUE(f_high.valid && f_low.valid);
+  // A line above everywhere (more c, more phi) changes nothing.
+  Soil above = high;
+  above.more_lines = {{12e3, 33}};
+  const SlipResult a = analyse_circle(slope, above, one);
+  ASSERT_TRUE(a.valid && a.lines_settled);
+  EXPECT_EQ(a.factor_of_safety, f_high.factor_of_safety);
+  ASSERT_EQ(a.line_share.size(), 2u);
+  EXPECT_DOUBLE_EQ(a.line_share[0], 1.0);
+  // A line below everywhere governs every slice: F is that line's.
+  Soil below = high;
+  below.more_lines = {{6e3, 28}};
+  const SlipResult b = analyse_circle(slope, below, one);
+  ASSERT_TRUE(b.valid && b.lines_settled);
+  const SlipResult f_below = analyse_circle(slope, Soil{6e3, 28, 21e3}, one);
+  EXPECT_NEAR(b.factor_of_safety, f_below.factor_of_safety, 1e-12 * f_below.factor_of_safety);
+  EXPECT_DOUBLE_EQ(b.line_share[1], 1.0);
+  // The two lines cross at sigma_n = 3.5 kPa / (tan 36 - tan 30) = 23.5 kPa, inside the circle's range.
+  Soil curved = high;
+  curved.more_lines = {{5.5e3, 36}};
+  const SlipResult c = analyse_circle(slope, curved, one);
+  ASSERT_TRUE(c.valid && c.lines_settled);
+  EXPECT_GT(c.line_share[0], 0.1);
+  EXPECT_GT(c.line_share[1], 0.1);
+  EXPECT_LT(c.factor_of_safety, std::min(f_high.factor_of_safety, f_low.factor_of_safety));
+  const SlipResult under = analyse_circle(slope, Soil{5.5e3, 30, 21e3}, one);  // below both lines
+  ASSERT_TRUE(under.valid);
+  EXPECT_GT(c.factor_of_safety, under.factor_of_safety);
+  // The order of the lines does not matter.
+  Soil swapped = low_line;
+  swapped.more_lines = {{9e3, 30}};
+  const SlipResult sw = analyse_circle(slope, swapped, one);
+  ASSERT_TRUE(sw.valid);
+  EXPECT_NEAR(sw.factor_of_safety, c.factor_of_safety, 1e-12 * c.factor_of_safety);
+  EXPECT_NEAR(sw.line_share[1], c.line_share[0], 1e-12);
+  // Spencer's base forces choose the lines too, and its F stays within 2% of Bishop's.
+  const SlipResult sp = analyse_circle(slope, curved, one, LemMethod::spencer);
+  ASSERT_TRUE(sp.valid && sp.lines_settled);
+  EXPECT_NEAR(sp.factor_of_safety, c.factor_of_safety, 0.02 * c.factor_of_safety);
+  EXPECT_GT(sp.line_share[1], 0.1);
+  // The base forces are in equilibrium with the weight: vertically over the whole mass,
+  // sum (N cos a + S sin a) = sum W with S = (c l + N tan phi) / F (the interslice forces cancel
+  // in the sum; Bishop's hold slice by slice), and each base takes the line lowest at its stress.
+  for (const SlipResult* res : {&c, &sp}) {
+    double up = 0, weight = 0;
+    ASSERT_EQ(res->slice_bases.size(), 120u);
+    for (const SliceBase& q : res->slice_bases) {
+      const StrengthLine l = q.line == 0 ? StrengthLine{curved.cohesion, curved.friction_deg} : curved.more_lines[q.line - 1];
+      const double len = q.width / std::cos(q.alpha), n = q.normal_stress * len;
+      const double shear = (l.cohesion * len + n * std::tan(l.friction_deg * std::numbers::pi / 180)) / res->factor_of_safety;
+      up += n * std::cos(q.alpha) + shear * std::sin(q.alpha);
+      weight += q.weight;
+      EXPECT_EQ(strength_line_at(curved, q.normal_stress).cohesion, l.cohesion) << q.x;
+      if (res == &c) EXPECT_NEAR(n * std::cos(q.alpha) + shear * std::sin(q.alpha), q.weight, 1e-9 * q.weight) << q.x;
+    }
+    EXPECT_NEAR(up, weight, 1e-6 * weight) << (res == &c ? "bishop" : "spencer");
+  }
+  // A crack takes Rankine's depth of the line lowest at zero stress, mobilised at F.
+  const SlipResult cr = analyse_circle(slope, curved, one, LemMethod::bishop, 120, TensionCrack::rankine);
+  ASSERT_TRUE(cr.valid);
+  const double deg = std::numbers::pi / 180, phi_m = std::atan(std::tan(36 * deg) / cr.factor_of_safety);
+  EXPECT_NEAR(cr.crack_depth, 2 * (5.5e3 / cr.factor_of_safety) * std::tan(45 * deg + phi_m / 2) / 21e3, 1e-6);
+  EXPECT_EQ(strength_line_at(curved, 0).cohesion, 5.5e3);
+  EXPECT_EQ(strength_line_at(curved, 100e3).cohesion, 9e3);
+  EXPECT_EQ(strength_line_at(curved, -50e3).cohesion, 5.5e3);  // tension reads as zero stress
+  // The critical circle of the curved envelope lies below both lines' critical factors.
+  const CriticalCircle crit = find_critical_circle(slope, curved), crit_high = find_critical_circle(slope, high),
+                       crit_low = find_critical_circle(slope, low_line);
+  ASSERT_TRUE(crit.result.valid && crit_high.result.valid && crit_low.result.valid);
+  EXPECT_LT(crit.result.factor_of_safety, crit_high.result.factor_of_safety);
+  EXPECT_LT(crit.result.factor_of_safety, crit_low.result.factor_of_safety);
+}
+
+TEST(Lem, RefusesAnEnvelopeLineOutsideItsRange) {
+  const SlopeOutline slope = SlopeOutline::from_csv(testing_support::data_path("slope/slope_geometry_cheng2007.csv"));
+  Soil s{10e3, 30, 20e3};
+  EXPECT_EQ(s.validate(), "");
+  s.more_lines = {{5e3, 95}};
+  EXPECT_NE(s.validate().find("line 2: friction angle"), std::string::npos) << s.validate();
+  EXPECT_THROW(find_critical_circle(slope, s), std::invalid_argument);
+  s.more_lines = {{-1, 30}};
+  EXPECT_NE(s.validate().find("line 2: cohesion"), std::string::npos) << s.validate();
+  s.more_lines = std::vector<StrengthLine>(17, StrengthLine{1e3, 30});
+  EXPECT_NE(s.validate().find("at most 17 lines"), std::string::npos) << s.validate();
+  s.more_lines.clear();
+  s.unit_weight = 0;
+  EXPECT_NE(s.validate().find("unit weight"), std::string::npos) << s.validate();
+}
+
 }  // namespace
 }  // namespace demcal::slope

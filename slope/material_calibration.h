@@ -320,6 +320,10 @@ struct MaterialFile {
   double youngs_modulus = 0, poisson_ratio = 0;  // Pa, -: measured (the network)
   // The residual envelope by the same test (NaN: not measured; files from before it).
   double residual_cohesion = NAN, residual_friction_deg = NAN;  // Pa, deg
+  // 1/s: the axial strain rate of the biaxial tests that measured it, which the slope's element
+  // tests of this material take too (files from before the key: 0.005, the default then). The
+  // peaks depend on it: 0.005 stands 10-14% above the quasi-static 0.001 (docs/material.md).
+  double strain_rate = 0.005;
   std::optional<StrengthSurface> surface, reduction;
 };
 MaterialFile material_file_of(const MaterialCalibration& cal);

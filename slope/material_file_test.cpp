@@ -155,6 +155,27 @@ TEST(MaterialFile, BondTensileRatioAndResidualRoundTripOldFilesReadOneOutOfRange
   fs::remove_all(dir);
 }
 
+// The biaxial tests' strain rate: written and read back; a file from before the key reads as
+// 0.005 (the rate every test ran at then); a rate outside [1e-5, 1] is refused naming the key.
+TEST(MaterialFile, StrainRateRoundTripsOldFilesReadTheRateThenOutOfRangeRefused) {
+  const fs::path dir = scratch_dir();
+  MaterialFile f;
+  f.micro = {2.2e7, 0.35, 0.58, 0.1, 55e3, 0.1, 2.0};
+  f.strain_rate = 0.001;
+  const std::string path = (dir / "rate.toml").string();
+  write_material_file(path, f, "test");
+  EXPECT_DOUBLE_EQ(read_material_file(path).strain_rate, 0.001);
+  std::ofstream(dir / "old.toml") << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\n"
+                                     "rolling_friction = 0.1\nbond_strength_Pa = 5e4\n\n[measured]\ncohesion_Pa = 9.4e3\n";
+  EXPECT_DOUBLE_EQ(read_material_file((dir / "old.toml").string()).strain_rate, 0.005);
+  std::ofstream(dir / "fast.toml") << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\n"
+                                      "rolling_friction = 0.1\nbond_strength_Pa = 5e4\n\n[measured]\nstrain_rate_per_s = 2\n";
+  const std::string e = error_of((dir / "fast.toml").string());
+  EXPECT_NE(e.find("fast.toml:9"), std::string::npos) << e;
+  EXPECT_NE(e.find("strain_rate_per_s"), std::string::npos) << e;
+  fs::remove_all(dir);
+}
+
 // [material] alone is a whole file: [measured] and the surfaces are optional, bond_gap_fraction
 // has its default.
 TEST(MaterialFile, MaterialTableAloneIsEnough) {
@@ -227,6 +248,7 @@ TEST(MaterialFile, OfACalibrationTakesTheChecksValues) {
   MaterialCalibration cal;
   cal.micro = {2e7, 0.3, 0.58, 0.15, 40e3, 0.1};
   cal.options.strength_test = StrengthTest::biaxial;
+  cal.options.biaxial.strain_rate = 0.002;
   cal.check_strength = {10.2e3, 1.1e3, 30.4, 0.8};
   cal.check_other = {17e3, 3e3, 33.5, 1.6};  // the direct shear beside: not the file's strength
   cal.check_elastic.youngs_modulus.mean = 13.9e6;
@@ -235,6 +257,7 @@ TEST(MaterialFile, OfACalibrationTakesTheChecksValues) {
   const MaterialFile f = material_file_of(cal);
   EXPECT_DOUBLE_EQ(f.micro.bond_strength, 40e3);
   EXPECT_EQ(f.strength_test, StrengthTest::biaxial);
+  EXPECT_DOUBLE_EQ(f.strain_rate, 0.002);  // the rate its check was measured at
   EXPECT_DOUBLE_EQ(f.cohesion, 10.2e3);
   EXPECT_DOUBLE_EQ(f.cohesion_std_error, 1.1e3);
   EXPECT_DOUBLE_EQ(f.friction_deg, 30.4);

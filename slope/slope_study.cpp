@@ -161,6 +161,12 @@ Soil measured_soil(double cohesion, double friction_deg, double unit_weight) {
 }
 }  // namespace
 
+BiaxialOptions element_biaxial_options(const StudyOptions& o) {
+  BiaxialOptions b = o.biaxial;
+  if (o.material) b.strain_rate = o.material->strain_rate;
+  return b;
+}
+
 std::vector<LemReference> lem_references(const SlopeOutline& outline, const StudyOptions& o, double unit_weight) {
   std::vector<LemReference> lem;
   const char* test_name = label(o.material ? o.material->strength_test : StrengthTest::direct_shear);
@@ -315,7 +321,7 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
   auto element_strength = [&](const MicroParameters& m, const std::optional<FrictionRule>& rule) {
     const double r_lo = res.packing.radius_lo, r_hi = res.packing.radius_hi;
     if (test == StrengthTest::biaxial) {
-      BiaxialOptions b = o.biaxial;
+      BiaxialOptions b = element_biaxial_options(o);
       b.friction_rule = rule;
       if (specimens.empty()) {
         report("biaxial specimens", 0);
@@ -415,7 +421,9 @@ StudyResult run_slope_study(const StudyOptions& so_in, const std::function<void(
         so.slices = o.lem_slices;
         auto bishop = [&](double c, double phi_deg) -> double {
           if (!std::isfinite(c) || !std::isfinite(phi_deg)) return NAN;  // no envelope: no factor
-          const CriticalCircle cc = find_critical_circle(outline, measured_soil(c, phi_deg, pk.unit_weight), so);
+          const Soil soil = measured_soil(c, phi_deg, pk.unit_weight);
+          if (!soil.validate().empty()) return NAN;  // an envelope no soil has (phi < 0 or > 89 deg): no factor
+          const CriticalCircle cc = find_critical_circle(outline, soil, so);
           return cc.result.valid ? cc.result.factor_of_safety : NAN;
         };
         out.check_lem_factor = bishop(out.check->cohesion, out.check->friction_deg);

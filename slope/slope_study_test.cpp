@@ -91,6 +91,19 @@ TEST(SlopeStudy, ACalibratedMaterialWithANegativeInterceptKeepsItsPeakReferenceA
   }
 }
 
+// The study's element tests take the material file's strain rate (the rate its strength was
+// measured at); without a file, the options' own.
+TEST(SlopeStudy, ElementTestsRunAtTheMaterialFilesStrainRate) {
+  StudyOptions o;
+  o.biaxial.strain_rate = 0.004;
+  EXPECT_EQ(element_biaxial_options(o).strain_rate, 0.004);
+  MaterialFile f;
+  f.strain_rate = 0.001;
+  o.material = f;
+  EXPECT_EQ(element_biaxial_options(o).strain_rate, 0.001);
+  EXPECT_EQ(element_biaxial_options(o).confining_stresses, o.biaxial.confining_stresses);
+}
+
 TEST(SlopeStudy, ValidateNamesWhatCannotRun) {
   EXPECT_EQ(bonded().validate(), "");
   EXPECT_NE(StudyOptions{}.validate().find("bond_strength > 0"), std::string::npos);  // bonded without bonds

@@ -35,6 +35,12 @@ Result run_shell(const std::string& cmd) {
 }
 
 Result run(const std::string& args) { return run_shell(std::string(DEMCAL_BINARY) + " " + args); }
+// printf-style arguments for a command line (full-precision numbers).
+std::string fmt_args(const char* format, double a, double b) {
+  std::array<char, 512> buf;
+  std::snprintf(buf.data(), buf.size(), format, a, b);
+  return buf.data();
+}
 
 // An empty output folder of this test process, removed when the process ends. The name carries
 // the process id: two test runs on one machine (a clean-clone CI beside `make test`) shared
@@ -57,7 +63,7 @@ fs::path fresh_dir(const std::string& name) {
 std::string scene(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/scenes/" + name; }
 
 TEST(Cli, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem", "slope", "shear", "stability", "replicate", "export-lammps", "peers", "material-calibrate"}) {
+  for (const char* sub : {"run", "verify", "bench", "tilt", "calibrate", "lem", "slope", "shear", "stability", "replicate", "export-lammps", "peers", "material-calibrate", "biaxial"}) {
     const auto r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << r.output;
@@ -385,6 +391,73 @@ TEST(Cli, LemPrintsTheFactorOfSafetyAndWritesTheCircle) {
   EXPECT_NEAR(sc["factor_of_safety"].get<double>(), 1.379, 0.002);
   EXPECT_NEAR(sc["crack_depth_m"].get<double>(), 1.09, 0.01);
   EXPECT_EQ(run("lem --tension-crack wet --out " + (cracked / "x").string()).code, 2);
+  // A curved envelope: a second line below the first at low stress governs part of the circle,
+  // lowers F, and slices.csv holds each slice's base stress and line.
+  const fs::path curved = fresh_dir("lem_curved");
+  const auto rl = run("lem --line 5.5:36 --out " + curved.string());
+  ASSERT_EQ(rl.code, 0) << rl.output;
+  const auto sl = nlohmann::json::parse(std::ifstream(curved / "summary.json"));
+  ASSERT_EQ(sl["envelope"].size(), 2u);
+  EXPECT_EQ(sl["envelope"][1]["cohesion_kPa"].get<double>(), 5.5);
+  EXPECT_GT(sl["envelope"][1]["slice_share"].get<double>(), 0.1);
+  EXPECT_LT(sl["factor_of_safety"].get<double>(), summary["factor_of_safety"].get<double>());
+  EXPECT_TRUE(sl["lines_settled"].get<bool>());
+  std::ifstream slices(curved / "slices.csv");
+  std::string header, row;
+  std::getline(slices, header);
+  EXPECT_EQ(header, "x_m,width_m,alpha_deg,weight_kN_per_m,normal_stress_kPa,line");
+  int rows = 0, on_second = 0;
+  while (std::getline(slices, row)) ++rows, on_second += row.substr(row.rfind(',') + 1) == "2";
+  EXPECT_EQ(rows, 120);
+  EXPECT_NEAR(on_second / 120.0, sl["envelope"][1]["slice_share"].get<double>(), 1e-9);
+}
+
+// The biaxial command on the committed material, small (2 specimens x 3 levels at the
+// calibration's rate): its envelopes are the least-squares lines of its own tests' (sigma_3, q)
+// (q = 2 c sqrt(Kp) + (Kp - 1) sigma_3), its one-line LEM factor is `demcal lem`'s on that line,
+// and the curved envelope's factor lies at or below the line above the split.
+TEST(Cli, BiaxialFitsItsOwnTestsAndItsLemMatchesTheLemCommand) {
+  const fs::path out = fresh_dir("biaxial");
+  const std::string material = std::string(DEMCAL_SOURCE_DIR) + "/reports/replication/material/material.toml";
+  const auto r = run("biaxial --material " + material + " --confining-kpa 5 10 60 --packings 2 --strain-rate 0.005 --threads 2 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  std::ifstream csv(out / "biaxial_tests.csv");
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_EQ(line.rfind("packing,confining_kPa,youngs_modulus_MPa,poisson_ratio,peak_deviator_kPa,peak_sigma3_kPa", 0), 0u) << line;
+  std::vector<std::array<double, 3>> tests;  // level, sigma_3, q (kPa)
+  while (std::getline(csv, line)) {
+    std::stringstream ls(line);
+    std::vector<double> v;
+    for (std::string cell; std::getline(ls, cell, ',');) v.push_back(std::stod(cell));
+    tests.push_back({v[1], v[5], v[4]});
+  }
+  ASSERT_EQ(tests.size(), 6u);
+  auto fit = [&](double lo, double hi) {  // c (kPa), phi (deg) of the tests at levels in [lo, hi]
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& t : tests)
+      if (t[0] >= lo && t[0] <= hi) n += 1, sx += t[1], sy += t[2], sxx += t[1] * t[1], sxy += t[1] * t[2];
+    const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx), a = (sy - b * sx) / n, kp = 1 + b;
+    return std::array<double, 2>{a / (2 * std::sqrt(kp)), std::asin((kp - 1) / (kp + 1)) * 180 / M_PI};
+  };
+  const auto all = fit(0, 1e9), low = fit(0, 10), high = fit(10, 1e9);
+  // The CSV holds three decimals of kPa, so the refit agrees to that rounding.
+  EXPECT_NEAR(summary["envelope"]["cohesion_kPa"].get<double>(), all[0], 0.02);
+  EXPECT_NEAR(summary["envelope"]["friction_deg"].get<double>(), all[1], 0.01);
+  EXPECT_NEAR(summary["low_line"]["cohesion_kPa"].get<double>(), low[0], 0.02);
+  EXPECT_NEAR(summary["high_line"]["friction_deg"].get<double>(), high[1], 0.01);
+  EXPECT_EQ(summary["levels"].size(), 3u);
+  EXPECT_EQ(summary["strain_rate_per_s"].get<double>(), 0.005);
+  const double c = summary["envelope"]["cohesion_kPa"].get<double>(), phi = summary["envelope"]["friction_deg"].get<double>();
+  ASSERT_GT(c, 0);
+  const fs::path lem_out = fresh_dir("biaxial_lem");
+  const auto l = run(fmt_args("lem --cohesion-kpa %.17g --friction-deg %.17g --unit-weight 20 --out ", c, phi) + lem_out.string());
+  ASSERT_EQ(l.code, 0) << l.output;
+  const auto ls = nlohmann::json::parse(std::ifstream(lem_out / "summary.json"));
+  EXPECT_NEAR(summary["lem"]["one_line"]["factor_of_safety"].get<double>(), ls["factor_of_safety"].get<double>(), 1e-9);
+  EXPECT_LE(summary["lem"]["two_lines"]["factor_of_safety"].get<double>(), summary["lem"]["high_line"]["factor_of_safety"].get<double>() + 1e-9);
+  EXPECT_EQ(summary["lem"]["two_lines"]["line_share"].size(), 2u);
 }
 
 // A coarse slope (about 400 discs, count-driven) end to end: every output is there, the

@@ -1,0 +1,24 @@
+#include "apps/material_tables.h"
+
+#include <fmt/format.h>
+
+namespace demcal::cli {
+
+std::string biaxial_tests_csv(const slope::BiaxialResult& r) {
+  std::string bt =
+      "packing,confining_kPa,youngs_modulus_MPa,poisson_ratio,peak_deviator_kPa,peak_sigma3_kPa,peak_axial_strain,residual_deviator_kPa,"
+      "residual_sigma3_kPa,bonds_at_start,bonds_broken,discs\n";
+  for (const auto& t : r.tests)
+    bt += fmt::format("{},{:.4g},{:.4f},{:.4f},{:.3f},{:.3f},{:.5f},{:.3f},{:.3f},{},{},{}\n", t.packing, t.confining_stress / 1e3,
+                      t.youngs_modulus / 1e6, t.poisson_ratio, t.peak_deviator / 1e3, t.peak_sigma3 / 1e3, t.peak_axial_strain,
+                      t.residual_deviator / 1e3, t.residual_sigma3 / 1e3, t.bonds_at_start, t.bonds_broken, t.discs);
+  return bt;
+}
+
+nlohmann::json micro_json(const slope::MicroParameters& m) {
+  return {{"normal_stiffness_N_per_m", m.normal_stiffness}, {"tangential_ratio", m.tangential_ratio}, {"friction", m.friction},
+          {"rolling_friction", m.rolling_friction}, {"bond_strength_kPa", m.bond_strength / 1e3}, {"bond_tensile_ratio", m.bond_tensile_ratio},
+          {"bond_gap_fraction", m.bond_gap_fraction}};
+}
+
+}  // namespace demcal::cli
