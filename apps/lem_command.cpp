@@ -72,8 +72,9 @@ void add_lem_command(CLI::App& app, int& exit_code, const std::string& command_l
                  o.method == slope::LemMethod::spencer ? fmt::format(", interslice angle {:.2f} deg", r.interslice_angle_deg) : "",
                  r.crack_depth > 0 ? fmt::format(", tension crack {:.3f} m deep", r.crack_depth) : "");
       nlohmann::json envelope = nlohmann::json::array();
-      for (size_t k = 0; k <= soil.more_lines.size(); ++k) {
-        const slope::StrengthLine l = k == 0 ? slope::StrengthLine{soil.cohesion, soil.friction_deg} : soil.more_lines[k - 1];
+      const auto lines = slope::lines_of(soil);
+      for (size_t k = 0; k < lines.size(); ++k) {
+        const slope::StrengthLine& l = lines[k];
         const double share = r.line_share.empty() ? 1.0 : r.line_share[k];
         envelope.push_back({{"cohesion_kPa", l.cohesion / 1e3}, {"friction_deg", l.friction_deg}, {"slice_share", share}});
         if (!soil.more_lines.empty())

@@ -232,13 +232,6 @@ double spencer(const std::vector<Slice>& s, double& theta_out) {
   return kNaN;
 }
 
-// The soil's lines: its own, then more_lines.
-std::vector<StrengthLine> lines_of(const Soil& soil) {
-  std::vector<StrengthLine> l{{soil.cohesion, soil.friction_deg}};
-  l.insert(l.end(), soil.more_lines.begin(), soil.more_lines.end());
-  return l;
-}
-
 // Index of the line lowest at sigma_n (tensile normal stress read as 0); ties keep the first.
 int lowest_line(const std::vector<StrengthLine>& lines, double sigma_n) {
   const double s = std::max(0.0, sigma_n);
@@ -263,6 +256,12 @@ double base_normal_stress(const Slice& q, LemMethod method, double f, double the
 
 }  // namespace
 
+std::vector<StrengthLine> lines_of(const Soil& soil) {
+  std::vector<StrengthLine> l{{soil.cohesion, soil.friction_deg}};
+  l.insert(l.end(), soil.more_lines.begin(), soil.more_lines.end());
+  return l;
+}
+
 std::string Soil::validate() const {
   if (!(unit_weight > 0 && unit_weight < 1e6)) return fmt::format("unit weight must lie in (0, 1000) kN/m^3, got {:g}", unit_weight / 1e3);
   if (more_lines.size() > 16) return fmt::format("an envelope has at most 17 lines, got {}", more_lines.size() + 1);
@@ -281,8 +280,12 @@ StrengthLine strength_line_at(const Soil& soil, double sigma_n) {
   return lines[lowest_line(lines, sigma_n)];
 }
 
-SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, LemMethod method, int slices,
-                          TensionCrack crack) {
+namespace {
+
+// analyse_circle; the slices' bases are kept only where asked for (the search's thousands of
+// circles need only F, and the critical circle is analysed again with them).
+SlipResult analyse(const SlopeOutline& slope, const Soil& soil, const Circle& c, LemMethod method, int slices, TensionCrack crack,
+                   bool keep_bases) {
   SlipResult out;
   if (!(c.radius > 0)) return out;
   if (c.yc - c.radius < slope.y_min() - 1e-9) return out;  // cuts the firm base
@@ -370,8 +373,9 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
     for (const auto& q : s) ++count[q.line];
     for (size_t k = 0; k < lines.size(); ++k) share[k] = double(count[k]) / s.size();
     bases.clear();
-    for (int k = 0; k < slices; ++k)
-      bases.push_back({lo + (k + 0.5) * w, w, s[k].alpha, s[k].weight, base_normal_stress(s[k], method, f, theta), s[k].line});
+    if (keep_bases)
+      for (int k = 0; k < slices; ++k)
+        bases.push_back({lo + (k + 0.5) * w, w, s[k].alpha, s[k].weight, base_normal_stress(s[k], method, f, theta), s[k].line});
     return f;
   };
   double f = factor(x1, x2), lo = x1, hi = x2, z = 0;  // theta and area: the last factor's
@@ -432,6 +436,13 @@ SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Cir
   return out;
 }
 
+}  // namespace
+
+SlipResult analyse_circle(const SlopeOutline& slope, const Soil& soil, const Circle& c, LemMethod method, int slices,
+                          TensionCrack crack) {
+  return analyse(slope, soil, c, method, slices, crack, true);
+}
+
 CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil, const SearchOptions& o) {
   if (const auto err = soil.validate(); !err.empty()) throw std::invalid_argument("soil: " + err);
   CriticalCircle best;
@@ -441,7 +452,7 @@ CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil,
   LemMethod method = LemMethod::bishop;
   auto evaluate = [&](const Circle& c) {
     ++best.circles_tried;
-    const SlipResult r = analyse_circle(slope, soil, c, method, o.slices, o.tension_crack);
+    const SlipResult r = analyse(slope, soil, c, method, o.slices, o.tension_crack, false);
     if (!r.valid) return HUGE_VAL;
     // Skip shallow skims of the surface.
     double deepest = 0;
@@ -507,6 +518,8 @@ CriticalCircle find_critical_circle(const SlopeOutline& slope, const Soil& soil,
     evaluate(from);
     refine(from, 300);
   }
+  // The critical circle again, with its slices' bases (the same F: the same computation).
+  if (best.result.valid) best.result = analyse(slope, soil, best.circle, method, o.slices, o.tension_crack, true);
   return best;
 }
 

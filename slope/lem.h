@@ -37,6 +37,9 @@ struct Soil {
   std::vector<StrengthLine> more_lines;
   std::string validate() const;  // empty when valid
 };
+// The soil's lines in the order SlipResult::line_share and SliceBase::line count them: its own
+// (cohesion, friction_deg), then more_lines.
+std::vector<StrengthLine> lines_of(const Soil& soil);
 // The line lowest at sigma_n (Pa) among the soil's, and the one a tension crack's depth takes
 // (the lowest at sigma_n = 0).
 StrengthLine strength_line_at(const Soil& soil, double sigma_n);

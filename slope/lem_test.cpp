@@ -216,7 +216,7 @@ TEST(Lem, CurvedEnvelopeTakesTheLowestLineAtEachSlicesNormalStress) {
     double up = 0, weight = 0;
     ASSERT_EQ(res->slice_bases.size(), 120u);
     for (const SliceBase& q : res->slice_bases) {
-      const StrengthLine l = q.line == 0 ? StrengthLine{curved.cohesion, curved.friction_deg} : curved.more_lines[q.line - 1];
+      const StrengthLine l = lines_of(curved)[q.line];
       const double len = q.width / std::cos(q.alpha), n = q.normal_stress * len;
       const double shear = (l.cohesion * len + n * std::tan(l.friction_deg * std::numbers::pi / 180)) / res->factor_of_safety;
       up += n * std::cos(q.alpha) + shear * std::sin(q.alpha);
