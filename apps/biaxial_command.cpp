@@ -24,7 +24,9 @@ namespace {
 struct BiaxialCli {
   std::string material, outline;
   std::vector<double> confining_kpa = {2.5, 5, 10, 30, 60};
-  double strain_rate = 0.001;  // 1/s: quasi-static for this material (docs/material.md, "The strain rate and the low stresses")
+  // The loading (rate, damping, servo): the element tests' defaults, rate-converged on the Table 3 material
+  // (docs/material.md, "The strain rate and the low stresses").
+  slope::BiaxialOptions loading = slope::slope_range_biaxial();
   double split_kpa = 10;
   int packings = 8, threads = 1;
   unsigned long seed = 1;
@@ -55,9 +57,7 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
   CLI::App* cmd = app.add_subcommand("biaxial", "Biaxial tests of a material file at chosen confining stresses and strain rate: its peak envelope (one line, and two about a split stress) and the LEM factor of each");
   cmd->add_option("--material", c->material, "material.toml (from demcal material-calibrate)")->required();
   cmd->add_option("--confining-kpa", c->confining_kpa, "Confining stresses sigma_3, kPa (at least two, distinct)")->capture_default_str();
-  cmd->add_option("--strain-rate", c->strain_rate,
-                  "Axial strain rate, 1/s (material-calibrate's default is 0.005, which read the Table 3 material's peaks 10-14% above the quasi-static ones: docs/material.md; the file's own rate is printed)")
-      ->check(CLI::Range(1e-5, 1.0))->capture_default_str();
+  add_biaxial_loading_options(cmd, c->loading);
   cmd->add_option("--split-kpa", c->split_kpa, "The two lines: one fitted over the levels <= this, one over the levels >= this (each needs two levels)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--packings", c->packings, "Specimens (each tested at every level)")->check(CLI::Range(2, 100))->capture_default_str();
@@ -105,14 +105,17 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
       po.seed = slope::material_set_seed(c->seed, slope::MaterialSet::fresh_check);
       slope::BiaxialOptions bx = slope::slope_range_biaxial();
       bx.confining_stresses = all;
-      bx.strain_rate = c->strain_rate;
+      bx.strain_rate = c->loading.strain_rate;
+      bx.loading_local_damping = c->loading.loading_local_damping;
+      bx.loading_servo_time = c->loading.loading_servo_time;
       bx.packings = c->packings;
       bx.threads = c->threads;
       if (const auto err = bx.validate(); !err.empty()) throw InputError("biaxial test: " + err);
       OutputFolder out(c->out, command_line);
       fmt::print(stderr, "demcal biaxial: settling {} specimens\n", c->packings);
       const auto specimens = slope::settle_biaxial_specimens(po, c->r_lo, c->r_hi, bx);
-      fmt::print(stderr, "demcal biaxial: {} tests at {} 1/s\n", specimens.size() * all.size(), c->strain_rate);
+      fmt::print(stderr, "demcal biaxial: {} tests at {} 1/s, loading damping {}, servo {} s\n", specimens.size() * all.size(), bx.strain_rate,
+                 bx.loading_local_damping, bx.loading_servo_time);
       const slope::BiaxialResult r = slope::biaxial_material(specimens, po, mf.micro, bx);
       write_file_atomically(out.path() + "/biaxial_tests.csv", biaxial_tests_csv(r));
       nlohmann::json per_level = nlohmann::json::array();
@@ -130,15 +133,16 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
       };
       const slope::CriticalCircle one = critical(r, nullptr);
       auto factor = [](const slope::CriticalCircle& cc) { return cc.result.valid ? fmt::format("{:.3f}", cc.result.factor_of_safety) : std::string("none"); };
-      fmt::print("biaxial: {} specimens x {} levels at {} 1/s (the material file's tests: {} 1/s); peak envelope over {}-{} kPa: c = {:.2f} +- {:.2f} kPa, "
+      fmt::print("biaxial: {} specimens x {} levels at {} 1/s, loading damping {} (the material file's tests: {} 1/s, loading damping {}); peak envelope over {}-{} kPa: c = {:.2f} +- {:.2f} kPa, "
                  "phi = {:.2f} +- {:.2f} deg; LEM (Bishop) {}\n",
-                 specimens.size(), all.size(), c->strain_rate, mf.strain_rate, levels.front(), levels.back(), r.cohesion / 1e3,
+                 specimens.size(), all.size(), bx.strain_rate, bx.loading_local_damping, mf.strain_rate, mf.loading_local_damping, levels.front(), levels.back(), r.cohesion / 1e3,
                  r.cohesion_std_error / 1e3, r.friction_deg, r.friction_std_error_deg, factor(one));
       nlohmann::json summary = {
           {"command", "biaxial"}, {"material_file", c->material}, {"micro", micro_json(mf.micro)},
           {"file_measured", {{"strength_test", slope::to_string(mf.strength_test)}, {"cohesion_kPa", mf.cohesion / 1e3}, {"friction_deg", mf.friction_deg},
-                             {"strain_rate_per_s", mf.strain_rate}}},
-          {"strain_rate_per_s", c->strain_rate}, {"packings", c->packings}, {"seed", c->seed}, {"specimen_set", "fresh check of material-calibrate --seed (its check stood there when a correction round ran)"},
+                             {"strain_rate_per_s", mf.strain_rate}, {"loading_local_damping", mf.loading_local_damping},
+                             {"loading_servo_time_s", mf.loading_servo_time}}},
+          {"loading", biaxial_loading_json(bx)}, {"strain_rate_per_s", bx.strain_rate}, {"packings", c->packings}, {"seed", c->seed}, {"specimen_set", "fresh check of material-calibrate --seed (its check stood there when a correction round ran)"},
           {"specimen_m", {bx.width, bx.height}}, {"axial_strain", bx.axial_strain}, {"radius_lo_m", c->r_lo}, {"radius_hi_m", c->r_hi},
           {"levels", per_level}, {"envelope", line_json(r)},
           {"lem", {{"outline", c->outline}, {"unit_weight_kN_m3", c->unit_weight}, {"method", "bishop"}, {"one_line", lem_json(one)}}},

@@ -45,13 +45,20 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
   for (const auto& c : cal.checks)
     r += fmt::format("| {} ({}) | {:.4g} | {:.4g} | {:.2g} | ±{:.3g} | {}{} |\n", c.name, c.unit, c.target, c.reached, c.std_error,
                      c.tolerance, c.met ? "yes" : "**no**", c.reachable ? "" : " (unreachable in the design)");
-  // The rate is part of what "reached" means (docs/material.md, "The strain rate and the low stresses").
-  const double rate = cal.options.biaxial.strain_rate;
-  r += fmt::format("\nThe biaxial tests loaded at an axial strain rate of {:g} 1/s.{}\n", rate,
-                   rate > 0.0015 ? " That is faster than quasi-static: on the Table 3 material 0.005 1/s read the peaks 10-14% above those at "
-                                   "0.001 1/s and slower (docs/material.md, \"The strain rate and the low stresses\"). "
-                                   "`demcal material-calibrate --strain-rate 0.001` calibrates quasi-statically, at about three times the cost."
-                                 : " Quasi-static: on the Table 3 material 0.001 1/s read the peaks within 2% of those at 0.00025 1/s (docs/material.md).");
+  // The loading is part of what "reached" means (docs/material.md, "The strain rate and the low stresses").
+  const slope::BiaxialOptions& bx = cal.options.biaxial;
+  r += fmt::format("\nThe biaxial tests loaded at an axial strain rate of {:g} 1/s, with Cundall damping {:g} and a servo time constant "
+                   "of {:g} s past the modulus strain. ",
+                   bx.strain_rate, bx.loading_local_damping, bx.loading_servo_time);
+  if (bx.loading_local_damping < 0.5)
+    r += "On the Table 3 material such a loading (damping 0.1) reads the peaks alike at 0.0025-0.01 1/s, 2-4% below the slow "
+         "peaks at the slope's damping of 0.7 (c 0.6-0.8 kPa lower; docs/material.md, \"The strain rate and the low stresses\").\n";
+  else if (bx.strain_rate > 0.0015)
+    r += "At this damping that is faster than quasi-static: on the Table 3 material damping 0.7 and 0.005 1/s read the peaks 8-9% above "
+         "those at 0.00025 1/s (docs/material.md, \"The strain rate and the low stresses\").\n";
+  else
+    r += "Quasi-static at this damping: on the Table 3 material 0.001 1/s at damping 0.7 read the peaks within 1% of those at 0.00025 1/s "
+         "(docs/material.md).\n";
   r += fmt::format("\n## Micro-parameters\n\n| k_n (N/m) | k_s/k_n | mu | mu_r | s_b shear (kPa) | tensile / shear |\n|---:|---:|---:|---:|---:|---:|\n"
                    "| {:.4g} | {:.4f} | {:g} | {:.4f} | {:.3f} | {:g} |\n\n(lattice rule for E, nu: k_n = {:.4g} N/m)\n",
                    m.normal_stiffness, m.tangential_ratio, m.friction, m.rolling_friction, m.bond_strength / 1e3, m.bond_tensile_ratio,
@@ -139,9 +146,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
   cmd->add_option("--strength-test", c->strength_test, "Element test whose c and phi are fitted and checked: biaxial (the peaks' Mohr-Coulomb envelope) or direct-shear")
       ->check(CLI::IsMember(keyword_names(slope::kStrengthTestKeywords)))
       ->capture_default_str();
-  cmd->add_option("--strain-rate", c->o.biaxial.strain_rate,
-                  "Axial strain rate of the biaxial tests, 1/s (0.005 read the Table 3 material's peaks 10-14% above the quasi-static 0.001, at about a third of its cost: docs/material.md)")
-      ->check(CLI::Range(1e-5, 1.0))->capture_default_str();
+  add_biaxial_loading_options(cmd, c->o.biaxial);
   cmd->add_option("--packings", c->o.design_packings, "Packings of the design tests")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--check-packings", c->o.check_packings, "Fresh packings of the check")->check(CLI::Range(2, 100))->capture_default_str();
   cmd->add_option("--correction-rounds", c->o.correction_rounds, "Secant steps where the first check misses c or phi: each but the last allowed measured again on the check's own packings, the point that stands checked on fresh ones")
@@ -241,7 +246,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"radius_m", {o.r_lo, o.r_hi}},
           {"biaxial", {{"specimen_m", {o.biaxial.width, o.biaxial.height}}, {"confining_kPa", confining_kpa},
                        {"peak_sigma3_kPa", mpi::json_numbers(peak_sigma3_kpa)},
-                       {"strain_rate_per_s", o.biaxial.strain_rate}, {"modulus_strain", o.biaxial.modulus_strain},
+                       {"modulus_strain", o.biaxial.modulus_strain},
                        {"axial_strain", o.biaxial.axial_strain},
                        {"mohr_coulomb_cohesion_kPa", cal.check_biaxial.cohesion / 1e3}, {"mohr_coulomb_friction_deg", cal.check_biaxial.friction_deg},
                        {"mohr_coulomb_cohesion_se_kPa", cal.check_biaxial.cohesion_std_error / 1e3},
@@ -252,6 +257,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
           {"figure", fig ? nlohmann::json("stress_strain.png") : nlohmann::json()},
           {"provenance", provenance(command_line)}};
       write_file_atomically(out.path() + "/report.md", markdown(cal, targets));
+      summary["biaxial"].update(biaxial_loading_json(o.biaxial));
       write_file_atomically(out.path() + "/summary.json", summary.dump(2) + "\n");
       out.commit();
       for (const auto& k : cal.checks)

@@ -5,6 +5,7 @@
 
 #include "apps/commands.h"
 #include "apps/thread_option.h"
+#include "apps/material_tables.h"
 #include "apps/progress.h"
 #include "io/output_folder.h"
 #include "io/provenance.h"
@@ -47,6 +48,7 @@ nlohmann::json settings_json(const SlopeCli& c) {
           {"restitution", m.restitution}, {"point_radius_m", m.point_radius},
           {"material_file", c.material}, {"reduction_mode", to_string(o.reduction.mode)},
           {"element_test_strain_rate_per_s", slope::element_biaxial_options(o).strain_rate},
+          {"element_test_loading", biaxial_loading_json(slope::element_biaxial_options(o))},
           {"strength_reduction", !c.no_reduction}, {"reduction_duration_s", o.reduction.duration},
           {"reduction_movement_m", o.reduction.movement}, {"reduction_moving_fraction", o.reduction.moving_fraction},
           {"reduction_packings", o.reduction_packings},

@@ -34,6 +34,8 @@ std::string BiaxialOptions::validate() const {
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return "dt_fraction must lie in (0, 0.5]";
   if (!(local_damping >= 0 && local_damping < 1)) return "local_damping must lie in [0, 1)";
   if (!(servo_time > 0 && servo_time <= 100)) return "servo_time must lie in (0, 100] s";
+  if (!(loading_local_damping >= 0 && loading_local_damping < 1)) return "loading_local_damping must lie in [0, 1)";
+  if (!(loading_servo_time > 0 && loading_servo_time <= 100)) return "loading_servo_time must lie in (0, 100] s";
   if (!(servo_max_speed > 0)) return "servo_max_speed must be > 0";
   if (threads < 1) return "threads must be >= 1";
   return {};
@@ -171,6 +173,7 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
   // The speed whose impact on the specimen makes a stress wave of half the target: rho c v with
   // c = sqrt(E_s / rho) of the disc material (an upper bound of the packing's wave speed).
   auto close_speed = [&](double target) { return 0.5 * target / std::sqrt(po.density * modulus_scale); };
+  double servo_time = o.servo_time;  // the loading past the modulus strain takes its own
   auto servo = [&](std::initializer_list<int> servoed, double target) {
     for (int w = 0; w < 4; ++w) mean_stress[w] += stress(w);
     if (++averaged < kServoEvery) return;
@@ -179,8 +182,8 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
       const double sigma = mean_stress[w] / averaged;
       // Proportional and integral: the integral takes up the steady wall speed a dilating
       // specimen needs, so sigma_3 does not lag behind its target while the specimen shears.
-      const double p = across * (sigma - target) / (modulus_scale * o.servo_time);
-      integral[w] = std::clamp(integral[w] + p * kServoEvery * dt / (4 * o.servo_time), -o.servo_max_speed, o.servo_max_speed);
+      const double p = across * (sigma - target) / (modulus_scale * servo_time);
+      integral[w] = std::clamp(integral[w] + p * kServoEvery * dt / (4 * servo_time), -o.servo_max_speed, o.servo_max_speed);
       double v = std::clamp(p + integral[w], -o.servo_max_speed, o.servo_max_speed);
       // A wall that has (nearly) lost the specimen closes in at least at the speed whose impact
       // stress is half the target: the proportional term alone, small at a small target, left
@@ -250,7 +253,13 @@ BiaxialTest run_biaxial_test(const BiaxialSpecimen& sp, const PackingOptions& po
   size_t slow_samples = 0;
   for (long s = 1; s <= slow_steps + fast_steps; ++s) {
     if (s == slow_steps + 1) slow_samples = test.axial_strain.size();
-    if (s == slow_steps + 1) sim.set_wall_velocity(upper, Vec<2>(0, -o.strain_rate * h0));
+    if (s == slow_steps + 1) {
+      // To the peak: the loading's damping and servo (biaxial.h says why); the integral term
+      // keeps the wall speed it has reached.
+      sim.set_wall_velocity(upper, Vec<2>(0, -o.strain_rate * h0));
+      sim.options.local_damping = o.loading_local_damping;
+      servo_time = o.loading_servo_time;
+    }
     servo({left, right}, sigma3);
     sim.step();
     if ((s <= slow_steps && s % every_slow == 0) || (s > slow_steps && (s - slow_steps) % every_fast == 0)) record();

@@ -21,12 +21,24 @@
 //
 // Servo: every 10 steps a wall moves at v = p + i on the stress averaged over those steps,
 // p = D (sigma - sigma_target) / (E_s tau) and i the integral of p dt / (4 tau) (it takes up the
-// steady speed a dilating specimen needs, so the lag stays bounded; at the default rate
-// sigma_3 still stands some kPa above its target at the peak, hence the measured abscissa): D the specimen's size
-// across the wall, E_s = k_n / t the scale of a disc packing's modulus, tau = `servo_time`
-// (longer than a stress wave's transit, so the loop does not ring), capped at `servo_max_speed`. (A rule on the wall contacts' stiffness,
-// PFC's, settles the wall's own contacts fast but the specimen 20x slower, and the dashpots
-// answer each change of wall velocity at once.)
+// steady speed a dilating specimen needs, so the lag stays bounded): D the specimen's size across
+// the wall, E_s = k_n / t the scale of a disc packing's modulus, tau = `servo_time`, capped at
+// `servo_max_speed`. (A rule on the wall contacts' stiffness, PFC's, settles the wall's own
+// contacts fast but the specimen 20x slower, and the dashpots answer each change of wall
+// velocity at once.)
+//
+// Loading rate, damping and servo together decide whether a peak is quasi-static. Cundall's
+// damping alpha opposes every acceleration along a particle's velocity: a particle that must
+// speed up into a shear band or after a dilating wall gets (1 - alpha) of its unbalanced force.
+// With alpha 0.7 (the settling's and the slope's) and tau = 0.25 s through the whole test, the
+// servo let sigma_3 rise 8 kPa above a 10 kPa target before the peak, the peak carried that
+// history, and 0.5%/s read the Table 3 material's peaks 8-9% above those at 0.025%/s. The loading
+// past the modulus strain therefore runs at its own alpha and tau (`loading_local_damping` 0.1,
+// `loading_servo_time` 0.1 s): at 0.25, 0.5 and 1%/s its peaks agree within 1%, 2-4% below the
+// slow peaks at alpha 0.7 (a bonded packing's failure is dynamic at any rate, and less damping
+// lets it spread: docs/material.md, "The strain rate and the low stresses"). Consolidation and
+// the initial loading, where E and nu are read, keep 0.7 and 0.25 s: on the stiff hexagonal
+// lattice below a servo of 0.05 s rings and never consolidates, and alpha 0.1 reads E 4% low.
 #pragma once
 
 #include <cmath>
@@ -42,7 +54,7 @@ struct BiaxialOptions {
   double width = 6, height = 12;                                // m, the specimen (~450 slope discs)
   std::vector<double> confining_stresses = {25e3, 50e3, 100e3};  // Pa
   double axial_strain = 0.08;       // end of the loading (past the peak)
-  double strain_rate = 0.005;       // 1/s (inertial number ~ 5e-4 at 50 kPa: quasi-static)
+  double strain_rate = 0.005;       // 1/s (quasi-static with the loading's damping and servo below)
   double modulus_strain = 0.001;    // E and nu are fitted over eps_a in [0, this] (initial loading)
   double modulus_slowdown = 20;     // ... loaded this many times slower than strain_rate
   bool strain_from_discs = false;   // true: from the interior discs (noisier on random packings)
@@ -62,8 +74,11 @@ struct BiaxialOptions {
   // network E -0.3%, nu +0.002, c -0.32 kPa, phi +0.36 deg (within the check's SE), at half the
   // cost (docs/material.md, "The element tests": the time step).
   double dt_fraction = 0.2;
-  double local_damping = 0.7;
-  double servo_time = 0.25;         // s, the servo's time constant
+  double local_damping = 0.7;       // Cundall's alpha: consolidation and the initial loading
+  double servo_time = 0.25;         // s, the servo's time constant there
+  // The loading past modulus_strain, to the peak and beyond (0.7 and 0.25 s before 2026-12-24).
+  double loading_local_damping = 0.1;
+  double loading_servo_time = 0.1;  // s (0.05 rings on the hexagonal lattice, 0.07 does not)
   double servo_max_speed = 0.2;     // m/s
   int threads = 1;
   std::string validate() const;     // empty when valid
@@ -85,8 +100,9 @@ struct BiaxialTest {
   double residual_deviator = 0;  // Pa, mean over the last fifth of the axial strain
   // sigma_3 measured at the side walls at the peak (the same smoothing) and over the residual's
   // fifth, Pa: the envelope's abscissae. The servo lags a dilating specimen, so sigma_3 stands
-  // above its target at the peak by a few kPa at the default rate; the target in their place
-  // read that lag as cohesion, even for an unbonded packing (docs/material.md).
+  // above its target at the peak (about 1 kPa at the defaults, 4-9 kPa with the loading's
+  // servo of 0.25 s before 2026-12-24); the target in their place read that lag as cohesion, even for an
+  // unbonded packing (docs/material.md).
   double peak_sigma3 = NAN, residual_sigma3 = NAN;
   double consolidation_error = 0;  // largest |sigma / sigma_3 - 1| at the end of consolidation
   long bonds_at_start = 0, bonds_broken = 0;

@@ -221,5 +221,34 @@ TEST(Biaxial, ConsolidationReachesTheLowestConfiningStressOfTheStrengthTest) {
   EXPECT_GT(modulus[0], 0.5 * modulus[1]) << modulus[0] << " Pa at 10 kPa, " << modulus[1] << " Pa at 30 kPa";
 }
 
+// The servo holds sigma_3 through the peak: at the default loading (0.5%/s; alpha 0.1 and tau
+// 0.1 s past the modulus strain) a bonded specimen of the calibrated Table 3 material peaks with
+// sigma_3 within 15% of a 10 kPa target (10.9 kPa), where the loading servo of 0.25 s let it
+// stand at 19.0 kPa (docs/material.md, "The strain rate and the low stresses": the peak then
+// carries that history, which no correction of its abscissa takes back).
+TEST(Biaxial, ServoHoldsTheConfiningStressThroughThePeak) {
+  PackingOptions po;
+  po.seed = 1001;
+  BiaxialOptions o;
+  o.packings = 1;
+  const auto specimens = settle_biaxial_specimens(po, 0.1, 0.3, o);
+  ASSERT_EQ(specimens.size(), 1u);
+  PackingOptions springs = po;
+  springs.normal_stiffness = 3.07e7;  // the committed calibration of 2026-12-24 (a2b9568)
+  springs.tangential_ratio = 0.343;
+  o.friction = 0.58;
+  o.rolling_friction = 0.202;
+  o.bond_strength = 52.8e3;
+  o.bond_tensile_ratio = 2;
+  o.axial_strain = 0.06;  // past the peak (1-4% on this material)
+  const BiaxialTest held = run_biaxial_test(specimens[0], springs, o, 10e3);
+  ASSERT_LT(held.peak_axial_strain, 0.9 * o.axial_strain) << "no peak before the end";
+  EXPECT_NEAR(held.peak_sigma3 / 10e3, 1.0, 0.15) << held.peak_sigma3;
+  BiaxialOptions slow_servo = o;
+  slow_servo.loading_servo_time = 0.25;
+  const BiaxialTest lagged = run_biaxial_test(specimens[0], springs, slow_servo, 10e3);
+  EXPECT_GT(lagged.peak_sigma3 / 10e3, 1.4) << lagged.peak_sigma3;
+}
+
 }  // namespace
 }  // namespace demcal::slope

@@ -322,8 +322,13 @@ struct MaterialFile {
   double residual_cohesion = NAN, residual_friction_deg = NAN;  // Pa, deg
   // 1/s: the axial strain rate of the biaxial tests that measured it, which the slope's element
   // tests of this material take too (files from before the key: 0.005, the default then). The
-  // peaks depend on it: 0.005 stands 10-14% above the quasi-static 0.001 (docs/material.md).
+  // peaks depend on it with the old damping and servo below: 0.005 stood 10-14% above the
+  // quasi-static 0.001 there (docs/material.md, "The strain rate and the low stresses").
   double strain_rate = 0.005;
+  // Cundall's damping and the servo's time constant of those tests' loading past the modulus
+  // strain (BiaxialOptions::loading_local_damping, loading_servo_time), taken by the slope's
+  // element tests too (files from before the keys: 0.7 and 0.25 s, the only loading then).
+  double loading_local_damping = 0.7, loading_servo_time = 0.25;
   std::optional<StrengthSurface> surface, reduction;
 };
 MaterialFile material_file_of(const MaterialCalibration& cal);

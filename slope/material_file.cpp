@@ -42,6 +42,8 @@ MaterialFile material_file_of(const MaterialCalibration& cal) {
   f.micro = cal.micro;
   f.strength_test = cal.options.strength_test;
   f.strain_rate = cal.options.biaxial.strain_rate;
+  f.loading_local_damping = cal.options.biaxial.loading_local_damping;
+  f.loading_servo_time = cal.options.biaxial.loading_servo_time;
   f.cohesion = st.cohesion;
   f.cohesion_std_error = st.cohesion_std_error;
   f.friction_deg = st.friction_deg;
@@ -110,8 +112,10 @@ void write_material_file(const std::string& path, const MaterialFile& f, const s
       "youngs_modulus_Pa = {:.6g}\npoisson_ratio = {:.6g}\n",
       to_string(f.strength_test), f.cohesion, f.cohesion_std_error, f.friction_deg, f.friction_std_error_deg, f.youngs_modulus,
       f.poisson_ratio);
-  t += fmt::format("# The biaxial tests' axial strain rate (the slope's element tests of this material take it too).\n"
-                   "strain_rate_per_s = {:.6g}\n", f.strain_rate);
+  t += fmt::format("# The biaxial tests' axial strain rate, and the Cundall damping and servo time constant of their\n"
+                   "# loading past the modulus strain (the slope's element tests of this material take them too).\n"
+                   "strain_rate_per_s = {:.6g}\nloading_local_damping = {:.6g}\nloading_servo_time_s = {:.6g}\n", f.strain_rate,
+                   f.loading_local_damping, f.loading_servo_time);
   if (std::isfinite(f.residual_cohesion) && std::isfinite(f.residual_friction_deg))
     t += fmt::format("# The residual envelope by the same test (the strength left after the shear bands form).\n"
                      "residual_cohesion_Pa = {:.6g}\nresidual_friction_deg = {:.6g}\n",
@@ -154,6 +158,8 @@ MaterialFile read_material_file(const std::string& path) {
     f.youngs_modulus = s.number("youngs_modulus_Pa", 0, 0, 1e12);
     f.poisson_ratio = s.number("poisson_ratio", 0, -1, 1);
     f.strain_rate = s.number("strain_rate_per_s", 0.005, 1e-5, 1);  // files before the key: the rate then
+    f.loading_local_damping = s.number("loading_local_damping", 0.7, 0, 0.99);  // files before the keys: the values then
+    f.loading_servo_time = s.number("loading_servo_time_s", 0.25, 1e-3, 100);
     f.residual_cohesion = s.number("residual_cohesion_Pa", NAN, -1e9, 1e9);
     f.residual_friction_deg = s.number("residual_friction_deg", NAN, 0, 89);
     if (std::isnan(f.residual_cohesion) != std::isnan(f.residual_friction_deg))

@@ -155,24 +155,36 @@ TEST(MaterialFile, BondTensileRatioAndResidualRoundTripOldFilesReadOneOutOfRange
   fs::remove_all(dir);
 }
 
-// The biaxial tests' strain rate: written and read back; a file from before the key reads as
-// 0.005 (the rate every test ran at then); a rate outside [1e-5, 1] is refused naming the key.
-TEST(MaterialFile, StrainRateRoundTripsOldFilesReadTheRateThenOutOfRangeRefused) {
+// The biaxial tests' loading (strain rate, damping, servo): written and read back; a file from
+// before the keys reads as 0.005 1/s, 0.7 and 0.25 s (what every test ran at then); a value out
+// of range is refused naming the key.
+TEST(MaterialFile, LoadingRoundTripsOldFilesReadTheLoadingThenOutOfRangeRefused) {
   const fs::path dir = scratch_dir();
   MaterialFile f;
   f.micro = {2.2e7, 0.35, 0.58, 0.1, 55e3, 0.1, 2.0};
   f.strain_rate = 0.001;
+  f.loading_local_damping = 0.15;
+  f.loading_servo_time = 0.04;
   const std::string path = (dir / "rate.toml").string();
   write_material_file(path, f, "test");
-  EXPECT_DOUBLE_EQ(read_material_file(path).strain_rate, 0.001);
+  const MaterialFile back = read_material_file(path);
+  EXPECT_DOUBLE_EQ(back.strain_rate, 0.001);
+  EXPECT_DOUBLE_EQ(back.loading_local_damping, 0.15);
+  EXPECT_DOUBLE_EQ(back.loading_servo_time, 0.04);
   std::ofstream(dir / "old.toml") << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\n"
                                      "rolling_friction = 0.1\nbond_strength_Pa = 5e4\n\n[measured]\ncohesion_Pa = 9.4e3\n";
-  EXPECT_DOUBLE_EQ(read_material_file((dir / "old.toml").string()).strain_rate, 0.005);
-  std::ofstream(dir / "fast.toml") << "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\n"
-                                      "rolling_friction = 0.1\nbond_strength_Pa = 5e4\n\n[measured]\nstrain_rate_per_s = 2\n";
-  const std::string e = error_of((dir / "fast.toml").string());
-  EXPECT_NE(e.find("fast.toml:9"), std::string::npos) << e;
-  EXPECT_NE(e.find("strain_rate_per_s"), std::string::npos) << e;
+  const MaterialFile old = read_material_file((dir / "old.toml").string());
+  EXPECT_DOUBLE_EQ(old.strain_rate, 0.005);
+  EXPECT_DOUBLE_EQ(old.loading_local_damping, 0.7);
+  EXPECT_DOUBLE_EQ(old.loading_servo_time, 0.25);
+  const std::string head = "[material]\nnormal_stiffness_N_per_m = 2e7\ntangential_ratio = 0.3\nfriction = 0.58\n"
+                           "rolling_friction = 0.1\nbond_strength_Pa = 5e4\n\n[measured]\n";
+  for (const char* bad : {"strain_rate_per_s = 2", "loading_local_damping = 1", "loading_local_damping = -0.1", "loading_servo_time_s = 0"}) {
+    std::ofstream(dir / "bad.toml") << head << bad << "\n";
+    const std::string e = error_of((dir / "bad.toml").string());
+    EXPECT_NE(e.find("bad.toml:9"), std::string::npos) << e;
+    EXPECT_NE(e.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos) << e;
+  }
   fs::remove_all(dir);
 }
 

@@ -163,7 +163,11 @@ Soil measured_soil(double cohesion, double friction_deg, double unit_weight) {
 
 BiaxialOptions element_biaxial_options(const StudyOptions& o) {
   BiaxialOptions b = o.biaxial;
-  if (o.material) b.strain_rate = o.material->strain_rate;
+  if (o.material) {
+    b.strain_rate = o.material->strain_rate;
+    b.loading_local_damping = o.material->loading_local_damping;
+    b.loading_servo_time = o.material->loading_servo_time;
+  }
   return b;
 }
 

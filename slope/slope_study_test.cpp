@@ -91,16 +91,23 @@ TEST(SlopeStudy, ACalibratedMaterialWithANegativeInterceptKeepsItsPeakReferenceA
   }
 }
 
-// The study's element tests take the material file's strain rate (the rate its strength was
-// measured at); without a file, the options' own.
-TEST(SlopeStudy, ElementTestsRunAtTheMaterialFilesStrainRate) {
+// The study's element tests take the material file's loading (the strain rate, damping and servo
+// its strength was measured at); without a file, the options' own.
+TEST(SlopeStudy, ElementTestsRunAtTheMaterialFilesLoading) {
   StudyOptions o;
   o.biaxial.strain_rate = 0.004;
+  o.biaxial.loading_local_damping = 0.2;
   EXPECT_EQ(element_biaxial_options(o).strain_rate, 0.004);
+  EXPECT_EQ(element_biaxial_options(o).loading_local_damping, 0.2);
   MaterialFile f;
   f.strain_rate = 0.001;
+  f.loading_local_damping = 0.6;
+  f.loading_servo_time = 0.3;
   o.material = f;
   EXPECT_EQ(element_biaxial_options(o).strain_rate, 0.001);
+  EXPECT_EQ(element_biaxial_options(o).loading_local_damping, 0.6);
+  EXPECT_EQ(element_biaxial_options(o).loading_servo_time, 0.3);
+  EXPECT_EQ(element_biaxial_options(o).local_damping, o.biaxial.local_damping);  // consolidation's: not the file's
   EXPECT_EQ(element_biaxial_options(o).confining_stresses, o.biaxial.confining_stresses);
 }
 
