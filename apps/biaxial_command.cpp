@@ -24,9 +24,13 @@ namespace {
 struct BiaxialCli {
   std::string material, outline;
   std::vector<double> confining_kpa = {2.5, 5, 10, 30, 60};
-  // The loading (rate, damping, servo): the element tests' defaults, rate-converged on the Table 3 material
-  // (docs/material.md, "The strain rate and the low stresses").
-  slope::BiaxialOptions loading = slope::slope_range_biaxial();
+  // The loading: the element tests' (the slope's damping) at 0.001 1/s, quasi-static for the Table 3
+  // material (docs/material.md, "The strain rate and the low stresses").
+  slope::BiaxialOptions loading = [] {
+    slope::BiaxialOptions b = slope::slope_range_biaxial();
+    b.strain_rate = 0.001;
+    return b;
+  }();
   double split_kpa = 10;
   int packings = 8, threads = 1;
   unsigned long seed = 1;
@@ -103,11 +107,8 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
       slope::PackingOptions po = defaults.packing;
       po.threads = 1;
       po.seed = slope::material_set_seed(c->seed, slope::MaterialSet::fresh_check);
-      slope::BiaxialOptions bx = slope::slope_range_biaxial();
+      slope::BiaxialOptions bx = c->loading;  // the element tests' options with the loading's flags
       bx.confining_stresses = all;
-      bx.strain_rate = c->loading.strain_rate;
-      bx.loading_local_damping = c->loading.loading_local_damping;
-      bx.loading_servo_time = c->loading.loading_servo_time;
       bx.packings = c->packings;
       bx.threads = c->threads;
       if (const auto err = bx.validate(); !err.empty()) throw InputError("biaxial test: " + err);
@@ -133,9 +134,10 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
       };
       const slope::CriticalCircle one = critical(r, nullptr);
       auto factor = [](const slope::CriticalCircle& cc) { return cc.result.valid ? fmt::format("{:.3f}", cc.result.factor_of_safety) : std::string("none"); };
-      fmt::print("biaxial: {} specimens x {} levels at {} 1/s, loading damping {} (the material file's tests: {} 1/s, loading damping {}); peak envelope over {}-{} kPa: c = {:.2f} +- {:.2f} kPa, "
+      fmt::print("biaxial: {} specimens x {} levels at {} 1/s, loading damping {}, servo {} s (the material file's tests: {} 1/s, {}, {} s); peak envelope over {}-{} kPa: c = {:.2f} +- {:.2f} kPa, "
                  "phi = {:.2f} +- {:.2f} deg; LEM (Bishop) {}\n",
-                 specimens.size(), all.size(), bx.strain_rate, bx.loading_local_damping, mf.strain_rate, mf.loading_local_damping, levels.front(), levels.back(), r.cohesion / 1e3,
+                 specimens.size(), all.size(), bx.strain_rate, bx.loading_local_damping, bx.loading_servo_time, mf.strain_rate,
+                 mf.loading_local_damping, mf.loading_servo_time, levels.front(), levels.back(), r.cohesion / 1e3,
                  r.cohesion_std_error / 1e3, r.friction_deg, r.friction_std_error_deg, factor(one));
       nlohmann::json summary = {
           {"command", "biaxial"}, {"material_file", c->material}, {"micro", micro_json(mf.micro)},

@@ -22,15 +22,14 @@ nlohmann::json micro_json(const slope::MicroParameters& m) {
 }
 
 void add_biaxial_loading_options(CLI::App* cmd, slope::BiaxialOptions& o) {
-  cmd->add_option("--strain-rate", o.strain_rate, "Axial strain rate of the biaxial tests, 1/s (at the default loading damping and servo the Table 3 material's "
-                                                  "peaks at 0.0025-0.01 agree within 1%; at damping 0.7, 0.005 read them 8-9% above 0.00025: docs/material.md, "
-                                                  "\"The strain rate and the low stresses\")")
+  cmd->add_option("--strain-rate", o.strain_rate, "Axial strain rate of the biaxial tests, 1/s (how the peaks depend on it and on the loading's damping: "
+                                                  "docs/material.md, \"What made 0.5%/s too fast\")")
       ->check(CLI::Range(1e-5, 1.0))->capture_default_str();
   cmd->add_option("--loading-damping", o.loading_local_damping,
                   "Cundall's damping alpha of the biaxial tests' loading past the modulus strain (consolidation and the initial loading keep 0.7: docs/material.md)")
       ->check(CLI::Range(0.0, 0.99))->capture_default_str();
   cmd->add_option("--loading-servo-time", o.loading_servo_time,
-                  "Time constant of the confining servo in that loading, s (0.25 let sigma_3 stand 8 kPa above a 10 kPa target at the peak at 0.005 1/s; 0.05 rings on a stiff lattice)")
+                  "Time constant of the confining servo in that loading, s (consolidation and the initial loading keep 0.25; docs/material.md)")
       ->check(CLI::Range(1e-3, 100.0))->capture_default_str();
 }
 

@@ -22,7 +22,8 @@
 // Servo: every 10 steps a wall moves at v = p + i on the stress averaged over those steps,
 // p = D (sigma - sigma_target) / (E_s tau) and i the integral of p dt / (4 tau) (it takes up the
 // steady speed a dilating specimen needs, so the lag stays bounded): D the specimen's size across
-// the wall, E_s = k_n / t the scale of a disc packing's modulus, tau = `servo_time`, capped at
+// the wall, E_s = k_n / t the scale of a disc packing's modulus, tau = `servo_time`
+// (`loading_servo_time` past the modulus strain), capped at
 // `servo_max_speed`. (A rule on the wall contacts' stiffness, PFC's, settles the wall's own
 // contacts fast but the specimen 20x slower, and the dashpots answer each change of wall
 // velocity at once.)
@@ -33,12 +34,16 @@
 // With alpha 0.7 (the settling's and the slope's) and tau = 0.25 s through the whole test, the
 // servo let sigma_3 rise 8 kPa above a 10 kPa target before the peak, the peak carried that
 // history, and 0.5%/s read the Table 3 material's peaks 8-9% above those at 0.025%/s. The loading
-// past the modulus strain therefore runs at its own alpha and tau (`loading_local_damping` 0.1,
-// `loading_servo_time` 0.1 s): at 0.25, 0.5 and 1%/s its peaks agree within 1%, 2-4% below the
-// slow peaks at alpha 0.7 (a bonded packing's failure is dynamic at any rate, and less damping
-// lets it spread: docs/material.md, "The strain rate and the low stresses"). Consolidation and
-// the initial loading, where E and nu are read, keep 0.7 and 0.25 s: on the stiff hexagonal
-// lattice below a servo of 0.05 s rings and never consolidates, and alpha 0.1 reads E 4% low.
+// past the modulus strain can run at its own alpha and tau (`loading_local_damping`,
+// `loading_servo_time`). At alpha 0.1 and 0.1 s its peaks at 0.25, 0.5 and 1%/s agree within
+// 1%, but they are those of a less damped material: below the slow peaks at alpha 0.7 by 2-4.5%
+// (c 0.8 kPa) on one material and by 2-10% (c 1.5 kPa) on a material with stronger bonds (a
+// bonded packing's failure is dynamic at any rate, and less damping lets it spread:
+// docs/material.md, "What made 0.5%/s too fast"). The slope runs at 0.7, so the defaults keep
+// the loading at 0.7 and 0.25 s, the material the slope simulates, and quasi-static peaks need
+// 0.1%/s. Consolidation and the initial loading, where E and nu are read, always run at
+// `local_damping` and `servo_time`: on the stiff hexagonal lattice below a servo of 0.05 s
+// through the whole test rings and never consolidates, and alpha 0.1 reads E 4% low.
 #pragma once
 
 #include <cmath>
@@ -54,7 +59,7 @@ struct BiaxialOptions {
   double width = 6, height = 12;                                // m, the specimen (~450 slope discs)
   std::vector<double> confining_stresses = {25e3, 50e3, 100e3};  // Pa
   double axial_strain = 0.08;       // end of the loading (past the peak)
-  double strain_rate = 0.005;       // 1/s (quasi-static with the loading's damping and servo below)
+  double strain_rate = 0.005;       // 1/s (peaks 8-9% above quasi-static at the default loading: see above)
   double modulus_strain = 0.001;    // E and nu are fitted over eps_a in [0, this] (initial loading)
   double modulus_slowdown = 20;     // ... loaded this many times slower than strain_rate
   bool strain_from_discs = false;   // true: from the interior discs (noisier on random packings)
@@ -76,9 +81,9 @@ struct BiaxialOptions {
   double dt_fraction = 0.2;
   double local_damping = 0.7;       // Cundall's alpha: consolidation and the initial loading
   double servo_time = 0.25;         // s, the servo's time constant there
-  // The loading past modulus_strain, to the peak and beyond (0.7 and 0.25 s before 2026-12-24).
-  double loading_local_damping = 0.1;
-  double loading_servo_time = 0.1;  // s (0.05 rings on the hexagonal lattice, 0.07 does not)
+  // The loading past modulus_strain, to the peak and beyond (the slope's damping by default).
+  double loading_local_damping = 0.7;
+  double loading_servo_time = 0.25;  // s (0.1 holds sigma_3 through the peak; 0.05 as the whole test's servo rings on the lattice)
   double servo_max_speed = 0.2;     // m/s
   int threads = 1;
   std::string validate() const;     // empty when valid
@@ -100,8 +105,8 @@ struct BiaxialTest {
   double residual_deviator = 0;  // Pa, mean over the last fifth of the axial strain
   // sigma_3 measured at the side walls at the peak (the same smoothing) and over the residual's
   // fifth, Pa: the envelope's abscissae. The servo lags a dilating specimen, so sigma_3 stands
-  // above its target at the peak (about 1 kPa at the defaults, 4-9 kPa with the loading's
-  // servo of 0.25 s before 2026-12-24); the target in their place read that lag as cohesion, even for an
+  // above its target at the peak (4-9 kPa at 0.5%/s with the default loading
+  // servo of 0.25 s, about 1 kPa with 0.1 s); the target in their place read that lag as cohesion, even for an
   // unbonded packing (docs/material.md).
   double peak_sigma3 = NAN, residual_sigma3 = NAN;
   double consolidation_error = 0;  // largest |sigma / sigma_3 - 1| at the end of consolidation

@@ -57,10 +57,20 @@ TEST(Biaxial, HexagonalLatticeGivesTheLatticeClosedFormModuli) {
   EXPECT_NEAR(t.poisson_ratio / po.poisson_ratio, 1.0, 0.05) << t.poisson_ratio;
   EXPECT_EQ(t.bonds_broken, 0);
   // The confinement holds: sigma_3 stays at its target while sigma_1 rises (within 0.5% in the
-  // slow initial loading; the servo lags by ~3% at the tenfold rate after it).
+  // slow initial loading; the default servo of 0.25 s lags by ~3% at the tenfold rate after it).
   EXPECT_NEAR(t.sigma3[t.sigma3.size() / 4] / 50e3, 1.0, 0.005);
   EXPECT_NEAR(t.sigma3.back() / 50e3, 1.0, 0.05);
   EXPECT_GT(t.sigma1.back(), 50e3 + 0.5 * po.youngs_modulus * 0.004);
+  // The faster loading option (alpha 0.1, servo 0.1 s past the modulus strain) holds sigma_3 on
+  // this stiffest of specimens within 0.3%, and leaves E and nu, read before it, as they were
+  // (a servo of 0.05 s through the whole test rings here and never consolidates: docs/material.md).
+  BiaxialOptions fast = o;
+  fast.loading_local_damping = 0.1;
+  fast.loading_servo_time = 0.1;
+  const BiaxialTest f = run_biaxial_test(sp, po, fast, 50e3);
+  EXPECT_NEAR(f.sigma3.back() / 50e3, 1.0, 0.01);
+  EXPECT_EQ(f.youngs_modulus, t.youngs_modulus);
+  EXPECT_EQ(f.poisson_ratio, t.poisson_ratio);
 }
 
 }  // namespace
@@ -221,10 +231,10 @@ TEST(Biaxial, ConsolidationReachesTheLowestConfiningStressOfTheStrengthTest) {
   EXPECT_GT(modulus[0], 0.5 * modulus[1]) << modulus[0] << " Pa at 10 kPa, " << modulus[1] << " Pa at 30 kPa";
 }
 
-// The servo holds sigma_3 through the peak: at the default loading (0.5%/s; alpha 0.1 and tau
-// 0.1 s past the modulus strain) a bonded specimen of the calibrated Table 3 material peaks with
-// sigma_3 within 15% of a 10 kPa target (10.9 kPa), where the loading servo of 0.25 s let it
-// stand at 19.0 kPa (docs/material.md, "The strain rate and the low stresses": the peak then
+// The loading servo of 0.1 s holds sigma_3 through the peak: at 0.5%/s (alpha 0.1 past the
+// modulus strain) a bonded specimen of the calibrated Table 3 material peaks with sigma_3 within
+// 15% of a 10 kPa target (10.9 kPa), where the default loading servo of 0.25 s let it stand at
+// 19.0 kPa (docs/material.md, "The strain rate and the low stresses": the peak then
 // carries that history, which no correction of its abscissa takes back).
 TEST(Biaxial, ServoHoldsTheConfiningStressThroughThePeak) {
   PackingOptions po;
@@ -241,6 +251,8 @@ TEST(Biaxial, ServoHoldsTheConfiningStressThroughThePeak) {
   o.bond_strength = 52.8e3;
   o.bond_tensile_ratio = 2;
   o.axial_strain = 0.06;  // past the peak (1-4% on this material)
+  o.loading_local_damping = 0.1;
+  o.loading_servo_time = 0.1;
   const BiaxialTest held = run_biaxial_test(specimens[0], springs, o, 10e3);
   ASSERT_LT(held.peak_axial_strain, 0.9 * o.axial_strain) << "no peak before the end";
   EXPECT_NEAR(held.peak_sigma3 / 10e3, 1.0, 0.15) << held.peak_sigma3;

@@ -321,9 +321,9 @@ struct MaterialFile {
   // The residual envelope by the same test (NaN: not measured; files from before it).
   double residual_cohesion = NAN, residual_friction_deg = NAN;  // Pa, deg
   // 1/s: the axial strain rate of the biaxial tests that measured it, which the slope's element
-  // tests of this material take too (files from before the key: 0.005, the default then). The
-  // peaks depend on it with the old damping and servo below: 0.005 stood 10-14% above the
-  // quasi-static 0.001 there (docs/material.md, "The strain rate and the low stresses").
+  // tests of this material take too (files from before the key: 0.005, the default then). How
+  // the peaks depend on it and on the loading's damping: docs/material.md, "What made 0.5%/s
+  // too fast".
   double strain_rate = 0.005;
   // Cundall's damping and the servo's time constant of those tests' loading past the modulus
   // strain (BiaxialOptions::loading_local_damping, loading_servo_time), taken by the slope's
