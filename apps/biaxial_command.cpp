@@ -24,9 +24,9 @@ namespace {
 struct BiaxialCli {
   std::string material, outline;
   std::vector<double> confining_kpa = {2.5, 5, 10, 30, 60};
-  // The loading: the element tests' (the slope's damping) at 0.001 1/s, quasi-static for the Table 3
-  // material (docs/material.md, "The strain rate and the low stresses").
-  slope::BiaxialOptions loading = [] {
+  // The element tests' options (the slope's damping) at 0.001 1/s, quasi-static for the Table 3
+  // material (docs/material.md, "The strain rate and the low stresses"); the loading's flags set them.
+  slope::BiaxialOptions biaxial = [] {
     slope::BiaxialOptions b = slope::slope_range_biaxial();
     b.strain_rate = 0.001;
     return b;
@@ -61,7 +61,7 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
   CLI::App* cmd = app.add_subcommand("biaxial", "Biaxial tests of a material file at chosen confining stresses and strain rate: its peak envelope (one line, and two about a split stress) and the LEM factor of each");
   cmd->add_option("--material", c->material, "material.toml (from demcal material-calibrate)")->required();
   cmd->add_option("--confining-kpa", c->confining_kpa, "Confining stresses sigma_3, kPa (at least two, distinct)")->capture_default_str();
-  add_biaxial_loading_options(cmd, c->loading);
+  add_biaxial_loading_options(cmd, c->biaxial);
   cmd->add_option("--split-kpa", c->split_kpa, "The two lines: one fitted over the levels <= this, one over the levels >= this (each needs two levels)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--packings", c->packings, "Specimens (each tested at every level)")->check(CLI::Range(2, 100))->capture_default_str();
@@ -107,7 +107,7 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
       slope::PackingOptions po = defaults.packing;
       po.threads = 1;
       po.seed = slope::material_set_seed(c->seed, slope::MaterialSet::fresh_check);
-      slope::BiaxialOptions bx = c->loading;  // the element tests' options with the loading's flags
+      slope::BiaxialOptions bx = c->biaxial;
       bx.confining_stresses = all;
       bx.packings = c->packings;
       bx.threads = c->threads;

@@ -51,16 +51,17 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
                    "of {:g} s past the modulus strain. ",
                    bx.strain_rate, bx.loading_local_damping, bx.loading_servo_time);
   // Quoted only where measured: damping 0.1 with a servo of 0.1 s at 0.0025-0.01 1/s, and the default (the slope's 0.7, 0.25 s).
-  const bool fast_loading = bx.loading_local_damping == 0.1 && bx.loading_servo_time == 0.1;
-  const bool old_loading = bx.loading_local_damping == 0.7 && bx.loading_servo_time == 0.25;
+  auto near = [](double a, double b) { return std::abs(a - b) < 1e-9; };
+  const bool fast_loading = near(bx.loading_local_damping, 0.1) && near(bx.loading_servo_time, 0.1);
+  const bool default_loading = near(bx.loading_local_damping, 0.7) && near(bx.loading_servo_time, 0.25);
   if (fast_loading && bx.strain_rate >= 0.0025 && bx.strain_rate <= 0.01)
     r += "On the Table 3 material this loading reads the peaks alike at 0.0025-0.01 1/s, but those of a less damped material than the "
          "slope's: the slow peaks at its damping of 0.7 stood 2-10% higher (c 0.8-1.5 kPa; docs/material.md, \"What made 0.5%/s too fast\").\n";
-  else if (old_loading && bx.strain_rate > 0.0015)
+  else if (default_loading && bx.strain_rate > 0.0015)
     r += "At this damping that is faster than quasi-static: on the Table 3 material damping 0.7 and 0.005 1/s read the peaks 8-9% above "
          "those at 0.00025 1/s (docs/material.md, \"What made 0.5%/s too fast\"). "
          "`demcal material-calibrate --strain-rate 0.001` calibrates quasi-statically, at about three times the cost.\n";
-  else if (old_loading)
+  else if (default_loading)
     r += "Quasi-static at this damping: on the Table 3 material 0.001 1/s at damping 0.7 read the peaks about 1% above those at 0.00025 1/s "
          "(docs/material.md).\n";
   else

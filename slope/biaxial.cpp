@@ -34,8 +34,9 @@ std::string BiaxialOptions::validate() const {
   if (!(dt_fraction > 0 && dt_fraction <= 0.5)) return "dt_fraction must lie in (0, 0.5]";
   if (!(local_damping >= 0 && local_damping < 1)) return "local_damping must lie in [0, 1)";
   if (!(servo_time > 0 && servo_time <= 100)) return "servo_time must lie in (0, 100] s";
-  if (!(loading_local_damping >= 0 && loading_local_damping < 1)) return "loading_local_damping must lie in [0, 1)";
-  if (!(loading_servo_time > 0 && loading_servo_time <= 100)) return "loading_servo_time must lie in (0, 100] s";
+  // The loading's two: the ranges a material file and the command line accept for them.
+  if (!(loading_local_damping >= 0 && loading_local_damping <= 0.99)) return "loading_local_damping must lie in [0, 0.99]";
+  if (!(loading_servo_time >= 1e-3 && loading_servo_time <= 100)) return "loading_servo_time must lie in [0.001, 100] s";
   if (!(servo_max_speed > 0)) return "servo_max_speed must be > 0";
   if (threads < 1) return "threads must be >= 1";
   return {};

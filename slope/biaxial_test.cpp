@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 namespace demcal::slope {
 namespace {
@@ -62,13 +64,21 @@ TEST(Biaxial, HexagonalLatticeGivesTheLatticeClosedFormModuli) {
   EXPECT_NEAR(t.sigma3.back() / 50e3, 1.0, 0.05);
   EXPECT_GT(t.sigma1.back(), 50e3 + 0.5 * po.youngs_modulus * 0.004);
   // The faster loading option (alpha 0.1, servo 0.1 s past the modulus strain) holds sigma_3 on
-  // this stiffest of specimens within 0.3%, and leaves E and nu, read before it, as they were
-  // (a servo of 0.05 s through the whole test rings here and never consolidates: docs/material.md).
+  // this stiffest of specimens within 1.5% at every sample of that loading (the lag after the
+  // tenfold speed-up peaks at 1.1%, at 2.5% with the default servo; a servo that rang would swing
+  // past it) and within 0.5% at its end, and leaves E and nu, read before it, as they were (a
+  // servo of 0.05 s through the whole test rings here and never consolidates: docs/material.md).
   BiaxialOptions fast = o;
   fast.loading_local_damping = 0.1;
   fast.loading_servo_time = 0.1;
   const BiaxialTest f = run_biaxial_test(sp, po, fast, 50e3);
-  EXPECT_NEAR(f.sigma3.back() / 50e3, 1.0, 0.01);
+  double worst = 0;
+  int loading_samples = 0;
+  for (size_t k = 0; k < f.sigma3.size(); ++k)
+    if (f.axial_strain[k] > 1.05 * o.modulus_strain) worst = std::max(worst, std::abs(f.sigma3[k] / 50e3 - 1)), ++loading_samples;
+  EXPECT_GT(loading_samples, 20);
+  EXPECT_LT(worst, 0.015);
+  EXPECT_NEAR(f.sigma3.back() / 50e3, 1.0, 0.005);
   EXPECT_EQ(f.youngs_modulus, t.youngs_modulus);
   EXPECT_EQ(f.poisson_ratio, t.poisson_ratio);
 }
@@ -200,19 +210,26 @@ TEST(Biaxial, EnvelopeOfScatteredPeaksIsUnbiased) {
   EXPECT_NEAR(sum_phi / draws, phi, 0.1);
 }
 
+// One specimen of the slope's recipe (radii 0.1-0.3 m, seed 1001, the default specimen size).
+BiaxialSpecimen slope_recipe_specimen() {
+  PackingOptions po;
+  po.seed = 1001;
+  BiaxialOptions o;
+  o.packings = 1;
+  auto specimens = settle_biaxial_specimens(po, 0.1, 0.3, o);
+  if (specimens.size() != 1) throw std::runtime_error("expected one settled specimen");
+  return specimens[0];
+}
+
 // A settled specimen of the slope's recipe (the calibrated material's springs, softer than the
 // settling's) has centimetre gaps at its walls: the consolidation closes them and reaches even
 // the lowest confining stress of the strength test, 10 kPa, within its tolerance. (With the
 // proportional-integral servo alone and 3 s the stress at a wall stayed near zero, 0.93 off,
 // and E at 10 kPa was 0.46 MPa against 9 MPa at 30 kPa.)
 TEST(Biaxial, ConsolidationReachesTheLowestConfiningStressOfTheStrengthTest) {
-  PackingOptions po;
-  po.seed = 1001;
+  const BiaxialSpecimen specimen = slope_recipe_specimen();
   BiaxialOptions o;
-  o.packings = 1;
-  const auto specimens = settle_biaxial_specimens(po, 0.1, 0.3, o);
-  ASSERT_EQ(specimens.size(), 1u);
-  PackingOptions springs = po;
+  PackingOptions springs;
   springs.normal_stiffness = 2.707e7;  // the default calibration before the fix (its springs showed the fault)
   springs.tangential_ratio = 0.367;
   o.friction = 0.58;
@@ -223,7 +240,7 @@ TEST(Biaxial, ConsolidationReachesTheLowestConfiningStressOfTheStrengthTest) {
   double modulus[2];
   int k = 0;
   for (double sigma3 : {10e3, 30e3}) {
-    const BiaxialTest t = run_biaxial_test(specimens[0], springs, o, sigma3);
+    const BiaxialTest t = run_biaxial_test(specimen, springs, o, sigma3);
     EXPECT_LT(t.consolidation_error, o.consolidation_tolerance) << sigma3;
     EXPECT_GT(t.bonds_at_start, 800) << sigma3;
     modulus[k++] = t.youngs_modulus;
@@ -233,17 +250,13 @@ TEST(Biaxial, ConsolidationReachesTheLowestConfiningStressOfTheStrengthTest) {
 
 // The loading servo of 0.1 s holds sigma_3 through the peak: at 0.5%/s (alpha 0.1 past the
 // modulus strain) a bonded specimen of the calibrated Table 3 material peaks with sigma_3 within
-// 15% of a 10 kPa target (10.9 kPa), where the default loading servo of 0.25 s let it stand at
-// 19.0 kPa (docs/material.md, "The strain rate and the low stresses": the peak then
-// carries that history, which no correction of its abscissa takes back).
+// 15% of a 10 kPa target (10.9 kPa), where a loading servo of 0.25 s (the default's, here at
+// alpha 0.1 too) let it stand at 19.0 kPa (docs/material.md, "What made 0.5%/s too fast": the
+// peak then carries that history, which no correction of its abscissa takes back).
 TEST(Biaxial, ServoHoldsTheConfiningStressThroughThePeak) {
-  PackingOptions po;
-  po.seed = 1001;
+  const BiaxialSpecimen specimen = slope_recipe_specimen();
   BiaxialOptions o;
-  o.packings = 1;
-  const auto specimens = settle_biaxial_specimens(po, 0.1, 0.3, o);
-  ASSERT_EQ(specimens.size(), 1u);
-  PackingOptions springs = po;
+  PackingOptions springs;
   springs.normal_stiffness = 3.07e7;  // the committed calibration of 2026-12-24 (a2b9568)
   springs.tangential_ratio = 0.343;
   o.friction = 0.58;
@@ -253,12 +266,13 @@ TEST(Biaxial, ServoHoldsTheConfiningStressThroughThePeak) {
   o.axial_strain = 0.06;  // past the peak (1-4% on this material)
   o.loading_local_damping = 0.1;
   o.loading_servo_time = 0.1;
-  const BiaxialTest held = run_biaxial_test(specimens[0], springs, o, 10e3);
+  const BiaxialTest held = run_biaxial_test(specimen, springs, o, 10e3);
   ASSERT_LT(held.peak_axial_strain, 0.9 * o.axial_strain) << "no peak before the end";
   EXPECT_NEAR(held.peak_sigma3 / 10e3, 1.0, 0.15) << held.peak_sigma3;
   BiaxialOptions slow_servo = o;
   slow_servo.loading_servo_time = 0.25;
-  const BiaxialTest lagged = run_biaxial_test(specimens[0], springs, slow_servo, 10e3);
+  const BiaxialTest lagged = run_biaxial_test(specimen, springs, slow_servo, 10e3);
+  ASSERT_LT(lagged.peak_axial_strain, 0.9 * o.axial_strain) << "no peak before the end";
   EXPECT_GT(lagged.peak_sigma3 / 10e3, 1.4) << lagged.peak_sigma3;
 }
 
