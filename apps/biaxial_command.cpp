@@ -75,7 +75,7 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->footer("Writes biaxial_tests.csv and summary.json (docs/material.md, \"The strain rate and the low stresses\").");
   cmd->callback([c, cmd, &exit_code, command_line]() {
-    try {
+    exit_code = exit_code_of("biaxial", [&] {
       default_data_file(cmd, "--outline", c->outline, "slope/slope_geometry_cheng2007.csv");
       const slope::MaterialFile mf = slope::read_material_file(c->material);
       const auto outline = [&] {
@@ -169,17 +169,7 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
       }
       write_file_atomically(out.path() + "/summary.json", summary.dump(2) + "\n");
       out.commit();
-      exit_code = kOk;
-    } catch (const InputError& e) {
-      fmt::print(stderr, "demcal biaxial: {}\n", e.what());
-      exit_code = kBadInput;
-    } catch (const std::invalid_argument& e) {
-      fmt::print(stderr, "demcal biaxial: {}\n", e.what());
-      exit_code = kBadInput;
-    } catch (const std::exception& e) {  // a test that failed while running
-      fmt::print(stderr, "demcal biaxial: {}\n", e.what());
-      exit_code = kCheckFailed;
-    }
+    });
   });
 }
 

@@ -3,9 +3,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <stdexcept>
 #include <string>
 
 #include "io/data_path.h"
+#include "io/input_error.h"
 
 namespace demcal::cli {
 
@@ -14,6 +17,26 @@ constexpr int kOk = 0;
 constexpr int kCheckFailed = 1;   // a verification or benchmark goal failed
 constexpr int kBadInput = 2;      // a scene file, option or input file was refused
 constexpr int kUnstable = 3;      // the simulation went unstable and was stopped
+
+// A subcommand's work, its exit code from how it ends: kOk when it returns; kBadInput when it
+// refuses an input (InputError, std::invalid_argument); kCheckFailed for any other failure while
+// running. A failure is printed as "demcal NAME: what" (material-calibrate and biaxial).
+template <class Work>
+int exit_code_of(const char* name, Work&& work) {
+  try {
+    work();
+    return kOk;
+  } catch (const InputError& e) {
+    fmt::print(stderr, "demcal {}: {}\n", name, e.what());
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "demcal {}: {}\n", name, e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "demcal {}: {}\n", name, e.what());
+    return kCheckFailed;
+  }
+}
 
 // An option whose default is a file of the data folder (io/data_path.h). The default is looked up
 // when the command runs, not when the option is declared, so that --help needs no data; a path

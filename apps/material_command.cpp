@@ -165,7 +165,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
   cmd->footer("Writes material.toml (read by demcal slope --material), targets.csv, the design tables, stress_strain.png, report.md, summary.json (docs/material.md).");
   cmd->callback([c, &exit_code, command_line]() {
-    try {
+    exit_code = exit_code_of("material-calibrate", [&] {
       auto& o = c->o;
       o.targets.cohesion = c->c_kpa * 1e3;
       o.targets.friction_deg = c->phi_deg;
@@ -270,17 +270,7 @@ void add_material_command(CLI::App& app, int& exit_code, const std::string& comm
       for (const auto& k : cal.checks)
         fmt::print("material-calibrate: {} target {:.4g} {} reached {:.4g} +- {:.2g} ({})\n", k.name, k.target, k.unit, k.reached, k.std_error,
                    k.met ? "met" : "NOT met");
-      exit_code = kOk;
-    } catch (const InputError& e) {
-      fmt::print(stderr, "demcal material-calibrate: {}\n", e.what());
-      exit_code = kBadInput;
-    } catch (const std::invalid_argument& e) {
-      fmt::print(stderr, "demcal material-calibrate: {}\n", e.what());
-      exit_code = kBadInput;
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "demcal material-calibrate: {}\n", e.what());
-      exit_code = kCheckFailed;
-    }
+    });
   });
 }
 

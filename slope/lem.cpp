@@ -380,7 +380,7 @@ SlipResult analyse(const SlopeOutline& slope, const Soil& soil, const Circle& c,
   };
   double f = factor(x1, x2), lo = x1, hi = x2, z = 0;  // theta and area: the last factor's
   if (!std::isfinite(f)) return out;
-  const StrengthLine at_zero = lines[lowest_line(lines, 0)];  // a crack's line
+  const StrengthLine at_zero = strength_line_at(soil, 0);  // a crack's line
   if (crack == TensionCrack::rankine && at_zero.cohesion > 0) {
     // The crest end of the mass: where the ground is higher (on this circle, not the outline's
     // general direction, so that an outline whose ground is not monotone still cracks at the top).

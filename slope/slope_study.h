@@ -142,7 +142,7 @@ struct StudyOptions {
   bool element_tests = true;     // with a material: each friction model's c, phi by its strength test
   // The element tests of those and of the reduction check: the material file's strength test
   // (biaxial or direct shear) runs with these options (the bond rule's with the direct shear),
-  // the biaxial at the material file's strain rate.
+  // the biaxial at the material file's loading (strain rate, loading damping and servo).
   BiaxialOptions biaxial = slope_range_biaxial();
   ShearOptions shear;
   double frictional_duration = 5.0;  // s, the paper's purely frictional case (it ravels)
@@ -229,8 +229,8 @@ struct StudyResult {
 // Fraction of discs whose displacement between the half-way and the final state exceeds `movement`.
 double late_moving_fraction(const ModelRun& run, double movement);
 
-// The biaxial options of the study's element tests: o.biaxial, at the material file's strain
-// rate where there is one (the rate its strength was measured at).
+// The biaxial options of the study's element tests: o.biaxial, at the material file's loading
+// where there is one (the strain rate, loading damping and servo its strength was measured at).
 BiaxialOptions element_biaxial_options(const StudyOptions& o);
 
 // The study's limit-equilibrium references: the published soil (Bishop, Spencer), the DEM's
