@@ -25,7 +25,7 @@ struct BiaxialCli {
   std::string material, outline;
   std::vector<double> confining_kpa = {2.5, 5, 10, 30, 60};
   // The element tests' options (the slope's damping) at 0.001 1/s, quasi-static for the Table 3
-  // material (docs/material.md, "The strain rate and the low stresses"); the loading's flags set them.
+  // material (docs/material-rate.md, "The strain rate and the low stresses"); the loading's flags set them.
   slope::BiaxialOptions biaxial = [] {
     slope::BiaxialOptions b = slope::slope_range_biaxial();
     b.strain_rate = 0.001;
@@ -73,7 +73,7 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
   cmd->add_option("--outline", c->outline, "Slope cross-section for the LEM: CSV x_m,y_m")->default_str(data_default("slope/slope_geometry_cheng2007.csv"));
   cmd->add_option("--threads", c->threads, "Threads (tests spread over them)")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("biaxial"));
   cmd->add_option("--out", c->out, "Output folder")->capture_default_str();
-  cmd->footer("Writes biaxial_tests.csv and summary.json (docs/material.md, \"The strain rate and the low stresses\").");
+  cmd->footer("Writes biaxial_tests.csv and summary.json (docs/material-rate.md, \"The strain rate and the low stresses\").");
   cmd->callback([c, cmd, &exit_code, command_line]() {
     exit_code = exit_code_of("biaxial", [&] {
       default_data_file(cmd, "--outline", c->outline, "slope/slope_geometry_cheng2007.csv");

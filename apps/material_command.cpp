@@ -45,7 +45,7 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
   for (const auto& c : cal.checks)
     r += fmt::format("| {} ({}) | {:.4g} | {:.4g} | {:.2g} | ±{:.3g} | {}{} |\n", c.name, c.unit, c.target, c.reached, c.std_error,
                      c.tolerance, c.met ? "yes" : "**no**", c.reachable ? "" : " (unreachable in the design)");
-  // The loading is part of what "reached" means (docs/material.md, "The strain rate and the low stresses").
+  // The loading is part of what "reached" means (docs/material-rate.md, "The strain rate and the low stresses").
   const slope::BiaxialOptions& bx = cal.options.biaxial;
   r += fmt::format("\nThe biaxial tests loaded at an axial strain rate of {:g} 1/s, with Cundall damping {:g} and a servo time constant "
                    "of {:g} s past the modulus strain. ",
@@ -56,16 +56,16 @@ std::string markdown(const slope::MaterialCalibration& cal, const std::string& t
   const bool default_loading = near(bx.loading_local_damping, 0.7) && near(bx.loading_servo_time, 0.25);
   if (fast_loading && bx.strain_rate >= 0.0025 && bx.strain_rate <= 0.01)
     r += "On the Table 3 material this loading reads the peaks alike at 0.0025-0.01 1/s, but those of a less damped material than the "
-         "slope's: the slow peaks at its damping of 0.7 stood 2-10% higher (c 0.8-1.5 kPa; docs/material.md, \"What made 0.5%/s too fast\").\n";
+         "slope's: the slow peaks at its damping of 0.7 stood 2-10% higher (c 0.8-1.5 kPa; docs/material-rate.md, \"What made 0.5%/s too fast\").\n";
   else if (default_loading && bx.strain_rate > 0.0015)
     r += "At this damping that is faster than quasi-static: on the Table 3 material damping 0.7 and 0.005 1/s read the peaks 8-9% above "
-         "those at 0.00025 1/s (docs/material.md, \"What made 0.5%/s too fast\"). "
+         "those at 0.00025 1/s (docs/material-rate.md, \"What made 0.5%/s too fast\"). "
          "`demcal material-calibrate --strain-rate 0.001` calibrates quasi-statically, at about three times the cost.\n";
   else if (default_loading)
     r += "Quasi-static at this damping: on the Table 3 material 0.001 1/s at damping 0.7 read the peaks about 1% above those at 0.00025 1/s "
-         "(docs/material.md).\n";
+         "(docs/material-rate.md).\n";
   else
-    r += "The peaks' dependence on the rate was not measured at these settings (docs/material.md, \"What made 0.5%/s too fast\").\n";
+    r += "The peaks' dependence on the rate was not measured at these settings (docs/material-rate.md, \"What made 0.5%/s too fast\").\n";
   r += fmt::format("\n## Micro-parameters\n\n| k_n (N/m) | k_s/k_n | mu | mu_r | s_b shear (kPa) | tensile / shear |\n|---:|---:|---:|---:|---:|---:|\n"
                    "| {:.4g} | {:.4f} | {:g} | {:.4f} | {:.3f} | {:g} |\n\n(lattice rule for E, nu: k_n = {:.4g} N/m)\n",
                    m.normal_stiffness, m.tangential_ratio, m.friction, m.rolling_friction, m.bond_strength / 1e3, m.bond_tensile_ratio,

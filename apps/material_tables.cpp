@@ -23,7 +23,7 @@ nlohmann::json micro_json(const slope::MicroParameters& m) {
 
 void add_biaxial_loading_options(CLI::App* cmd, slope::BiaxialOptions& o) {
   cmd->add_option("--strain-rate", o.strain_rate, "Axial strain rate of the biaxial tests, 1/s (how the peaks depend on it and on the loading's damping: "
-                                                  "docs/material.md, \"What made 0.5%/s too fast\")")
+                                                  "docs/material-rate.md, \"What made 0.5%/s too fast\")")
       ->check(CLI::Range(1e-5, 1.0))->capture_default_str();
   cmd->add_option("--loading-damping", o.loading_local_damping,
                   "Cundall's damping alpha of the biaxial tests' loading past the modulus strain (consolidation and the initial loading keep 0.7: docs/material.md)")

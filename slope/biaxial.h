@@ -39,7 +39,7 @@
 // 1%, but they are those of a less damped material: below the slow peaks at alpha 0.7 by 2-4.5%
 // (c 0.8 kPa) on one material and by 2-10% (c 1.5 kPa) on a material with stronger bonds (a
 // bonded packing's failure is dynamic at any rate, and less damping lets it spread:
-// docs/material.md, "What made 0.5%/s too fast"). The slope runs at 0.7, so the defaults keep
+// docs/material-rate.md, "What made 0.5%/s too fast"). The slope runs at 0.7, so the defaults keep
 // the loading at 0.7 and 0.25 s, the material the slope simulates, and quasi-static peaks need
 // 0.1%/s. Consolidation and the initial loading, where E and nu are read, always run at
 // `local_damping` and `servo_time`: on the stiff hexagonal lattice below a servo of 0.05 s
@@ -151,7 +151,7 @@ void summarize_biaxial(BiaxialResult& r, const std::vector<double>& confining_st
 // Every (specimen, level), spread over the threads (the same numbers for any thread count).
 BiaxialResult run_biaxial(const std::vector<BiaxialSpecimen>& specimens, const PackingOptions& po, const BiaxialOptions& o);
 // The result's tests at the given confining levels only (targets, Pa, matched exactly as run),
-// summarized anew: the envelope of one stretch of a curved envelope (docs/material.md, "The
+// summarized anew: the envelope of one stretch of a curved envelope (docs/material-rate.md, "The
 // strain rate and the low stresses"). wall_seconds stays the whole result's.
 BiaxialResult restrict_to_levels(const BiaxialResult& r, const std::vector<double>& confining_stresses);
 

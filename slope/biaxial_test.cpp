@@ -67,7 +67,7 @@ TEST(Biaxial, HexagonalLatticeGivesTheLatticeClosedFormModuli) {
   // this stiffest of specimens within 1.5% at every sample of that loading (the lag after the
   // tenfold speed-up peaks at 1.1%, at 2.5% with the default servo; a servo that rang would swing
   // past it) and within 0.5% at its end, and leaves E and nu, read before it, as they were (a
-  // servo of 0.05 s through the whole test rings here and never consolidates: docs/material.md).
+  // servo of 0.05 s through the whole test rings here and never consolidates: docs/material-rate.md).
   BiaxialOptions fast = o;
   fast.loading_local_damping = 0.1;
   fast.loading_servo_time = 0.1;
@@ -251,7 +251,7 @@ TEST(Biaxial, ConsolidationReachesTheLowestConfiningStressOfTheStrengthTest) {
 // The loading servo of 0.1 s holds sigma_3 through the peak: at 0.5%/s (alpha 0.1 past the
 // modulus strain) a bonded specimen of the calibrated Table 3 material peaks with sigma_3 within
 // 15% of a 10 kPa target (10.9 kPa), where a loading servo of 0.25 s (the default's, here at
-// alpha 0.1 too) let it stand at 19.0 kPa (docs/material.md, "What made 0.5%/s too fast": the
+// alpha 0.1 too) let it stand at 19.0 kPa (docs/material-rate.md, "What made 0.5%/s too fast": the
 // peak then carries that history, which no correction of its abscissa takes back).
 TEST(Biaxial, ServoHoldsTheConfiningStressThroughThePeak) {
   const BiaxialSpecimen specimen = slope_recipe_specimen();

@@ -322,7 +322,7 @@ struct MaterialFile {
   double residual_cohesion = NAN, residual_friction_deg = NAN;  // Pa, deg
   // 1/s: the axial strain rate of the biaxial tests that measured it, which the slope's element
   // tests of this material take too (files from before the key: 0.005, the default then). How
-  // the peaks depend on it and on the loading's damping: docs/material.md, "What made 0.5%/s
+  // the peaks depend on it and on the loading's damping: docs/material-rate.md, "What made 0.5%/s
   // too fast".
   double strain_rate = 0.005;
   // Cundall's damping and the servo's time constant of those tests' loading past the modulus

@@ -172,7 +172,7 @@ TEST(MaterialCalibrationLong, StrengthReductionMatchesTheLemFactorOfThePeakStren
 // LEM - 1 within max(5%, 3 SE), every packing above its residual strength's LEM factor, the
 // surfaces within 1.5 m of the circle in the mean (3 m since 2026-12-24, below). On 12df9e0 it fails: F 1.523 and 1.484,
 // -5.2 +- 1.2% (0.2% beyond the bound), the checks' Bishop factors 1.094 +- 0.024, the surfaces
-// 1.76 +- 0.30 m from the circle (docs/material.md, "The second material over two packings").
+// 1.76 +- 0.30 m from the circle (docs/material-history.md, "The second material over two packings").
 // On 5656766 (the pair loop's sums reassociated: a new draw) the reduction passes, F 1.543 and
 // 1.685, -2.4 +- 4.3%, surfaces 0.85 +- 0.06 m, the checks' Bishop factors 1.057 +- 0.069, while
 // c = 15 kPa at phi = 30 deg lies just outside the design (c 16.38 +- 1.00 kPa, phi 30.18 +- 0.66

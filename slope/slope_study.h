@@ -48,7 +48,7 @@ struct ReductionOptions {
   // Strength mode: shift the reduction surface to the measured strength (reduction_level). Off
   // by default: with the design's lambda >= 0.4 the shifted targets left the surface, and the
   // four-packing long test found no bracket on packing 3 of 4043ab8's material with it
-  // (docs/material.md, "The reduction surface's level"). The design reaches 0.2 since 64d02b0;
+  // (docs/material-history.md, "The reduction surface's level"). The design reaches 0.2 since 64d02b0;
   // the shift was not tried on it, and unshifted the check's Bishop factor at failure is 1 within
   // its SE over three packings (docs/slope.md).
   bool shift_to_measured = false;
@@ -89,7 +89,7 @@ FactorBracket search_failing_factor(const ReductionOptions& r, const std::functi
 // against the measured 9.39 kPa, 30.35 deg.) Without a measured strength (a file without
 // [measured]: phi 0): no shift. The shift is a constant over the surface: at the design's lowest
 // lambda the committed run's failing trial measured phi within 1 SE of the unshifted surface,
-// not the shifted one (docs/material.md, "The reduction surface's level").
+// not the shifted one (docs/material-history.md, "The reduction surface's level").
 struct ReductionLevel {
   double cohesion0 = 0, tan_phi0 = 0;      // Pa, -: the strength divided by F (the measured one)
   double cohesion_shift = 0, tan_phi_shift = 0;  // measured - surface at F = 1
