@@ -26,10 +26,10 @@ void add_biaxial_loading_options(CLI::App* cmd, slope::BiaxialOptions& o) {
                                                   "docs/material-rate.md, \"What made 0.5%/s too fast\")")
       ->check(CLI::Range(1e-5, 1.0))->capture_default_str();
   cmd->add_option("--loading-damping", o.loading_local_damping,
-                  "Cundall's damping alpha of the biaxial tests' loading past the modulus strain (consolidation and the initial loading keep 0.7: docs/material.md)")
+                  "Cundall's damping alpha of the biaxial tests' loading past the modulus strain (consolidation and the initial loading keep 0.7: docs/material-rate.md)")
       ->check(CLI::Range(0.0, 0.99))->capture_default_str();
   cmd->add_option("--loading-servo-time", o.loading_servo_time,
-                  "Time constant of the confining servo in that loading, s (consolidation and the initial loading keep 0.25; docs/material.md)")
+                  "Time constant of the confining servo in that loading, s (consolidation and the initial loading keep 0.25; docs/material-rate.md)")
       ->check(CLI::Range(1e-3, 100.0))->capture_default_str();
 }
 

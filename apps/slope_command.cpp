@@ -87,7 +87,7 @@ void add_slope_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--duration", o.model.duration, "Bonded runs: simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--frictional-duration", o.frictional_duration, "Frictional runs (they ravel): simulated time, s")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--local-damping", o.model.local_damping,
-                  "Cundall's damping alpha of the slope's runs (the equilibrium stage and every trial; the packing settles at its own 0.7)")
+                  "Cundall's damping alpha of every slope run (the friction models' runs, their equilibrium stage and the strength reduction's trials; the packing settles at its own 0.7)")
       ->check(CLI::Range(0.0, 0.99))->capture_default_str();
   cmd->add_option("--dt-fraction", o.model.dt_fraction, "Time step / sqrt(m_min / k_n)")->check(CLI::Range(1e-4, 0.5))->capture_default_str();
   cmd->add_option("--stiffness-scale", o.model.stiffness_scale, "Contact stiffness x this (speed-accuracy studies; dt follows)")
