@@ -119,6 +119,15 @@ target_link_libraries(cli_reliability_tests PRIVATE demcal_core)
 # Bad input of every kind, one case per file in tests/bad_inputs/ (issue 14).
 demcal_test(bad_inputs_tests fast bad_inputs_test.cpp)
 add_dependencies(bad_inputs_tests demcal)
+# ctest lists the cases when the binary is linked (gtest_discover_tests runs it then), so a case
+# added or removed relinks it: the glob re-runs at build time, the list of cases is rewritten
+# only when it changes, and the link depends on that list.
+file(GLOB_RECURSE bad_input_cases CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs
+     ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/*)
+list(SORT bad_input_cases)
+list(JOIN bad_input_cases "\n" bad_input_case_lines)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/bad_input_cases.txt CONTENT "${bad_input_case_lines}\n")
+set_property(TARGET bad_inputs_tests APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/bad_input_cases.txt)
 
 # cmake --install into a scratch prefix, examples/consumer built against it and run, and the
 # installed demcal run outside the checkout on its default data (install_test.sh). The consumer
