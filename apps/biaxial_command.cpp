@@ -144,7 +144,7 @@ void add_biaxial_command(CLI::App& app, int& exit_code, const std::string& comma
           {"file_measured", {{"strength_test", slope::to_string(mf.strength_test)}, {"cohesion_kPa", mf.cohesion / 1e3}, {"friction_deg", mf.friction_deg},
                              {"strain_rate_per_s", mf.strain_rate}, {"loading_local_damping", mf.loading_local_damping},
                              {"loading_servo_time_s", mf.loading_servo_time}}},
-          {"loading", biaxial_loading_json(bx)}, {"strain_rate_per_s", bx.strain_rate}, {"packings", c->packings}, {"seed", c->seed}, {"specimen_set", "fresh check of material-calibrate --seed (its check stood there when a correction round ran)"},
+          {"loading", biaxial_loading_json(bx)}, {"packings", c->packings}, {"seed", c->seed}, {"specimen_set", "fresh check of material-calibrate --seed (its check stood there when a correction round ran)"},
           {"specimen_m", {bx.width, bx.height}}, {"axial_strain", bx.axial_strain}, {"radius_lo_m", c->r_lo}, {"radius_hi_m", c->r_hi},
           {"levels", per_level}, {"envelope", line_json(r)},
           {"lem", {{"outline", c->outline}, {"unit_weight_kN_m3", c->unit_weight}, {"method", "bishop"}, {"one_line", lem_json(one)}}},

@@ -47,7 +47,6 @@ nlohmann::json settings_json(const SlopeCli& c) {
           {"output_every_s", m.output_every}, {"dt_fraction", m.dt_fraction}, {"stiffness_scale", m.stiffness_scale}, {"local_damping", m.local_damping},
           {"restitution", m.restitution}, {"point_radius_m", m.point_radius},
           {"material_file", c.material}, {"reduction_mode", to_string(o.reduction.mode)},
-          {"element_test_strain_rate_per_s", slope::element_biaxial_options(o).strain_rate},
           {"element_test_loading", biaxial_loading_json(slope::element_biaxial_options(o))},
           {"strength_reduction", !c.no_reduction}, {"reduction_duration_s", o.reduction.duration},
           {"reduction_movement_m", o.reduction.movement}, {"reduction_moving_fraction", o.reduction.moving_fraction},

@@ -47,10 +47,11 @@ TEST(RecoveryDem, ConvergedMethodsRecoverAKnownLaw) {
     int recovered = 0;
     for (const auto& u : r.unknowns) {
       if (u.status != UnknownStatus::converged) continue;
-      const bool identifiable = rising_through(u.a, u.b, truth(u.a, u.b)) && rising_through(u.b, u.a, truth(u.a, u.b));
+      const double mu = truth(u.a, u.b);
+      const bool identifiable = rising_through(u.a, u.b, mu) && (u.a == u.b || rising_through(u.b, u.a, mu));
       if (!identifiable) continue;
       ++recovered;
-      EXPECT_NEAR(u.mu, truth(u.a, u.b), 0.005) << to_string(m) << " " << u.a << "/" << u.b;
+      EXPECT_NEAR(u.mu, mu, 0.005) << to_string(m) << " " << u.a << "/" << u.b;
     }
     EXPECT_GE(recovered, 2) << to_string(m) << ": fewer than two converged pairs where the response rises through the truth";
   }

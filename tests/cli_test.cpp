@@ -448,7 +448,7 @@ TEST(Cli, BiaxialFitsItsOwnTestsAndItsLemMatchesTheLemCommand) {
   EXPECT_NEAR(summary["low_line"]["cohesion_kPa"].get<double>(), low[0], 0.02);
   EXPECT_NEAR(summary["high_line"]["friction_deg"].get<double>(), high[1], 0.01);
   EXPECT_EQ(summary["levels"].size(), 3u);
-  EXPECT_EQ(summary["strain_rate_per_s"].get<double>(), 0.005);
+  EXPECT_EQ(summary["loading"]["strain_rate_per_s"].get<double>(), 0.005);
   const double c = summary["envelope"]["cohesion_kPa"].get<double>(), phi = summary["envelope"]["friction_deg"].get<double>();
   ASSERT_GT(c, 0);
   const fs::path lem_out = fresh_dir("biaxial_lem");
