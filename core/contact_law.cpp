@@ -84,9 +84,8 @@ ContactConstants ContactLaw::constants(const PairParameters& p, double friction,
   ContactConstants c;
   c.friction = friction;
   c.effective_radius = effective_radius;
-  if (choice_.normal == NormalModel::hertz) c.hertz_stiffness = 4.0 / 3.0 * p.effective_youngs * std::sqrt(effective_radius);
   if (choice_.damping == DampingModel::restitution && p.damping_ratio > 0) {
-    const double k = choice_.normal == NormalModel::linear ? p.normal_stiffness : c.hertz_stiffness;
+    const double k = choice_.normal == NormalModel::linear ? p.normal_stiffness : hertz_stiffness(p, effective_radius);
     c.normal_damping = (choice_.normal == NormalModel::linear ? 2.0 : 1.0) * p.damping_ratio *
                        std::sqrt(effective_mass * k);
   }

@@ -70,8 +70,15 @@ struct ContactConstants {
   double friction = 0;            // mu of this contact (from the friction rule)
   double effective_radius = 0;    // R* = r_i r_j / (r_i + r_j), m (r_i against a wall)
   double normal_damping = 0;      // linear: N s/m; hertz: N s/m^(5/4) (multiplies d^(1/4))
-  double hertz_stiffness = 0;     // 4/3 E* sqrt(R*), N/m^(3/2)
+  // Hertz's 4/3 E* sqrt(R*) is not kept: hertz_stiffness() gives it from R* and the pair's E*
+  // in a few instructions, and a contact's state then fits half a cache line beside its spring
+  // (pair_states.h).
 };
+
+// Hertz's stiffness 4/3 E* sqrt(R*), N/m^(3/2): the one formula every use takes.
+inline double hertz_stiffness(const PairParameters& p, double effective_radius) {
+  return 4.0 / 3.0 * p.effective_youngs * std::sqrt(effective_radius);
+}
 
 // ---------------------------------------------------------------------------------------------
 // The sub-model registry. Each sub-model is a type with its keyword and summary (what a scene
@@ -91,9 +98,11 @@ struct LinearNormal {
 struct HertzNormal {
   static constexpr const char* keyword = "hertz";
   static constexpr const char* summary = "Hertz F = 4/3 E* sqrt(R*) d^1.5";
-  static double elastic_force(const PairParameters&, const ContactConstants& c, double d) { return c.hertz_stiffness * d * std::sqrt(d); }
-  static double tangent_stiffness(const PairParameters&, const ContactConstants& c, double d) {
-    return 1.5 * c.hertz_stiffness * std::sqrt(d);
+  static double elastic_force(const PairParameters& p, const ContactConstants& c, double d) {
+    return hertz_stiffness(p, c.effective_radius) * d * std::sqrt(d);
+  }
+  static double tangent_stiffness(const PairParameters& p, const ContactConstants& c, double d) {
+    return 1.5 * hertz_stiffness(p, c.effective_radius) * std::sqrt(d);
   }
   static double dashpot(const ContactConstants& c, double d) { return c.normal_damping * std::sqrt(std::sqrt(d)); }
 };

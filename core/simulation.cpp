@@ -195,7 +195,7 @@ void Simulation<D>::refresh_contacts() {
   long clamped = 0;
   for (int i = 0; i < particles.size(); ++i)
     for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k)
-      if (pair_touching_[k]) pair_state_[k].constants = new_contact(i, rows_.partner[k], clamped);
+      if (pair_touching_[k]) pair_states_.set_constants(k, new_contact(i, rows_.partner[k], clamped));
   counters_.clamped_size_lookups += clamped;
   const int nm = materials.size();
   for (size_t w = 0; w < walls.size(); ++w) {
@@ -243,22 +243,22 @@ long Simulation<D>::bond_contacts(double gap_fraction, double thickness) {
       const int j = rows_.partner[k];
       const double r_small = std::min(p.radius[i], p.radius[j]);
       const double gap = (p.x[i] - p.x[j]).norm() - p.radius[i] - p.radius[j];
-      ContactState& s = pair_state_[k];
       if (gap > gap_fraction * r_small) {
-        s.history.bond_tensile = s.history.bond_shear = 0;
+        PairExtras<D>& e = pair_states_.extras(k);
+        e.bond_tensile = e.bond_shear = 0;
         if (gap >= 0) pair_touching_[k] = 0;
         continue;
       }
       if (!pair_touching_[k]) {
         pair_touching_[k] = 1;
-        s.history = ContactHistory<D>{};
-        s.constants = new_contact(i, j, clamped);
+        pair_states_.start(k, new_contact(i, j, clamped));
       }
+      PairExtras<D>& e = pair_states_.extras(k);
       const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
       const double area = bond_area<D>(r_small, thickness);
-      s.history.bond_tensile = pp.bond_tensile_strength * area;
-      s.history.bond_shear = pp.bond_shear_strength * area;
-      if (s.history.bonded()) ++bonded;
+      e.bond_tensile = pp.bond_tensile_strength * area;
+      e.bond_shear = pp.bond_shear_strength * area;
+      if (e.bonded()) ++bonded;
     }
   counters_.clamped_size_lookups += clamped;
   compute_forces(false);  // a bond across a small gap pulls from now on
@@ -274,15 +274,15 @@ long Simulation<D>::restrength_bonds(double thickness) {
   long bonded = 0;
   for (int i = 0; i < p.size(); ++i)
     for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
-      ContactState& s = pair_state_[k];
-      if (!pair_touching_[k] || !s.history.bonded()) continue;
+      if (!pair_touching_[k] || !pair_states_.bonded(k)) continue;
+      PairExtras<D>& e = pair_states_.extras(k);
       const int j = rows_.partner[k];
       const double r_small = std::min(p.radius[i], p.radius[j]);
       const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
       const double area = bond_area<D>(r_small, thickness);
-      s.history.bond_tensile = pp.bond_tensile_strength * area;
-      s.history.bond_shear = pp.bond_shear_strength * area;
-      bonded += s.history.bonded();
+      e.bond_tensile = pp.bond_tensile_strength * area;
+      e.bond_shear = pp.bond_shear_strength * area;
+      bonded += e.bonded();
     }
   compute_forces(false);
   return bonded;
@@ -291,7 +291,7 @@ long Simulation<D>::restrength_bonds(double thickness) {
 template <int D>
 long Simulation<D>::bonded_contact_count() const {
   long n = 0;
-  for (size_t k = 0; k < pair_state_.size(); ++k) n += pair_touching_[k] && pair_state_[k].history.bonded();
+  for (size_t k = 0; k < pair_states_.size(); ++k) n += pair_touching_[k] && pair_states_.bonded(k);
   return n;
 }
 
@@ -309,13 +309,13 @@ void Simulation<D>::build_neighbors() {
   NeighborRows& fresh = spare_rows_;
   builder_.build(particles, skin_, options.threads, fresh);
   // Carry contact history over: both old and new rows are sorted by partner.
-  std::vector<ContactState>& state = spare_state_;
+  PairStates<D>& state = spare_states_;
   std::vector<std::uint8_t>& touching = spare_touching_;
   if (state.capacity() < static_cast<size_t>(fresh.pairs())) {  // growing (a settling bed): headroom
     state.reserve(fresh.pairs() + fresh.pairs() / 4);
     touching.reserve(fresh.pairs() + fresh.pairs() / 4);
   }
-  state.assign(fresh.pairs(), ContactState{});
+  state.assign(fresh.pairs());
   touching.assign(fresh.pairs(), 0);
   const int n = particles.size();
   if (!rows_.start.empty()) {
@@ -327,14 +327,14 @@ void Simulation<D>::build_neighbors() {
         const int j = fresh.partner[k];
         while (o < o_end && rows_.partner[o] < j) ++o;
         if (o < o_end && rows_.partner[o] == j && pair_touching_[o]) {
-          state[k] = pair_state_[o];
+          state.copy_from(k, pair_states_, o);
           touching[k] = 1;
         }
       }
     }
   }
   std::swap(rows_, spare_rows_);
-  std::swap(pair_state_, spare_state_);
+  pair_states_.swap(spare_states_);
   std::swap(pair_touching_, spare_touching_);
 
   for (size_t w = 0; w < walls.size(); ++w) {

@@ -29,6 +29,7 @@
 #include "core/friction_rule.h"
 #include "core/material.h"
 #include "core/neighbor_list.h"
+#include "core/pair_states.h"
 #include "core/timestep.h"
 #include "core/wall.h"
 
@@ -221,8 +222,9 @@ class Simulation {
   const PairParameters& pair_parameters(int a, int b) const { return pair_params_[a * materials.size() + b]; }
 
  private:
-  // The touching flags live apart from the state so the force loop reads one byte, not a
-  // cache line, for each listed pair that is not in contact.
+  // A wall contact's state (the neighbour pairs keep theirs in PairStates, pair_states.h).
+  // The touching flags live apart from the states so the force loop reads one byte, not a
+  // state, for each listed pair or wall entry that is not in contact.
   struct ContactState {
     ContactHistory<D> history;
     ContactConstants constants;
@@ -321,12 +323,12 @@ class Simulation {
 
   CellListBuilder<D> builder_;
   NeighborRows rows_;
-  std::vector<ContactState> pair_state_;
+  PairStates<D> pair_states_;
   std::vector<std::uint8_t> pair_touching_;
   std::vector<int> pair_row_;  // listed pair k -> its row i (plan_shares)
   // The previous build's rows and states, reused by the next build (see build_neighbors).
   NeighborRows spare_rows_;
-  std::vector<ContactState> spare_state_;
+  PairStates<D> spare_states_;
   std::vector<std::uint8_t> spare_touching_;
   std::vector<WallContacts> wall_contacts_;
   std::vector<Vec<D>> x_at_build_;

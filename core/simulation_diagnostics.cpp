@@ -26,11 +26,11 @@ template <int D>
 double Simulation<D>::elastic_energy() const {
   const Particles<D>& p = particles;
   const int nm = materials.size();
-  auto spring = [&](const PairParameters& pp, const ContactState& s, double overlap) {
+  auto spring = [&](const PairParameters& pp, const ContactConstants& c, const ContactHistory<D>& h, double overlap) {
     double e = law.choice().normal == NormalModel::linear ? 0.5 * pp.normal_stiffness * overlap * overlap
-                                                          : 0.4 * s.constants.hertz_stiffness * std::pow(overlap, 2.5);
+                                                          : 0.4 * hertz_stiffness(pp, c.effective_radius) * std::pow(overlap, 2.5);
     if (law.choice().tangential == TangentialModel::history)
-      e += 0.5 * pp.tangential_stiffness * s.history.spring_length2();
+      e += 0.5 * pp.tangential_stiffness * h.spring_length2();
     return e;
   };
   double e = 0;
@@ -38,7 +38,9 @@ double Simulation<D>::elastic_energy() const {
     for (int k = rows_.start[i]; k < rows_.start[i + 1]; ++k) {
       const int j = rows_.partner[k];
       const double ov = p.radius[i] + p.radius[j] - (p.x[i] - p.x[j]).norm();
-      if (ov > 0 && pair_touching_[k]) e += spring(pair_params_[p.material[i] * nm + p.material[j]], pair_state_[k], ov);
+      if (ov <= 0 || !pair_touching_[k]) continue;
+      const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
+      e += spring(pp, pair_states_.constants(k), pair_states_.history(k), ov);
     }
   for (size_t w = 0; w < walls.size(); ++w)
     for (size_t k = 0; k < wall_contacts_[w].particle.size(); ++k) {
@@ -46,7 +48,8 @@ double Simulation<D>::elastic_energy() const {
       double ov;
       Vec<D> nrm;
       if (walls[w].contact(p.x[i], p.radius[i], ov, nrm) && wall_contacts_[w].touching[k])
-        e += spring(pair_params_[p.material[i] * nm + walls[w].material()], wall_contacts_[w].state[k], ov);
+        e += spring(pair_params_[p.material[i] * nm + walls[w].material()], wall_contacts_[w].state[k].constants,
+                    wall_contacts_[w].state[k].history, ov);
     }
   return e;
 }
@@ -78,10 +81,10 @@ std::vector<ContactRecord<D>> Simulation<D>::contacts(bool bonded_gaps) const {
   const int nm = materials.size();
   // The law's force at rest, on a copy of the contact's history (a bond over its strength breaks
   // only in the copy, and the record says so).
-  auto at_rest = [&](const PairParameters& pp, const ContactState& st, double overlap, const Vec<D>& normal, ContactRecord<D>& c) {
-    ContactHistory<D> h = st.history;
+  auto at_rest = [&](const PairParameters& pp, const ContactConstants& k, ContactHistory<D> h, double overlap, const Vec<D>& normal,
+                     ContactRecord<D>& c) {
     const ContactInput<D> in{overlap, normal, Vec<D>::Zero(), Space<D>::zero_spin(), 0.0};
-    c.force = law.force(pp, st.constants, in, h).force;
+    c.force = law.force(pp, k, in, h).force;
     c.bonded = h.bonded();
   };
   for (int i = 0; i < p.size(); ++i)
@@ -90,7 +93,7 @@ std::vector<ContactRecord<D>> Simulation<D>::contacts(bool bonded_gaps) const {
       const int j = rows_.partner[k];
       const Vec<D> dx = p.x[i] - p.x[j];
       const double d = dx.norm(), ov = p.radius[i] + p.radius[j] - d;
-      if (ov <= 0 && !(bonded_gaps && pair_state_[k].history.bonded())) continue;
+      if (ov <= 0 && !(bonded_gaps && pair_states_.bonded(k))) continue;
       const PairParameters& pp = pair_params_[p.material[i] * nm + p.material[j]];
       ContactRecord<D> c;
       c.i = i;
@@ -98,9 +101,10 @@ std::vector<ContactRecord<D>> Simulation<D>::contacts(bool bonded_gaps) const {
       c.normal = dx / d;
       c.point = p.x[i] - (p.radius[i] - 0.5 * ov) * c.normal;
       c.overlap = ov;
-      c.elastic_normal_force = law.elastic_normal_force(pp, pair_state_[k].constants, ov);
-      c.friction = pair_state_[k].constants.friction;
-      at_rest(pp, pair_state_[k], ov, c.normal, c);
+      const ContactConstants k_c = pair_states_.constants(k);
+      c.elastic_normal_force = law.elastic_normal_force(pp, k_c, ov);
+      c.friction = k_c.friction;
+      at_rest(pp, k_c, pair_states_.history(k), ov, c.normal, c);
       out.push_back(c);
     }
   for (size_t w = 0; w < walls.size(); ++w)
@@ -116,7 +120,7 @@ std::vector<ContactRecord<D>> Simulation<D>::contacts(bool bonded_gaps) const {
       const PairParameters& pp = pair_params_[p.material[i] * nm + walls[w].material()];
       c.elastic_normal_force = law.elastic_normal_force(pp, st.constants, c.overlap);
       c.friction = st.constants.friction;
-      at_rest(pp, st, c.overlap, c.normal, c);
+      at_rest(pp, st.constants, st.history, c.overlap, c.normal, c);
       out.push_back(c);
     }
   return out;
@@ -165,8 +169,8 @@ std::size_t Simulation<D>::memory_bytes() const {
   std::size_t b = bytes(p.x) + bytes(p.v) + bytes(p.f) + bytes(p.w) + bytes(p.torque) + bytes(p.radius) + bytes(p.mass) +
                   bytes(p.inv_mass) + bytes(p.inertia) + bytes(p.inv_inertia) + bytes(p.material) + bytes(p.body) +
                   bytes(p.motion) + bytes(p.id);
-  b += bytes(rows_.start) + bytes(rows_.partner) + bytes(pair_state_) + bytes(pair_touching_) + bytes(pair_row_) + bytes(x_at_build_);
-  b += bytes(spare_rows_.start) + bytes(spare_rows_.partner) + bytes(spare_state_) + bytes(spare_touching_);
+  b += bytes(rows_.start) + bytes(rows_.partner) + pair_states_.bytes() + bytes(pair_touching_) + bytes(pair_row_) + bytes(x_at_build_);
+  b += bytes(spare_rows_.start) + bytes(spare_rows_.partner) + spare_states_.bytes() + bytes(spare_touching_);
   for (const auto& w : wall_contacts_) b += bytes(w.particle) + bytes(w.state) + bytes(w.touching);
   for (const auto& s : shares_)
     b += bytes(s.halo_force) + bytes(s.halo_torque) + bytes(s.wall_begin) + bytes(s.wall_end) + bytes(s.wall_force) + bytes(s.wall_torque);

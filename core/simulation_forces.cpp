@@ -16,7 +16,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <omp.h>
-#include <type_traits>
 
 #include "core/simulation.h"
 
@@ -103,7 +102,8 @@ void Simulation<D>::share_pairs(ForceShare& s) {
   const int* const start = rows_.start.data();
   const int* const partner = rows_.partner.data();
   std::uint8_t* const touching = pair_touching_.data();
-  ContactState* const state = pair_state_.data();
+  PairCore<D>* const core = pair_states_.core_data();
+  PairExtras<D>* const extra = pair_states_.extras_data();
   const PairParameters* const params = pair_params_.data();
   Vec<D>* const f = particles.f.data();
   Spin<D>* const tq = particles.torque.data();
@@ -131,15 +131,15 @@ void Simulation<D>::share_pairs(ForceShare& s) {
     const double ri = radius[i];
     const double rs = ri + radius[j];
     const double d2 = dx.squaredNorm();
-    ContactState& st = state[k];
-    if (d2 >= rs * rs && !(Bonds && touching[k] && st.history.bonded())) {
+    if (d2 >= rs * rs && !(Bonds && touching[k] && extra[k].bonded())) {
       if (touching[k]) touching[k] = 0;
       continue;
     }
     if (!touching[k]) {
       touching[k] = 1;
-      st.history = ContactHistory<D>{};
-      st.constants = new_contact(i, j, c.clamped);
+      core[k] = PairCore<D>{new_contact(i, j, c.clamped), S::zero_tangential()};
+      // A law without rolling or bonds never writes the extras: they stay as the build made them.
+      if constexpr (Bonds || Rolling) extra[k] = PairExtras<D>{};
       ++c.formed;
     }
     const double d = std::sqrt(d2);
@@ -153,7 +153,15 @@ void Simulation<D>::share_pairs(ForceShare& s) {
     // the two columns of material indices, streams the loop would follow for nothing
     // (docs/benchmarks.md, "One material's pair loop").
     const PairParameters& pp = OneMaterial ? params[0] : params[material[i] * nm + material[j]];
-    const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling, Normal, Tangential>(pp, st.constants, in, st.history);
+    // The history in a local: the spring from the core's line and, for a law with rolling or
+    // bonds, the rest from the extras' (pair_states.h).
+    PairCore<D>& pc = core[k];
+    ContactHistory<D> h;
+    h.tangential_spring = pc.tangential_spring;
+    if constexpr (Bonds || Rolling) h = join_history(pc, extra[k]);
+    const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling, Normal, Tangential>(pp, pc.constants, in, h);
+    pc.tangential_spring = h.tangential_spring;
+    if constexpr (Bonds || Rolling) extra[k] = extras_of(h);
     if (Bonds && out.bond_broke) {
       ++c.broken;
       if (overlap <= 0) touching[k] = 0;

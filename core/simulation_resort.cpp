@@ -32,7 +32,7 @@ void Simulation<D>::resort_particles() {
   // The touching pairs under their new numbers, as rows of partners in increasing order.
   struct Entry {
     int i, j;
-    long k;        // old position in pair_state_
+    long k;        // old position in pair_states_
     bool swapped;  // the old i is the new j: the history turns over (ContactHistory::swap_bodies)
   };
   std::vector<Entry> touching;
@@ -46,17 +46,17 @@ void Simulation<D>::resort_particles() {
   NeighborRows& rows = spare_rows_;
   rows.start.assign(n + 1, 0);
   rows.partner.resize(touching.size());
-  spare_state_.resize(touching.size());
+  spare_states_.resize(touching.size());
   spare_touching_.assign(touching.size(), 1);
   for (size_t e = 0; e < touching.size(); ++e) {
     ++rows.start[touching[e].i + 1];
     rows.partner[e] = touching[e].j;
-    spare_state_[e] = pair_state_[touching[e].k];
-    if (touching[e].swapped) spare_state_[e].history.swap_bodies();
+    spare_states_.copy_from(e, pair_states_, touching[e].k);
+    if (touching[e].swapped) spare_states_.swap_bodies(e);
   }
   std::partial_sum(rows.start.begin(), rows.start.end(), rows.start.begin());
   std::swap(rows_, spare_rows_);
-  std::swap(pair_state_, spare_state_);
+  pair_states_.swap(spare_states_);
   std::swap(pair_touching_, spare_touching_);
 
   for (WallContacts& list : wall_contacts_) {

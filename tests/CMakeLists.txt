@@ -26,6 +26,7 @@ demcal_test(core_unit_tests fast
   ${PROJECT_SOURCE_DIR}/core/friction_rule_test.cpp
   ${PROJECT_SOURCE_DIR}/core/material_test.cpp
   ${PROJECT_SOURCE_DIR}/core/neighbor_list_test.cpp
+  ${PROJECT_SOURCE_DIR}/core/pair_states_test.cpp
   ${PROJECT_SOURCE_DIR}/core/restitution_test.cpp
   ${PROJECT_SOURCE_DIR}/core/simulation_diagnostics_test.cpp
   ${PROJECT_SOURCE_DIR}/core/simulation_forces_test.cpp
