@@ -49,6 +49,7 @@ struct ContactModelChoice {
   TangentialModel tangential = TangentialModel::history;
   RollingModel rolling = RollingModel::none;
   CohesionModel cohesion = CohesionModel::none;
+  friend bool operator==(const ContactModelChoice&, const ContactModelChoice&) = default;
 };
 
 // Per material pair, derived once when a scene is built.

@@ -1,5 +1,5 @@
 // The contact states of the neighbour list's pairs, kept in two arrays by how often the force
-// loop reads them (the wall contacts, a few per wall, keep whole ContactStates):
+// loop reads them (the wall contacts, far fewer than the pairs, keep whole ContactStates):
 //
 //   core    what every contact's force needs: its ContactConstants (mu, R*, the dashpot) and
 //           its tangential spring. 32 bytes a pair in 2D, 48 in 3D.
@@ -7,10 +7,14 @@
 //           and written only by a law with rolling or cohesion.
 //
 // Why: a contact of the common laws (linear with history, Hertz-Mindlin) reads and writes half
-// the bytes the whole state (64 in 2D, 96 in 3D) took, from one stream. Scene C (3D) runs 3-6%
-// faster, scene A 0-4%, and the simulation holds 7% less; a 2D bed too large for the caches
-// gained nothing (docs/benchmarks.md, "The contact state halved"). A column per field had
-// saved as many bytes but given the loop more streams to follow, and was slower.
+// the bytes the whole state (64 in 2D, 96 in 3D) took, from one stream. Scene C (3D) ran 3-6%
+// faster and scene A 0-4% in three rounds each; a 2D bed too large for the caches gained
+// nothing (docs/benchmarks.md, "The contact state halved"). A column per field had saved as
+// many bytes but given the loop more streams to follow, and was slower. (The 7% less memory
+// the simulation holds is Hertz's stiffness no longer kept, 8 bytes a pair.)
+//
+// The extras are zero for a law without rolling or bonds, which never writes them; the law is
+// fixed from Simulation::initialize() on (checked at every force evaluation).
 #pragma once
 
 #include <cstddef>
@@ -48,6 +52,11 @@ template <int D>
 PairExtras<D> extras_of(const ContactHistory<D>& h) {
   return PairExtras<D>{h.rolling_moment, h.bond_tensile, h.bond_shear};
 }
+// A new contact's core: its constants and a relaxed spring.
+template <int D>
+PairCore<D> fresh_core(const ContactConstants& c) {
+  return PairCore<D>{c, Space<D>::zero_tangential()};
+}
 
 // The layout the header's first paragraph states (a 2D core is half a 64-byte line).
 static_assert(sizeof(PairCore<2>) == 32 && sizeof(PairCore<3>) == 48);
@@ -82,7 +91,7 @@ class PairStates {
   void set_constants(std::size_t k, const ContactConstants& c) { core_[k].constants = c; }
   // Pair k as a new contact of constants c: a relaxed spring, no rolling moment, no bond.
   void start(std::size_t k, const ContactConstants& c) {
-    core_[k] = PairCore<D>{c, Space<D>::zero_tangential()};
+    core_[k] = fresh_core<D>(c);
     extras_[k] = PairExtras<D>{};
   }
   bool bonded(std::size_t k) const { return extras_[k].bonded(); }

@@ -51,9 +51,12 @@ void round_trip() {
   t.copy_from(0, s, 1);
   expect_same(t.history(0), some_history<D>());
   EXPECT_EQ(t.constants(0).friction, 0.58);
+  // Seen from the other body the rolling moment and the 3D spring turn over; the 2D spring, a
+  // length along a tangent that turns with the normal, does not.
   t.swap_bodies(0);
   ContactHistory<D> turned = some_history<D>();
-  turned.swap_bodies();
+  turned.rolling_moment = -turned.rolling_moment;
+  if constexpr (D == 3) turned.tangential_spring = -turned.tangential_spring;
   expect_same(t.history(0), turned);
 
   // A new contact at the same place starts relaxed and unbonded with its own constants.
@@ -61,7 +64,8 @@ void round_trip() {
   expect_same(s.history(1), ContactHistory<D>{});
   EXPECT_EQ(s.constants(1).friction, 0.3);
   EXPECT_FALSE(s.bonded(1));
-  EXPECT_GE(s.bytes(), 3 * (sizeof(PairCore<D>) + sizeof(PairExtras<D>)));
+  EXPECT_EQ(s.bytes(), s.capacity() * (sizeof(PairCore<D>) + sizeof(PairExtras<D>)));
+  EXPECT_GE(s.capacity(), 3u);
 }
 
 TEST(PairStates, EveryFieldComesBackAndTurnsOverLikeTheHistory2D) { round_trip<2>(); }

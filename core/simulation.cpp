@@ -79,6 +79,7 @@ void Simulation<D>::lap(double& slot) {
 template <int D>
 void Simulation<D>::initialize() {
   if (const auto err = options.validate(); !err.empty()) throw std::runtime_error("options: " + err);
+  law_at_initialize_ = law.choice();
   // Threads beyond the cores only wait on each other at every barrier.
   if (const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency())); options.threads > hw) {
     warnings_.push_back(fmt::format("threads = {} is above the {} hardware threads; using {}", options.threads, hw, hw));

@@ -150,6 +150,8 @@ class Simulation {
   std::vector<Clump<D>> clumps;
   std::vector<Wall<D>> walls;
   MaterialTable materials;
+  // Fixed from initialize() on: the pair states keep only what its sub-models use
+  // (pair_states.h), so a force evaluation under another law throws std::logic_error.
   ContactLaw law;
   FrictionRule friction = FrictionRule::material_pair();
   Gravity<D> gravity;
@@ -177,8 +179,10 @@ class Simulation {
   // Changes of material or friction rule in the middle of a run (a staged simulation): after
   // editing `materials` (a material's properties, not their number) call update_materials();
   // after that or after replacing `friction`, refresh_contacts() gives every existing contact
-  // the new constants (mu from the rule, damping), keeping its history. Bond strengths change
-  // only through bond_contacts() or restrength_bonds().
+  // the new constants (mu from the rule, damping), keeping its history. The stiffnesses (k_n,
+  // k_t, and Hertz's from E* and R*) come from the pair's parameters at every force, so they
+  // change with update_materials() alone. Bond strengths change only through bond_contacts()
+  // or restrength_bonds().
   void update_materials();
   void refresh_contacts();
 
@@ -311,6 +315,7 @@ class Simulation {
   // Inside a step: 1 if every row is simple (rows_simple), 0 if not; -1 outside a step.
   int step_rows_simple_ = -1;
   double skin_ = 0;
+  ContactModelChoice law_at_initialize_;  // law.choice() when initialize() ran
   bool initialized_ = false;
   RunCounters counters_;
   TimeStepEstimate estimate_;

@@ -100,7 +100,6 @@ void Simulation<D>::share_pairs(ForceShare& s) {
   const double* const radius = p.radius.data();
   const int* const material = p.material.data();
   const int* const start = rows_.start.data();
-  const int* const partner = rows_.partner.data();
   std::uint8_t* const touching = pair_touching_.data();
   PairCore<D>* const core = pair_states_.core_data();
   PairExtras<D>* const extra = pair_states_.extras_data();
@@ -123,6 +122,7 @@ void Simulation<D>::share_pairs(ForceShare& s) {
   // zeroed before and added after the loop, kept scene A's instructions 12% higher
   // (docs/benchmarks.md, "The row sums dropped").
   const int* const row = pair_row_.data();
+  const int* const partner = rows_.partner.data();
   const int k_end = start[end];
   for (int k = start[s.begin]; k < k_end; ++k) {
     const int i = row[k];
@@ -137,8 +137,9 @@ void Simulation<D>::share_pairs(ForceShare& s) {
     }
     if (!touching[k]) {
       touching[k] = 1;
-      core[k] = PairCore<D>{new_contact(i, j, c.clamped), S::zero_tangential()};
-      // A law without rolling or bonds never writes the extras: they stay as the build made them.
+      core[k] = fresh_core<D>(new_contact(i, j, c.clamped));
+      // A law without rolling or bonds never writes the extras (and is fixed from initialize()):
+      // they stay as the build made them, zero.
       if constexpr (Bonds || Rolling) extra[k] = PairExtras<D>{};
       ++c.formed;
     }
@@ -157,8 +158,11 @@ void Simulation<D>::share_pairs(ForceShare& s) {
     // bonds, the rest from the extras' (pair_states.h).
     PairCore<D>& pc = core[k];
     ContactHistory<D> h;
-    h.tangential_spring = pc.tangential_spring;
-    if constexpr (Bonds || Rolling) h = join_history(pc, extra[k]);
+    if constexpr (Bonds || Rolling) {
+      h = join_history(pc, extra[k]);
+    } else {
+      h.tangential_spring = pc.tangential_spring;
+    }
     const ContactOutput<D> out = lw.force_with<D, Bonds, Rolling, Normal, Tangential>(pp, pc.constants, in, h);
     pc.tangential_spring = h.tangential_spring;
     if constexpr (Bonds || Rolling) extra[k] = extras_of(h);
@@ -357,6 +361,8 @@ void Simulation<D>::reduce_clumps() {
 
 template <int D>
 void Simulation<D>::compute_forces(bool advance_history, double final_kick) {
+  if (!(law.choice() == law_at_initialize_))
+    throw std::logic_error("Simulation::law changed after initialize(): the contact states hold only what the first law's sub-models use");
   history_dt_ = advance_history ? options.dt : 0.0;
   match_shares_to_threads();  // the thread count may change between steps
   const Vec<D> g = gravity.at(time_);

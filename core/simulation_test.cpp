@@ -61,6 +61,25 @@ TEST(Simulation, UnstableRunStopsNamingTheStepAndATimeStep) {
   }
 }
 
+// The pair states keep only what the first law's sub-models use (pair_states.h): a law changed
+// after initialize() is refused at the next force evaluation, not run on stale state.
+TEST(Simulation, RefusesALawChangedAfterInitialize) {
+  auto sim = testing_support::disc_pile(1, 5);
+  sim.initialize();
+  sim.advance_steps(10);
+  ContactModelChoice with_rolling = sim.law.choice();
+  with_rolling.rolling = RollingModel::epsd;
+  sim.law = ContactLaw(with_rolling);
+  try {
+    sim.advance_steps(1);
+    FAIL() << "a step ran under a law changed after initialize()";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("law changed after initialize()"), std::string::npos) << e.what();
+  }
+  sim.initialize();  // a new start takes the new law
+  EXPECT_NO_THROW(sim.advance_steps(10));
+}
+
 TEST(Simulation, LinearCriticalTimeStepIsRootOfLightestMassOverStiffness) {
   auto sim = testing_support::disc_pile(1, 5);
   sim.initialize();
