@@ -68,6 +68,32 @@ void round_trip() {
   EXPECT_GE(s.capacity(), 3u);
 }
 
+// A law without rolling or bonds keeps no extras: they read as zero, take no memory, and a
+// state that would need them is refused rather than dropped.
+TEST(PairStates, WithoutTheExtrasTheyReadAsZeroAndHoldNoMemory) {
+  PairStates<2> s;
+  s.use_extras(false);
+  s.assign(4);
+  s.start(2, ContactConstants{0.58, 0.05, 12.5});
+  ContactHistory<2> h;
+  h.tangential_spring = 2e-4;
+  s.set_history(2, h);
+  expect_same(s.history(2), h);
+  EXPECT_FALSE(s.bonded(2));
+  EXPECT_EQ(s.bytes(), s.capacity() * sizeof(PairCore<2>));
+  EXPECT_EQ(s.extras_data(), nullptr);
+  EXPECT_THROW(s.set_history(2, some_history<2>()), std::logic_error);
+  EXPECT_THROW(s.extras(2), std::logic_error);
+  // Turned on, every pair's extras start at zero and the core is kept.
+  s.use_extras(true);
+  EXPECT_EQ(s.history(2).tangential_spring, 2e-4);
+  EXPECT_FALSE(s.bonded(2));
+  s.set_history(2, some_history<2>());
+  expect_same(s.history(2), some_history<2>());
+  s.use_extras(true);  // no change: the extras are kept
+  EXPECT_TRUE(s.bonded(2));
+}
+
 TEST(PairStates, EveryFieldComesBackAndTurnsOverLikeTheHistory2D) { round_trip<2>(); }
 TEST(PairStates, EveryFieldComesBackAndTurnsOverLikeTheHistory3D) { round_trip<3>(); }
 

@@ -80,6 +80,10 @@ template <int D>
 void Simulation<D>::initialize() {
   if (const auto err = options.validate(); !err.empty()) throw std::runtime_error("options: " + err);
   law_at_initialize_ = law.choice();
+  // Only a law with rolling or bonds keeps their state for each listed pair (pair_states.h).
+  const bool extras = law.choice().rolling != RollingModel::none || law.choice().cohesion != CohesionModel::none;
+  pair_states_.use_extras(extras);
+  spare_states_.use_extras(extras);
   // Threads beyond the cores only wait on each other at every barrier.
   if (const int hw = std::max(1, static_cast<int>(std::thread::hardware_concurrency())); options.threads > hw) {
     warnings_.push_back(fmt::format("threads = {} is above the {} hardware threads; using {}", options.threads, hw, hw));
