@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <numbers>
 #include <optional>
+#include <tuple>
 #include <unistd.h>
 
 #include "apps/commands.h"
@@ -21,6 +22,7 @@
 #include "io/input_error.h"
 #include "io/output_folder.h"
 #include "io/provenance.h"
+#include "io/text_input.h"
 
 namespace demcal::cli {
 
@@ -196,7 +198,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
   cmd->add_option("--tilt-angle", opt->tilt_angle, "Tilt run: the timed turn from the settled state, deg at 20 deg/s; at most 16 deg, below the benchmark scene's slip (16.8 deg), so the samples keep their contacts")->check(CLI::Range(0.5, 16.0))->capture_default_str();
   cmd->add_option("--repeats", opt->repeats, "Timed blocks per measurement, alternating between the thread counts (the median is reported; the parallel efficiency is the median over pairs of neighbouring blocks); for the tilt run, the rounds of each code")->check(CLI::Range(1, 100))->capture_default_str();
-  cmd->add_flag("--lammps", opt->lammps, "Also run LAMMPS (Debian package lammps) on the same settled scene A and tilt run (fix rigid), alternately");
+  cmd->add_flag("--lammps", opt->lammps, "Also run LAMMPS (Debian package lammps) on the same settled scene A and tilt run (fix rigid), alternately, and on each bed of the particle-count scan (three runs; its deck and data under lammps-scan-N/, about 140 bytes a disc)");
   cmd->add_option("--out", opt->out, "Output folder for bench.csv, phases.csv and summary.json")->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->footer("Scenes are settled first (not timed). Figures depend on the machine: docs/benchmarks.md states ours.");
@@ -230,7 +232,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
     std::string csv = "scene,particles,threads,median_particle_steps_per_s,best_particle_steps_per_s,contacts,ns_per_particle_step\n";
     Progress progress("bench", opt->quiet);
     const double planned = double(opt->scenes.size() * opt->threads.size() +
-                                  (opt->scaling && std::count(opt->scenes.begin(), opt->scenes.end(), "A") ? opt->sizes.size() : 0));
+                                  (opt->scaling && std::count(opt->scenes.begin(), opt->scenes.end(), "A") ? opt->sizes.size() * (opt->lammps ? 2 : 1) : 0));
     double finished = 0;
     auto record = [&](const std::string& scene, int n, int threads, const Timing& t, long contacts) {
       const double ns = 1e9 / t.median;
@@ -276,7 +278,8 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         if (std::isfinite(eff)) results.back()["parallel_efficiency"] = eff;
       }
     };
-    nlohmann::json lammps_json, tilt_json;
+    nlohmann::json lammps_json, tilt_json, summary_extra = nlohmann::json::object();
+    std::vector<std::tuple<int, double, double>> scan_cost;  // size, ns per particle-step: demcal, LAMMPS (0: not run)
     for (const auto& scene : opt->scenes) {
       if (scene == "tilt") {
         const TiltTiming t = time_tilt(*tilt_scene, opt->tilt_angle, opt->repeats, opt->lammps,
@@ -370,6 +373,57 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
           results.back()["counted_bytes_per_particle"] = counted;
           fmt::print("         {:>7} particles: {:.0f} bytes per particle held by the simulation ({:.0f} resident growth)\n",
                      big.particles.size(), counted, per_particle);
+          scan_cost.emplace_back(n, results.back()["ns_per_particle_step"].get<double>(), 0.0);
+          // The peer on the same bed: whether a rise of the cost with the size is this engine's or
+          // the machine's caches' (docs/benchmarks.md, "Where a large bed's extra cost goes").
+          if (opt->lammps) {
+            const long steps = std::max(200L, opt->steps * 8000 / n);
+            const std::filesystem::path deck(bench::export_lammps_scene_a(
+                big, std::filesystem::absolute(folder.path() + fmt::format("/lammps-scan-{}", n)).string(), steps));
+            std::vector<double> rates;
+            for (int r = 0; r < 3; ++r) {
+              try {
+                rates.push_back(big.particles.size() * double(steps) /
+                                bench::run_peer("lmp", deck.parent_path().string(), deck.filename().string(), 1));
+              } catch (const std::exception& e) {
+                fmt::print(stderr, "demcal bench: LAMMPS did not run (is the Debian package lammps installed?)\n{}\n", e.what());
+                break;
+              }
+            }
+            if (!rates.empty()) {
+              std::sort(rates.begin(), rates.end());
+              record("A-scan/LAMMPS", big.particles.size(), 1, Timing{rates[rates.size() / 2], rates.back()}, big.contact_count());
+              results.back()["deck"] = std::filesystem::relative(deck, folder.path()).string();
+              std::get<2>(scan_cost.back()) = 1e9 / rates[rates.size() / 2];
+              // LAMMPS' own phases, of its last run (its log): Pair is its force loop, Modify
+              // its integration, gravity and walls.
+              nlohmann::json sections = nlohmann::json::object();
+              std::string line = "LAMMPS (last run) ns per particle-step:";
+              for (const auto& [name, seconds] : bench::peer_sections(read_text_file((deck.parent_path() / "log.lmp.np1").string()))) {
+                const double ns = seconds * 1e9 / (big.particles.size() * double(steps));
+                sections[name] = ns;
+                line += fmt::format(" {} {:.1f}", name, ns);
+              }
+              if (!sections.empty()) {
+                results.back()["lammps_sections_ns_per_particle_step"] = sections;
+                fmt::print("{:8} {}\n", "", line);
+              }
+            }
+          }
+        }
+        if (scan_cost.size() > 1) {
+          // Largest over smallest bed's cost per particle-step, each code on its own.
+          const auto [lo, hi] = std::minmax_element(scan_cost.begin(), scan_cost.end());  // by size first
+          const auto& [n0, ours0, theirs0] = *lo;
+          const auto& [n1, ours1, theirs1] = *hi;
+          nlohmann::json flat = {{"smallest", n0}, {"largest", n1}, {"demcal", ours1 / ours0}};
+          fmt::print("cost per particle-step, {} over {} particles: demcal {:.2f}x", n1, n0, ours1 / ours0);
+          if (theirs0 > 0 && theirs1 > 0) {
+            flat["lammps"] = theirs1 / theirs0;
+            fmt::print(", LAMMPS {:.2f}x", theirs1 / theirs0);
+          }
+          fmt::print("\n");
+          summary_extra["scan_largest_over_smallest"] = flat;
         }
       }
     }
@@ -377,6 +431,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
     nlohmann::json summary = {{"command", "bench"}, {"results", results}, {"provenance", provenance(command_line)}};
     if (!lammps_json.is_null()) summary["lammps_scene_a"] = lammps_json;
     if (!tilt_json.is_null()) summary["tilt"] = tilt_json;
+    summary.update(summary_extra);
     write_file_atomically(folder.path() + "/bench.csv", csv);
     write_file_atomically(folder.path() + "/phases.csv", phases_csv);
     write_file_atomically(folder.path() + "/summary.json", summary.dump(2) + "\n");

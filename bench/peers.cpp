@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
 #include "io/provenance.h"
+#include "io/text_input.h"
 
 namespace demcal::bench {
 
@@ -242,6 +244,26 @@ double run_peer(const std::string& binary, const std::string& dir, const std::st
   if (rc != 0 || loop < 0)
     throw std::runtime_error(fmt::format("{} failed in {} (exit {}):\n{}", binary, dir, rc, log.substr(log.size() > 3000 ? log.size() - 3000 : 0)));
   return loop;
+}
+
+std::map<std::string, double> peer_sections(const std::string& log) {
+  std::map<std::string, double> out;
+  const std::size_t at = log.rfind("MPI task timing breakdown");
+  if (at == std::string::npos) return out;
+  std::istringstream in(log.substr(at));
+  std::string line;
+  std::getline(in, line);  // the title
+  while (std::getline(in, line) && !trim(line).empty()) {
+    // "Pair    | 0.79379    | 0.79379    | 0.79379    |   0.0 | 69.98"; Other has no min or max.
+    std::vector<std::string> field;
+    for (std::size_t from = 0, bar; from <= line.size(); from = bar + 1) {
+      bar = std::min(line.find('|', from), line.size());
+      field.push_back(trim(line.substr(from, bar - from)));
+    }
+    double avg = 0;  // the header and the dashes are not rows of times
+    if (field.size() >= 3 && parse_double(field[2], avg)) out[field[0]] = avg;
+  }
+  return out;
 }
 
 }  // namespace demcal::bench

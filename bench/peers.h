@@ -3,6 +3,7 @@
 // the statistics that compare their physics with demcal's.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -58,5 +59,9 @@ GranularStatistics measure(const Simulation<D>& state);
 // MPI ranks and returns the loop time of its run in seconds; throws std::runtime_error with
 // the tail of its output when it fails.
 double run_peer(const std::string& binary, const std::string& dir, const std::string& deck, int ranks);
+
+// The average seconds of each section (Pair, Neigh, Comm, Output, Modify, Other) in the last
+// "MPI task timing breakdown" of a LAMMPS/LIGGGHTS log's text; empty when it has none.
+std::map<std::string, double> peer_sections(const std::string& log);
 
 }  // namespace demcal::bench

@@ -229,5 +229,28 @@ TEST(Peers, RunPeerReadsTheLastLoopTimeOrReportsTheFailure) {
   fs::remove_all(dir);
 }
 
+// The section times of a log's last run, as LAMMPS prints them (Other without min or max); none
+// when the log has no breakdown.
+TEST(Peers, PeerSectionsReadsTheLastRunsTimingBreakdown) {
+  const std::string table =
+      "MPI task timing breakdown:\n"
+      "Section |  min time  |  avg time  |  max time  |%varavg| %total\n"
+      "---------------------------------------------------------------\n"
+      "Pair    | {0}    | {0}    | {0}    |   0.0 | 69.98\n"
+      "Neigh   | 0.0031878  | 0.0031878  | 0.0031878  |   0.0 |  0.28\n"
+      "Modify  | 0.31148    | 0.31148    | 0.31148    |   0.0 | 27.46\n"
+      "Other   |            | 0.02474    |            |       |  2.18\n"
+      "\nNlocal:            2000 ave        2000 max        2000 min\n";
+  const std::string log = "Loop time of 9 on 1 procs\n" + fmt::format(fmt::runtime(table), "9.5") +
+                          "Loop time of 1.13 on 1 procs\n" + fmt::format(fmt::runtime(table), "0.79379");
+  const auto s = peer_sections(log);
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_DOUBLE_EQ(s.at("Pair"), 0.79379);  // the last run's, not the first's 9.5
+  EXPECT_DOUBLE_EQ(s.at("Neigh"), 0.0031878);
+  EXPECT_DOUBLE_EQ(s.at("Modify"), 0.31148);
+  EXPECT_DOUBLE_EQ(s.at("Other"), 0.02474);
+  EXPECT_TRUE(peer_sections("Loop time of 1 on 1 procs\n").empty());
+}
+
 }  // namespace
 }  // namespace demcal::bench

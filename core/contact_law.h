@@ -49,6 +49,11 @@ struct ContactModelChoice {
   TangentialModel tangential = TangentialModel::history;
   RollingModel rolling = RollingModel::none;
   CohesionModel cohesion = CohesionModel::none;
+  // A contact of a law with rolling keeps a rolling moment, one with cohesion a bond: the one
+  // place that says so for the law's dispatch, the pair loop's versions and the per-pair extras
+  // (pair_states.h).
+  bool has_rolling() const { return rolling != RollingModel::none; }
+  bool has_bonds() const { return cohesion != CohesionModel::none; }
   friend bool operator==(const ContactModelChoice&, const ContactModelChoice&) = default;
 };
 
@@ -324,7 +329,7 @@ inline double ContactLaw::normal_tangent_stiffness(const PairParameters& p, cons
 template <int D>
 [[gnu::always_inline]] inline ContactOutput<D> ContactLaw::force(const PairParameters& p, const ContactConstants& c,
                                           const ContactInput<D>& in, ContactHistory<D>& h) const {
-  const bool bonds = choice_.cohesion == CohesionModel::bond, rolling = choice_.rolling == RollingModel::epsd;
+  const bool bonds = choice_.has_bonds(), rolling = choice_.has_rolling();
   if (bonds) return rolling ? force_with<D, true, true>(p, c, in, h) : force_with<D, true, false>(p, c, in, h);
   return rolling ? force_with<D, false, true>(p, c, in, h) : force_with<D, false, false>(p, c, in, h);
 }

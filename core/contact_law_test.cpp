@@ -19,6 +19,20 @@ PairParameters linear_pair() {
   return p;
 }
 
+// Which laws keep a rolling moment or a bond: the default neither, each slot on its own.
+TEST(ContactLaw, TheChoiceSaysWhichContactsKeepARollingMomentOrABond) {
+  ContactModelChoice c;
+  EXPECT_FALSE(c.has_rolling());
+  EXPECT_FALSE(c.has_bonds());
+  c.rolling = RollingModel::epsd;
+  EXPECT_TRUE(c.has_rolling());
+  EXPECT_FALSE(c.has_bonds());
+  c = ContactModelChoice{};
+  c.cohesion = CohesionModel::bond;
+  EXPECT_FALSE(c.has_rolling());
+  EXPECT_TRUE(c.has_bonds());
+}
+
 TEST(ContactLaw, LinearElasticNormalForceIsKTimesOverlap) {
   ContactModelChoice choice;
   choice.damping = DampingModel::none;

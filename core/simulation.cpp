@@ -81,7 +81,7 @@ void Simulation<D>::initialize() {
   if (const auto err = options.validate(); !err.empty()) throw std::runtime_error("options: " + err);
   law_at_initialize_ = law.choice();
   // Only a law with rolling or bonds keeps their state for each listed pair (pair_states.h).
-  const bool extras = law.choice().rolling != RollingModel::none || law.choice().cohesion != CohesionModel::none;
+  const bool extras = law.choice().has_rolling() || law.choice().has_bonds();
   pair_states_.use_extras(extras);
   spare_states_.use_extras(extras);
   // Threads beyond the cores only wait on each other at every barrier.

@@ -210,7 +210,7 @@ void Simulation<D>::share_forces(ForceShare& s, const Vec<D>& g) {
   }
   std::fill(s.halo_force.begin(), s.halo_force.end(), Vec<D>::Zero());
   std::fill(s.halo_torque.begin(), s.halo_torque.end(), S::zero_spin());
-  const bool bonds = law.choice().cohesion == CohesionModel::bond, rolling = law.choice().rolling == RollingModel::epsd;
+  const bool bonds = law.choice().has_bonds(), rolling = law.choice().has_rolling();
   if (bonds) {
     rolling ? share_pairs_of_law<true, true>(s) : share_pairs_of_law<true, false>(s);
   } else {

@@ -665,4 +665,40 @@ TEST(Cli, BenchScanTimesEachSizeWithItsPhases) {
   EXPECT_NE(text.find("\nA-scan,16000,1,"), std::string::npos) << text;
 }
 
+// With --lammps the scan runs LAMMPS on each bed too: its deck reads the same discs, its row
+// carries the bed's contacts, and the summary's largest-over-smallest ratios are the rows' own.
+TEST(Cli, BenchScanRunsLammpsOnEachBed) {
+  if (std::system("command -v lmp >/dev/null 2>&1") != 0) GTEST_SKIP() << "lmp is not installed (scripts/install-deps installs it)";
+  const fs::path out = fresh_dir("bench_lammps");
+  const auto r = run("bench --scene A --threads 1 --sizes 2000 16000 --steps 200 --repeats 1 --lammps --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  std::map<std::pair<std::string, int>, nlohmann::json> row;
+  for (const auto& x : summary["results"]) row[{x["scene"].get<std::string>(), x["particles"].get<int>()}] = x;
+  for (const int n : {2000, 16000}) {
+    ASSERT_TRUE(row.count({"A-scan", n}) && row.count({"A-scan/LAMMPS", n})) << summary.dump(1);
+    const auto& peer = row[{"A-scan/LAMMPS", n}];
+    const auto& ours = row[{"A-scan", n}];
+    EXPECT_EQ(peer["contacts"], ours["contacts"]) << n;
+    const double rate = peer["median_particle_steps_per_s"].get<double>();
+    EXPECT_GT(rate, 1e5) << n;  // a real run: 1e7 on a 2020s core, 1e5 would be a hundred times slower
+    EXPECT_NEAR(peer["ns_per_particle_step"].get<double>(), 1e9 / rate, 1e-9 * (1e9 / rate)) << n;
+    // LAMMPS' own phases, of its last run: they add up to about the median run's time.
+    double sum = 0;
+    for (const auto& [name, ns] : peer.at("lammps_sections_ns_per_particle_step").items()) sum += ns.get<double>();
+    EXPECT_GT(peer["lammps_sections_ns_per_particle_step"].at("Pair").get<double>(), 0.3 * sum) << n;  // most of it the force loop
+    EXPECT_GT(sum, 0.5 * (1e9 / rate)) << n;
+    EXPECT_LT(sum, 2.0 * (1e9 / rate)) << n;
+    const std::string deck = peer["deck"].get<std::string>();
+    EXPECT_NE(text(out / deck).find("pair_style gran/hooke/history"), std::string::npos) << deck;
+    EXPECT_NE(text(out / fs::path(deck).parent_path() / "sceneA.data").find(std::to_string(n) + " atoms"), std::string::npos) << deck;
+  }
+  const auto& flat = summary.at("scan_largest_over_smallest");
+  EXPECT_EQ(flat["smallest"], 2000);
+  EXPECT_EQ(flat["largest"], 16000);
+  auto ns = [&](const char* scene, int n) { return row[{scene, n}]["ns_per_particle_step"].get<double>(); };
+  EXPECT_NEAR(flat["demcal"].get<double>(), ns("A-scan", 16000) / ns("A-scan", 2000), 1e-12);
+  EXPECT_NEAR(flat["lammps"].get<double>(), ns("A-scan/LAMMPS", 16000) / ns("A-scan/LAMMPS", 2000), 1e-12);
+}
+
 }  // namespace
