@@ -193,7 +193,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
       ->check(CLI::IsMember({"A", "B", "C", "tilt"}))
       ->capture_default_str();
   cmd->add_option("--threads", opt->threads, "Thread counts")->check(CLI::Range(1, 256))->capture_default_str()->transform(cap_to_hardware_threads("bench"));
-  cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread; each size with its phases in phases.csv and summary.json)")->check(CLI::Range(100, 10000000))->capture_default_str();
+  cmd->add_option("--sizes", opt->sizes, "Disc counts for the cost-per-particle-step scan (scene A, 1 thread; each size with its phases in phases.csv and summary.json, and the largest over the smallest size's cost in summary.json scan_largest_over_smallest; distinct sizes)")->check(CLI::Range(100, 10000000))->capture_default_str();
   cmd->add_flag("!--no-scaling", opt->scaling, "Skip the particle-count scan");
   cmd->add_option("--steps", opt->steps, "Timed steps per measurement")->check(CLI::Range(10L, 10000000L))->capture_default_str();
   cmd->add_option("--tilt-angle", opt->tilt_angle, "Tilt run: the timed turn from the settled state, deg at 20 deg/s; at most 16 deg, below the benchmark scene's slip (16.8 deg), so the samples keep their contacts")->check(CLI::Range(0.5, 16.0))->capture_default_str();
@@ -203,6 +203,15 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
   cmd->add_flag("--quiet", opt->quiet, "No progress line");
   cmd->footer("Scenes are settled first (not timed). Figures depend on the machine: docs/benchmarks.md states ours.");
   cmd->callback([opt, &exit_code, command_line]() {
+    {  // two beds of one size would be two rows of one key
+      std::vector<int> sizes = opt->sizes;
+      std::sort(sizes.begin(), sizes.end());
+      if (const auto twice = std::adjacent_find(sizes.begin(), sizes.end()); twice != sizes.end()) {
+        fmt::print(stderr, "demcal bench: --sizes: {} is given twice; expected distinct disc counts\n", *twice);
+        exit_code = kBadInput;
+        return;
+      }
+    }
     // The tilt run's scene from Table 1, built (and settled, a fraction of a second) before any
     // timing: a missing or bad data file is refused here.
     std::optional<tilt::TiltScene> tilt_scene;
@@ -279,7 +288,8 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
       }
     };
     nlohmann::json lammps_json, tilt_json, summary_extra = nlohmann::json::object();
-    std::vector<std::tuple<int, double, double>> scan_cost;  // size, ns per particle-step: demcal, LAMMPS (0: not run)
+    std::vector<std::tuple<int, double, double>> scan_cost;  // discs, ns per particle-step: demcal, LAMMPS (0: not run)
+    std::string scan_lammps_error;                           // the first failed LAMMPS run of the scan
     for (const auto& scene : opt->scenes) {
       if (scene == "tilt") {
         const TiltTiming t = time_tilt(*tilt_scene, opt->tilt_angle, opt->repeats, opt->lammps,
@@ -348,6 +358,7 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
         }
       }
       if (scene == "A" && opt->scaling) {
+        scan_cost.clear();  // the summary's ratio is of this pass (a scene named twice runs twice)
         for (int n : opt->sizes) {
           const double rss_before = resident_bytes();
           Simulation<2> big;
@@ -373,34 +384,43 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
           results.back()["counted_bytes_per_particle"] = counted;
           fmt::print("         {:>7} particles: {:.0f} bytes per particle held by the simulation ({:.0f} resident growth)\n",
                      big.particles.size(), counted, per_particle);
-          scan_cost.emplace_back(n, results.back()["ns_per_particle_step"].get<double>(), 0.0);
+          const int discs = big.particles.size();
+          scan_cost.emplace_back(discs, results.back()["ns_per_particle_step"].get<double>(), 0.0);
           // The peer on the same bed: whether a rise of the cost with the size is this engine's or
-          // the machine's caches' (docs/benchmarks.md, "Where a large bed's extra cost goes").
-          if (opt->lammps) {
+          // the machine's caches' (docs/benchmarks.md, "The peer on the same beds"). Its three
+          // runs follow demcal's blocks on the bed; after a failure no further bed is tried.
+          if (opt->lammps && scan_lammps_error.empty()) {
             const long steps = std::max(200L, opt->steps * 8000 / n);
             const std::filesystem::path deck(bench::export_lammps_scene_a(
-                big, std::filesystem::absolute(folder.path() + fmt::format("/lammps-scan-{}", n)).string(), steps));
-            std::vector<double> rates;
-            for (int r = 0; r < 3; ++r) {
+                big, std::filesystem::absolute(folder.path() + fmt::format("/lammps-scan-{}", discs)).string(), steps));
+            std::vector<std::pair<double, std::string>> runs;  // particle-steps/s, the run's output
+            for (int r = 0; r < 3 && scan_lammps_error.empty(); ++r) {
               try {
-                rates.push_back(big.particles.size() * double(steps) /
-                                bench::run_peer("lmp", deck.parent_path().string(), deck.filename().string(), 1));
+                std::string said;
+                const double loop = bench::run_peer("lmp", deck.parent_path().string(), deck.filename().string(), 1, &said);
+                runs.emplace_back(discs * double(steps) / loop, std::move(said));
               } catch (const std::exception& e) {
-                fmt::print(stderr, "demcal bench: LAMMPS did not run (is the Debian package lammps installed?)\n{}\n", e.what());
-                break;
+                scan_lammps_error = e.what();
+                fmt::print(stderr,
+                           "demcal bench: LAMMPS did not run on the scan's {}-disc bed (is the Debian package lammps "
+                           "installed?); no further bed is run in it\n{}\n",
+                           discs, e.what());
               }
             }
-            if (!rates.empty()) {
-              std::sort(rates.begin(), rates.end());
-              record("A-scan/LAMMPS", big.particles.size(), 1, Timing{rates[rates.size() / 2], rates.back()}, big.contact_count());
+            if (scan_lammps_error.empty()) {
+              std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+              const auto& median = runs[runs.size() / 2];
+              // The row's contacts are demcal's, of the bed the deck was written from.
+              record("A-scan/LAMMPS", discs, 1, Timing{median.first, runs.back().first}, big.contact_count());
+              results.back()["runs"] = runs.size();
               results.back()["deck"] = std::filesystem::relative(deck, folder.path()).string();
-              std::get<2>(scan_cost.back()) = 1e9 / rates[rates.size() / 2];
-              // LAMMPS' own phases, of its last run (its log): Pair is its force loop, Modify
-              // its integration, gravity and walls.
+              std::get<2>(scan_cost.back()) = 1e9 / median.first;
+              // LAMMPS' own phases, of the median run: Pair is its force loop, Modify its
+              // integration, gravity and walls.
               nlohmann::json sections = nlohmann::json::object();
-              std::string line = "LAMMPS (last run) ns per particle-step:";
-              for (const auto& [name, seconds] : bench::peer_sections(read_text_file((deck.parent_path() / "log.lmp.np1").string()))) {
-                const double ns = seconds * 1e9 / (big.particles.size() * double(steps));
+              std::string line = "LAMMPS (median run) ns per particle-step:";
+              for (const auto& [name, seconds] : bench::peer_sections(median.second)) {
+                const double ns = seconds * 1e9 / (discs * double(steps));
                 sections[name] = ns;
                 line += fmt::format(" {} {:.1f}", name, ns);
               }
@@ -412,8 +432,10 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
           }
         }
         if (scan_cost.size() > 1) {
-          // Largest over smallest bed's cost per particle-step, each code on its own.
-          const auto [lo, hi] = std::minmax_element(scan_cost.begin(), scan_cost.end());  // by size first
+          // Largest over smallest bed's cost per particle-step, each code on its own (the
+          // sizes are distinct: repeated ones are refused).
+          auto by_size = [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); };
+          const auto [lo, hi] = std::minmax_element(scan_cost.begin(), scan_cost.end(), by_size);
           const auto& [n0, ours0, theirs0] = *lo;
           const auto& [n1, ours1, theirs1] = *hi;
           nlohmann::json flat = {{"smallest", n0}, {"largest", n1}, {"demcal", ours1 / ours0}};
@@ -421,6 +443,8 @@ void add_bench_command(CLI::App& app, int& exit_code, const std::string& command
           if (theirs0 > 0 && theirs1 > 0) {
             flat["lammps"] = theirs1 / theirs0;
             fmt::print(", LAMMPS {:.2f}x", theirs1 / theirs0);
+          } else if (opt->lammps) {
+            fmt::print(" (LAMMPS did not run on both)");
           }
           fmt::print("\n");
           summary_extra["scan_largest_over_smallest"] = flat;

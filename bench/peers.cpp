@@ -228,7 +228,7 @@ template void load_dump_state<3>(Simulation<3>&, const LammpsDump&);
 template GranularStatistics measure<2>(const Simulation<2>&);
 template GranularStatistics measure<3>(const Simulation<3>&);
 
-double run_peer(const std::string& binary, const std::string& dir, const std::string& deck, int ranks) {
+double run_peer(const std::string& binary, const std::string& dir, const std::string& deck, int ranks, std::string* output) {
   const std::string mpi = ranks > 1 ? fmt::format("mpirun {}-np {} ", geteuid() == 0 ? "--allow-run-as-root " : "", ranks) : "";
   const std::string cmd = fmt::format("cd '{}' && OMP_NUM_THREADS=1 {}{} -in {} -log log.{}.np{} 2>&1", dir, mpi, binary, deck, binary, ranks);
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -243,6 +243,7 @@ double run_peer(const std::string& binary, const std::string& dir, const std::st
   for (auto from = log.cbegin(); std::regex_search(from, log.cend(), m, pattern); from = m.suffix().first) loop = std::stod(m[1]);
   if (rc != 0 || loop < 0)
     throw std::runtime_error(fmt::format("{} failed in {} (exit {}):\n{}", binary, dir, rc, log.substr(log.size() > 3000 ? log.size() - 3000 : 0)));
+  if (output) *output = std::move(log);
   return loop;
 }
 

@@ -56,9 +56,11 @@ template <int D>
 GranularStatistics measure(const Simulation<D>& state);
 
 // Runs an input deck in `dir` with LAMMPS or LIGGGHTS (`binary` lmp or liggghts) on `ranks`
-// MPI ranks and returns the loop time of its run in seconds; throws std::runtime_error with
-// the tail of its output when it fails.
-double run_peer(const std::string& binary, const std::string& dir, const std::string& deck, int ranks);
+// MPI ranks and returns the loop time of its last run in seconds; throws std::runtime_error
+// with the tail of its output when it fails. `output`, when given, receives all it printed (its
+// timing breakdown for peer_sections among it).
+double run_peer(const std::string& binary, const std::string& dir, const std::string& deck, int ranks,
+                std::string* output = nullptr);
 
 // The average seconds of each section (Pair, Neigh, Comm, Output, Modify, Other) in the last
 // "MPI task timing breakdown" of a LAMMPS/LIGGGHTS log's text; empty when it has none.

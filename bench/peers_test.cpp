@@ -216,6 +216,9 @@ TEST(Peers, RunPeerReadsTheLastLoopTimeOrReportsTheFailure) {
                                 "echo \"args: $*\"\necho 'Loop time of 0.5 on 1 procs for 200 steps with 30 atoms'\n"
                                 "echo 'Loop time of 2.25e+00 on 1 procs for 1000 steps with 30 atoms'\n");
   EXPECT_DOUBLE_EQ(run_peer(ok, dir.string(), "in.deck", 1), 2.25);
+  std::string said;
+  EXPECT_DOUBLE_EQ(run_peer(ok, dir.string(), "in.deck", 1, &said), 2.25);
+  EXPECT_NE(said.find("Loop time of 0.5 on 1 procs"), std::string::npos) << said;  // all it printed
   const std::string fails = script("fails.sh", "echo 'ERROR: Unknown pair style'\nexit 3\n");
   try {
     (void)run_peer(fails, dir.string(), "in.deck", 1);

@@ -221,6 +221,9 @@ static_assert(submodel_index<TangentialModels, HistoryTangential>() == static_ca
 static_assert(submodel_index<TangentialModels, MindlinTangential>() == static_cast<std::size_t>(TangentialModel::mindlin));
 static_assert(submodel_index<RollingModels, EpsdRolling>() == static_cast<std::size_t>(RollingModel::epsd));
 static_assert(submodel_index<CohesionModels, BondCohesion>() == static_cast<std::size_t>(CohesionModel::bond));
+// ContactModelChoice::has_rolling() and has_bonds() pick the force's Rolling and Bonds versions,
+// which compute EPSD rolling and the parallel bond: a second model in either slot needs its own.
+static_assert(RollingModels::size == 2 && CohesionModels::size == 2, "a second rolling or cohesion model needs its own force version");
 
 // One row of the registry as text: every keyword a scene file may use.
 struct SubModelEntry {

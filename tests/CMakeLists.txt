@@ -55,6 +55,9 @@ demcal_test(cli_tests fast cli_test.cpp)
 add_dependencies(cli_tests demcal)
 target_include_directories(cli_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(cli_tests PRIVATE ${HDF5_C_LIBRARIES})
+# demcal bench's particle-count scan, alone and with the peer (lmp from the Debian package).
+demcal_test(cli_bench_tests fast cli_bench_test.cpp)
+add_dependencies(cli_bench_tests demcal)
 
 demcal_test(tiltbench_tests fast
   ${PROJECT_SOURCE_DIR}/tiltbench/apparatus_test.cpp

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include "io/hdf5_file.h"
+#include "tests/support/cli_support.h"
 #include <sstream>
 #include <unistd.h>
 #include <vector>
@@ -19,46 +20,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run_shell(const std::string& cmd) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-
-Result run(const std::string& args) { return run_shell(std::string(DEMCAL_BINARY) + " " + args); }
-// printf-style arguments for a command line (full-precision numbers).
-std::string fmt_args(const char* format, double a, double b) {
-  std::array<char, 512> buf;
-  std::snprintf(buf.data(), buf.size(), format, a, b);
-  return buf.data();
-}
-
-// An empty output folder of this test process, removed when the process ends. The name carries
-// the process id: two test runs on one machine (a clean-clone CI beside `make test`) shared
-// /tmp/demcal_cli_replicate, and one removed the other's outputs mid-run.
-fs::path fresh_dir(const std::string& name) {
-  struct Made {
-    std::vector<fs::path> dirs;
-    ~Made() {
-      std::error_code ec;
-      for (const auto& d : dirs) fs::remove_all(d, ec);
-    }
-  };
-  static Made made;
-  const fs::path d = fs::temp_directory_path() / ("demcal_cli_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  made.dirs.push_back(d);
-  return d;
-}
+using namespace demcal::cli_test;
 
 std::string scene(const std::string& name) { return std::string(DEMCAL_SOURCE_DIR) + "/data/scenes/" + name; }
 
@@ -278,12 +240,6 @@ Result run_mpi(int ranks, const std::string& args) {
                    (geteuid() == 0 ? "--allow-run-as-root " : "") + "-np " + std::to_string(ranks) + " " + DEMCAL_BINARY + " " + args);
 }
 
-std::string text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The same for the tilt table, a parameter study: its runs go to two ranks and every run's
 // numbers (all but its wall time) equal the one-process ones.
@@ -631,74 +587,6 @@ TEST(Cli, VerifyQuickPassesAndSpeaksJson) {
   const auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["failed"], 0);
   EXPECT_GE(j["passed"].get<int>(), 30);
-}
-
-// The size scan times each bed with its phase breakdown (phases.csv), so that a large bed's
-// extra cost is placed (docs/benchmarks.md): every row's phases account for its time per
-// particle-step (the blocks' mean), and the bed of two copies of the settled 8k scene holds
-// twice its contacts. About 10 s: two settles of scene A's recipe (8k and 2k) and one of 16k.
-TEST(Cli, BenchScanTimesEachSizeWithItsPhases) {
-  const fs::path out = fresh_dir("bench");
-  const auto r = run("bench --scene A --threads 1 --sizes 2000 16000 --steps 400 --repeats 3 --quiet --out " + out.string());
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
-  std::map<std::pair<std::string, int>, nlohmann::json> row;
-  for (const auto& x : summary["results"]) row[{x["scene"].get<std::string>(), x["particles"].get<int>()}] = x;
-  ASSERT_TRUE(row.count({"A", 8000}) && row.count({"A-scan", 2000}) && row.count({"A-scan", 16000})) << summary.dump(1);
-  for (const int n : {2000, 16000}) {
-    const auto& x = row[{"A-scan", n}];
-    ASSERT_TRUE(x.contains("phases_ns_per_particle_step") && x.contains("mean_ns_per_particle_step")) << x.dump();
-    EXPECT_TRUE(x.contains("counted_bytes_per_particle")) << n;  // the memory fields on this size's row
-    const auto& ph = x.at("phases_ns_per_particle_step");
-    const double sum = ph.at("integrate").get<double>() + ph.at("neighbor").get<double>() + ph.at("force").get<double>() +
-                       ph.at("other").get<double>();
-    EXPECT_GT(ph.at("force").get<double>(), ph.at("integrate").get<double>()) << n;
-    EXPECT_GT(ph.at("integrate").get<double>(), 0) << n;
-    // The phases of the same blocks as the mean: they account for it but for the clock reads.
-    const double mean = x.at("mean_ns_per_particle_step").get<double>();
-    EXPECT_NEAR(sum, mean, 0.15 * mean) << n;
-  }
-  const double ratio = row[{"A-scan", 16000}]["contacts"].get<double>() / row[{"A", 8000}]["contacts"].get<double>();
-  EXPECT_NEAR(ratio, 2.0, 0.1);
-  std::ifstream csv(out / "phases.csv");
-  std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("\nA-scan,16000,1,"), std::string::npos) << text;
-}
-
-// With --lammps the scan runs LAMMPS on each bed too: its deck reads the same discs, its row
-// carries the bed's contacts, and the summary's largest-over-smallest ratios are the rows' own.
-TEST(Cli, BenchScanRunsLammpsOnEachBed) {
-  if (std::system("command -v lmp >/dev/null 2>&1") != 0) GTEST_SKIP() << "lmp is not installed (scripts/install-deps installs it)";
-  const fs::path out = fresh_dir("bench_lammps");
-  const auto r = run("bench --scene A --threads 1 --sizes 2000 16000 --steps 200 --repeats 1 --lammps --quiet --out " + out.string());
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
-  std::map<std::pair<std::string, int>, nlohmann::json> row;
-  for (const auto& x : summary["results"]) row[{x["scene"].get<std::string>(), x["particles"].get<int>()}] = x;
-  for (const int n : {2000, 16000}) {
-    ASSERT_TRUE(row.count({"A-scan", n}) && row.count({"A-scan/LAMMPS", n})) << summary.dump(1);
-    const auto& peer = row[{"A-scan/LAMMPS", n}];
-    const auto& ours = row[{"A-scan", n}];
-    EXPECT_EQ(peer["contacts"], ours["contacts"]) << n;
-    const double rate = peer["median_particle_steps_per_s"].get<double>();
-    EXPECT_GT(rate, 1e5) << n;  // a real run: 1e7 on a 2020s core, 1e5 would be a hundred times slower
-    EXPECT_NEAR(peer["ns_per_particle_step"].get<double>(), 1e9 / rate, 1e-9 * (1e9 / rate)) << n;
-    // LAMMPS' own phases, of its last run: they add up to about the median run's time.
-    double sum = 0;
-    for (const auto& [name, ns] : peer.at("lammps_sections_ns_per_particle_step").items()) sum += ns.get<double>();
-    EXPECT_GT(peer["lammps_sections_ns_per_particle_step"].at("Pair").get<double>(), 0.3 * sum) << n;  // most of it the force loop
-    EXPECT_GT(sum, 0.5 * (1e9 / rate)) << n;
-    EXPECT_LT(sum, 2.0 * (1e9 / rate)) << n;
-    const std::string deck = peer["deck"].get<std::string>();
-    EXPECT_NE(text(out / deck).find("pair_style gran/hooke/history"), std::string::npos) << deck;
-    EXPECT_NE(text(out / fs::path(deck).parent_path() / "sceneA.data").find(std::to_string(n) + " atoms"), std::string::npos) << deck;
-  }
-  const auto& flat = summary.at("scan_largest_over_smallest");
-  EXPECT_EQ(flat["smallest"], 2000);
-  EXPECT_EQ(flat["largest"], 16000);
-  auto ns = [&](const char* scene, int n) { return row[{scene, n}]["ns_per_particle_step"].get<double>(); };
-  EXPECT_NEAR(flat["demcal"].get<double>(), ns("A-scan", 16000) / ns("A-scan", 2000), 1e-12);
-  EXPECT_NEAR(flat["lammps"].get<double>(), ns("A-scan/LAMMPS", 16000) / ns("A-scan/LAMMPS", 2000), 1e-12);
 }
 
 }  // namespace
