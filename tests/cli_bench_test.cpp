@@ -16,6 +16,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace demcal::cli_test;
 
+// summary.json's results by (scene, particles).
+std::map<std::pair<std::string, int>, nlohmann::json> rows_of(const nlohmann::json& summary) {
+  std::map<std::pair<std::string, int>, nlohmann::json> row;
+  for (const auto& x : summary.at("results")) row[{x["scene"].get<std::string>(), x["particles"].get<int>()}] = x;
+  return row;
+}
+
 // The size scan times each bed with its phase breakdown (phases.csv), so that a large bed's
 // extra cost is placed (docs/benchmarks.md): every row's phases account for its time per
 // particle-step (the blocks' mean), and the bed of two copies of the settled 8k scene holds
@@ -25,8 +32,7 @@ TEST(Cli, BenchScanTimesEachSizeWithItsPhases) {
   const auto r = run("bench --scene A --threads 1 --sizes 2000 16000 --steps 400 --repeats 3 --quiet --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
-  std::map<std::pair<std::string, int>, nlohmann::json> row;
-  for (const auto& x : summary["results"]) row[{x["scene"].get<std::string>(), x["particles"].get<int>()}] = x;
+  auto row = rows_of(summary);
   ASSERT_TRUE(row.count({"A", 8000}) && row.count({"A-scan", 2000}) && row.count({"A-scan", 16000})) << summary.dump(1);
   for (const int n : {2000, 16000}) {
     const auto& x = row[{"A-scan", n}];
@@ -63,8 +69,7 @@ TEST(Cli, BenchScanRunsLammpsOnEachBed) {
   const auto r = run("bench --scene A --threads 1 --sizes 16000 2000 --steps 200 --repeats 1 --lammps --quiet --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
-  std::map<std::pair<std::string, int>, nlohmann::json> row;
-  for (const auto& x : summary["results"]) row[{x["scene"].get<std::string>(), x["particles"].get<int>()}] = x;
+  auto row = rows_of(summary);
   for (const int n : {2000, 16000}) {
     ASSERT_TRUE(row.count({"A-scan", n}) && row.count({"A-scan/LAMMPS", n})) << summary.dump(1);
     const auto& peer = row[{"A-scan/LAMMPS", n}];
